@@ -1,0 +1,83 @@
+ACLOCAL_AMFLAGS = -I m4
+AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)
+AM_CFLAGS = $(FROND_CFLAGS) $(OPENMP_CFLAGS)
+AM_LDFLAGS = $(FROND_LDFLAGS)
+
+# ---- the library ------------------------------------------------------------
+lib_LTLIBRARIES = lib/libfrond.la
+include_HEADERS = lib/frond.h
+frondincludedir = $(includedir)/frond
+frondinclude_HEADERS = \
+	lib/frond/core.h lib/frond/points.h lib/frond/kernel.h \
+	lib/frond/solver.h lib/frond/shape.h lib/frond/rbf.h
+
+lib_libfrond_la_SOURCES = \
+	lib/core/internal.h lib/core/error.c \
+	lib/core/points_impl.h lib/core/points.c lib/core/reader.c \
+	lib/kernel/kernel_impl.h lib/kernel/registry.c \
+	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
+	lib/kernel/phs.c lib/kernel/wendland.c \
+	lib/solver/lapack.h lib/solver/factor.c lib/solver/registry.c \
+	lib/solver/lu.c lib/solver/cholesky.c lib/solver/tsvd.c \
+	lib/shape/shape_impl.h lib/shape/registry.c lib/shape/franke.c lib/shape/hardy.c \
+	lib/shape/rippa.c lib/shape/fixed.c \
+	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/system.c lib/rbf/eval.c
+lib_libfrond_la_LIBADD = $(LAPACK_LIBS) $(LIBS)
+lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
+
+pkgconfigdir = $(libdir)/pkgconfig
+pkgconfig_DATA = frond.pc
+
+# ---- the command line ----------------------------------------------------------
+bin_PROGRAMS = cli/frond
+cli_frond_SOURCES = cli/main.c cli/cli.h cli/common.c cli/cmd_interp.c cli/cmd_shape.c
+cli_frond_LDADD = lib/libfrond.la
+cli_frond_LDFLAGS = $(AM_LDFLAGS) $(OPENMP_CFLAGS)
+
+# ---- tests --------------------------------------------------------------------------
+AM_TESTS_ENVIRONMENT = \
+	FROND='$(abs_top_builddir)/cli/frond'; export FROND; \
+	FROND_SRCDIR='$(abs_top_srcdir)'; export FROND_SRCDIR; \
+	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA;
+
+CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh
+TESTS = $(CLI_TESTS)
+check_PROGRAMS =
+if HAVE_CHECK
+UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
+	tests/test_rbf tests/test_toms792
+check_PROGRAMS += $(UNIT_TESTS)
+TESTS += $(UNIT_TESTS)
+TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
+TEST_COMMON_LDADD = lib/libfrond.la $(CHECK_LIBS) $(LAPACK_LIBS) -lm
+tests_test_points_SOURCES = tests/test_points.c tests/testutil.h tests/testutil.c
+tests_test_points_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_points_LDADD = $(TEST_COMMON_LDADD)
+tests_test_kernel_SOURCES = tests/test_kernel.c tests/testutil.h tests/testutil.c
+tests_test_kernel_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_kernel_LDADD = $(TEST_COMMON_LDADD)
+tests_test_solver_SOURCES = tests/test_solver.c tests/testutil.h tests/testutil.c
+tests_test_solver_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_solver_LDADD = $(TEST_COMMON_LDADD)
+tests_test_shape_SOURCES = tests/test_shape.c tests/testutil.h tests/testutil.c
+tests_test_shape_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_shape_LDADD = $(TEST_COMMON_LDADD)
+tests_test_rbf_SOURCES = tests/test_rbf.c tests/testutil.h tests/testutil.c
+tests_test_rbf_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_rbf_LDADD = $(TEST_COMMON_LDADD)
+tests_test_toms792_SOURCES = tests/test_toms792.c tests/testutil.h tests/testutil.c
+tests_test_toms792_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_toms792_LDADD = $(TEST_COMMON_LDADD)
+else
+check-local:
+	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
+endif
+
+# ---- benchmarks (not tests) ----------------------------------------------------------
+EXTRA_PROGRAMS = bench/bench_dense
+bench_bench_dense_SOURCES = bench/bench_dense.c
+bench_bench_dense_LDADD = lib/libfrond.la $(LAPACK_LIBS) -lm
+CLEANFILES = $(EXTRA_PROGRAMS)
+
+EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh
+dist_man_MANS = doc/frond.1

@@ -1,0 +1,125 @@
+/* Shared pieces of the frond command: option parsing, strict number parsing,
+ * one-line diagnostics, buffered output.  Private to cli/. */
+#ifndef FROND_CLI_H
+#define FROND_CLI_H
+
+#include <stdio.h>
+
+#include "frond.h"
+
+#if defined(__GNUC__)
+#define CLI_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define CLI_PRINTF(a, b)
+#endif
+
+/* Exit statuses.  Scripts tell a wrong command line (2) from a command that
+ * ran and failed on its input or at run time (1). */
+enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
+
+/* A subcommand: argv[0] is its name, the rest its arguments. */
+typedef int (*cli_command_fn)(int argc, char **argv);
+
+/* ---- option parsing ------------------------------------------------------ */
+
+/* One accepted option.  Tables end with an entry whose name is NULL. */
+typedef struct cli_option {
+  const char *name; /* long name without the dashes: "kernel" */
+  char short_name;  /* 'v' for -v, or 0 */
+  int has_value;    /* 1: takes a value ("--k v" or "--k=v"); 0: a flag */
+  int id;           /* > 0, returned by cli_next */
+} cli_option;
+
+enum {
+  CLI_POSITIONAL = 0, /* *value is a positional argument */
+  CLI_END = -1,       /* no arguments left */
+  CLI_ERROR = -2      /* a usage error, already printed */
+};
+
+typedef struct cli_parser {
+  const char *sub; /* subcommand name, for messages */
+  int argc;
+  char **argv;
+  int index;           /* next argv entry to look at */
+  int options_done;    /* after "--" everything is positional */
+  const char *current; /* the option as the user spelled it, for messages */
+} cli_parser;
+
+/* Start parsing argv[1..argc-1] (argv[0] is the subcommand's name). */
+void cli_parser_init(cli_parser *p, const char *sub, int argc, char **argv);
+
+/* The next option id, CLI_POSITIONAL, CLI_END or CLI_ERROR.  *value gets the
+ * option's value (NULL for flags) or the positional argument.  An option that
+ * takes a value consumes the next argument whatever it looks like, so that
+ * "--shape -1" reaches the range check instead of becoming an unknown option.
+ * A lone "-" is positional (standard input). */
+int cli_next(cli_parser *p, const cli_option *opts, const char **value);
+
+/* ---- diagnostics ----------------------------------------------------------- */
+
+/* "frond SUB: message" (or "frond: message" when sub is NULL) on stderr, as
+ * exactly one line: control characters and newlines in the message (which may
+ * quote bytes from a corrupt file) are replaced, and long text is cut. */
+void cli_error(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
+/* "frond SUB: message" for --verbose notes. */
+void cli_note(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
+/* "frond SUB: warning: message". */
+void cli_warning(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
+/* cli_error with " (try frond SUB --help)" appended, for a malformed command
+ * line; returns CLI_EXIT_USAGE. */
+int cli_usage_error(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
+/* cli_error for a well-formed option with a bad value; returns CLI_EXIT_USAGE. */
+int cli_bad_value(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
+
+/* The best message for a failed library call: the record's message when it
+ * has one, else the status description. */
+const char *cli_message(const frond_error *err, frond_status st);
+
+/* ---- values ---------------------------------------------------------------- */
+
+/* Strict conversions: the whole token, no surrounding blanks, finite for
+ * doubles, in range for ints.  Return 0 on success, -1 otherwise. */
+int cli_parse_double(const char *text, double *out);
+int cli_parse_int(const char *text, int *out);
+
+/* Append s to the comma-separated list in buf (size bytes, NUL-terminated),
+ * quietly stopping when full: the lists name registry entries for messages. */
+void cli_list_append(char *buf, size_t size, const char *s);
+
+/* The kernel named name, or an error line listing the valid names (returns
+ * CLI_EXIT_USAGE). */
+int cli_find_kernel(const char *sub, const char *name, const frond_kernel **out);
+/* The solver named name.  A solver frond knows but was built without gives
+ * CLI_EXIT_FAIL (the request is fine, this build cannot do it); an unknown
+ * name gives CLI_EXIT_USAGE with the valid names. */
+int cli_find_solver(const char *sub, const char *name, const frond_solver **out);
+/* Validate a fixed c for --shape: a finite number > 0.  Returns 0, or prints
+ * an error and returns CLI_EXIT_USAGE.  *is_number tells a number from a name. */
+int cli_check_shape_value(const char *sub, const char *text, int *is_number, double *c);
+
+/* ---- input and output ------------------------------------------------------- */
+
+/* Read a point file; "-" is standard input.  Prints the reader's message and
+ * returns CLI_EXIT_FAIL on error. */
+int cli_read_points(const char *sub, frond_points **out, const char *path, frond_read_mode mode,
+                    unsigned flags);
+
+/* Give stdout a large buffer: output is many short lines. */
+void cli_buffer_stdout(void);
+
+/* Print v with %.15g; every NaN as "nan" whatever its sign bit. */
+void cli_put_double(FILE *f, double v);
+
+/* Flush f and report a write error (full disk, closed pipe) as one line;
+ * returns CLI_EXIT_OK or CLI_EXIT_FAIL.  name is used in the message. */
+int cli_close_output(const char *sub, FILE *f, const char *name);
+
+/* Seconds on a monotonic-enough wall clock, for --verbose timings. */
+double cli_seconds(void);
+
+/* ---- subcommands ---------------------------------------------------------------- */
+
+int cli_cmd_interp(int argc, char **argv);
+int cli_cmd_shape(int argc, char **argv);
+
+#endif

@@ -1,0 +1,405 @@
+/* frond interp: fit DATA (x y f) and evaluate at QUERY (x y), one output line
+ * per query in query order. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char *const SUB = "interp";
+
+/* Every scheme of the CLI contract.  Only rbf has a library module yet; the
+ * others are reserved so that scripts written against the contract get a
+ * clear "not yet" rather than "unknown". */
+typedef struct scheme_entry {
+  const char *name;
+  int available;
+  const char *summary;
+} scheme_entry;
+
+static const scheme_entry schemes[] = {
+  {"rbf", 1, "global RBF interpolant with polynomial augmentation"},
+  {"ct-rbf-global", 0, "Clough-Tocher, gradients from a global RBF"},
+  {"ct-rbf-local", 0, "Clough-Tocher, gradients from local RBFs"},
+  {"ct-nielson", 0, "Clough-Tocher, Nielson's minimum-norm gradients"},
+  {"ct-lsq", 0, "Clough-Tocher, least-squares gradients"},
+  {"linear", 0, "piecewise linear on the Delaunay triangulation"},
+  {"pu-rbf", 0, "partition-of-unity RBF for large N"},
+};
+
+enum { NSCHEMES = (int)(sizeof schemes / sizeof schemes[0]) };
+
+enum {
+  OPT_SCHEME = 1,
+  OPT_KERNEL,
+  OPT_SHAPE,
+  OPT_SOLVER,
+  OPT_DEGREE,
+  OPT_GRADIENT,
+  OPT_LAPLACIAN,
+  OPT_EXTRAPOLATE,
+  OPT_TSVD_TOL,
+  OPT_NORM,
+  OPT_MERGE,
+  OPT_OPTION,
+  OPT_VERBOSE,
+  OPT_HELP
+};
+
+static const cli_option options[] = {
+  {"scheme", 0, 1, OPT_SCHEME},
+  {"kernel", 0, 1, OPT_KERNEL},
+  {"shape", 0, 1, OPT_SHAPE},
+  {"solver", 0, 1, OPT_SOLVER},
+  {"degree", 0, 1, OPT_DEGREE},
+  {"gradient", 0, 0, OPT_GRADIENT},
+  {"laplacian", 0, 0, OPT_LAPLACIAN},
+  {"extrapolate", 0, 0, OPT_EXTRAPOLATE},
+  {"tsvd-tol", 0, 1, OPT_TSVD_TOL},
+  {"norm", 0, 1, OPT_NORM},
+  {"merge-duplicates", 0, 0, OPT_MERGE},
+  {"option", 0, 1, OPT_OPTION},
+  {"verbose", 'v', 0, OPT_VERBOSE},
+  {"help", 'h', 0, OPT_HELP},
+  {NULL, 0, 0, 0},
+};
+
+static void help(FILE *f)
+{
+  fprintf(f,
+          "usage: frond interp [options] DATA QUERY\n"
+          "\n"
+          "Fit the scattered data in DATA (rows x y f) and print one line per row of QUERY\n"
+          "(rows x y), in query order: x y value [dfdx dfdy] [laplacian].  Fields are\n"
+          "separated by spaces, tabs or commas; '#' starts a comment; blank lines are\n"
+          "skipped.  Either file may be '-' for standard input.\n"
+          "\n"
+          "options:\n"
+          "  --scheme NAME       interpolation scheme (default rbf):\n");
+  for (int i = 0; i < NSCHEMES; i++)
+    if (schemes[i].available) fprintf(f, "                        %-14s %s\n", schemes[i].name,
+                                      schemes[i].summary);
+  fprintf(f, "                      reserved, not available yet:");
+  int col = 50;
+  for (int i = 0; i < NSCHEMES; i++) {
+    if (schemes[i].available) continue;
+    int len = (int)strlen(schemes[i].name) + 1;
+    if (col + len > 80) {
+      fprintf(f, "\n                       ");
+      col = 23;
+    }
+    fprintf(f, " %s", schemes[i].name);
+    col += len;
+  }
+  fputc('\n', f);
+  fprintf(f, "  --kernel NAME       radial kernel (default mq):\n");
+  for (int i = 0; frond_kernel_at(i); i++) {
+    const frond_kernel *k = frond_kernel_at(i);
+    fprintf(f, "                        %-14s %s\n", k->name, k->formula ? k->formula : "");
+  }
+  fprintf(f,
+          "  --shape S           c for kernels with a length scale: rippa (default), franke,\n"
+          "                      hardy, or a positive number\n"
+          "  --solver NAME       linear solver (default tsvd):");
+  for (int i = 0; frond_solver_at(i); i++) fprintf(f, " %s", frond_solver_at(i)->name);
+  fprintf(f,
+          "\n"
+          "  --degree D          polynomial augmentation degree, -1..3 (default: the\n"
+          "                      kernel's minimum)\n"
+          "  --gradient          also print df/dx df/dy\n"
+          "  --laplacian         also print the Laplacian (last column)\n"
+          "  --extrapolate       evaluate outside the triangulation (triangulation schemes;\n"
+          "                      rbf always extrapolates)\n"
+          "  --tsvd-tol X        tsvd: drop singular values below X times the largest\n"
+          "  --norm l1|l2        rippa: norm of the leave-one-out errors (default l1)\n"
+          "  --merge-duplicates  average the values of coincident sites instead of failing\n"
+          "  --option KEY=VALUE  set a library option (repeatable): kernel, shape, c, degree,\n"
+          "                      solver, tsvd.tol, rippa.norm, rippa.cmin, rippa.cmax, rippa.scan\n"
+          "  -v, --verbose       report c, degree, rank and condition on stderr\n"
+          "  -h, --help          print this help\n"
+          "\n"
+          "Exit status: 0 success (warnings go to stderr), 1 bad input or failed fit,\n"
+          "2 wrong command line.\n");
+}
+
+typedef struct interp_args {
+  const char *scheme;
+  const char *kernel;
+  const char *shape;
+  const char *solver;
+  const char *degree;
+  const char *tsvd_tol;
+  const char *norm;
+  int gradient, laplacian, merge, verbose;
+  const char **keyvals; /* --option arguments, in order */
+  int nkeyvals;
+  const char *positional[2];
+  int npositional;
+} interp_args;
+
+/* Parse argv into a; returns -1 to go on, else an exit status. */
+static int parse_args(int argc, char **argv, interp_args *a)
+{
+  cli_parser p;
+  const char *v;
+  int id;
+  cli_parser_init(&p, SUB, argc, argv);
+  while ((id = cli_next(&p, options, &v)) != CLI_END) {
+    switch (id) {
+    case CLI_ERROR: return CLI_EXIT_USAGE;
+    case CLI_POSITIONAL:
+      if (a->npositional == 2)
+        return cli_usage_error(SUB, "unexpected argument '%s': expected DATA QUERY", v);
+      a->positional[a->npositional++] = v;
+      break;
+    case OPT_SCHEME: a->scheme = v; break;
+    case OPT_KERNEL: a->kernel = v; break;
+    case OPT_SHAPE: a->shape = v; break;
+    case OPT_SOLVER: a->solver = v; break;
+    case OPT_DEGREE: a->degree = v; break;
+    case OPT_GRADIENT: a->gradient = 1; break;
+    case OPT_LAPLACIAN: a->laplacian = 1; break;
+    case OPT_EXTRAPOLATE: break; /* the RBF is defined everywhere */
+    case OPT_TSVD_TOL: a->tsvd_tol = v; break;
+    case OPT_NORM: a->norm = v; break;
+    case OPT_MERGE: a->merge = 1; break;
+    case OPT_OPTION: a->keyvals[a->nkeyvals++] = v; break;
+    case OPT_VERBOSE: a->verbose = 1; break;
+    case OPT_HELP: help(stdout); return CLI_EXIT_OK;
+    default: return cli_usage_error(SUB, "internal error: option id %d", id);
+    }
+  }
+  if (a->npositional == 0) return cli_usage_error(SUB, "missing DATA and QUERY arguments");
+  if (a->npositional == 1) return cli_usage_error(SUB, "missing QUERY argument");
+  if (strcmp(a->positional[0], "-") == 0 && strcmp(a->positional[1], "-") == 0)
+    return cli_usage_error(SUB, "DATA and QUERY cannot both be standard input");
+  return -1;
+}
+
+/* Check everything that needs no file, so that a typo costs no fit. */
+static int validate(const interp_args *a, const frond_kernel **kernel)
+{
+  int rc;
+  const scheme_entry *scheme = NULL;
+  const char *sname = a->scheme ? a->scheme : "rbf";
+  for (int i = 0; i < NSCHEMES; i++)
+    if (strcmp(schemes[i].name, sname) == 0) scheme = &schemes[i];
+  if (!scheme) {
+    char names[256] = "";
+    for (int i = 0; i < NSCHEMES; i++) cli_list_append(names, sizeof names, schemes[i].name);
+    return cli_bad_value(SUB, "unknown scheme '%s' (valid: %s)", sname, names);
+  }
+  if (!scheme->available) {
+    cli_error(SUB, "scheme '%s' is not available yet (use --scheme rbf)", sname);
+    return CLI_EXIT_FAIL;
+  }
+
+  if ((rc = cli_find_kernel(SUB, a->kernel ? a->kernel : "mq", kernel)) != CLI_EXIT_OK) return rc;
+
+  if (a->shape) {
+    int is_number;
+    double c;
+    if ((rc = cli_check_shape_value(SUB, a->shape, &is_number, &c)) != CLI_EXIT_OK) return rc;
+    const frond_shape *s = is_number ? NULL : frond_shape_by_name(a->shape);
+    /* "fixed" is what a number means; as a bare name it would have no c. */
+    if (!is_number && (!s || s == frond_shape_fixed)) {
+      char names[256] = "";
+      for (int i = 0; frond_shape_at(i); i++)
+        if (frond_shape_at(i) != frond_shape_fixed)
+          cli_list_append(names, sizeof names, frond_shape_at(i)->name);
+      return cli_bad_value(SUB, "unknown shape strategy '%s' (valid: %s, or a positive number)",
+                           a->shape, names);
+    }
+  }
+
+  if (a->solver) {
+    const frond_solver *s;
+    if ((rc = cli_find_solver(SUB, a->solver, &s)) != CLI_EXIT_OK) return rc;
+  }
+
+  if (a->degree) {
+    int d;
+    if (cli_parse_int(a->degree, &d) != 0 || d < -1 || d > 3)
+      return cli_bad_value(SUB, "--degree must be an integer from -1 to 3, got '%s'", a->degree);
+  }
+
+  if (a->tsvd_tol) {
+    double t;
+    if (cli_parse_double(a->tsvd_tol, &t) != 0 || t < 0 || t >= 1)
+      return cli_bad_value(SUB, "--tsvd-tol must be a number in [0, 1), got '%s'", a->tsvd_tol);
+  }
+
+  if (a->norm && strcmp(a->norm, "l1") != 0 && strcmp(a->norm, "l2") != 0)
+    return cli_bad_value(SUB, "--norm must be l1 or l2, got '%s'", a->norm);
+
+  for (int i = 0; i < a->nkeyvals; i++) {
+    const char *eq = strchr(a->keyvals[i], '=');
+    if (!eq || eq == a->keyvals[i])
+      return cli_usage_error(SUB, "--option needs KEY=VALUE, got '%s'", a->keyvals[i]);
+  }
+  return CLI_EXIT_OK;
+}
+
+/* Set one option through the library's string layer, so that the CLI and the
+ * library agree on names and ranges. */
+static int set_option(frond_rbf *r, const char *what, const char *key, const char *value)
+{
+  frond_status st = frond_rbf_set_option(r, key, value);
+  if (st >= 0) return CLI_EXIT_OK;
+  const char *msg = frond_rbf_last_message(r);
+  if (!msg || !*msg) msg = frond_strerror(st);
+  cli_error(SUB, "%s: %s", what, msg);
+  return st == FROND_ERR_INVALID || st == FROND_ERR_UNKNOWN_NAME ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
+}
+
+static int configure(frond_rbf *r, const interp_args *a)
+{
+  int rc;
+  if (a->shape && (rc = set_option(r, "--shape", "shape", a->shape))) return rc;
+  if (a->solver && (rc = set_option(r, "--solver", "solver", a->solver))) return rc;
+  if (a->degree && (rc = set_option(r, "--degree", "degree", a->degree))) return rc;
+  if (a->tsvd_tol && (rc = set_option(r, "--tsvd-tol", "tsvd.tol", a->tsvd_tol))) return rc;
+  if (a->norm && (rc = set_option(r, "--norm", "rippa.norm", a->norm))) return rc;
+  for (int i = 0; i < a->nkeyvals; i++) {
+    const char *kv = a->keyvals[i];
+    const char *eq = strchr(kv, '=');
+    char key[128];
+    size_t len = (size_t)(eq - kv);
+    if (len >= sizeof key) return cli_bad_value(SUB, "--option: key too long: '%s'", kv);
+    memcpy(key, kv, len);
+    key[len] = '\0';
+    if ((rc = set_option(r, "--option", key, eq + 1))) return rc;
+  }
+  return CLI_EXIT_OK;
+}
+
+static void report_fit(const frond_rbf *r, double seconds)
+{
+  const frond_kernel *k = frond_rbf_kernel(r);
+  int degree = frond_rbf_degree(r);
+  frond_index n = frond_rbf_count(r);
+  frond_index size = n + frond_poly_count(degree);
+  char cpart[64] = "";
+  if (k && k->uses_c) snprintf(cpart, sizeof cpart, ", c %.6g", frond_rbf_c(r));
+  char rippa[96] = "";
+  const frond_shape_result *sr = frond_rbf_shape_result(r);
+  if (k && k->uses_c && sr && sr->cost == sr->cost)
+    snprintf(rippa, sizeof rippa, ", loo cost %.6g after %d evaluations%s", sr->cost,
+             sr->evaluations, sr->at_bound ? " (at the search bound)" : "");
+  cli_note(SUB, "kernel %s%s%s, degree %d, rank %lld of %lld, rcond %.3g, fit %.3f s",
+           k ? k->name : "?", cpart, rippa, degree, (long long)frond_rbf_rank(r),
+           (long long)size, frond_rbf_rcond(r), seconds);
+}
+
+/* Queries per evaluation call: large enough for BLAS to pay off, small
+ * enough that 10^7 queries need no 10^7-sized scratch. */
+#define CHUNK 4096
+
+static int evaluate(const frond_rbf *r, const frond_points *query, int gradient, int laplacian)
+{
+  static double val[CHUNK], grad[2 * CHUNK], lap[CHUNK];
+  const double *q = frond_points_xy(query);
+  frond_index m = frond_points_count(query);
+  FILE *out = stdout;
+  for (frond_index start = 0; start < m; start += CHUNK) {
+    frond_index len = m - start < CHUNK ? m - start : CHUNK;
+    const double *qc = q + 2 * start;
+    frond_status st =
+        frond_rbf_eval(r, len, qc, val, gradient ? grad : NULL, laplacian ? lap : NULL);
+    if (st < 0) {
+      const char *msg = frond_rbf_last_message(r);
+      cli_error(SUB, "evaluation failed: %s", msg && *msg ? msg : frond_strerror(st));
+      return CLI_EXIT_FAIL;
+    }
+    for (frond_index i = 0; i < len; i++) {
+      cli_put_double(out, qc[2 * i]);
+      putc(' ', out);
+      cli_put_double(out, qc[2 * i + 1]);
+      putc(' ', out);
+      cli_put_double(out, val[i]);
+      if (gradient) {
+        putc(' ', out);
+        cli_put_double(out, grad[2 * i]);
+        putc(' ', out);
+        cli_put_double(out, grad[2 * i + 1]);
+      }
+      if (laplacian) {
+        putc(' ', out);
+        cli_put_double(out, lap[i]);
+      }
+      putc('\n', out);
+    }
+    if (ferror(out)) break; /* main reports it */
+  }
+  return CLI_EXIT_OK;
+}
+
+static int run(const interp_args *a)
+{
+  const frond_kernel *kernel = NULL;
+  frond_points *data = NULL, *query = NULL;
+  frond_rbf *r = NULL;
+  frond_error err;
+  int rc = validate(a, &kernel);
+  if (rc != CLI_EXIT_OK) return rc;
+
+  const char *data_path = a->positional[0], *query_path = a->positional[1];
+  unsigned flags = a->merge ? FROND_READ_MERGE_DUPLICATES : 0;
+  if ((rc = cli_read_points(SUB, &data, data_path, FROND_READ_XYF, flags))) goto done;
+  if ((rc = cli_read_points(SUB, &query, query_path, FROND_READ_XY, 0))) goto done;
+
+  frond_error_clear(&err);
+  frond_status st = frond_rbf_create(&r, kernel, &err);
+  if (st < 0) {
+    cli_error(SUB, "%s", cli_message(&err, st));
+    rc = CLI_EXIT_FAIL;
+    goto done;
+  }
+  if ((rc = configure(r, a))) goto done;
+
+  const frond_kernel *used = frond_rbf_kernel(r);
+  if (a->shape && used && !used->uses_c)
+    cli_warning(SUB, "kernel %s has no shape parameter; --shape ignored", used->name);
+
+  if (a->verbose)
+    cli_note(SUB, "fitting %lld sites...", (long long)frond_points_count(data));
+  double t0 = cli_seconds();
+  st = frond_rbf_fit_points(r, data);
+  double t1 = cli_seconds();
+  const char *data_name = strcmp(data_path, "-") == 0 ? "<stdin>" : data_path;
+  if (st != FROND_OK) {
+    const char *msg = frond_rbf_last_message(r);
+    if (!msg || !*msg) msg = frond_strerror(st);
+    if (st < 0) {
+      cli_error(SUB, "%s: %s", data_name, msg);
+      rc = CLI_EXIT_FAIL;
+      goto done;
+    }
+    cli_warning(SUB, "%s: %s", data_name, msg);
+  }
+  if (a->verbose) report_fit(r, t1 - t0);
+
+  rc = evaluate(r, query, a->gradient, a->laplacian);
+
+done:
+  frond_rbf_destroy(&r);
+  frond_points_destroy(&query);
+  frond_points_destroy(&data);
+  return rc;
+}
+
+int cli_cmd_interp(int argc, char **argv)
+{
+  interp_args a;
+  memset(&a, 0, sizeof a);
+  /* Every --option takes an argument, so argc bounds their number. */
+  a.keyvals = malloc(sizeof *a.keyvals * (size_t)(argc > 0 ? argc : 1));
+  if (!a.keyvals) {
+    cli_error(SUB, "out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  int rc = parse_args(argc, argv, &a);
+  if (rc < 0) rc = run(&a);
+  free(a.keyvals);
+  return rc;
+}

@@ -1,0 +1,334 @@
+/* Helpers shared by the frond subcommands. */
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+
+/* ---- option parsing ------------------------------------------------------ */
+
+void cli_parser_init(cli_parser *p, const char *sub, int argc, char **argv)
+{
+  p->sub = sub;
+  p->argc = argc;
+  p->argv = argv;
+  p->index = 1;
+  p->options_done = 0;
+  p->current = NULL;
+}
+
+static const cli_option *find_long(const cli_option *opts, const char *name, size_t len)
+{
+  for (const cli_option *o = opts; o->name; o++)
+    if (strlen(o->name) == len && strncmp(o->name, name, len) == 0) return o;
+  return NULL;
+}
+
+static const cli_option *find_short(const cli_option *opts, char c)
+{
+  for (const cli_option *o = opts; o->name; o++)
+    if (o->short_name && o->short_name == c) return o;
+  return NULL;
+}
+
+int cli_next(cli_parser *p, const cli_option *opts, const char **value)
+{
+  *value = NULL;
+  if (p->index >= p->argc) return CLI_END;
+  const char *arg = p->argv[p->index++];
+  p->current = arg;
+
+  if (p->options_done || arg[0] != '-' || arg[1] == '\0') {
+    *value = arg;
+    return CLI_POSITIONAL;
+  }
+  if (strcmp(arg, "--") == 0) {
+    p->options_done = 1;
+    return cli_next(p, opts, value);
+  }
+
+  const cli_option *o;
+  const char *inline_value = NULL;
+  if (arg[1] == '-') {
+    const char *name = arg + 2;
+    const char *eq = strchr(name, '=');
+    size_t len = eq ? (size_t)(eq - name) : strlen(name);
+    o = find_long(opts, name, len);
+    if (!o) {
+      if (eq)
+        return cli_usage_error(p->sub, "unknown option '--%.*s'", (int)len, name), CLI_ERROR;
+      return cli_usage_error(p->sub, "unknown option '%s'", arg), CLI_ERROR;
+    }
+    if (eq) inline_value = eq + 1;
+  } else {
+    /* Short options stand alone ("-v"); bundling would make "-vx" ambiguous
+     * with values for no gain at this size. */
+    o = arg[2] == '\0' ? find_short(opts, arg[1]) : NULL;
+    if (!o) return cli_usage_error(p->sub, "unknown option '%s'", arg), CLI_ERROR;
+  }
+
+  if (!o->has_value) {
+    if (inline_value)
+      return cli_usage_error(p->sub, "option '--%s' takes no value", o->name), CLI_ERROR;
+    return o->id;
+  }
+  if (inline_value) {
+    *value = inline_value;
+    return o->id;
+  }
+  if (p->index >= p->argc)
+    return cli_usage_error(p->sub, "option '%s' needs a value", arg), CLI_ERROR;
+  *value = p->argv[p->index++];
+  return o->id;
+}
+
+/* ---- diagnostics ----------------------------------------------------------- */
+
+/* Room for a message quoting a file name and a token; longer text is cut. */
+#define CLI_LINE_MAX 1024
+
+/* Write "frond SUB: TAG TEXT SUFFIX" as one printable line: a message may
+ * quote bytes of a corrupt file or argument, and scripts rely on "one line
+ * per error". */
+static void emit_text(const char *sub, const char *tag, const char *suffix, char *text)
+{
+  for (char *s = text; *s; s++) {
+    unsigned char ch = (unsigned char)*s;
+    if (ch == '\t' || ch == '\n' || ch == '\r')
+      *s = ' ';
+    else if (ch < 0x20 || ch == 0x7f)
+      *s = '?';
+  }
+  fflush(stdout); /* keep stdout and stderr in order on a terminal */
+  fprintf(stderr, "frond%s%s: %s%s%s\n", sub ? " " : "", sub ? sub : "", tag, text,
+          suffix ? suffix : "");
+  fflush(stderr);
+}
+
+static void format_text(char *buf, size_t size, const char *fmt, va_list ap)
+{
+  int len = vsnprintf(buf, size, fmt, ap);
+  if (len < 0)
+    snprintf(buf, size, "(message could not be formatted)");
+  else if ((size_t)len >= size)
+    memcpy(buf + size - 4, "...", 4);
+}
+
+static void emit_line(const char *sub, const char *tag, const char *suffix, const char *fmt,
+                      va_list ap)
+{
+  char buf[CLI_LINE_MAX];
+  format_text(buf, sizeof buf, fmt, ap);
+  emit_text(sub, tag, suffix, buf);
+}
+
+void cli_error(const char *sub, const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  emit_line(sub, "", NULL, fmt, ap);
+  va_end(ap);
+}
+
+void cli_note(const char *sub, const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  emit_line(sub, "", NULL, fmt, ap);
+  va_end(ap);
+}
+
+void cli_warning(const char *sub, const char *fmt, ...)
+{
+  char buf[CLI_LINE_MAX];
+  va_list ap;
+  va_start(ap, fmt);
+  format_text(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  /* Library warnings quote frond_strerror(), which says "warning: " itself;
+   * once per line is enough. */
+  static const char word[] = "warning: ";
+  char *hit;
+  const size_t wlen = sizeof word - 1;
+  while ((hit = strstr(buf, word)) != NULL) memmove(hit, hit + wlen, strlen(hit + wlen) + 1);
+  emit_text(sub, "warning: ", NULL, buf);
+}
+
+int cli_usage_error(const char *sub, const char *fmt, ...)
+{
+  char suffix[64];
+  snprintf(suffix, sizeof suffix, " (try frond%s%s --help)", sub ? " " : "", sub ? sub : "");
+  va_list ap;
+  va_start(ap, fmt);
+  emit_line(sub, "", suffix, fmt, ap);
+  va_end(ap);
+  return CLI_EXIT_USAGE;
+}
+
+int cli_bad_value(const char *sub, const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  emit_line(sub, "", NULL, fmt, ap);
+  va_end(ap);
+  return CLI_EXIT_USAGE;
+}
+
+const char *cli_message(const frond_error *err, frond_status st)
+{
+  if (err && err->message[0]) return err->message;
+  return frond_strerror(st);
+}
+
+/* ---- values ---------------------------------------------------------------- */
+
+static int is_blank(char c)
+{
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+
+int cli_parse_double(const char *text, double *out)
+{
+  char *end;
+  if (!text || !*text || is_blank(text[0])) return -1;
+  errno = 0;
+  double v = strtod(text, &end);
+  /* ERANGE on underflow still gives a usable tiny number; overflow gives
+   * HUGE_VAL, which the finiteness test rejects. */
+  if (*end != '\0' || !isfinite(v)) return -1;
+  *out = v;
+  return 0;
+}
+
+int cli_parse_int(const char *text, int *out)
+{
+  char *end;
+  if (!text || !*text || is_blank(text[0])) return -1;
+  errno = 0;
+  long v = strtol(text, &end, 10);
+  if (*end != '\0' || errno == ERANGE || v < INT_MIN || v > INT_MAX) return -1;
+  *out = (int)v;
+  return 0;
+}
+
+void cli_list_append(char *buf, size_t size, const char *s)
+{
+  size_t used = strlen(buf);
+  if (used + 1 >= size) return;
+  snprintf(buf + used, size - used, "%s%s", used ? ", " : "", s);
+}
+
+int cli_find_kernel(const char *sub, const char *name, const frond_kernel **out)
+{
+  *out = frond_kernel_by_name(name);
+  if (*out) return CLI_EXIT_OK;
+  char names[512] = "";
+  for (int i = 0; frond_kernel_at(i); i++)
+    cli_list_append(names, sizeof names, frond_kernel_at(i)->name);
+  return cli_bad_value(sub, "unknown kernel '%s' (valid: %s)", name, names);
+}
+
+int cli_find_solver(const char *sub, const char *name, const frond_solver **out)
+{
+  *out = frond_solver_by_name(name);
+  if (*out) return CLI_EXIT_OK;
+  if (frond_solver_known(name)) {
+    cli_error(sub, "solver '%s' is not built in this frond", name);
+    return CLI_EXIT_FAIL;
+  }
+  char names[512] = "";
+  for (int i = 0; frond_solver_at(i); i++)
+    cli_list_append(names, sizeof names, frond_solver_at(i)->name);
+  return cli_bad_value(sub, "unknown solver '%s' (valid: %s)", name, names);
+}
+
+/* Text that reads as an attempt at a number ("-1", ".5", "nan", "1e999"), so
+ * that a bad number is reported as such rather than as an unknown name. */
+static int looks_numeric(const char *text)
+{
+  const char *s = text;
+  if (*s == '+' || *s == '-') s++;
+  if ((*s >= '0' && *s <= '9') || *s == '.') return 1;
+  char *end;
+  (void)strtod(text, &end);
+  return end != text && *end == '\0'; /* nan, inf, infinity */
+}
+
+int cli_check_shape_value(const char *sub, const char *text, int *is_number, double *c)
+{
+  *is_number = looks_numeric(text);
+  if (!*is_number) return CLI_EXIT_OK;
+  double v;
+  if (cli_parse_double(text, &v) != 0)
+    return cli_bad_value(sub, "--shape: c must be a finite number, got '%s'", text);
+  if (!(v > 0)) return cli_bad_value(sub, "--shape: c must be positive, got %s", text);
+  *c = v;
+  return CLI_EXIT_OK;
+}
+
+/* ---- input and output ------------------------------------------------------- */
+
+int cli_read_points(const char *sub, frond_points **out, const char *path, frond_read_mode mode,
+                    unsigned flags)
+{
+  frond_error err;
+  frond_error_clear(&err);
+  frond_status st;
+  const char *name = path;
+  if (strcmp(path, "-") == 0) {
+    name = "<stdin>";
+    st = frond_points_read_stream(out, stdin, name, mode, flags, &err);
+  } else {
+    st = frond_points_read(out, path, mode, flags, &err);
+  }
+  if (st >= 0) {
+    if (st > 0) cli_warning(sub, "%s", cli_message(&err, st));
+    return CLI_EXIT_OK;
+  }
+  const char *msg = cli_message(&err, st);
+  /* The reader names the file in its messages; make sure of it, since the
+   * user may have given two. */
+  if (strstr(msg, name))
+    cli_error(sub, "%s", msg);
+  else
+    cli_error(sub, "%s: %s", name, msg);
+  return CLI_EXIT_FAIL;
+}
+
+void cli_buffer_stdout(void)
+{
+  static char buffer[1 << 20]; /* process-wide on purpose: stdout is */
+  setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
+}
+
+void cli_put_double(FILE *f, double v)
+{
+  if (isnan(v))
+    fputs("nan", f);
+  else
+    fprintf(f, "%.15g", v);
+}
+
+int cli_close_output(const char *sub, FILE *f, const char *name)
+{
+  errno = 0;
+  int bad = fflush(f) != 0 || ferror(f);
+  int saved = errno;
+  if (f != stdout && f != stderr) bad = (fclose(f) != 0) || bad;
+  if (!bad) return CLI_EXIT_OK;
+  if (saved == 0) saved = errno;
+  cli_error(sub, "write error on %s: %s", name, saved ? strerror(saved) : "unknown error");
+  return CLI_EXIT_FAIL;
+}
+
+double cli_seconds(void)
+{
+  struct timespec ts;
+  if (timespec_get(&ts, TIME_UTC) != TIME_UTC) return 0.0;
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}

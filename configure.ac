@@ -1,0 +1,131 @@
+AC_PREREQ([2.69])
+AC_INIT([frond], [0.1.0], [], [frond])
+AC_CONFIG_SRCDIR([lib/frond.h])
+AC_CONFIG_AUX_DIR([build-aux])
+AC_CONFIG_MACRO_DIR([m4])
+AC_CONFIG_HEADERS([config.h])
+AM_INIT_AUTOMAKE([1.16 foreign subdir-objects -Wall -Werror parallel-tests color-tests])
+AM_SILENT_RULES([yes])
+AM_PROG_AR
+LT_INIT
+
+AC_PROG_CC
+AS_IF([test "x$ac_cv_prog_cc_c11" = xno], [AC_MSG_ERROR([a C11 compiler is required])])
+AC_C_INLINE
+AC_SEARCH_LIBS([sqrt], [m], [], [AC_MSG_ERROR([libm not found])])
+
+dnl ---- warnings and sanitizers ------------------------------------------
+FROND_CFLAGS="-Wall -Wextra -Wno-unused-parameter -Wshadow -Wstrict-prototypes -fno-math-errno"
+AC_ARG_ENABLE([sanitizers],
+  [AS_HELP_STRING([--enable-sanitizers], [build with AddressSanitizer and UBSan])],
+  [], [enable_sanitizers=no])
+AS_IF([test "x$enable_sanitizers" = xyes], [
+  FROND_CFLAGS="$FROND_CFLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+  FROND_LDFLAGS="-fsanitize=address,undefined"
+])
+AC_SUBST([FROND_CFLAGS])
+AC_SUBST([FROND_LDFLAGS])
+
+dnl ---- OpenMP (optional: evaluation loops) --------------------------------
+AC_OPENMP
+AC_SUBST([OPENMP_CFLAGS])
+
+dnl ---- BLAS/LAPACK: LAPACK_LIBS, --with-lapack, OpenBLAS, reference ------
+AC_ARG_VAR([LAPACK_LIBS], [linker flags for LAPACK and BLAS (overrides detection)])
+AC_ARG_WITH([lapack],
+  [AS_HELP_STRING([--with-lapack=LIBS], [use LIBS for LAPACK and BLAS])],
+  [AS_IF([test "x$withval" != xyes && test "x$withval" != xno], [LAPACK_LIBS="$withval"])])
+frond_lapack=""
+AS_IF([test -n "$LAPACK_LIBS"], [
+  save_LIBS=$LIBS; LIBS="$LAPACK_LIBS $LIBS"
+  AC_CHECK_FUNC([dgetrf_], [frond_lapack="$LAPACK_LIBS"],
+    [AC_MSG_ERROR([LAPACK_LIBS="$LAPACK_LIBS" does not provide dgetrf_])])
+  LIBS=$save_LIBS
+], [
+  for cand in "-lopenblas" "-llapack -lopenblas" "-llapack -lblas"; do
+    AC_MSG_CHECKING([for dgetrf_ and dgemm_ in $cand])
+    save_LIBS=$LIBS; LIBS="$cand $LIBS"
+    AC_LINK_IFELSE([AC_LANG_CALL([], [dgetrf_])
+                    ], [frond_ok=yes], [frond_ok=no])
+    AS_IF([test $frond_ok = yes], [AC_LINK_IFELSE([AC_LANG_CALL([], [dgemm_])], [], [frond_ok=no])])
+    AS_IF([test $frond_ok = yes], [AC_LINK_IFELSE([AC_LANG_CALL([], [dsyevr_])], [], [frond_ok=no])])
+    LIBS=$save_LIBS
+    AC_MSG_RESULT([$frond_ok])
+    AS_IF([test $frond_ok = yes], [frond_lapack="$cand"; break])
+  done
+  AS_IF([test -z "$frond_lapack"],
+    [AC_MSG_ERROR([no LAPACK/BLAS found: install libopenblas-dev or set LAPACK_LIBS])])
+  LAPACK_LIBS="$frond_lapack"
+])
+AC_SUBST([LAPACK_LIBS])
+
+dnl ---- Check (unit tests) ---------------------------------------------------
+PKG_CHECK_MODULES([CHECK], [check >= 0.9.10], [have_check=yes], [have_check=no])
+AM_CONDITIONAL([HAVE_CHECK], [test "x$have_check" = xyes])
+
+dnl ---- Qhull (reentrant) ---------------------------------------------------
+PKG_CHECK_MODULES([QHULL], [qhull_r], [have_qhull=yes], [have_qhull=no])
+AS_IF([test "x$have_qhull" = xyes], [AC_DEFINE([FROND_HAVE_QHULL], [1], [qhull_r available])])
+AM_CONDITIONAL([HAVE_QHULL], [test "x$have_qhull" = xyes])
+
+dnl ---- SuiteSparse: Debian 12 ships no .pc files ---------------------------
+have_cholmod=no; have_umfpack=no
+AC_CHECK_HEADER([suitesparse/cholmod.h], [
+  AC_CHECK_LIB([cholmod], [cholmod_start], [have_cholmod=yes; CHOLMOD_LIBS="-lcholmod"], [], [$LAPACK_LIBS])])
+AC_CHECK_HEADER([suitesparse/umfpack.h], [
+  AC_CHECK_LIB([umfpack], [umfpack_di_symbolic], [have_umfpack=yes; UMFPACK_LIBS="-lumfpack"], [], [$LAPACK_LIBS])])
+AS_IF([test $have_cholmod = yes], [AC_DEFINE([FROND_HAVE_CHOLMOD], [1], [CHOLMOD available])])
+AS_IF([test $have_umfpack = yes], [AC_DEFINE([FROND_HAVE_UMFPACK], [1], [UMFPACK available])])
+AC_SUBST([CHOLMOD_LIBS])
+AC_SUBST([UMFPACK_LIBS])
+AM_CONDITIONAL([HAVE_CHOLMOD], [test $have_cholmod = yes])
+AM_CONDITIONAL([HAVE_UMFPACK], [test $have_umfpack = yes])
+
+dnl ---- PETSc: --with-petsc=auto|yes|no ---------------------------------------
+AC_ARG_WITH([petsc],
+  [AS_HELP_STRING([--with-petsc=auto|yes|no], [build the PETSc back end (default auto)])],
+  [], [with_petsc=auto])
+have_petsc=no
+AS_IF([test "x$with_petsc" != xno], [
+  PKG_CHECK_MODULES([PETSC], [PETSc], [have_petsc=yes],
+    [AS_IF([test "x$with_petsc" = xyes], [AC_MSG_ERROR([--with-petsc=yes but PETSc not found by pkg-config])])])
+])
+AS_IF([test $have_petsc = yes], [AC_DEFINE([FROND_HAVE_PETSC], [1], [PETSc available])])
+AM_CONDITIONAL([HAVE_PETSC], [test $have_petsc = yes])
+
+dnl ---- Gmsh (C API) ----------------------------------------------------------
+have_gmsh=no
+AC_CHECK_HEADER([gmshc.h], [AC_CHECK_LIB([gmsh], [gmshInitialize], [have_gmsh=yes; GMSH_LIBS="-lgmsh"])])
+AS_IF([test $have_gmsh = yes], [AC_DEFINE([FROND_HAVE_GMSH], [1], [Gmsh C API available])])
+AC_SUBST([GMSH_LIBS])
+AM_CONDITIONAL([HAVE_GMSH], [test $have_gmsh = yes])
+
+dnl ---- pictures: PLplot or cairo -----------------------------------------------
+PKG_CHECK_MODULES([PLPLOT], [plplot], [have_plplot=yes], [have_plplot=no])
+PKG_CHECK_MODULES([CAIRO], [cairo], [have_cairo=yes], [have_cairo=no])
+AS_IF([test $have_plplot = yes], [AC_DEFINE([FROND_HAVE_PLPLOT], [1], [PLplot available])])
+AS_IF([test $have_cairo = yes], [AC_DEFINE([FROND_HAVE_CAIRO], [1], [cairo available])])
+AM_CONDITIONAL([HAVE_PLPLOT], [test $have_plplot = yes])
+AM_CONDITIONAL([HAVE_CAIRO], [test $have_cairo = yes])
+
+dnl ---- peers for bench/ (never the library) ------------------------------------
+AC_PATH_PROGS([PYTHON3], [python3], [no], [/usr/bin$PATH_SEPARATOR$PATH])
+
+AC_CONFIG_FILES([Makefile frond.pc])
+AC_OUTPUT
+
+AC_MSG_NOTICE([
+frond $PACKAGE_VERSION configuration
+  compiler           $CC $CFLAGS $OPENMP_CFLAGS
+  sanitizers         $enable_sanitizers
+  LAPACK/BLAS        $LAPACK_LIBS
+  Check (tests)      $have_check
+  Qhull (qhull_r)    $have_qhull
+  CHOLMOD            $have_cholmod
+  UMFPACK            $have_umfpack
+  PETSc              $have_petsc
+  Gmsh               $have_gmsh
+  PLplot             $have_plplot
+  cairo              $have_cairo
+  python3 (bench)    $PYTHON3
+])

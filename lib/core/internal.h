@@ -1,0 +1,44 @@
+/* Private helpers shared by libfrond's modules; not installed. */
+#ifndef FROND_INTERNAL_H
+#define FROND_INTERNAL_H
+
+#ifdef HAVE_CONFIG_H
+#include "config.h"
+#endif
+
+#include <limits.h>
+#include <stdarg.h>
+
+#include "frond/core.h"
+
+#if defined(__GNUC__)
+#define FROND_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define FROND_PRINTF(a, b)
+#endif
+
+/* Record code and a formatted message in err (NULL-safe); returns code so
+ * that callers can write `return frond__fail(err, FROND_ERR_INVALID, ...)`. */
+frond_status frond__fail(frond_error *err, frond_status code, const char *fmt, ...)
+    FROND_PRINTF(3, 4);
+frond_status frond__vfail(frond_error *err, frond_status code, const char *fmt, va_list ap);
+
+/* Prefix err's message with "prefix: " (keeps the code). */
+void frond__error_prefix(frond_error *err, const char *prefix);
+
+/* Checked allocation helpers: NULL on overflow or failure. */
+void *frond__malloc_array(frond_index count, size_t size);
+void *frond__calloc_array(frond_index count, size_t size);
+
+/* 1 when v fits in a LAPACK int. */
+static inline int frond__fits_int(frond_index v) { return v >= 0 && v <= INT_MAX; }
+
+/* The more severe of two statuses: any error beats any warning beats OK. */
+static inline frond_status frond__worse(frond_status a, frond_status b)
+{
+  if (a < 0) return a;
+  if (b < 0) return b;
+  return a > b ? a : b;
+}
+
+#endif

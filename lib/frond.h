@@ -1,0 +1,13 @@
+/* frond: scattered-data interpolation and PDEs on scattered nodes.
+ * The umbrella header: include this one. */
+#ifndef FROND_H
+#define FROND_H
+
+#include <frond/core.h>
+#include <frond/points.h>
+#include <frond/kernel.h>
+#include <frond/solver.h>
+#include <frond/shape.h>
+#include <frond/rbf.h>
+
+#endif

@@ -1,0 +1,71 @@
+/* frond RBF kernels: one constant descriptor table per kernel.
+ *
+ * A kernel is phi(r; c) with r >= 0 the distance and c a length scale
+ * (ignored by the polyharmonic splines and TPS):
+ *   mq          sqrt(c^2 + r^2)                 min degree 0
+ *   imq         1 / sqrt(c^2 + r^2)             positive definite
+ *   gaussian    exp(-(r/c)^2)                   positive definite
+ *   tps         r^2 log r                       min degree 1
+ *   phs3/5/7    r^3, r^5, r^7                   min degree 1, 2, 3
+ *   wendland-c2 (1-r/c)^4_+ (4r/c+1)            positive definite in 2-D (and 3-D),
+ *   wendland-c4 (1-r/c)^6_+ (35(r/c)^2+18r/c+3)   support radius c
+ *   wendland-c6 (1-r/c)^8_+ (32(r/c)^3+25(r/c)^2+8r/c+1)
+ *
+ * For each kernel the table gives phi, phi'(r)/r (finite at r = 0; gradient
+ * of phi(|x - y|) is (phi'(r)/r)(x - y)), phi''(r), and the 2-D Laplacian
+ * phi'' + phi'/r.  Block versions take squared distances, which lets MQ,
+ * IMQ and the Gaussian skip the square root and lets the compiler vectorise. */
+#ifndef FROND_KERNEL_H
+#define FROND_KERNEL_H
+
+#include "core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef double (*frond_kernel_fn)(double r, double c);
+/* out[i] = f(sqrt(r2[i])) for i < m. */
+typedef void (*frond_kernel_block_fn)(frond_index m, const double *r2, double c, double *out);
+
+typedef struct frond_kernel {
+  const char *name;
+  const char *formula;      /* human-readable, for --help and docs */
+  int min_degree;           /* lowest polynomial degree that makes the system
+                               uniquely solvable: order of conditional positive
+                               definiteness minus one; -1 for positive definite */
+  int uses_c;               /* 1 when c is a length scale of the kernel */
+  int compact;              /* 1 when phi vanishes for r >= c */
+  int positive_definite;    /* 1 when the plain kernel matrix is SPD (Cholesky applies) */
+  int sign;                 /* +1 or -1: sign * A (with polynomial block) is
+                               conditionally positive definite; MQ is -1 */
+  frond_kernel_fn phi;
+  frond_kernel_fn dphi_over_r; /* phi'(r)/r */
+  frond_kernel_fn d2phi;       /* phi''(r) */
+  frond_kernel_fn lap;         /* phi''(r) + phi'(r)/r */
+  frond_kernel_block_fn phi_block;
+  frond_kernel_block_fn dphi_over_r_block;
+  frond_kernel_block_fn lap_block;
+} frond_kernel;
+
+extern const frond_kernel *const frond_kernel_mq;
+extern const frond_kernel *const frond_kernel_imq;
+extern const frond_kernel *const frond_kernel_gaussian;
+extern const frond_kernel *const frond_kernel_tps;
+extern const frond_kernel *const frond_kernel_phs3;
+extern const frond_kernel *const frond_kernel_phs5;
+extern const frond_kernel *const frond_kernel_phs7;
+extern const frond_kernel *const frond_kernel_wendland_c2;
+extern const frond_kernel *const frond_kernel_wendland_c4;
+extern const frond_kernel *const frond_kernel_wendland_c6;
+
+/* The kernel registered under name, or NULL. */
+const frond_kernel *frond_kernel_by_name(const char *name);
+
+/* The i-th registered kernel (0-based), or NULL past the end. */
+const frond_kernel *frond_kernel_at(int i);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

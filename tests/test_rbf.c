@@ -1,0 +1,410 @@
+/* The global RBF interpolant: exactness, polynomial reproduction, derivatives
+ * against finite differences for every kernel, LOOCV against refits, errors. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+#define NK 10
+
+/* A length scale that suits kernel i on ~60 sites in the unit square. */
+static double kernel_c(const frond_kernel *k)
+{
+  if (k->compact) return 0.9;
+  if (!strcmp(k->name, "gaussian")) return 0.35;
+  return 0.4;
+}
+
+static double smooth(double x, double y) { return sin(2 * x) * cos(3 * y) + x * y; }
+
+static frond_rbf *fit_kernel(const frond_kernel *k, frond_index n, const double *xy,
+                             const double *f, const frond_solver *s)
+{
+  frond_rbf *r = NULL;
+  ck_assert_int_eq(frond_rbf_create(&r, k, NULL), FROND_OK);
+  if (k->uses_c) ck_assert_int_eq(frond_rbf_set_c(r, kernel_c(k)), FROND_OK);
+  if (s) ck_assert_int_eq(frond_rbf_set_solver(r, s), FROND_OK);
+  frond_status st = frond_rbf_fit(r, n, xy, 1, f);
+  ck_assert_msg(st >= 0, "%s: fit failed: %s", k->name, frond_rbf_last_message(r));
+  return r;
+}
+
+static double *values_of(frond_index n, const double *xy, double (*fn)(double, double))
+{
+  double *f = malloc(sizeof(double) * (size_t)n);
+  for (frond_index i = 0; i < n; i++) f[i] = fn(xy[2 * i], xy[2 * i + 1]);
+  return f;
+}
+
+START_TEST(exact_at_sites)
+{
+  const frond_kernel *k = frond_kernel_at(_i);
+  frond_index n = 60;
+  double *xy = test_random_sites(n, 11), *f = values_of(n, xy, smooth), *s = malloc(sizeof(double) * n);
+  frond_rbf *r = fit_kernel(k, n, xy, f, frond_solver_lu);
+  ck_assert_int_eq(frond_rbf_eval(r, n, xy, s, NULL, NULL), FROND_OK);
+  for (frond_index i = 0; i < n; i++)
+    ck_assert_msg(fabs(s[i] - f[i]) < 1e-8, "%s: site %d: %g vs %g", k->name, (int)i, s[i], f[i]);
+  frond_rbf_destroy(&r);
+  ck_assert_ptr_null(r);
+  free(xy); free(f); free(s);
+}
+END_TEST
+
+/* p(x, y) of total degree d with non-trivial coefficients */
+static double poly_d(int d, double x, double y)
+{
+  double v = 0.5;
+  if (d >= 1) v += 1.5 * x - 0.7 * y;
+  if (d >= 2) v += 0.8 * x * x - 1.1 * x * y + 0.3 * y * y;
+  if (d >= 3) v += 0.4 * x * x * x + 0.9 * x * x * y - 0.6 * x * y * y + 0.2 * y * y * y;
+  return v;
+}
+
+START_TEST(reproduces_polynomials)
+{
+  /* every kernel with augmentation of degree d reproduces degree-d polynomials */
+  static const char *kernels[] = {"phs3", "phs5", "phs7", "tps", "mq", "gaussian"};
+  for (int d = 0; d <= 3; d++) {
+    const frond_kernel *k = frond_kernel_by_name(kernels[_i]);
+    if (d < k->min_degree) continue;
+    frond_index n = 50, m = 40;
+    double *xy = test_random_sites(n, 5 + d), *q = test_random_sites(m, 99);
+    double f[50], s[40], g[80];
+    for (int i = 0; i < n; i++) f[i] = poly_d(d, xy[2 * i], xy[2 * i + 1]);
+    frond_rbf *r = NULL;
+    ck_assert_int_eq(frond_rbf_create(&r, k, NULL), FROND_OK);
+    if (k->uses_c) frond_rbf_set_c(r, 0.5);
+    frond_rbf_set_degree(r, d);
+    frond_rbf_set_solver(r, frond_solver_lu);
+    ck_assert_int_ge(frond_rbf_fit(r, n, xy, 1, f), 0);
+    ck_assert_int_eq(frond_rbf_degree(r), d);
+    frond_rbf_eval(r, m, q, s, g, NULL);
+    for (int i = 0; i < m; i++) {
+      double x = q[2 * i], y = q[2 * i + 1], h = 1e-6;
+      ck_assert_msg(fabs(s[i] - poly_d(d, x, y)) < 1e-7, "%s d=%d: %g vs %g", k->name, d, s[i],
+                    poly_d(d, x, y));
+      double gx = (poly_d(d, x + h, y) - poly_d(d, x - h, y)) / (2 * h);
+      ck_assert_msg(fabs(g[2 * i] - gx) < 1e-5, "%s d=%d grad", k->name, d);
+    }
+    frond_rbf_destroy(&r);
+    free(xy); free(q);
+  }
+}
+END_TEST
+
+START_TEST(gradient_matches_fd)
+{
+  const frond_kernel *k = frond_kernel_at(_i);
+  frond_index n = 40, m = 25;
+  double *xy = test_random_sites(n, 21), *f = values_of(n, xy, smooth);
+  double *q = test_random_sites(m, 77), s[4], g[2 * 25], v[25];
+  frond_rbf *r = fit_kernel(k, n, xy, f, frond_solver_lu);
+  frond_rbf_eval(r, m, q, v, g, NULL);
+  for (int i = 0; i < m; i++) {
+    double h = 1e-5, p[8] = {q[2 * i] + h, q[2 * i + 1], q[2 * i] - h, q[2 * i + 1],
+                             q[2 * i], q[2 * i + 1] + h, q[2 * i], q[2 * i + 1] - h};
+    frond_rbf_eval(r, 4, p, s, NULL, NULL);
+    double fx = (s[0] - s[1]) / (2 * h), fy = (s[2] - s[3]) / (2 * h);
+    double scale = 1 + fabs(fx) + fabs(fy);
+    ck_assert_msg(fabs(g[2 * i] - fx) < 1e-5 * scale && fabs(g[2 * i + 1] - fy) < 1e-5 * scale,
+                  "%s: grad (%g, %g) vs fd (%g, %g)", k->name, g[2 * i], g[2 * i + 1], fx, fy);
+  }
+  frond_rbf_destroy(&r);
+  free(xy); free(f); free(q);
+}
+END_TEST
+
+START_TEST(laplacian_matches_fd)
+{
+  const frond_kernel *k = frond_kernel_at(_i);
+  frond_index n = 40, m = 20;
+  double *xy = test_random_sites(n, 31), *f = values_of(n, xy, smooth);
+  double *q = test_random_sites(m, 55), s[5], lap[20];
+  frond_rbf *r = fit_kernel(k, n, xy, f, frond_solver_lu);
+  frond_rbf_eval(r, m, q, NULL, NULL, lap);
+  for (int i = 0; i < m; i++) {
+    double h = 1e-3, x = q[2 * i], y = q[2 * i + 1];
+    double p[10] = {x, y, x + h, y, x - h, y, x, y + h, x, y - h};
+    frond_rbf_eval(r, 5, p, s, NULL, NULL);
+    double fd = (s[1] + s[2] + s[3] + s[4] - 4 * s[0]) / (h * h);
+    /* Wendland C2 is only C2 at r = c and TPS's Laplacian is log-singular at
+     * the sites: both get a looser tolerance */
+    double tol = (!strcmp(k->name, "tps") || !strcmp(k->name, "wendland-c2")) ? 2e-2 : 2e-3;
+    ck_assert_msg(fabs(lap[i] - fd) < tol * (1 + fabs(fd)), "%s: lap %g vs fd %g", k->name,
+                  lap[i], fd);
+  }
+  frond_rbf_destroy(&r);
+  free(xy); free(f); free(q);
+}
+END_TEST
+
+START_TEST(several_value_sets_share_a_fit)
+{
+  frond_index n = 50, m = 30;
+  double *xy = test_random_sites(n, 3), *q = test_random_sites(m, 4);
+  double f[150], v3[90], g3[180], one[30], g1[60];
+  for (int s = 0; s < 3; s++)
+    for (int i = 0; i < n; i++) f[s * n + i] = test_function(s + 1, xy[2 * i], xy[2 * i + 1]);
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_mq, NULL);
+  frond_rbf_set_c(r, 0.3);
+  ck_assert_int_ge(frond_rbf_fit(r, n, xy, 3, f), 0);
+  ck_assert_int_eq(frond_rbf_nvalues(r), 3);
+  frond_rbf_eval(r, m, q, v3, g3, NULL);
+  for (int s = 0; s < 3; s++) {
+    frond_rbf *r1 = NULL;
+    frond_rbf_create(&r1, frond_kernel_mq, NULL);
+    frond_rbf_set_c(r1, 0.3);
+    ck_assert_int_ge(frond_rbf_fit(r1, n, xy, 1, f + s * n), 0);
+    frond_rbf_eval(r1, m, q, one, g1, NULL);
+    for (int i = 0; i < m; i++) {
+      ck_assert_double_eq_tol(v3[s * m + i], one[i], 1e-10);
+      ck_assert_double_eq_tol(g3[2 * (s * m + i)], g1[2 * i], 1e-8);
+      ck_assert_double_eq_tol(g3[2 * (s * m + i) + 1], g1[2 * i + 1], 1e-8);
+    }
+    frond_rbf_destroy(&r1);
+  }
+  frond_rbf_destroy(&r);
+  free(xy); free(q);
+}
+END_TEST
+
+START_TEST(loo_errors_match_refits)
+{
+  static const int degrees[] = {-1, 0, 1};
+  frond_index n = 30;
+  double *xy = test_random_sites(n, 8), *f = values_of(n, xy, smooth), E[30];
+  double sub[60], fs[30], s;
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_mq, NULL);
+  frond_rbf_set_c(r, 0.25);
+  frond_rbf_set_degree(r, degrees[_i]);
+  frond_rbf_set_solver(r, frond_solver_lu);
+  ck_assert_int_ge(frond_rbf_fit(r, n, xy, 1, f), 0);
+  ck_assert_int_eq(frond_rbf_loo_errors(r, E), FROND_OK);
+  for (int k = 0; k < n; k++) {
+    int m = 0;
+    for (int i = 0; i < n; i++)
+      if (i != k) {
+        sub[2 * m] = xy[2 * i];
+        sub[2 * m + 1] = xy[2 * i + 1];
+        fs[m++] = f[i];
+      }
+    frond_rbf *rk = NULL;
+    frond_rbf_create(&rk, frond_kernel_mq, NULL);
+    frond_rbf_set_c(rk, 0.25);
+    frond_rbf_set_degree(rk, degrees[_i]);
+    frond_rbf_set_solver(rk, frond_solver_lu);
+    ck_assert_int_ge(frond_rbf_fit(rk, m, sub, 1, fs), 0);
+    frond_rbf_eval(rk, 1, xy + 2 * k, &s, NULL, NULL);
+    double brute = f[k] - s;
+    ck_assert_msg(fabs(E[k] - brute) <= 1e-8 * fabs(brute) + 1e-13, "k=%d: %.12g vs %.12g", k,
+                  E[k], brute);
+    frond_rbf_destroy(&rk);
+  }
+  frond_rbf_destroy(&r);
+  free(xy); free(f);
+}
+END_TEST
+
+START_TEST(solvers_agree)
+{
+  frond_index n = 60, m = 50;
+  double *xy = test_random_sites(n, 13), *f = values_of(n, xy, smooth), *q = test_random_sites(m, 2);
+  double a[50], b[50], c[50];
+  frond_rbf *lu = fit_kernel(frond_kernel_gaussian, n, xy, f, frond_solver_lu);
+  frond_rbf *ts = fit_kernel(frond_kernel_gaussian, n, xy, f, frond_solver_tsvd);
+  frond_rbf *ch = fit_kernel(frond_kernel_gaussian, n, xy, f, frond_solver_cholesky);
+  frond_rbf_eval(lu, m, q, a, NULL, NULL);
+  frond_rbf_eval(ts, m, q, b, NULL, NULL);
+  frond_rbf_eval(ch, m, q, c, NULL, NULL);
+  for (int i = 0; i < m; i++) {
+    ck_assert_double_eq_tol(a[i], b[i], 1e-8);
+    ck_assert_double_eq_tol(a[i], c[i], 1e-8);
+  }
+  ck_assert_int_eq(frond_rbf_rank(ts), n);
+  frond_rbf_destroy(&lu); frond_rbf_destroy(&ts); frond_rbf_destroy(&ch);
+  free(xy); free(f); free(q);
+}
+END_TEST
+
+START_TEST(cholesky_rejects_indefinite_system)
+{
+  double *xy = test_random_sites(20, 1), f[20] = {0};
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_mq, NULL);
+  frond_rbf_set_c(r, 0.3);
+  frond_rbf_set_solver(r, frond_solver_cholesky);
+  ck_assert_int_eq(frond_rbf_fit(r, 20, xy, 1, f), FROND_ERR_NOT_POSDEF);
+  ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "positive definite"));
+  frond_rbf_destroy(&r);
+  free(xy);
+}
+END_TEST
+
+START_TEST(duplicates_and_collinear_rejected)
+{
+  double xy[8] = {0, 0, 1, 0, 0, 0, 0.5, 0.5}, f[4] = {1, 2, 3, 4};
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_tps, NULL);
+  ck_assert_int_eq(frond_rbf_fit(r, 4, xy, 1, f), FROND_ERR_DUPLICATE);
+  ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "coincide"));
+  double line[10] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4}, g[5] = {1, 2, 3, 4, 5};
+  ck_assert_int_eq(frond_rbf_fit(r, 5, line, 1, g), FROND_ERR_NOT_UNISOLVENT);
+  ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "collinear"));
+  double two[4] = {0, 0, 1, 0};
+  ck_assert_int_eq(frond_rbf_fit(r, 2, two, 1, g), FROND_ERR_NOT_UNISOLVENT);
+  double s;
+  ck_assert_int_eq(frond_rbf_eval(r, 1, two, &s, NULL, NULL), FROND_ERR_STATE);
+  frond_rbf_destroy(&r);
+}
+END_TEST
+
+START_TEST(options_layer)
+{
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, NULL, NULL);
+  ck_assert_ptr_eq(frond_rbf_kernel(r), frond_kernel_mq);
+  ck_assert_int_eq(frond_rbf_set_option(r, "kernel", "imq"), FROND_OK);
+  ck_assert_ptr_eq(frond_rbf_kernel(r), frond_kernel_imq);
+  ck_assert_int_eq(frond_rbf_set_option(r, "kernel", "nope"), FROND_ERR_UNKNOWN_NAME);
+  ck_assert_int_eq(frond_rbf_set_option(r, "shape", "hardy"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "shape", "0.25"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "shape", "-1"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "shape", "zzz"), FROND_ERR_UNKNOWN_NAME);
+  ck_assert_int_eq(frond_rbf_set_option(r, "degree", "4"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "degree", "x"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "degree", "1"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "solver", "lu"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "solver", "bogus"), FROND_ERR_UNKNOWN_NAME);
+  ck_assert_int_eq(frond_rbf_set_option(r, "tsvd.tol", "1e-12"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "tsvd.tol", "2"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "rippa.norm", "l2"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "rippa.norm", "l3"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "rippa.scan", "2"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "no.such.key", "1"), FROND_ERR_UNKNOWN_NAME);
+  ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "no.such.key"));
+  frond_rbf_destroy(&r);
+  frond_rbf_destroy(&r);
+  frond_rbf_destroy(NULL);
+}
+END_TEST
+
+START_TEST(ill_conditioned_warns_and_stays_finite)
+{
+  frond_index n = 80;
+  double *xy = test_random_sites(n, 17), *f = values_of(n, xy, smooth), v[80];
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_mq, NULL);
+  frond_rbf_set_c(r, 2.0); /* too flat: rcond ~ 1e-18, truncated to rank ~ 44 */
+  frond_status st = frond_rbf_fit(r, n, xy, 1, f);
+  ck_assert_msg(st > 0, "expected a warning, got %d", st);
+  ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "rcond"));
+  ck_assert_int_lt(frond_rbf_rank(r), n + 1);
+  frond_rbf_eval(r, n, xy, v, NULL, NULL);
+  for (int i = 0; i < n; i++) {
+    ck_assert(isfinite(v[i]));
+    ck_assert_double_eq_tol(v[i], f[i], 1e-4);
+  }
+  frond_rbf_destroy(&r);
+  free(xy); free(f);
+}
+END_TEST
+
+START_TEST(far_from_origin)
+{
+  /* the same data shifted by 1e4: values and gradients agree with the unshifted fit */
+  frond_index n = 50, m = 20;
+  double *xy = test_random_sites(n, 41), *q = test_random_sites(m, 42), f[50];
+  double xs[100], qs[40], v0[20], v1[20], g0[40], g1[40];
+  for (int i = 0; i < n; i++) {
+    f[i] = smooth(xy[2 * i], xy[2 * i + 1]);
+    xs[2 * i] = xy[2 * i] + 1e4;
+    xs[2 * i + 1] = xy[2 * i + 1] - 3e4;
+  }
+  for (int i = 0; i < m; i++) {
+    qs[2 * i] = q[2 * i] + 1e4;
+    qs[2 * i + 1] = q[2 * i + 1] - 3e4;
+  }
+  frond_rbf *a = fit_kernel(frond_kernel_mq, n, xy, f, frond_solver_lu);
+  frond_rbf *b = fit_kernel(frond_kernel_mq, n, xs, f, frond_solver_lu);
+  frond_rbf_eval(a, m, q, v0, g0, NULL);
+  frond_rbf_eval(b, m, qs, v1, g1, NULL);
+  for (int i = 0; i < m; i++) {
+    ck_assert_double_eq_tol(v0[i], v1[i], 1e-7);
+    ck_assert_double_eq_tol(g0[2 * i], g1[2 * i], 1e-5);
+    ck_assert_double_eq_tol(g0[2 * i + 1], g1[2 * i + 1], 1e-5);
+  }
+  frond_rbf_destroy(&a); frond_rbf_destroy(&b);
+  free(xy); free(q);
+}
+END_TEST
+
+START_TEST(blocked_eval_matches_pointwise)
+{
+  /* more queries than one block holds, against one-at-a-time evaluation */
+  frond_index n = 700, m = 2100;
+  double *xy = test_random_sites(n, 61), *f = values_of(n, xy, smooth), *q = test_random_sites(m, 62);
+  double *v = malloc(sizeof(double) * m), *g = malloc(sizeof(double) * 2 * m);
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_phs3, NULL);
+  ck_assert_int_ge(frond_rbf_fit(r, n, xy, 1, f), 0);
+  frond_rbf_eval(r, m, q, v, g, NULL);
+  for (frond_index i = 0; i < m; i += 97) {
+    double s, gs[2];
+    frond_rbf_eval(r, 1, q + 2 * i, &s, gs, NULL);
+    ck_assert_double_eq_tol(s, v[i], 1e-12);
+    ck_assert_double_eq_tol(gs[0], g[2 * i], 1e-10);
+  }
+  frond_rbf_destroy(&r);
+  free(xy); free(f); free(q); free(v); free(g);
+}
+END_TEST
+
+START_TEST(rippa_default_fit_is_accurate)
+{
+  /* the default interpolant (MQ, Rippa's c, TSVD) on Franke's function */
+  frond_index n = 100, m = 400;
+  double *xy = test_random_sites(n, 71), *q = test_random_sites(m, 72), f[100], v[400];
+  for (int i = 0; i < n; i++) f[i] = test_function(1, xy[2 * i], xy[2 * i + 1]);
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, NULL, NULL);
+  frond_status st = frond_rbf_fit(r, n, xy, 1, f);
+  ck_assert_msg(st >= 0, "%s", frond_rbf_last_message(r));
+  ck_assert_ptr_nonnull(frond_rbf_shape_result(r));
+  ck_assert(frond_rbf_c(r) > 0);
+  frond_rbf_eval(r, m, q, v, NULL, NULL);
+  double err2 = 0;
+  for (int i = 0; i < m; i++) err2 += pow(v[i] - test_function(1, q[2 * i], q[2 * i + 1]), 2);
+  ck_assert_msg(sqrt(err2 / m) < 1e-2, "rms %g", sqrt(err2 / m));
+  frond_rbf_destroy(&r);
+  free(xy); free(q);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+  Suite *s = suite_create("rbf");
+  TCase *t = tcase_create("rbf");
+  tcase_set_timeout(t, 120);
+  tcase_add_loop_test(t, exact_at_sites, 0, NK);
+  tcase_add_loop_test(t, reproduces_polynomials, 0, 6);
+  tcase_add_loop_test(t, gradient_matches_fd, 0, NK);
+  tcase_add_loop_test(t, laplacian_matches_fd, 0, NK);
+  tcase_add_test(t, several_value_sets_share_a_fit);
+  tcase_add_loop_test(t, loo_errors_match_refits, 0, 3);
+  tcase_add_test(t, solvers_agree);
+  tcase_add_test(t, cholesky_rejects_indefinite_system);
+  tcase_add_test(t, duplicates_and_collinear_rejected);
+  tcase_add_test(t, options_layer);
+  tcase_add_test(t, ill_conditioned_warns_and_stays_finite);
+  tcase_add_test(t, far_from_origin);
+  tcase_add_test(t, blocked_eval_matches_pointwise);
+  tcase_add_test(t, rippa_default_fit_is_accurate);
+  suite_add_tcase(s, t);
+  return s;
+}
+
+int main(void) { return test_run_suite(suite()); }
