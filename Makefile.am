@@ -30,7 +30,7 @@ pkgconfig_DATA = frond.pc
 
 # ---- the command line ----------------------------------------------------------
 bin_PROGRAMS = cli/frond
-cli_frond_SOURCES = cli/main.c cli/cli.h cli/common.c cli/cmd_interp.c cli/cmd_shape.c
+cli_frond_SOURCES = cli/main.c cli/cli.h cli/common.c cli/cmd_interp.c cli/cmd_shape.c cli/cmd_demo.c
 cli_frond_LDADD = lib/libfrond.la
 cli_frond_LDFLAGS = $(AM_LDFLAGS) $(OPENMP_CFLAGS)
 
@@ -41,8 +41,11 @@ AM_TESTS_ENVIRONMENT = \
 	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA;
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh
-TESTS = $(CLI_TESTS)
-check_PROGRAMS =
+# the README's library example is built and run with the tests
+check_PROGRAMS = examples/rbf_basic
+examples_rbf_basic_SOURCES = examples/rbf_basic.c
+examples_rbf_basic_LDADD = lib/libfrond.la -lm
+TESTS = $(CLI_TESTS) examples/rbf_basic
 if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
 	tests/test_rbf tests/test_toms792

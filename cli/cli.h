@@ -3,6 +3,7 @@
 #ifndef FROND_CLI_H
 #define FROND_CLI_H
 
+#include <math.h>
 #include <stdio.h>
 
 #include "frond.h"
@@ -109,6 +110,9 @@ void cli_buffer_stdout(void);
 
 /* Print v with %.15g; every NaN as "nan" whatever its sign bit. */
 void cli_put_double(FILE *f, double v);
+/* v with the sign bit of a NaN cleared, so that "%.15g" prints "nan" and
+ * never "-nan". */
+static inline double cli_num(double v) { return v != v ? fabs(v) : v; }
 
 /* Flush f and report a write error (full disk, closed pipe) as one line;
  * returns CLI_EXIT_OK or CLI_EXIT_FAIL.  name is used in the message. */
@@ -121,5 +125,6 @@ double cli_seconds(void);
 
 int cli_cmd_interp(int argc, char **argv);
 int cli_cmd_shape(int argc, char **argv);
+int cli_cmd_demo(int argc, char **argv);
 
 #endif

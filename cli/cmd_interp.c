@@ -297,6 +297,7 @@ static void report_fit(const frond_rbf *r, double seconds)
 
 static int evaluate(const frond_rbf *r, const frond_points *query, int gradient, int laplacian)
 {
+  /* Static rather than 128 KiB of stack; the command is single-threaded. */
   static double val[CHUNK], grad[2 * CHUNK], lap[CHUNK];
   const double *q = frond_points_xy(query);
   frond_index m = frond_points_count(query);
@@ -311,23 +312,20 @@ static int evaluate(const frond_rbf *r, const frond_points *query, int gradient,
       cli_error(SUB, "evaluation failed: %s", msg && *msg ? msg : frond_strerror(st));
       return CLI_EXIT_FAIL;
     }
+    /* One fprintf per line: the formatting, not the RBF, dominates the
+     * time for cheap kernels and many queries. */
     for (frond_index i = 0; i < len; i++) {
-      cli_put_double(out, qc[2 * i]);
-      putc(' ', out);
-      cli_put_double(out, qc[2 * i + 1]);
-      putc(' ', out);
-      cli_put_double(out, val[i]);
-      if (gradient) {
-        putc(' ', out);
-        cli_put_double(out, grad[2 * i]);
-        putc(' ', out);
-        cli_put_double(out, grad[2 * i + 1]);
-      }
-      if (laplacian) {
-        putc(' ', out);
-        cli_put_double(out, lap[i]);
-      }
-      putc('\n', out);
+      double x = cli_num(qc[2 * i]), y = cli_num(qc[2 * i + 1]), v = cli_num(val[i]);
+      if (gradient && laplacian)
+        fprintf(out, "%.15g %.15g %.15g %.15g %.15g %.15g\n", x, y, v, cli_num(grad[2 * i]),
+                cli_num(grad[2 * i + 1]), cli_num(lap[i]));
+      else if (gradient)
+        fprintf(out, "%.15g %.15g %.15g %.15g %.15g\n", x, y, v, cli_num(grad[2 * i]),
+                cli_num(grad[2 * i + 1]));
+      else if (laplacian)
+        fprintf(out, "%.15g %.15g %.15g %.15g\n", x, y, v, cli_num(lap[i]));
+      else
+        fprintf(out, "%.15g %.15g %.15g\n", x, y, v);
     }
     if (ferror(out)) break; /* main reports it */
   }

@@ -306,13 +306,7 @@ void cli_buffer_stdout(void)
   setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
 }
 
-void cli_put_double(FILE *f, double v)
-{
-  if (isnan(v))
-    fputs("nan", f);
-  else
-    fprintf(f, "%.15g", v);
-}
+void cli_put_double(FILE *f, double v) { fprintf(f, "%.15g", cli_num(v)); }
 
 int cli_close_output(const char *sub, FILE *f, const char *name)
 {

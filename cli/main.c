@@ -14,6 +14,7 @@ typedef struct cli_command {
 static const cli_command commands[] = {
   {"interp", "interpolate scattered data x y f at query points x y", cli_cmd_interp},
   {"shape", "choose the kernel shape parameter c (rippa, franke, hardy)", cli_cmd_shape},
+  {"demo", "a built-in accuracy table (no files needed)", cli_cmd_demo},
 };
 
 enum { NCOMMANDS = (int)(sizeof commands / sizeof commands[0]) };

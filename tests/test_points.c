@@ -299,6 +299,33 @@ START_TEST(test_read_scientific_plus)
 }
 END_TEST
 
+START_TEST(test_read_rounding)
+{
+  /* Exact ties, long significands, extreme exponents: every value must be the
+   * correctly rounded double, i.e. what the C library's strtod gives. */
+  static const char *tokens[] = {"9007199254740993", "9007199254740995", "-9007199254740993e-3",
+                                 "0.1", "0.3", "1e23", "8.41e21", "7.0420557077594588e-10",
+                                 "3.0517578125e-05", "18446744073709551615",
+                                 "123456789012345678901234567890",
+                                 "1.00000000000000011102230246251565404236316680908203125",
+                                 "2.2250738585072011e-308", "4.9e-324", "1.7976931348623157e308",
+                                 "0.000000000000000000000000000000000000000000000000001234",
+                                 "1e-129", "1e128", "00000000000000000000000001.5e0", "-0e99999"};
+  size_t nt = sizeof tokens / sizeof *tokens, len = 0;
+  char text[4096];
+  for (size_t k = 0; k < nt; k++)
+    len += (size_t)snprintf(text + len, sizeof text - len, "%zu 0 %s\n", k, tokens[k]);
+  frond_points *p = read_ok_at("rounding", text, len, FROND_READ_XYF, 0);
+  ck_assert_int_eq(frond_points_count(p), (frond_index)nt);
+  for (size_t k = 0; k < nt; k++) {
+    double want = strtod(tokens[k], NULL), got = frond_points_values(p)[k];
+    ck_assert_msg(memcmp(&want, &got, sizeof got) == 0, "%s read as %.17g, not %.17g", tokens[k],
+                  got, want);
+  }
+  frond_points_destroy(&p);
+}
+END_TEST
+
 START_TEST(test_read_no_final_newline_and_bom)
 {
   frond_points *p = READ_OK("\xef\xbb\xbf" "0 0 1\n1 0 2\n0.5 0.25 -3", FROND_READ_XYF, 0);
@@ -505,6 +532,24 @@ START_TEST(test_line_limit_boundary)
                   "line longer than 4096 bytes");
   expect_error_at("4097 alone", text + start, len + 6 - start, FROND_READ_XY, 0,
                   FROND_ERR_PARSE, 1, "line longer than 4096 bytes");
+
+  /* The reader takes 64 KiB blocks: a full-length line whose "\r" ends the
+   * first block has not been seen to end yet and must not be called too long.
+   * Nearby alignments guard against off-by-one errors either way. */
+  for (size_t at = 65536 - max - 1 - 3; at <= 65536 - max - 1 + 3; at++) {
+    size_t k = 0, filled = 0;
+    for (; at - k >= 6; k += 4, filled++) memcpy(text + k, "0 0\n", 4);
+    memset(text + k, '#', at - k - 1); /* a comment line makes up the odd bytes */
+    k = at;
+    text[k - 1] = '\n';
+    memcpy(text + k, "1 2 #", 5);
+    memset(text + k + 5, 'c', max - 5);
+    k += max;
+    memcpy(text + k, "\r\n3 4\n", 6);
+    p = read_ok_at("4096 + CRLF at the block end", text, k + 6, FROND_READ_XY, 0);
+    ck_assert_int_eq(frond_points_count(p), (frond_index)filled + 2);
+    frond_points_destroy(&p);
+  }
   free(text);
 }
 END_TEST
@@ -635,6 +680,7 @@ static Suite *points_suite(void)
   tcase_add_test(tc, test_read_comments_blank);
   tcase_add_test(tc, test_read_crlf);
   tcase_add_test(tc, test_read_scientific_plus);
+  tcase_add_test(tc, test_read_rounding);
   tcase_add_test(tc, test_read_no_final_newline_and_bom);
   tcase_add_test(tc, test_read_xy_mode);
   tcase_add_test(tc, test_read_xyf_any);

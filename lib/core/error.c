@@ -23,9 +23,9 @@ const char *frond_strerror(frond_status code)
   case FROND_ERR_TOO_FEW: return "too few points";
   case FROND_ERR_UNSUPPORTED: return "not supported";
   case FROND_ERR_RANGE: return "problem too large";
-  case FROND_WARN_ILL_CONDITIONED: return "warning: ill-conditioned system";
-  case FROND_WARN_RANK_DEFICIENT: return "warning: rank-deficient system, truncated";
-  case FROND_WARN_NOT_CONVERGED: return "warning: iteration did not converge";
+  case FROND_WARN_ILL_CONDITIONED: return "ill-conditioned system";
+  case FROND_WARN_RANK_DEFICIENT: return "rank-deficient system, truncated";
+  case FROND_WARN_NOT_CONVERGED: return "iteration did not converge";
   }
   return "unknown status code";
 }

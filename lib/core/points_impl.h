@@ -20,9 +20,10 @@ struct frond_points {
 frond_status frond__points_adopt(frond_points **out, frond_index n, int nvalues, double *xy,
                                  double *values, frond_error *err);
 
-/* Group coincident sites (exact equality of both coordinates): rep[i] is the
- * smallest index j with xy[j] == xy[i], so rep[i] == i for the first
- * occurrence of every site.  O(n log n).  Returns the number of distinct sites,
+/* Group coincident sites (exact equality of both coordinates, so -0.0 and
+ * 0.0 coincide): rep[i] is the smallest index j with xy[j] == xy[i], so
+ * rep[i] == i for the first occurrence of every site.  Linear time for
+ * ordinary data, O(n log n) at worst.  Returns the number of distinct sites,
  * or -1 when scratch memory cannot be allocated. */
 frond_index frond__points_coincident(const double *xy, frond_index n, frond_index *rep);
 

@@ -511,7 +511,7 @@ static int parse_decimal(const char *p, const char *end, double *v)
   uint64_t w = 0;
   long q = 0;
   if (p < end && (*p == '+' || *p == '-')) negative = *p++ == '-';
-  while (p < end && *p == '0') p++, any = 1;
+  for (; p < end && *p == '0'; p++) any = 1;
   for (; p < end && is_digit(*p); p++, any = 1) {
     if (ndig++ == 19) return 0;
     w = 10 * w + (uint64_t)(*p - '0');

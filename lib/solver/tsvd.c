@@ -2,8 +2,8 @@
  * a singular matrix, for the badly conditioned systems of flat RBF kernels.
  *
  * Symmetric matrices: A = V diag(lam) V^T by dsyevd (divide and conquer;
- * at n = 2000 about 1.8x faster than dsyevr's MRRR and 2.4x faster than
- * dgesdd, see the solver notes), keeping |lam| >= tol * max|lam|, then
+ * measured at n = 2000 with OpenBLAS 0.3.21 it is about 1.8x faster than
+ * dsyevr's MRRR and 2.4x faster than dgesdd), keeping |lam| >= tol * max|lam|, then
  * x = V_k diag(1/lam_k) V_k^T b.  Other matrices: A = U diag(s) V^T by
  * dgesdd and x = V_k diag(1/s_k) U_k^T b.  Either way x is the least-norm
  * least-squares solution of the truncated system. */

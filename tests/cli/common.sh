@@ -117,6 +117,22 @@ max_abs_diff() {
     END { printf "%.3g\n", m + 0 }' "$1"
 }
 
+# same_numbers A B: the two files have the same lines and fields, numbers
+# equal to 1e-12 relative.  Used instead of cmp because a threaded BLAS may
+# round differently from run to run.
+same_numbers() {
+  [ "$(count_lines "$1")" -eq "$(count_lines "$2")" ] || return 1
+  paste -d '|' "$1" "$2" | awk -F '|' '
+    { n = split($1, a, " "); m = split($2, b, " ")
+      if (n != m) bad = 1
+      for (i = 1; i <= n; i++) {
+        d = a[i] - b[i]; if (d < 0) d = -d
+        s = a[i] < 0 ? -a[i] : a[i]
+        if (d > 1e-12 * (s > 1 ? s : 1)) bad = 1
+      } }
+    END { exit bad }'
+}
+
 # le A B: true when the number A <= B.
 le() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a <= b) }'; }
 

@@ -124,7 +124,7 @@ if expect_ok "--option shape=0.3" -- "$FROND" interp --option shape=0.3 "$TMP/bu
   "$TMP/qin.txt"; then
   cp "$OUT" "$TMP/opt.out"
   run "$FROND" interp --shape 0.3 "$TMP/bump.txt" "$TMP/qin.txt"
-  check "--option shape=0.3 equals --shape 0.3" cmp -s "$OUT" "$TMP/opt.out"
+  check "--option shape=0.3 equals --shape 0.3" same_numbers "$OUT" "$TMP/opt.out"
 fi
 expect_ok "--norm l2 runs" -- "$FROND" interp --norm l2 "$TMP/bump.txt" "$TMP/qin.txt"
 expect_ok "--tsvd-tol 1e-12 runs" -- "$FROND" interp --tsvd-tol 1e-12 "$TMP/bump.txt" \
@@ -172,19 +172,19 @@ if [ -s "$TMP/default.out" ]; then
   } >"$TMP/lin.csv"
   if expect_ok "commas, tabs, CRLF, comments and blank lines" -- \
     "$FROND" interp "$TMP/lin.csv" "$TMP/q.txt"; then
-    check "CSV data gives the same output" cmp -s "$OUT" "$TMP/default.out"
+    check "CSV data gives the same output" same_numbers "$OUT" "$TMP/default.out"
   fi
   "$FROND" interp - "$TMP/q.txt" <"$TMP/lin.txt" >"$OUT" 2>"$ERR"
-  check "DATA from standard input gives the same output" cmp -s "$OUT" "$TMP/default.out"
+  check "DATA from standard input gives the same output" same_numbers "$OUT" "$TMP/default.out"
   "$FROND" interp "$TMP/lin.txt" - <"$TMP/q.txt" >"$OUT" 2>"$ERR"
-  check "QUERY from standard input gives the same output" cmp -s "$OUT" "$TMP/default.out"
+  check "QUERY from standard input gives the same output" same_numbers "$OUT" "$TMP/default.out"
   if expect_ok "--extrapolate is accepted" -- \
     "$FROND" interp --extrapolate "$TMP/lin.txt" "$TMP/q.txt"; then
-    check "--extrapolate changes nothing for rbf" cmp -s "$OUT" "$TMP/default.out"
+    check "--extrapolate changes nothing for rbf" same_numbers "$OUT" "$TMP/default.out"
   fi
   if expect_ok "--kernel=mq --scheme=rbf (= syntax)" -- \
     "$FROND" interp --kernel=mq --scheme=rbf "$TMP/lin.txt" "$TMP/q.txt"; then
-    check "--name=value is --name value" cmp -s "$OUT" "$TMP/default.out"
+    check "--name=value is --name value" same_numbers "$OUT" "$TMP/default.out"
   fi
 fi
 
@@ -204,13 +204,23 @@ if expect_ok "--merge-duplicates" -- \
   check "merged site takes the mean value 2 ($d)" le "$d" 1e-8
 fi
 
+# ---- a warning is one stderr line, and the result still comes ---------------------
+# A Gaussian this flat is numerically singular; tsvd truncates and says so.
+run "$FROND" interp --kernel gaussian --shape 5 "$TMP/bump.txt" "$TMP/q.txt"
+check "a fit warning: exit 0, one line per query" \
+  eval 'test "$STATUS" -eq 0 && test "$(count_lines "$OUT")" -eq "$NQ"'
+check "a fit warning is exactly one stderr line" \
+  eval 'test "$(count_lines "$ERR")" -eq 1 && grep -q "^frond interp: warning: .*bump.txt" "$ERR"'
+check "the warning says 'warning' once" \
+  eval 'test "$(grep -o "warning" "$ERR" | wc -l)" -eq 1'
+
 # ---- verbose --------------------------------------------------------------------------
 run "$FROND" interp -v "$TMP/lin.txt" "$TMP/q.txt"
 check "--verbose exits 0" test "$STATUS" -eq 0
 check "--verbose says it is fitting" grep -q '^frond interp: fitting 200 sites' "$ERR"
 check "--verbose reports c, degree, rank and rcond" \
   grep -q '^frond interp: kernel mq, c .*degree 0, rank .*rcond' "$ERR"
-check "--verbose leaves stdout unchanged" cmp -s "$OUT" "$TMP/default.out"
+check "--verbose leaves stdout unchanged" same_numbers "$OUT" "$TMP/default.out"
 
 # ---- help ---------------------------------------------------------------------------------
 run "$FROND" interp --help
