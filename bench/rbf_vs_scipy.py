@@ -22,6 +22,7 @@ import ctypes
 import datetime
 import os
 import platform
+import re
 import shutil
 import subprocess
 import sys
@@ -47,6 +48,31 @@ def franke(x, y):
 def default_frond():
     here = os.path.dirname(os.path.abspath(__file__))
     return os.path.join(here, '..', '_build', 'cli', 'frond')
+
+
+def resolve_libtool(frond):
+    """The real program behind a libtool wrapper script, with the environment it needs.
+
+    An uninstalled build's cli/frond is a shell script that sets LD_LIBRARY_PATH
+    and execs cli/.libs/frond; its start-up (a shell and sed) is no part of
+    frond, so the timed runs call the program itself, as an installed frond is
+    called.  Returns (program, env, wrapper or None)."""
+    env = dict(os.environ)
+    try:
+        with open(frond, 'rb') as fh:
+            head = fh.read(65536)
+    except OSError:
+        return frond, env, None
+    if not head.startswith(b'#!') or b'libtool' not in head:
+        return frond, env, None
+    real = os.path.join(os.path.dirname(frond), '.libs', os.path.basename(frond))
+    m = re.search(rb'LD_LIBRARY_PATH="([^"$]*?):?\$LD_LIBRARY_PATH"', head)
+    if not os.access(real, os.X_OK) or not m:
+        return frond, env, None
+    libdir = m.group(1).decode()
+    env['LD_LIBRARY_PATH'] = libdir + (':' + env['LD_LIBRARY_PATH']
+                                       if env.get('LD_LIBRARY_PATH') else '')
+    return real, env, frond
 
 
 def cpu_model():
@@ -103,18 +129,27 @@ def write_xyf(path, xy, f=None):
     np.savetxt(path, data, fmt='%.17g')
 
 
+class Frond:
+    """How to run frond: the program and its environment."""
+
+    def __init__(self, program, env):
+        self.program = program
+        self.env = env
+
+
 def frond_c(frond, data_path):
-    out = subprocess.run([frond, 'shape', '--strategy', 'franke', data_path], check=True,
-                         capture_output=True, text=True).stdout
+    out = subprocess.run([frond.program, 'shape', '--strategy', 'franke', data_path],
+                         check=True, capture_output=True, text=True, env=frond.env).stdout
     return float(out.split()[-1])
 
 
 def run_frond(frond, c, data_path, query_path, out_path):
-    cmd = [frond, 'interp', '--kernel', 'mq', '--shape', '%.17g' % c, '--solver', 'lu',
+    cmd = [frond.program, 'interp', '--kernel', 'mq', '--shape', '%.17g' % c, '--solver', 'lu',
            '--degree', '0', data_path, query_path]
     with open(out_path, 'w') as out:
         t0 = time.perf_counter()
-        proc = subprocess.run(cmd, stdout=out, stderr=subprocess.PIPE, text=True)
+        proc = subprocess.run(cmd, stdout=out, stderr=subprocess.PIPE, text=True,
+                              env=frond.env)
         t = time.perf_counter() - t0
     if proc.returncode != 0:
         sys.exit(f'frond failed ({proc.returncode}): {" ".join(cmd)}\n{proc.stderr}')
@@ -198,11 +233,27 @@ def main():
     ap.add_argument('--markdown', metavar='FILE', help='also write the table as Markdown')
     ap.add_argument('--keep', metavar='DIR', help='write the data files here and keep them')
     args = ap.parse_args()
-    frond = os.path.abspath(args.frond)
-    if not os.access(frond, os.X_OK):
-        sys.exit(f'frond not found at {frond} (build it, or pass --frond)')
+    path = os.path.abspath(args.frond)
+    if not os.access(path, os.X_OK):
+        sys.exit(f'frond not found at {path} (build it, or pass --frond)')
+    program, penv, wrapper = resolve_libtool(path)
+    frond = Frond(program, penv)
 
-    env = environment_lines(frond)
+    env = environment_lines(program)
+    if wrapper:
+        # What the wrapper alone costs, so that the choice is visible.
+        def start(cmd, e):
+            best = np.inf
+            for _ in range(5):
+                t0 = time.perf_counter()
+                subprocess.run(cmd, stdout=subprocess.DEVNULL, env=e, check=True)
+                best = min(best, time.perf_counter() - t0)
+            return best
+        tw = start([wrapper, 'interp', '--help'], dict(os.environ))
+        tp = start([program, 'interp', '--help'], penv)
+        env.append(f'frond is run as {program} with LD_LIBRARY_PATH set, not through the '
+                   f'libtool wrapper {wrapper}: `frond interp --help` takes {tw:.3f} s through '
+                   f'the wrapper and {tp:.3f} s direct')
     for line in env:
         print('# ' + line)
     print(f'# {args.queries} queries; times are the minimum of the repeats; '

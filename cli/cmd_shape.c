@@ -352,7 +352,8 @@ static int run(const shape_args *a)
     goto done;
   }
   if (st > 0) cli_warning(SUB, "%s: %s", name, cli_message(&err, st));
-  if (s.strategy->needs_values && res.at_bound)
+  /* Say it once: when the library warned, it has said so already. */
+  if (st == FROND_OK && s.strategy->needs_values && res.at_bound)
     cli_warning(SUB, "the minimum lies at an end of the search interval; widen --cmin/--cmax");
   if (a->verbose && s.strategy->needs_values)
     cli_note(SUB, "%d cost evaluations (%d solved with tsvd), %.3f s", res.evaluations,

@@ -384,6 +384,31 @@ START_TEST(rippa_default_fit_is_accurate)
 }
 END_TEST
 
+START_TEST(warnings_carry_a_message)
+{
+  /* collinear sites, degree 0: Rippa's cost keeps falling towards flat c */
+  double xy[8] = {0, 0, 1, 1, 2, 2, 3, 3}, f[4] = {1, 2, 3, 4};
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_mq, NULL);
+  frond_status st = frond_rbf_fit(r, 4, xy, 1, f);
+  ck_assert_int_gt(st, 0);
+  ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "end of the search interval"));
+  frond_rbf_destroy(&r);
+  /* lu on a system singular to working precision fails instead of guessing */
+  double *sites = test_random_sites(30, 23), g[30];
+  for (int i = 0; i < 30; i++) g[i] = smooth(sites[2 * i], sites[2 * i + 1]);
+  frond_rbf_create(&r, frond_kernel_gaussian, NULL);
+  frond_rbf_set_solver(r, frond_solver_lu);
+  frond_rbf_set_c(r, 5.0);
+  ck_assert_int_eq(frond_rbf_fit(r, 30, sites, 1, g), FROND_ERR_SINGULAR);
+  ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "tsvd"));
+  frond_rbf_set_solver(r, frond_solver_tsvd);
+  ck_assert_int_gt(frond_rbf_fit(r, 30, sites, 1, g), 0);
+  frond_rbf_destroy(&r);
+  free(sites);
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("rbf");
@@ -403,6 +428,7 @@ static Suite *suite(void)
   tcase_add_test(t, far_from_origin);
   tcase_add_test(t, blocked_eval_matches_pointwise);
   tcase_add_test(t, rippa_default_fit_is_accurate);
+  tcase_add_test(t, warnings_carry_a_message);
   suite_add_tcase(s, t);
   return s;
 }

@@ -501,16 +501,22 @@ START_TEST(test_cholesky_indefinite)
 }
 END_TEST
 
-START_TEST(test_hilbert14)
+static void hilbert(int n, double *a, double *b)
 {
-  const int n = 14;
-  double a[14 * 14], b[14], x[14];
   for (int j = 0; j < n; j++)
     for (int i = 0; i < n; i++) a[i + j * n] = 1.0 / (i + j + 1);
   for (int i = 0; i < n; i++) {
     b[i] = 0;
     for (int j = 0; j < n; j++) b[i] += a[i + j * n];
   }
+}
+
+/* H10 (rcond ~ 1e-14): lu solves it and warns. */
+START_TEST(test_hilbert10_warns)
+{
+  const int n = 10;
+  double a[10 * 10], b[10];
+  hilbert(n, a, b);
   frond_matrix A = dense(n, a, n, 1);
   frond_factor *f = NULL;
   frond_error err;
@@ -523,6 +529,24 @@ START_TEST(test_hilbert14)
   ck_assert_double_gt(frond_factor_rcond(f), 0);
   ck_assert_int_eq(frond_factor_rank(f), n);
   frond_factor_destroy(&f);
+}
+END_TEST
+
+/* H14 (rcond ~ 1e-19, below eps): singular to working precision for lu and
+ * cholesky; tsvd truncates and stays finite. */
+START_TEST(test_hilbert14)
+{
+  const int n = 14;
+  double a[14 * 14], b[14], x[14];
+  hilbert(n, a, b);
+  frond_matrix A = dense(n, a, n, 1);
+  frond_factor *f = NULL;
+  frond_error err;
+  ck_assert_int_eq(frond_factor_create(&f, frond_solver_lu, &A, NULL, &err), FROND_ERR_SINGULAR);
+  ck_assert_ptr_null(f);
+  ck_assert_ptr_nonnull(strstr(err.message, "singular to working precision"));
+  ck_assert_int_eq(frond_factor_create(&f, frond_solver_cholesky, &A, NULL, &err) < 0, 1);
+  ck_assert_ptr_null(f);
 
   frond_status st = factor_solve(frond_solver_tsvd, &A, NULL, b, x, &f);
   ck_assert_int_eq(st, FROND_WARN_RANK_DEFICIENT); /* H14 has eigenvalues below 1e-14 max */
@@ -849,6 +873,7 @@ static Suite *solver_suite(void)
   tcase_add_test(tc, test_exactly_singular);
   tcase_add_test(tc, test_zero_matrix_tsvd);
   tcase_add_test(tc, test_cholesky_indefinite);
+  tcase_add_test(tc, test_hilbert10_warns);
   tcase_add_test(tc, test_hilbert14);
   tcase_add_test(tc, test_tsvd_tol_changes_rank);
   tcase_add_test(tc, test_rcond_well_conditioned);

@@ -14,7 +14,11 @@
  * For each kernel the table gives phi, phi'(r)/r (finite at r = 0; gradient
  * of phi(|x - y|) is (phi'(r)/r)(x - y)), phi''(r), and the 2-D Laplacian
  * phi'' + phi'/r.  Block versions take squared distances, which lets MQ,
- * IMQ and the Gaussian skip the square root and lets the compiler vectorise. */
+ * IMQ and the Gaussian skip the square root and lets the compiler vectorise;
+ * they may be called in place (out == r2).  c must be > 0 for the kernels
+ * that use it.  TPS at r = 0: phi'/r is taken as 0 (it multiplies x - y = 0),
+ * and phi'' and the Laplacian, which diverge like log r there, are defined
+ * as 0; collocation at the centres needs a PHS kernel instead. */
 #ifndef FROND_KERNEL_H
 #define FROND_KERNEL_H
 

@@ -32,9 +32,10 @@ enum {
 /* Longest line the reader accepts, in bytes. */
 #define FROND_READ_LINE_MAX 4096
 
-/* Create a point set by copying n sites (xy, 2n numbers) and nvalues value
- * columns (values, n * nvalues numbers, column-major; NULL when nvalues is 0).
- * Rejects non-finite numbers.  Errors: FROND_ERR_INVALID, FROND_ERR_NOMEM. */
+/* Create a point set by copying n >= 1 sites (xy, 2n numbers) and nvalues
+ * value columns (values, n * nvalues numbers, column-major; NULL when nvalues
+ * is 0).  Rejects non-finite numbers.  Errors: FROND_ERR_INVALID,
+ * FROND_ERR_TOO_FEW (n = 0), FROND_ERR_RANGE (sizes overflow), FROND_ERR_NOMEM. */
 frond_status frond_points_create(frond_points **out, frond_index n, int nvalues,
                                  const double *xy, const double *values, frond_error *err);
 
@@ -51,17 +52,22 @@ const double *frond_points_values(const frond_points *p); /* n*nvalues numbers, 
  * the file and line: unreadable file, binary data, a line longer than
  * FROND_READ_LINE_MAX, non-numeric tokens, NaN or Inf, a wrong or ragged
  * column count, no data, duplicate sites in the value modes (unless
- * FROND_READ_MERGE_DUPLICATES, which averages their values).  XY mode is for
- * query files, where repeated points are legitimate and kept. */
+ * FROND_READ_MERGE_DUPLICATES, which averages their values and keeps the
+ * first occurrence's place).  XY mode is for query files: it never checks for
+ * duplicates, and repeated points are kept in order.  The line limit excludes
+ * the line ending.  Errors: FROND_ERR_IO, FROND_ERR_PARSE, FROND_ERR_DUPLICATE,
+ * FROND_ERR_INVALID (bad mode or flags), FROND_ERR_NOMEM; *out is NULL then. */
 frond_status frond_points_read(frond_points **out, const char *path, frond_read_mode mode,
                                unsigned flags, frond_error *err);
 
-/* The same from an open stream; name is used in messages ("-" for stdin). */
+/* The same from an open stream, which is read ahead in blocks and not closed;
+ * name is used in messages (NULL: "(stream)"). */
 frond_status frond_points_read_stream(frond_points **out, FILE *f, const char *name,
                                       frond_read_mode mode, unsigned flags, frond_error *err);
 
-/* Find coincident sites.  On FROND_ERR_DUPLICATE, *first and *second (may be
- * NULL) hold the indices of one coincident pair.  O(n log n). */
+/* Find coincident sites (exact equality; -0 equals 0).  On FROND_ERR_DUPLICATE,
+ * *first < *second (either may be NULL) are the earliest repeated pair; on
+ * FROND_OK both are -1.  Linear for typical data, O(n log n) at worst. */
 frond_status frond_points_find_duplicate(const frond_points *p, frond_index *first,
                                          frond_index *second, frond_error *err);
 

@@ -90,7 +90,8 @@ const frond_solver *frond_solver_at(int i);
 /* Factor A with solver s (opts may be NULL for defaults).  On success (or a
  * positive warning) *out holds the factorization.  Errors: FROND_ERR_SINGULAR,
  * FROND_ERR_NOT_POSDEF, FROND_ERR_UNSUPPORTED (wrong matrix format),
- * FROND_ERR_NOMEM, FROND_ERR_LAPACK.  Returns FROND_WARN_ILL_CONDITIONED when
+ * FROND_ERR_INVALID (bad arguments, non-finite entries), FROND_ERR_RANGE (too
+ * large for LAPACK's int), FROND_ERR_NOMEM, FROND_ERR_LAPACK.  Returns FROND_WARN_ILL_CONDITIONED when
  * rcond < opts->warn_rcond, FROND_WARN_RANK_DEFICIENT when tsvd truncated. */
 frond_status frond_factor_create(frond_factor **out, const frond_solver *s, const frond_matrix *A,
                                  const frond_solver_options *opts, frond_error *err);
@@ -98,6 +99,7 @@ frond_status frond_factor_solve(frond_factor *f, frond_index nrhs, double *B, fr
                                 frond_error *err);
 /* FROND_ERR_UNSUPPORTED when the back end has no inverse_diag. */
 frond_status frond_factor_inverse_diag(frond_factor *f, double *d, frond_error *err);
+/* Accessors; for NULL, n and rank are 0 and rcond is NaN. */
 frond_index frond_factor_n(const frond_factor *f);
 frond_index frond_factor_rank(const frond_factor *f);
 double frond_factor_rcond(const frond_factor *f);

@@ -320,6 +320,9 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
     st = warn;
     goto fail;
   }
+  /* later calls reset the record: keep the strategy's warning for the end */
+  char shape_note[FROND_MESSAGE_MAX] = "";
+  if (warn > 0) snprintf(shape_note, sizeof shape_note, "%s", r->err.message);
 
   double *M = frond__malloc_array(N * N, sizeof(double));
   r->coef = frond__malloc_array(N * nvalues, sizeof(double));
@@ -361,9 +364,12 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
   }
   r->fitted = 1;
   if (warn == FROND_WARN_ILL_CONDITIONED || warn == FROND_WARN_RANK_DEFICIENT)
-    frond__fail(&r->err, warn, "c = %.6g: %s (rcond %.2e, rank %lld of %lld)", r->c,
+    frond__fail(&r->err, warn, "c = %.6g: %s (rcond %.2e, rank %lld of %lld)%s%s", r->c,
                 frond_strerror(warn), frond_factor_rcond(r->factor),
-                (long long)frond_factor_rank(r->factor), (long long)N);
+                (long long)frond_factor_rank(r->factor), (long long)N,
+                shape_note[0] ? "; " : "", shape_note);
+  else if (warn > 0)
+    frond__fail(&r->err, warn, "%s", shape_note);
   return warn;
 
 fail:

@@ -1,6 +1,7 @@
 /* The solver-independent face of a factorization: argument checks, option
  * defaults, and the conditioning warnings, so that every back end reports
  * them the same way. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -191,6 +192,17 @@ frond_status frond_factor_create(frond_factor **out, const frond_solver *s, cons
   f->rank = s->rank ? s->rank(f->state) : f->n;
   f->rcond = s->rcond ? s->rcond(f->state) : NAN;
 
+  /* As LAPACK's expert drivers do, a matrix whose reciprocal condition is
+   * below the machine epsilon is singular to working precision: a solver
+   * that cannot truncate would return digits that mean nothing. */
+  if (!(s->flags & FROND_SOLVER_RANK_REVEALING) && f->rcond < DBL_EPSILON) {
+    frond__fail(err, FROND_ERR_SINGULAR,
+                "%s: singular to working precision (rcond = %.3g): use the tsvd solver",
+                s->name, f->rcond);
+    if (s->destroy) s->destroy(f->state);
+    free(f);
+    return FROND_ERR_SINGULAR;
+  }
   /* NaN rcond (a back end without an estimate) must not warn: test with <. */
   int deficient = f->rank < f->n;
   int ill = f->rcond < f->opts.warn_rcond;

@@ -1,0 +1,291 @@
+/* bench_dense: frond's dense global MQ fit against LAPACK's dgetrf alone, and
+ * the throughput of frond_rbf_eval.
+ *
+ *   bench/bench_dense [-m QUERIES] [-r REPEATS] [N ...]     (default N: 1000 2000 4000)
+ *
+ * For each n: n pseudo-random sites in the unit square (fixed seed) with
+ * Franke's function, c = 1.25 D / sqrt(n) (Franke; D from
+ * frond_min_enclosing_circle).
+ *
+ *   fit     frond_rbf_fit (kernel mq, fixed c, solver lu, degree 0): checks,
+ *           assembly, factorization, condition estimate and solve, against
+ *           dgetrf alone on the same (n+1) x (n+1) matrix [A 1; 1^T 0], which
+ *           this file assembles itself with the MQ formula.  The ratio is the
+ *           price of everything frond does beyond the LU factorization.
+ *   eval    frond_rbf_eval of m queries (default 100,000): values only, and
+ *           values with gradients; Mevals/s = m n / time / 1e6.  For scale, a
+ *           plain fused single-threaded loop sum_j a_j sqrt(c^2 + r_j^2) over
+ *           frond's own coefficients is timed as well.
+ *
+ * Every time is wall clock (CLOCK_MONOTONIC), the minimum of the repeats
+ * (default 3).  Output is Markdown tables.  Machines are shared and noisy:
+ * read the ratios, not the seconds; nothing here is an assertion. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <frond.h>
+
+/* LAPACK, declared here so that the benchmark depends on no private header. */
+void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
+void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
+             const int *ipiv, double *b, const int *ldb, int *info, size_t trans_len);
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* splitmix64: a small, fixed, portable generator */
+static uint64_t rng_state;
+static double rng_uniform(void)
+{
+  uint64_t z = (rng_state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return (double)(z >> 11) * 0x1.0p-53;
+}
+
+static double franke(double x, double y)
+{
+  return 0.75 * exp(-((9 * x - 2) * (9 * x - 2) + (9 * y - 2) * (9 * y - 2)) / 4) +
+         0.75 * exp(-(9 * x + 1) * (9 * x + 1) / 49 - (9 * y + 1) / 10) +
+         0.5 * exp(-((9 * x - 7) * (9 * x - 7) + (9 * y - 3) * (9 * y - 3)) / 4) -
+         0.2 * exp(-(9 * x - 4) * (9 * x - 4) - (9 * y - 7) * (9 * y - 7));
+}
+
+static void *xmalloc(size_t n)
+{
+  void *p = malloc(n ? n : 1);
+  if (!p) {
+    fprintf(stderr, "bench_dense: out of memory (%zu bytes)\n", n);
+    exit(1);
+  }
+  return p;
+}
+
+static void die(const char *what, frond_status st, const frond_rbf *r)
+{
+  fprintf(stderr, "bench_dense: %s: %s%s%s\n", what, frond_strerror(st), r ? ": " : "",
+          r ? frond_rbf_last_message(r) : "");
+  exit(1);
+}
+
+/* The augmented MQ system [A 1; 1^T 0], column-major, N = n + 1. */
+static void assemble_mq(int n, const double *xy, double c, double *M)
+{
+  const size_t N = (size_t)n + 1;
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < n; i++) {
+      double dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1];
+      M[i + j * N] = sqrt(c * c + dx * dx + dy * dy);
+    }
+    M[n + j * N] = 1.0;
+    M[j + n * N] = 1.0;
+  }
+  M[n + n * N] = 0.0;
+}
+
+typedef struct result {
+  int n;
+  double c, t_fit, t_getrf, t_asm, coef_diff;
+  double t_val, t_grad, t_ref;
+} result;
+
+static void bench_one(int n, frond_index m, int repeats, result *res)
+{
+  rng_state = 20240607u + (uint64_t)n;
+  double *xy = xmalloc(sizeof(double) * 2 * (size_t)n);
+  double *f = xmalloc(sizeof(double) * (size_t)n);
+  for (int i = 0; i < n; i++) {
+    xy[2 * i] = rng_uniform();
+    xy[2 * i + 1] = rng_uniform();
+    f[i] = franke(xy[2 * i], xy[2 * i + 1]);
+  }
+  double cx, cy, rad;
+  frond_error err;
+  frond_status st = frond_min_enclosing_circle(n, xy, &cx, &cy, &rad, &err);
+  if (st < 0) die("min_enclosing_circle", st, NULL);
+  const double c = 1.25 * (2.0 * rad) / sqrt((double)n);
+  res->n = n;
+  res->c = c;
+
+  /* frond's fit */
+  frond_rbf *r = NULL;
+  st = frond_rbf_create(&r, frond_kernel_mq, &err);
+  if (st < 0) die("rbf_create", st, NULL);
+  if ((st = frond_rbf_set_c(r, c)) < 0 || (st = frond_rbf_set_degree(r, 0)) < 0 ||
+      (st = frond_rbf_set_solver(r, frond_solver_lu)) < 0)
+    die("rbf setters", st, r);
+  res->t_fit = INFINITY;
+  for (int k = 0; k < repeats; k++) {
+    double t0 = now();
+    st = frond_rbf_fit(r, n, xy, 1, f);
+    double t = now() - t0;
+    if (st < 0) die("rbf_fit", st, r);
+    if (t < res->t_fit) res->t_fit = t;
+  }
+
+  /* dgetrf alone on the same matrix; assembly and copies are not timed with it */
+  const int N = n + 1;
+  const size_t NN = (size_t)N * (size_t)N;
+  double *M0 = xmalloc(sizeof(double) * NN), *M = xmalloc(sizeof(double) * NN);
+  int *ipiv = xmalloc(sizeof(int) * (size_t)N);
+  res->t_asm = INFINITY;
+  for (int k = 0; k < repeats; k++) {
+    double t0 = now();
+    assemble_mq(n, xy, c, M0);
+    double t = now() - t0;
+    if (t < res->t_asm) res->t_asm = t;
+  }
+  res->t_getrf = INFINITY;
+  for (int k = 0; k < repeats; k++) {
+    memcpy(M, M0, sizeof(double) * NN);
+    int info = 0;
+    double t0 = now();
+    dgetrf_(&N, &N, M, &N, ipiv, &info);
+    double t = now() - t0;
+    if (info != 0) {
+      fprintf(stderr, "bench_dense: dgetrf info %d at n = %d\n", info, n);
+      exit(1);
+    }
+    if (t < res->t_getrf) res->t_getrf = t;
+  }
+  /* Same system? Solve it and compare with frond's coefficients. */
+  double *b = xmalloc(sizeof(double) * (size_t)N);
+  memcpy(b, f, sizeof(double) * (size_t)n);
+  b[n] = 0.0;
+  int one = 1, info = 0;
+  dgetrs_("N", &N, &one, M, &N, ipiv, b, &N, &info, 1);
+  frond_index ncoef = 0;
+  const double *a = frond_rbf_coefficients(r, &ncoef);
+  double dmax = 0, amax = 0;
+  for (int i = 0; i < n; i++) { /* RBF part: frond's constant is in scaled coordinates too */
+    dmax = fmax(dmax, fabs(a[i] - b[i]));
+    amax = fmax(amax, fabs(b[i]));
+  }
+  res->coef_diff = amax > 0 ? dmax / amax : dmax;
+  free(M0);
+  free(M);
+  free(ipiv);
+  free(b);
+
+  /* evaluation */
+  double *q = xmalloc(sizeof(double) * 2 * (size_t)m);
+  rng_state = 7;
+  for (frond_index i = 0; i < 2 * m; i++) q[i] = rng_uniform();
+  double *val = xmalloc(sizeof(double) * (size_t)m);
+  double *grad = xmalloc(sizeof(double) * 2 * (size_t)m);
+  res->t_val = res->t_grad = res->t_ref = INFINITY;
+  for (int k = 0; k < repeats; k++) {
+    double t0 = now();
+    st = frond_rbf_eval(r, m, q, val, NULL, NULL);
+    double t1 = now();
+    if (st < 0) die("rbf_eval", st, r);
+    st = frond_rbf_eval(r, m, q, val, grad, NULL);
+    double t2 = now();
+    if (st < 0) die("rbf_eval (gradient)", st, r);
+    res->t_val = fmin(res->t_val, t1 - t0);
+    res->t_grad = fmin(res->t_grad, t2 - t1);
+  }
+  /* the reference: one thread, one fused loop, no blocking */
+  const double c2 = c * c, a0 = a[n];
+  volatile double sink = 0;
+  for (int k = 0; k < repeats; k++) {
+    double t0 = now(), acc = 0;
+    for (frond_index i = 0; i < m; i++) {
+      double qx = q[2 * i], qy = q[2 * i + 1], s = 0;
+      for (int j = 0; j < n; j++) {
+        double dx = qx - xy[2 * j], dy = qy - xy[2 * j + 1];
+        s += a[j] * sqrt(c2 + dx * dx + dy * dy);
+      }
+      acc += s + a0;
+    }
+    double t = now() - t0;
+    sink = acc;
+    res->t_ref = fmin(res->t_ref, t);
+  }
+  (void)sink;
+  frond_rbf_destroy(&r);
+  free(q);
+  free(val);
+  free(grad);
+  free(xy);
+  free(f);
+}
+
+static const char *env_or_unset(const char *name)
+{
+  const char *v = getenv(name);
+  return v ? v : "(unset)";
+}
+
+int main(int argc, char **argv)
+{
+  frond_index m = 100000;
+  int repeats = 3;
+  int sizes[64], ns = 0;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "-m") && i + 1 < argc) {
+      m = strtoll(argv[++i], NULL, 10);
+    } else if (!strcmp(argv[i], "-r") && i + 1 < argc) {
+      repeats = atoi(argv[++i]);
+    } else if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+      printf("usage: bench_dense [-m QUERIES] [-r REPEATS] [N ...]   (default N: 1000 2000 4000)\n");
+      return 0;
+    } else {
+      char *end;
+      long v = strtol(argv[i], &end, 10);
+      if (*end || v < 2 || v > 40000 || ns >= 64) {
+        fprintf(stderr, "bench_dense: bad size '%s' (2..40000)\n", argv[i]);
+        return 2;
+      }
+      sizes[ns++] = (int)v;
+    }
+  }
+  if (m < 1 || repeats < 1) {
+    fprintf(stderr, "bench_dense: -m and -r must be positive\n");
+    return 2;
+  }
+  if (ns == 0) {
+    sizes[ns++] = 1000;
+    sizes[ns++] = 2000;
+    sizes[ns++] = 4000;
+  }
+
+  printf("<!-- bench_dense: frond %s; OPENBLAS_NUM_THREADS=%s OMP_NUM_THREADS=%s "
+         "OPENBLAS_CORETYPE=%s; minimum of %d runs -->\n\n",
+         frond_version(), env_or_unset("OPENBLAS_NUM_THREADS"), env_or_unset("OMP_NUM_THREADS"),
+         env_or_unset("OPENBLAS_CORETYPE"), repeats);
+  fflush(stdout);
+  result *res = xmalloc(sizeof(result) * (size_t)ns);
+  for (int k = 0; k < ns; k++) {
+    bench_one(sizes[k], m, repeats, &res[k]);
+    fprintf(stderr, "bench_dense: n = %d done\n", sizes[k]);
+  }
+
+  printf("### Fit: frond_rbf_fit (mq, fixed c, lu, degree 0) vs dgetrf alone\n\n");
+  printf("| n | c | frond fit s | dgetrf s | frond fit / dgetrf | bench assembly s (1 thread) "
+         "| coef rel diff |\n");
+  printf("|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int k = 0; k < ns; k++)
+    printf("| %d | %.4g | %.3f | %.3f | %.2f | %.3f | %.1e |\n", res[k].n, res[k].c, res[k].t_fit,
+           res[k].t_getrf, res[k].t_fit / res[k].t_getrf, res[k].t_asm, res[k].coef_diff);
+  printf("\n### Evaluation: frond_rbf_eval of %lld points\n\n", (long long)m);
+  printf("| n | values s | values Mevals/s | values+grad s | values+grad Mevals/s "
+         "| fused loop s (1 thread) | fused loop Mevals/s |\n");
+  printf("|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int k = 0; k < ns; k++) {
+    double w = (double)m * res[k].n / 1e6;
+    printf("| %d | %.3f | %.0f | %.3f | %.0f | %.3f | %.0f |\n", res[k].n, res[k].t_val,
+           w / res[k].t_val, res[k].t_grad, w / res[k].t_grad, res[k].t_ref, w / res[k].t_ref);
+  }
+  free(res);
+  return 0;
+}
