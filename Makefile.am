@@ -14,6 +14,7 @@ frondinclude_HEADERS = \
 lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c \
 	lib/core/points_impl.h lib/core/points.c lib/core/reader.c \
+	lib/core/decimal.h lib/core/decimal.c \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
 	lib/kernel/phs.c lib/kernel/wendland.c \
