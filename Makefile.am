@@ -12,7 +12,7 @@ frondinclude_HEADERS = \
 	lib/frond/solver.h lib/frond/shape.h lib/frond/rbf.h
 
 lib_libfrond_la_SOURCES = \
-	lib/core/internal.h lib/core/error.c \
+	lib/core/internal.h lib/core/error.c lib/core/alloc.c \
 	lib/core/points_impl.h lib/core/points.c lib/core/reader.c \
 	lib/core/decimal.h lib/core/decimal.c \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \

@@ -4,6 +4,9 @@ AC_CONFIG_SRCDIR([lib/frond.h])
 AC_CONFIG_AUX_DIR([build-aux])
 AC_CONFIG_MACRO_DIR([m4])
 AC_CONFIG_HEADERS([config.h])
+dnl The numerical loops want -O3 (loop versioning lets them vectorise);
+dnl a CFLAGS given by the user is kept as it is.
+AS_IF([test -z "${CFLAGS+set}"], [CFLAGS="-g -O3"])
 AM_INIT_AUTOMAKE([1.16 foreign subdir-objects -Wall -Werror parallel-tests color-tests])
 AM_SILENT_RULES([yes])
 AM_PROG_AR

@@ -10,7 +10,8 @@
  *   fit     frond_rbf_fit (kernel mq, fixed c, solver lu, degree 0): checks,
  *           assembly, factorization, condition estimate and solve, against
  *           dgetrf alone on the same (n+1) x (n+1) matrix [A 1; 1^T 0], which
- *           this file assembles itself with the MQ formula.  The ratio is the
+ *           this file assembles itself with the MQ formula (its assembly time,
+ *           one thread, into memory already touched, is shown for scale).  The ratio is the
  *           price of everything frond does beyond the LU factorization.
  *   eval    frond_rbf_eval of m queries (default 100,000): values only, and
  *           values with gradients; Mevals/s = m n / time / 1e6.  For scale, a
@@ -271,7 +272,7 @@ int main(int argc, char **argv)
   }
 
   printf("### Fit: frond_rbf_fit (mq, fixed c, lu, degree 0) vs dgetrf alone\n\n");
-  printf("| n | c | frond fit s | dgetrf s | frond fit / dgetrf | bench assembly s (1 thread) "
+  printf("| n | c | frond fit s | dgetrf s | frond fit / dgetrf | bench assembly s (1 thread, warm memory) "
          "| coef rel diff |\n");
   printf("|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int k = 0; k < ns; k++)

@@ -100,6 +100,13 @@ def openblas_info():
     return None
 
 
+def shown(path):
+    """A path as the report shows it: relative to the source tree when inside it."""
+    top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    rel = os.path.relpath(os.path.abspath(path), top)
+    return path if rel.startswith('..') else rel
+
+
 def environment_lines(frond):
     lines = []
     ncpu = os.cpu_count()
@@ -120,7 +127,7 @@ def environment_lines(frond):
         lines.append('note: OPENBLAS_CORETYPE is set in this environment and left as it is for '
                      'both frond and scipy (same environment for both peers)')
     lines.append(f'python {platform.python_version()}, numpy {np.__version__}, '
-                 f'scipy {scipy.__version__}; frond {frond}')
+                 f'scipy {scipy.__version__}; frond: {frond}')
     return lines
 
 
@@ -229,6 +236,7 @@ def main():
     ap.add_argument('--repeat', type=int, default=0,
                     help='runs per size, minimum taken (default 3 for n <= 4000, else 1)')
     ap.add_argument('--frond', default=os.environ.get('FROND', default_frond()))
+    ap.add_argument('--label', help='how the report names the frond program (default: its path)')
     ap.add_argument('--tol', type=float, default=1e-6, help='agreement tolerance (relative)')
     ap.add_argument('--markdown', metavar='FILE', help='also write the table as Markdown')
     ap.add_argument('--keep', metavar='DIR', help='write the data files here and keep them')
@@ -239,7 +247,7 @@ def main():
     program, penv, wrapper = resolve_libtool(path)
     frond = Frond(program, penv)
 
-    env = environment_lines(program)
+    env = environment_lines(args.label or shown(program))
     if wrapper:
         # What the wrapper alone costs, so that the choice is visible.
         def start(cmd, e):
@@ -251,8 +259,8 @@ def main():
             return best
         tw = start([wrapper, 'interp', '--help'], dict(os.environ))
         tp = start([program, 'interp', '--help'], penv)
-        env.append(f'frond is run as {program} with LD_LIBRARY_PATH set, not through the '
-                   f'libtool wrapper {wrapper}: `frond interp --help` takes {tw:.3f} s through '
+        env.append(f'frond is run as {shown(program)} with LD_LIBRARY_PATH set, not through '
+                   f'the libtool wrapper {shown(wrapper)}: `frond interp --help` takes {tw:.3f} s through '
                    f'the wrapper and {tp:.3f} s direct')
     for line in env:
         print('# ' + line)
@@ -313,7 +321,8 @@ def main():
               f'scipy: max rel diff {rel:.2e} (tolerance {args.tol:g})'
               + (f'; frond stderr: {warn}' if warn else ''))
         sys.stdout.flush()
-        os.remove(data_path) if not args.keep else None
+        if not args.keep:
+            os.remove(data_path)
 
     print()
     print_table(rows)

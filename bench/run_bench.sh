@@ -36,29 +36,50 @@ else
 fi
 
 make -C "$BUILD" -j2 cli/frond bench/bench_dense >&2
+# What was built: the commit and the sources that differ from it, read now.
+commit=$(git -C "$SRC" rev-parse --short HEAD 2>/dev/null || echo unknown)
+changed=$(git -C "$SRC" status --porcelain 2>/dev/null |
+  awk '$2 ~ /^(lib|cli|configure.ac|Makefile.am)/ { printf "%s%s", sep, $2; sep = ", " }')
+if [ -n "$changed" ]; then
+  commit="$commit, with uncommitted changes to $changed"
+fi
 
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/frond-bench.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT INT TERM
 
+# Run from a snapshot of the build, so that a rebuild in $BUILD while the
+# benchmark runs (a shared tree) cannot change the programs half-way, and so
+# that the real programs run rather than libtool's wrapper scripts (whose
+# shell start-up is no part of frond).
+mkdir -p "$TMP/bin" "$TMP/lib"
+snap() { # snap NAME DIR: the real program behind $BUILD/DIR/NAME
+  if [ -x "$BUILD/$2/.libs/$1" ]; then cp -p "$BUILD/$2/.libs/$1" "$TMP/bin/$1"
+  else cp -p "$BUILD/$2/$1" "$TMP/bin/$1"; fi
+}
+snap frond cli
+snap bench_dense bench
+if ls "$BUILD"/lib/.libs/libfrond.so* > /dev/null 2>&1; then
+  cp -pP "$BUILD"/lib/.libs/libfrond.so* "$TMP/lib/"
+fi
+newest=$(ls -t "$TMP/bin/frond" "$TMP/lib"/libfrond.so* 2> /dev/null | head -n 1)
+LD_LIBRARY_PATH="$TMP/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+export LD_LIBRARY_PATH
+built=$(date -u -r "$newest" '+%Y-%m-%d %H:%M:%S UTC')
+
 echo "== rbf_vs_scipy.py $SCIPY_ARGS" >&2
 # shellcheck disable=SC2086  # the argument lists are meant to split
-"$PYTHON" "$HERE/rbf_vs_scipy.py" --frond "$BUILD/cli/frond" --markdown "$TMP/scipy.md" \
-  $SCIPY_ARGS >&2 || status=$?
+"$PYTHON" "$HERE/rbf_vs_scipy.py" --frond "$TMP/bin/frond" --label "_build/cli/frond (a copy)" \
+  --markdown "$TMP/scipy.md" $SCIPY_ARGS >&2 || status=$?
 if [ ! -s "$TMP/scipy.md" ]; then
   echo "run_bench.sh: rbf_vs_scipy.py failed" >&2
   exit 1
 fi
 echo "== bench_dense $DENSE_ARGS" >&2
 # shellcheck disable=SC2086
-"$BUILD/bench/bench_dense" $DENSE_ARGS > "$TMP/dense.md"
+"$TMP/bin/bench_dense" $DENSE_ARGS > "$TMP/dense.md"
 cat "$TMP/dense.md" >&2
 
 cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1)
-commit=$(git -C "$SRC" rev-parse --short HEAD 2>/dev/null || echo unknown)
-if [ -n "$(git -C "$SRC" status --porcelain --untracked-files=no 2>/dev/null)" ]; then
-  commit="$commit with uncommitted changes"
-fi
-
 {
   echo "# frond benchmarks"
   echo
@@ -70,8 +91,10 @@ fi
   echo '```'
   echo
   echo "- date: $(date -u '+%Y-%m-%d %H:%M UTC')"
-  echo "- source: commit $commit"
+  echo "- source: commit $commit; built $built"
   echo "- machine: ${cpu:-unknown CPU}, nproc $(nproc), $(uname -sr)"
+  echo "- frond and bench_dense run as copies of the built programs taken at the start of the" \
+    "run (the programs themselves, not libtool's wrapper scripts)"
   echo "- OPENBLAS_NUM_THREADS: ${OPENBLAS_NUM_THREADS:-unset (OpenBLAS uses every core)}," \
     "OMP_NUM_THREADS: ${OMP_NUM_THREADS:-unset}, OPENBLAS_CORETYPE: ${OPENBLAS_CORETYPE:-unset}"
   echo "- the machine is shared and its timings are noisy: compare the ratios within a row," \
@@ -81,7 +104,7 @@ fi
   echo
   echo "## frond's dense fit against LAPACK, and evaluation throughput"
   echo
-  echo "Command: \`bench/bench_dense $DENSE_ARGS\` (sizes default to 1000 2000 4000, 100000 queries," \
+  echo "Command: \`bench/bench_dense${DENSE_ARGS:+ $DENSE_ARGS}\` (sizes default to 1000 2000 4000, 100000 queries," \
     "minimum of 3 runs). The fit row compares \`frond_rbf_fit\` (mq, fixed Franke c, lu, degree 0:" \
     "checks, assembly, factorization, condition estimate, solve) with \`dgetrf\` alone on the same" \
     "(n+1)x(n+1) matrix assembled by the benchmark; coef rel diff compares frond's RBF" \

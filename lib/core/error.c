@@ -65,19 +65,4 @@ void frond__error_prefix(frond_error *err, const char *prefix)
   memcpy(err->message, tmp, sizeof tmp);
 }
 
-void *frond__malloc_array(frond_index count, size_t size)
-{
-  if (count < 0 || size == 0) return NULL;
-  if (count == 0) count = 1;
-  if ((size_t)count > SIZE_MAX / size) return NULL;
-  return malloc((size_t)count * size);
-}
-
-void *frond__calloc_array(frond_index count, size_t size)
-{
-  if (count < 0 || size == 0) return NULL;
-  if (count == 0) count = 1;
-  return calloc((size_t)count, size);
-}
-
 const char *frond_version(void) { return PACKAGE_VERSION; }

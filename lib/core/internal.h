@@ -17,6 +17,18 @@
 #define FROND_PRINTF(a, b)
 #endif
 
+/* Hot loops (kernel blocks, distance tiles) are compiled for several
+ * instruction sets and the best one is picked when the library loads (GCC's
+ * function multi-versioning via ifunc), so one binary uses AVX2 or AVX-512
+ * where the processor has them and still runs on any x86-64. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(FROND_NO_CLONES)
+#define FROND_VECTOR_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define FROND_VECTOR_CLONES
+#endif
+
 /* Record code and a formatted message in err (NULL-safe); returns code so
  * that callers can write `return frond__fail(err, FROND_ERR_INVALID, ...)`. */
 frond_status frond__fail(frond_error *err, frond_status code, const char *fmt, ...)

@@ -23,11 +23,21 @@
 
 #include <math.h>
 
+#include "../core/internal.h"
 #include "frond/kernel.h"
 
+#if defined(__GNUC__) && !defined(__clang__)
+#define FROND__IVDEP _Pragma("GCC ivdep")
+#else
+#define FROND__IVDEP
+#endif
+
 #define FROND__KERNEL_BLOCK(P, fn, arg)                                                         \
-  static void P##_##fn##_block(frond_index m, const double *r2, double c, double *out)        \
+  FROND_VECTOR_CLONES static void P##_##fn##_block(frond_index m, const double *r2, double c,  \
+                                                   double *out)                               \
   {                                                                                            \
+    /* in place (out == r2) is fine elementwise: ivdep keeps it vectorised */                  \
+    FROND__IVDEP                                                                               \
     for (frond_index i = 0; i < m; i++) {                                                      \
       double x = r2[i];                                                                        \
       out[i] = P##_core_##fn(arg, c);                                                          \

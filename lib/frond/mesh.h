@@ -1,0 +1,89 @@
+/* frond triangulations and point location.
+ *
+ * A frond_mesh holds n sites (copied), triangles as vertex triples in
+ * counter-clockwise order, and for each triangle the neighbour across each
+ * edge: neighbors[3*t + k] is the triangle across the edge opposite vertex k
+ * (from vertex k+1 to vertex k+2, indices mod 3), or -1 on the hull.
+ *
+ * Delaunay triangulations come from frond's own incremental algorithm
+ * (default: Hilbert-curve insertion order, walking point location, adaptive
+ * exact orientation and in-circle predicates after Shewchuk 1997) or from
+ * Qhull's reentrant library when it was found at configure time; a caller
+ * may also hand over a triangulation of its own. */
+#ifndef FROND_MESH_H
+#define FROND_MESH_H
+
+#include "core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct frond_mesh frond_mesh;
+
+typedef enum frond_delaunay_method {
+  FROND_DELAUNAY_INCREMENTAL = 0, /* frond's own, the fast default */
+  FROND_DELAUNAY_QHULL = 1        /* Qhull (qhull_r), the reference */
+} frond_delaunay_method;
+
+/* The Delaunay triangulation of n sites (xy interleaved).  Cocircular sites
+ * (lattices) give one valid Delaunay triangulation.  Errors: FROND_ERR_TOO_FEW
+ * (n < 3), FROND_ERR_DUPLICATE (coincident sites, with their indices),
+ * FROND_ERR_INVALID (non-finite coordinates, or all sites collinear: "sites are
+ * collinear"), FROND_ERR_UNSUPPORTED (Qhull not built in), FROND_ERR_NOMEM. */
+frond_status frond_mesh_delaunay(frond_mesh **out, frond_index n, const double *xy,
+                                 frond_delaunay_method method, frond_error *err);
+
+/* A mesh from a caller's triangulation: ntri triples of 0-based vertex
+ * indices.  Orientation is fixed to counter-clockwise; neighbours are found.
+ * Errors: FROND_ERR_INVALID (index out of range, degenerate triangle, an edge
+ * shared by more than two triangles), FROND_ERR_NOMEM. */
+frond_status frond_mesh_from_triangles(frond_mesh **out, frond_index n, const double *xy,
+                                       frond_index ntri, const frond_index *tri,
+                                       frond_error *err);
+
+void frond_mesh_destroy(frond_mesh **m);
+
+frond_index frond_mesh_npoints(const frond_mesh *m);
+frond_index frond_mesh_ntriangles(const frond_mesh *m);
+const double *frond_mesh_xy(const frond_mesh *m);             /* 2 * npoints */
+const frond_index *frond_mesh_triangles(const frond_mesh *m); /* 3 * ntriangles */
+const frond_index *frond_mesh_neighbors(const frond_mesh *m); /* 3 * ntriangles */
+
+/* Check the structure (orientation, neighbour symmetry) and, when delaunay is
+ * 1, the empty-circumcircle property of every interior edge with the exact
+ * in-circle predicate.  FROND_ERR_INVALID with the first offending triangle. */
+frond_status frond_mesh_validate(const frond_mesh *m, int delaunay, frond_error *err);
+
+/* ---- exact geometric predicates ----------------------------------------- */
+
+/* Positive when a, b, c turn counter-clockwise, negative when clockwise, zero
+ * when collinear; the sign is exact (adaptive precision). */
+double frond_orient2d(const double *a, const double *b, const double *c);
+/* Positive when d lies inside the circle through a, b, c (counter-clockwise),
+ * negative outside, zero on it; exact sign. */
+double frond_incircle(const double *a, const double *b, const double *c, const double *d);
+
+/* ---- point location ------------------------------------------------------- */
+
+typedef struct frond_locator frond_locator;
+
+/* A locator over mesh m (which must outlive it): a bucket grid of start
+ * triangles seeding a straight walk, so that a query costs O(1) expected for
+ * well-spread sites, whatever the query order.  Thread-safe once built. */
+frond_status frond_locator_create(frond_locator **out, const frond_mesh *m, frond_error *err);
+void frond_locator_destroy(frond_locator **L);
+
+/* The triangle containing (x, y), or -1 outside the triangulation.  bary (may
+ * be NULL) receives the barycentric coordinates with respect to the triangle's
+ * vertices in order.  Points on an edge or vertex are inside. */
+frond_index frond_locate(const frond_locator *L, double x, double y, double bary[3]);
+
+/* Locate m points q (interleaved): tri[i] (-1 outside), bary[3*i..] (may be NULL). */
+frond_status frond_locate_many(const frond_locator *L, frond_index m, const double *q,
+                               frond_index *tri, double *bary);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
