@@ -173,7 +173,10 @@ END_TEST
 /* Block forms against the scalars on an array that includes 0, points on
  * and beyond a Wendland support, and an odd length for any vector tail.
  * r2 = r * r exactly, and sqrt(fl(r * r)) == r in IEEE arithmetic, so both
- * forms see the same arguments. */
+ * forms see the same arguments; the vectorised block clones may contract
+ * a*b+c into fused multiply-adds, so they agree to rounding (a few ulps of
+ * the terms, relative to the result where the Laplacian cancels), not bit
+ * for bit. */
 START_TEST(test_block_matches_scalar)
 {
   const frond_kernel *k = kernel(_i);
@@ -194,7 +197,7 @@ START_TEST(test_block_matches_scalar)
       block[f](M, r2, c, out);
       for (int i = 0; i < M; i++) {
         double want = scalar[f](sqrt(r2[i]), c);
-        CHECK_CLOSE(k, what[f], r[i], c, out[i], want, 1e-14 * fabs(want) + DBL_MIN);
+        CHECK_CLOSE(k, what[f], r[i], c, out[i], want, 1e-13 * fabs(want) + 1e-16 * fabs(c) + DBL_MIN);
       }
     }
   }
