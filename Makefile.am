@@ -83,5 +83,7 @@ bench_bench_dense_SOURCES = bench/bench_dense.c
 bench_bench_dense_LDADD = lib/libfrond.la $(LAPACK_LIBS) -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
-EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh
+EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
+	bench/run_bench.sh bench/rbf_vs_scipy.py bench/toms792.py \
+	doc/manual.md doc/accuracy.md doc/benchmarks.md
 dist_man_MANS = doc/frond.1

@@ -44,6 +44,7 @@ if [ -n "$changed" ]; then
   commit="$commit, with uncommitted changes to $changed"
 fi
 
+load0=$(cut -d' ' -f1-3 /proc/loadavg 2> /dev/null || echo unknown)
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/frond-bench.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT INT TERM
 
@@ -79,6 +80,7 @@ echo "== bench_dense $DENSE_ARGS" >&2
 "$TMP/bin/bench_dense" $DENSE_ARGS > "$TMP/dense.md"
 cat "$TMP/dense.md" >&2
 
+load1=$(cut -d' ' -f1-3 /proc/loadavg 2> /dev/null || echo unknown)
 cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n 1)
 {
   echo "# frond benchmarks"
@@ -97,6 +99,7 @@ cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n
     "run (the programs themselves, not libtool's wrapper scripts)"
   echo "- OPENBLAS_NUM_THREADS: ${OPENBLAS_NUM_THREADS:-unset (OpenBLAS uses every core)}," \
     "OMP_NUM_THREADS: ${OMP_NUM_THREADS:-unset}, OPENBLAS_CORETYPE: ${OPENBLAS_CORETYPE:-unset}"
+  echo "- load average (1, 5, 15 min) at the start: $load0; at the end: $load1"
   echo "- the machine is shared and its timings are noisy: compare the ratios within a row," \
     "measured in the same run, rather than seconds across runs"
   echo

@@ -190,6 +190,54 @@ START_TEST(full_reproduces_cubics)
 }
 END_TEST
 
+/* x^i y^j with its derivatives (as poly's out) */
+static void monomial(int i, int j, double x, double y, double o[6])
+{
+  double xi[4] = {1, x, x * x, x * x * x}, yj[4] = {1, y, y * y, y * y * y};
+  o[0] = xi[i] * yj[j];
+  o[1] = i >= 1 ? i * xi[i - 1] * yj[j] : 0;
+  o[2] = j >= 1 ? j * xi[i] * yj[j - 1] : 0;
+  o[3] = i >= 2 ? i * (i - 1) * xi[i - 2] * yj[j] : 0;
+  o[4] = i >= 1 && j >= 1 ? i * j * xi[i - 1] * yj[j - 1] : 0;
+  o[5] = j >= 2 ? j * (j - 1) * xi[i] * yj[j - 2] : 0;
+}
+
+START_TEST(full_reproduces_each_cubic_monomial)
+{
+  /* by linearity, every cubic: the ten monomials about the first vertex */
+  const double *p = shapes[_i];
+  double a = aspect(p), tg = 1e-12 * fmax(1, 1e-2 / a);
+  for (int i = 0; i <= 3; i++)
+    for (int j = 0; i + j <= 3; j++) {
+      double f[3], g[6], mid[6], o[6];
+      for (int v = 0; v < 3; v++) {
+        monomial(i, j, p[2 * v] - p[0], p[2 * v + 1] - p[1], o);
+        f[v] = o[0], g[2 * v] = o[1], g[2 * v + 1] = o[2];
+      }
+      for (int k = 0; k < 3; k++) {
+        int i1 = (k + 1) % 3, i2 = (k + 2) % 3;
+        monomial(i, j, 0.5 * (p[2 * i1] + p[2 * i2]) - p[0],
+                 0.5 * (p[2 * i1 + 1] + p[2 * i2 + 1]) - p[1], o);
+        mid[2 * k] = o[1], mid[2 * k + 1] = o[2];
+      }
+      frond_ct_element e;
+      ck_assert_int_eq(frond_ct_element_setup(&e, p, f, g, mid), FROND_OK);
+      unsigned long long s = 31;
+      for (int n = 0; n < 100; n++) {
+        double q[2], val, gr[2];
+        random_point(p, &s, q);
+        frond_ct_element_eval(&e, q[0], q[1], &val, gr, NULL);
+        monomial(i, j, q[0] - p[0], q[1] - p[1], o);
+        ck_assert_msg(fabs(val - o[0]) < 1e-12, "shape %d x^%d y^%d: %g vs %g", _i, i, j, val,
+                      o[0]);
+        ck_assert_msg(fabs(gr[0] - o[1]) < tg && fabs(gr[1] - o[2]) < tg,
+                      "shape %d x^%d y^%d: gradient (%g %g) vs (%g %g)", _i, i, j, gr[0], gr[1],
+                      o[1], o[2]);
+      }
+    }
+}
+END_TEST
+
 START_TEST(reduced_reproduces_quadratics)
 {
   const double *p = shapes[_i];
@@ -264,11 +312,11 @@ START_TEST(midpoint_normal_derivative)
       int i1 = (k + 1) % 3, i2 = (k + 2) % 3;
       double ex = p[2 * i2] - p[2 * i1], ey = p[2 * i2 + 1] - p[2 * i1 + 1];
       double len = hypot(ex, ey), nx = -ey / len, ny = ex / len;
-      double gr[2];
-      frond_ct_element_eval(&e, 0.5 * (p[2 * i1] + p[2 * i2]), 0.5 * (p[2 * i1 + 1] + p[2 * i2 + 1]),
-                            NULL, gr, NULL);
+      double gr[2], mx = 0.5 * (p[2 * i1] + p[2 * i2]), my = 0.5 * (p[2 * i1 + 1] + p[2 * i2 + 1]);
+      frond_ct_element_eval(&e, mx, my, NULL, gr, NULL);
       double want = full ? mid[2 * k] * nx + mid[2 * k + 1] * ny
-                         : 0.5 * ((g[2 * i1] + g[2 * i2]) * nx + (g[2 * i1 + 1] + g[2 * i2 + 1]) * ny);
+                         : 0.5 * ((g[2 * i1] + g[2 * i2]) * nx +
+                                  (g[2 * i1 + 1] + g[2 * i2 + 1]) * ny);
       double tol = grad_tol(&e, 64);
       ck_assert_msg(fabs(gr[0] * nx + gr[1] * ny - want) < tol, "shape %d edge %d: %.17g vs %.17g",
                     _i, k, gr[0] * nx + gr[1] * ny, want);
@@ -754,18 +802,101 @@ START_TEST(surface_matches_elements)
 }
 END_TEST
 
+START_TEST(surface_over_slivers)
+{
+  /* a rotated lattice: its hull sites are collinear up to rounding, so the
+   * Delaunay mesh holds triangles that are valid to exact predicates but flat
+   * to working precision, which no element accepts; the surface extends a
+   * neighbour's cubic over them instead of failing */
+  int k = 30;
+  frond_index n = (frond_index)(k + 1) * (k + 1);
+  double *xy = malloc(sizeof(double) * 2 * n), c = cos(0.3), sn = sin(0.3);
+  for (int j = 0; j <= k; j++)
+    for (int i = 0; i <= k; i++) {
+      frond_index v = (frond_index)j * (k + 1) + i;
+      xy[2 * v] = c * (0.1 * i) - sn * (0.1 * j);
+      xy[2 * v + 1] = sn * (0.1 * i) + c * (0.1 * j);
+    }
+  frond_mesh *m = NULL;
+  ck_assert_int_eq(frond_mesh_delaunay(&m, n, xy, FROND_DELAUNAY_INCREMENTAL, NULL), FROND_OK);
+  double *f, *g, *mid;
+  mesh_poly_data(m, 2, &f, &g, &mid);
+  frond_ct *ct = NULL;
+  frond_locator *L = NULL;
+  frond_error err;
+  ck_assert_int_eq(frond_ct_create(&ct, m, f, g, NULL, &err), FROND_OK);
+  ck_assert_int_eq(frond_locator_create(&L, m, NULL), FROND_OK);
+  const double *mxy = frond_mesh_xy(m);
+  const frond_index *tri = frond_mesh_triangles(m);
+  frond_index nt = frond_mesh_ntriangles(m);
+  unsigned char *sliver = calloc((size_t)nt, 1);
+  int slivers = 0;
+  for (frond_index t = 0; t < nt; t++) {
+    double p[6], fv[3] = {0}, gv[6] = {0};
+    for (int j = 0; j < 3; j++)
+      p[2 * j] = mxy[2 * tri[3 * t + j]], p[2 * j + 1] = mxy[2 * tri[3 * t + j] + 1];
+    frond_ct_element e;
+    sliver[t] = frond_ct_element_setup(&e, p, fv, gv, NULL) != FROND_OK;
+    /* a sliver has no element of its own */
+    ck_assert((frond_ct_element_of(ct, t) == NULL) == sliver[t]);
+    slivers += sliver[t];
+  }
+  ck_assert_msg(slivers > 0, "the lattice gave no slivers: the test tests nothing");
+  /* at the vertices, edge midpoints and centroid of each sliver: those the
+   * locator puts inside (some fall outside the hull by rounding) get the
+   * values of the quadratic */
+  int hits = 0;
+  for (frond_index t = 0; t < nt; t++) {
+    if (!sliver[t]) continue;
+    const double *a = mxy + 2 * tri[3 * t], *b = mxy + 2 * tri[3 * t + 1];
+    const double *d = mxy + 2 * tri[3 * t + 2];
+    double q[14] = {a[0], a[1], b[0], b[1], d[0], d[1],
+                    (a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (b[0] + d[0]) / 2, (b[1] + d[1]) / 2,
+                    (d[0] + a[0]) / 2, (d[1] + a[1]) / 2,
+                    (a[0] + b[0] + d[0]) / 3, (a[1] + b[1] + d[1]) / 3};
+    double v[7], gr[14];
+    frond_index tl[7];
+    ck_assert_int_eq(frond_ct_eval(ct, L, 7, q, v, gr, tl), FROND_OK);
+    for (int j = 0; j < 7; j++) {
+      double o[6];
+      if (tl[j] < 0) {
+        ck_assert(isnan(v[j]));
+        continue;
+      }
+      hits += sliver[tl[j]];
+      poly(2, q[2 * j], q[2 * j + 1], o);
+      ck_assert_msg(fabs(v[j] - o[0]) < 1e-12, "sliver %lld: %.17g vs %.17g", (long long)t, v[j],
+                    o[0]);
+      ck_assert_msg(fabs(gr[2 * j] - o[1]) < 1e-10 && fabs(gr[2 * j + 1] - o[2]) < 1e-10,
+                    "sliver %lld: gradient (%g %g) vs (%g %g)", (long long)t, gr[2 * j],
+                    gr[2 * j + 1], o[1], o[2]);
+    }
+  }
+  ck_assert_msg(hits > 0, "no query fell in a sliver: the test tests nothing");
+  free(sliver);
+  frond_ct_destroy(&ct);
+  frond_locator_destroy(&L);
+  frond_mesh_destroy(&m);
+  free(xy); free(f); free(g); free(mid);
+}
+END_TEST
+
 START_TEST(surface_errors)
 {
   frond_mesh *m = lattice_mesh(3);
   frond_index n = frond_mesh_npoints(m), nt = frond_mesh_ntriangles(m);
   double *f, *g, *mid;
   mesh_poly_data(m, 2, &f, &g, &mid);
-  frond_ct *ct = (frond_ct *)&n; /* a failed create must reset it */
+  frond_ct *ct = NULL;
   frond_error err;
 
   ck_assert_int_eq(frond_ct_create(NULL, m, f, g, mid, &err), FROND_ERR_INVALID);
+  /* a failed create leaves NULL in the output, whatever it held */
+  ck_assert_int_eq(frond_ct_create(&ct, m, f, g, NULL, &err), FROND_OK);
+  frond_ct *keep = ct;
   ck_assert_int_eq(frond_ct_create(&ct, NULL, f, g, mid, &err), FROND_ERR_INVALID);
   ck_assert_ptr_null(ct);
+  frond_ct_destroy(&keep);
   ck_assert_int_eq(frond_ct_create(&ct, m, NULL, g, mid, &err), FROND_ERR_INVALID);
   ck_assert_int_eq(frond_ct_create(&ct, m, f, NULL, mid, NULL), FROND_ERR_INVALID);
 
@@ -818,6 +949,7 @@ static Suite *ct_suite(void)
   Suite *s = suite_create("ct");
   TCase *el = tcase_create("element");
   tcase_add_loop_test(el, full_reproduces_cubics, 0, NSHAPES);
+  tcase_add_loop_test(el, full_reproduces_each_cubic_monomial, 0, NSHAPES);
   tcase_add_loop_test(el, reduced_reproduces_quadratics, 0, NSHAPES);
   tcase_add_loop_test(el, reduced_misses_cubics, 0, NSHAPES);
   tcase_add_loop_test(el, interpolates_vertex_data, 0, NSHAPES);
@@ -836,6 +968,7 @@ static Suite *ct_suite(void)
   tcase_add_test(sf, reduced_surface_reproduces_quadratics);
   tcase_add_test(sf, surface_c1_across_mesh_edges);
   tcase_add_test(sf, surface_matches_elements);
+  tcase_add_test(sf, surface_over_slivers);
   tcase_add_test(sf, surface_errors);
   suite_add_tcase(s, sf);
   return s;

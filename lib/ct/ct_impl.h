@@ -8,6 +8,13 @@ struct frond_ct {
   const frond_mesh *mesh; /* borrowed; must outlive the surface */
   frond_index ntri;
   frond_ct_element *el;   /* ntri, in the mesh's triangle order: contiguous for the eval loop */
+  /* NULL when every triangle has an element.  Otherwise sliver[t] is 1 for a
+   * triangle that the mesh's exact predicates accept but that is flat to
+   * working precision (as on the hull of a rotated lattice), which no element
+   * accepts: a query there is evaluated with the cubic of the sound triangle
+   * nearby that comes nearest to holding it.  Slivers' element slots hold NaN. */
+  unsigned char *sliver;
+  frond_index nsliver;
 };
 
 #endif

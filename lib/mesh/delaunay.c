@@ -25,6 +25,7 @@
 #include <string.h>
 
 #include "mesh_impl.h"
+#include "hilbert.h"
 #include "predicates.h"
 
 typedef int32_t ix;
@@ -42,10 +43,11 @@ typedef struct dt {
   ix n;         /* sites */
   ix ghost;     /* the vertex at infinity: n */
   double *p;    /* 2 (n + 1) coordinates in insertion order */
-  ix *perm;     /* insertion position -> caller's index */
+  ix *perm;     /* insertion position -> caller's index (owns vmap and id too) */
   ix *tr;       /* triangle records, REC ints each (below) */
   ix ntri, cap; /* triangles in use (ghosts included) and allocated */
   ix *vmap;     /* n + 1: scratch, new triangle by its first vertex */
+  ix *id;       /* cap: compact numbers of the solid triangles, at the end */
   ix *cav;      /* cavity triangles */
   ix *bnd;      /* cavity boundary: 3 per edge (a, b, outer corner) */
   ix ncav_cap, nbnd_cap;
@@ -72,58 +74,16 @@ static inline uint32_t next_rand(uint32_t *s)
 #define KEY_SHIFT IDX_BITS
 #define ROUND_SHIFT (IDX_BITS + 32)
 
-/* The Hilbert curve as a 4-state automaton (the state is the reflection and
- * transposition accumulated so far), tabulated for 4 bits of x and y at a
- * time: 4 lookups index a 2^16 x 2^16 grid. */
-typedef struct hilbert_table {
-  uint8_t digits[4][256];
-  uint8_t state[4][256];
-} hilbert_table;
-
-static void hilbert_table_init(hilbert_table *h)
-{
-  for (unsigned s0 = 0; s0 < 4; s0++)
-    for (unsigned in = 0; in < 256; in++) {
-      unsigned swap = s0 & 1, flip = s0 >> 1, d = 0;
-      for (int bit = 3; bit >= 0; bit--) {
-        unsigned tx = ((in >> (4 + bit)) & 1) ^ flip, ty = ((in >> bit) & 1) ^ flip;
-        if (swap) {
-          unsigned t = tx;
-          tx = ty;
-          ty = t;
-        }
-        d = (d << 2) | ((3 * tx) ^ ty);
-        if (!ty) {
-          flip ^= tx;
-          swap ^= 1;
-        }
-      }
-      h->digits[s0][in] = (uint8_t)d;
-      h->state[s0][in] = (uint8_t)(swap | flip << 1);
-    }
-}
-
-static inline uint32_t hilbert_key(const hilbert_table *h, uint32_t x, uint32_t y)
-{
-  uint32_t st = 0, d = 0;
-  for (int shift = 12; shift >= 0; shift -= 4) {
-    uint32_t in = ((x >> shift) & 15) << 4 | ((y >> shift) & 15);
-    d = d << 8 | h->digits[st][in];
-    st = h->state[st][in];
-  }
-  return d;
-}
-
 /* A box and the scale that maps it onto the 2^16 grid. */
 typedef struct grid_box {
   double x0, y0, scale;
 } grid_box;
 
-static inline uint32_t box_key(const hilbert_table *h, const grid_box *b, const double *q)
+static inline uint32_t box_key(const frond__hilbert_table *h, const grid_box *b, const double *q)
 {
   double fx = (q[0] - b->x0) * b->scale, fy = (q[1] - b->y0) * b->scale;
   uint32_t cx = fx >= 65535.0 ? 65535u : (uint32_t)fx, cy = fy >= 65535.0 ? 65535u : (uint32_t)fy;
-  return hilbert_key(h, cx, cy);
+  return frond__hilbert_key(h, cx, cy);
 }
 
 /* 0 when the box is a point (all sites coincide). */
@@ -136,24 +96,9 @@ static int make_box(grid_box *b, double x0, double y0, double x1, double y1)
   return ext > 0;
 }
 
-/* LSD radix sort of words by bits [lo, hi), 8 at a time; a pass whose digit
- * is the same for all is skipped. */
-static void radix_sort(uint64_t *a, uint64_t *tmp, size_t n, int lo, int hi)
-{
-  for (int shift = lo; shift < hi; shift += 8) {
-    size_t count[257] = {0};
-    uint64_t mask = (hi - shift >= 8 ? 255u : (1u << (hi - shift)) - 1);
-    for (size_t i = 0; i < n; i++) count[((a[i] >> shift) & mask) + 1]++;
-    if (count[((a[0] >> shift) & mask) + 1] == n) continue;
-    for (int b = 0; b < 256; b++) count[b + 1] += count[b];
-    for (size_t i = 0; i < n; i++) tmp[count[(a[i] >> shift) & mask]++] = a[i];
-    memcpy(a, tmp, n * sizeof *a);
-  }
-}
-
 /* Runs of sites that share a round and a Hilbert cell are ordered again on
  * their own box, so that clustered sites keep a spatially coherent order. */
-static void refine_ties(const double *xy, const hilbert_table *h, uint64_t *w, uint64_t *tmp,
+static void refine_ties(const double *xy, const frond__hilbert_table *h, uint64_t *w, uint64_t *tmp,
                         size_t m, int depth)
 {
   for (size_t i = 0; i < m;) {
@@ -163,17 +108,17 @@ static void refine_ties(const double *xy, const hilbert_table *h, uint64_t *w, u
       double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
       for (size_t k = i; k < j; k++) {
         const double *q = xy + 2 * (w[k] & IDX_MASK);
-        x0 = fmin(x0, q[0]);
-        x1 = fmax(x1, q[0]);
-        y0 = fmin(y0, q[1]);
-        y1 = fmax(y1, q[1]);
+        x0 = q[0] < x0 ? q[0] : x0;
+        x1 = q[0] > x1 ? q[0] : x1;
+        y0 = q[1] < y0 ? q[1] : y0;
+        y1 = q[1] > y1 ? q[1] : y1;
       }
       grid_box b;
       if (make_box(&b, x0, y0, x1, y1)) {
         uint64_t keep = ~(UINT64_C(0xffffffff) << KEY_SHIFT);
         for (size_t k = i; k < j; k++)
           w[k] = (w[k] & keep) | (uint64_t)box_key(h, &b, xy + 2 * (w[k] & IDX_MASK)) << KEY_SHIFT;
-        radix_sort(w + i, tmp, j - i, KEY_SHIFT, KEY_SHIFT + 32);
+        frond__radix_sort(w + i, tmp, j - i, KEY_SHIFT, KEY_SHIFT + 32);
         refine_ties(xy, h, w + i, tmp, j - i, depth + 1);
       }
     }
@@ -185,21 +130,20 @@ static void refine_ties(const double *xy, const hilbert_table *h, uint64_t *w, u
  * probability (1 - 1/R) R^-r, rounds go first to last, Hilbert order inside. */
 static frond_status insertion_order(ix n, const double *xy, ix *order)
 {
-  uint64_t *w = frond__malloc_array(n, sizeof *w);
-  uint64_t *tmp = frond__malloc_array(n, sizeof *tmp);
-  if (!w || !tmp) {
-    free(w);
-    free(tmp);
-    return FROND_ERR_NOMEM;
-  }
-  hilbert_table h;
-  hilbert_table_init(&h);
+  /* one block, not two: large blocks get huge pages, and first-touch page
+   * faults cost more than the sort on some virtual machines */
+  uint64_t *w = frond__malloc_array(2 * (frond_index)n, sizeof *w);
+  if (!w) return FROND_ERR_NOMEM;
+  uint64_t *tmp = w + n;
+  frond__hilbert_table h;
+  frond__hilbert_init(&h);
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   for (ix i = 0; i < n; i++) {
-    x0 = fmin(x0, xy[2 * (size_t)i]);
-    x1 = fmax(x1, xy[2 * (size_t)i]);
-    y0 = fmin(y0, xy[2 * (size_t)i + 1]);
-    y1 = fmax(y1, xy[2 * (size_t)i + 1]);
+    double x = xy[2 * (size_t)i], y = xy[2 * (size_t)i + 1];
+    x0 = x < x0 ? x : x0;
+    x1 = x > x1 ? x : x1;
+    y0 = y < y0 ? y : y0;
+    y1 = y > y1 ? y : y1;
   }
   grid_box b;
   make_box(&b, x0, y0, x1, y1);
@@ -218,11 +162,10 @@ static frond_status insertion_order(ix n, const double *xy, ix *order)
     w[i] = round << ROUND_SHIFT | (uint64_t)box_key(&h, &b, xy + 2 * (size_t)i) << KEY_SHIFT |
            (uint64_t)i;
   }
-  radix_sort(w, tmp, (size_t)n, KEY_SHIFT, 64);
+  frond__radix_sort(w, tmp, (size_t)n, KEY_SHIFT, 64);
   refine_ties(xy, &h, w, tmp, (size_t)n, 0);
   for (ix i = 0; i < n; i++) order[i] = (ix)(w[i] & IDX_MASK);
   free(w);
-  free(tmp);
   return FROND_OK;
 }
 
@@ -253,7 +196,13 @@ static inline int strictly_between(const double *x, const double *y, const doubl
 
 /* The conflict test of the Bowyer-Watson cavity: p strictly inside the
  * circumcircle; for a ghost (x, y, G), outside its hull edge x-y. */
-static inline int in_conflict(const dt *d, const ix *v, const double *p)
+#if defined(__GNUC__)
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE inline
+#endif
+
+static ALWAYS_INLINE int in_conflict(const dt *d, const ix *v, const double *p)
 {
   ix g = d->ghost, x, y;
   if (v[0] == g) {
@@ -405,7 +354,6 @@ static void dt_free(dt *d)
   free(d->p);
   free(d->perm);
   free(d->tr);
-  free(d->vmap);
   free(d->cav);
   free(d->bnd);
 }
@@ -465,12 +413,15 @@ static frond_status delaunay_incremental(frond_mesh **out, frond_index n, const 
   d.nbnd_cap = 3 * 64;
   d.rng = 0x2545f491u;
   d.p = frond__malloc_array(2 * (n + 1), sizeof *d.p);
-  d.perm = frond__malloc_array(n, sizeof *d.perm);
+  d.perm = frond__malloc_array(n + (n + 1) + d.cap, sizeof *d.perm);
   d.tr = frond__malloc_array(REC * (frond_index)d.cap, sizeof *d.tr);
-  d.vmap = frond__malloc_array(n + 1, sizeof *d.vmap);
   d.cav = frond__malloc_array(d.ncav_cap, sizeof *d.cav);
   d.bnd = frond__malloc_array(d.nbnd_cap, sizeof *d.bnd);
-  if (!d.p || !d.perm || !d.tr || !d.vmap || !d.cav || !d.bnd ||
+  if (d.perm) {
+    d.vmap = d.perm + n;
+    d.id = d.vmap + n + 1;
+  }
+  if (!d.p || !d.perm || !d.tr || !d.cav || !d.bnd ||
       insertion_order(d.n, xy, d.perm) != FROND_OK) {
     dt_free(&d);
     return frond__fail(err, FROND_ERR_NOMEM, "out of memory triangulating %lld sites",
@@ -526,10 +477,32 @@ static frond_status delaunay_incremental(frond_mesh **out, frond_index n, const 
     return st;
   }
 
-  /* compact: drop the ghosts, number the solid triangles (in the stamp slot),
-   * restore the caller's site indices */
-  ix nsolid = 0;
-  for (ix t = 0; t < d.ntri; t++) d.tr[REC * (size_t)t + MARK] = is_ghost_tri(&d, t) ? -1 : nsolid++;
+  /* compact: drop the ghosts, number the solid triangles, restore the
+   * caller's site indices.  Triangles are numbered by their latest vertex in
+   * insertion order (a counting sort), which follows the Hilbert curve of the
+   * last BRIO round: users that walk the mesh (point location, surfaces)
+   * find neighbours near in memory.  The numbers go in an array of their
+   * own: looking a neighbour's number up there misses the cache far less
+   * often than in the records. */
+  ix nsolid = 0, *id = d.id, *count = d.vmap;
+  memset(count, 0, sizeof *count * ((size_t)n + 1));
+  for (ix t = 0; t < d.ntri; t++) {
+    const ix *v = d.tr + REC * (size_t)t;
+    if (is_ghost_tri(&d, t)) continue;
+    ix top = v[0] > v[1] ? v[0] : v[1];
+    count[(top > v[2] ? top : v[2]) + 1]++;
+  }
+  for (ix i = 0; i < d.n; i++) count[i + 1] += count[i];
+  for (ix t = 0; t < d.ntri; t++) {
+    const ix *v = d.tr + REC * (size_t)t;
+    if (is_ghost_tri(&d, t)) {
+      id[t] = -1;
+      continue;
+    }
+    ix top = v[0] > v[1] ? v[0] : v[1];
+    id[t] = count[top > v[2] ? top : v[2]]++;
+    nsolid++;
+  }
   frond_mesh *m;
   st = frond__mesh_alloc(&m, n, xy, nsolid, err);
   if (st != FROND_OK) {
@@ -537,12 +510,12 @@ static frond_status delaunay_incremental(frond_mesh **out, frond_index n, const 
     return st;
   }
   for (ix t = 0; t < d.ntri; t++) {
+    if (id[t] < 0) continue;
     const ix *v = d.tr + REC * (size_t)t;
-    if (v[MARK] < 0) continue;
-    frond_index *mt = m->tri + 3 * (size_t)v[MARK], *mn = m->nb + 3 * (size_t)v[MARK];
+    frond_index *mt = m->tri + 3 * (size_t)id[t], *mn = m->nb + 3 * (size_t)id[t];
     for (int k = 0; k < 3; k++) {
       mt[k] = perm[v[k]];
-      mn[k] = d.tr[(size_t)(v[NB + k] & ~(REC - 1)) + MARK];
+      mn[k] = id[v[NB + k] / REC];
     }
   }
   dt_free(&d);

@@ -1,9 +1,15 @@
 /* Point location: a bucket grid of start triangles and a walk.
  *
- * The grid has about one cell per two sites over the vertices' bounding box;
- * each cell keeps the triangle holding its centre (found at construction by
- * walking from cell to cell in serpentine order), so a query walks only the
- * few triangles between the centre and itself, whatever the query order.
+ * The locator keeps its own copy of the triangles, one 64-byte record each
+ * (vertex coordinates, neighbours, the mesh's number), laid out along a
+ * Hilbert curve through their centroids: a walk step then touches one cache
+ * line, usually near the last one, instead of the mesh's three arrays and the
+ * caller-ordered coordinates.
+ *
+ * The grid has about one cell per two sites over the sites' bounding box;
+ * each cell keeps a triangle whose centroid lies in it, so a query walks
+ * only the few triangles between that one and itself, whatever the query
+ * order.
  *
  * The walk is the remembering stochastic visibility walk (Devillers, Pion and
  * Teillaud 2002): cross an edge that has the query strictly on its far side,
@@ -20,23 +26,32 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hilbert.h"
 #include "mesh_impl.h"
 #include "predicates.h"
 
 /* Queries per locate_many call above which threads are worth starting. */
 #define PARALLEL_MIN 4096
 
+typedef struct loc_tri {
+  double p[6];   /* vertex coordinates, counter-clockwise */
+  int32_t nb[3]; /* neighbouring records across the edge opposite vertex k, -1 on the boundary */
+  int32_t id;    /* the mesh's number of this triangle */
+} loc_tri;
+
 struct frond_locator {
   const frond_mesh *m;
+  loc_tri *rec;
+  int32_t nrec;
   int convex;
   double x0, y0, sx, sy; /* cell of (x, y): floor((x - x0) * sx), floor((y - y0) * sy) */
   frond_index nx, ny;
-  frond_index *start; /* nx * ny start triangles */
-  /* non-convex meshes only: triangles by cell of a grid of lnx * lny cells */
+  int32_t *start; /* nx * ny start records */
+  /* non-convex meshes only: records by cell of a grid of lnx * lny cells */
   double lsx, lsy;
   frond_index lnx, lny;
-  frond_index *lrow; /* lnx * lny + 1 offsets into ltri */
-  frond_index *ltri;
+  frond_index *lrow; /* lnx * lny + 1 offsets into lrec */
+  int32_t *lrec;
 };
 
 static inline frond_index cell_coord(double v, double v0, double s, frond_index nc)
@@ -56,46 +71,43 @@ static inline uint32_t walk_rand(uint32_t *s)
   return *s = x;
 }
 
-static inline const double *vxy(const frond_mesh *m, frond_index v) { return m->xy + 2 * v; }
-
-static int contains(const frond_mesh *m, frond_index t, const double *q)
+static int contains(const loc_tri *r, const double *q)
 {
-  const frond_index *v = m->tri + 3 * t;
-  return frond__orient2d(vxy(m, v[0]), vxy(m, v[1]), q) >= 0 &&
-         frond__orient2d(vxy(m, v[1]), vxy(m, v[2]), q) >= 0 &&
-         frond__orient2d(vxy(m, v[2]), vxy(m, v[0]), q) >= 0;
+  return frond__orient2d(r->p, r->p + 2, q) >= 0 && frond__orient2d(r->p + 2, r->p + 4, q) >= 0 &&
+         frond__orient2d(r->p + 4, r->p, q) >= 0;
 }
 
 enum { WALK_OUTSIDE = -1, WALK_LOST = -2 };
 
-/* Walk from t to q: the triangle holding q, or WALK_OUTSIDE (left through a
- * boundary edge), or WALK_LOST (step limit); *stop is the last triangle. */
-static frond_index walk(const frond_mesh *m, frond_index t, const double *q, frond_index *stop)
+/* Walk from record t to q: the record holding q, or WALK_OUTSIDE (left
+ * through a boundary edge), or WALK_LOST (step limit); *stop is the last
+ * record visited. */
+static int32_t walk(const frond_locator *L, int32_t t, const double *q, int32_t *stop)
 {
   static const int mod3[5] = {0, 1, 2, 0, 1};
   uint64_t bits;
   memcpy(&bits, q, sizeof bits);
-  uint32_t rng = (uint32_t)(bits ^ (bits >> 32)) | 1u;
+  uint32_t rng = (uint32_t)(bits ^ (bits >> 32)) | 1u; /* per query: no shared state */
   int entry = -1;
-  frond_index limit = m->ntri + 64;
-  for (frond_index steps = 0; steps <= limit; steps++) {
-    const frond_index *v = m->tri + 3 * t;
+  for (int32_t steps = 0; steps <= L->nrec + 64; steps++) {
+    const loc_tri *r = L->rec + t;
     int k0 = (int)(walk_rand(&rng) % 3u), k = -1;
     for (int j = 0; j < 3; j++) {
       int e = mod3[k0 + j];
-      if (e != entry && frond__orient2d(vxy(m, v[mod3[e + 1]]), vxy(m, v[mod3[e + 2]]), q) < 0) {
+      if (e != entry && frond__orient2d(r->p + 2 * mod3[e + 1], r->p + 2 * mod3[e + 2], q) < 0) {
         k = e;
         break;
       }
     }
     if (k < 0) return *stop = t;
-    frond_index u = m->nb[3 * t + k];
+    int32_t u = r->nb[k];
     if (u < 0) {
       *stop = t;
       return WALK_OUTSIDE;
     }
     /* two triangles share at most one edge: the one back to t is the entry */
-    entry = m->nb[3 * u] == t ? 0 : m->nb[3 * u + 1] == t ? 1 : 2;
+    const loc_tri *s = L->rec + u;
+    entry = s->nb[0] == t ? 0 : s->nb[1] == t ? 1 : 2;
     t = u;
   }
   *stop = t;
@@ -103,39 +115,28 @@ static frond_index walk(const frond_mesh *m, frond_index t, const double *q, fro
 }
 
 /* The complete answer when walking cannot give one. */
-static frond_index scan(const frond_locator *L, const double *q)
+static int32_t scan(const frond_locator *L, const double *q)
 {
-  const frond_mesh *m = L->m;
   if (L->lrow) {
-    frond_index cx = cell_coord(q[0], L->x0, L->lsx, L->lnx);
-    frond_index cy = cell_coord(q[1], L->y0, L->lsy, L->lny);
-    frond_index c = cy * L->lnx + cx;
+    frond_index c = cell_coord(q[1], L->y0, L->lsy, L->lny) * L->lnx +
+                    cell_coord(q[0], L->x0, L->lsx, L->lnx);
     for (frond_index r = L->lrow[c]; r < L->lrow[c + 1]; r++)
-      if (contains(m, L->ltri[r], q)) return L->ltri[r];
+      if (contains(L->rec + L->lrec[r], q)) return L->lrec[r];
     return -1;
   }
-  for (frond_index t = 0; t < m->ntri; t++)
-    if (contains(m, t, q)) return t;
+  for (int32_t t = 0; t < L->nrec; t++)
+    if (contains(L->rec + t, q)) return t;
   return -1;
 }
 
-static frond_index locate_from(const frond_locator *L, frond_index t, const double *q)
-{
-  frond_index stop, r = walk(L->m, t, q, &stop);
-  if (r >= 0) return r;
-  if (r == WALK_OUTSIDE && L->convex) return -1;
-  return scan(L, q);
-}
-
-/* Barycentric coordinates of q in triangle t, which holds q by the exact
+/* Barycentric coordinates of q in record r, which holds q by the exact
  * predicates: each is a sub-triangle's area taken relative to q (accurate
  * where it is small), clamped at 0 where roundoff made it negative. */
-static void barycentric(const frond_mesh *m, frond_index t, const double *q, double bary[3])
+static void barycentric(const loc_tri *r, const double *q, double bary[3])
 {
-  const frond_index *v = m->tri + 3 * t;
   double w[3];
   for (int k = 0; k < 3; k++) {
-    const double *a = vxy(m, v[(k + 1) % 3]), *b = vxy(m, v[(k + 2) % 3]);
+    const double *a = r->p + 2 * ((k + 1) % 3), *b = r->p + 2 * ((k + 2) % 3);
     double s = (a[0] - q[0]) * (b[1] - q[1]) - (a[1] - q[1]) * (b[0] - q[0]);
     w[k] = s > 0 ? s : 0;
   }
@@ -150,16 +151,20 @@ static void barycentric(const frond_mesh *m, frond_index t, const double *q, dou
 frond_index frond_locate(const frond_locator *L, double x, double y, double bary[3])
 {
   double q[2] = {x, y};
-  frond_index t = -1;
+  int32_t t = -1;
   if (L && isfinite(x) && isfinite(y)) {
     frond_index c = cell_coord(y, L->y0, L->sy, L->ny) * L->nx + cell_coord(x, L->x0, L->sx, L->nx);
-    t = locate_from(L, L->start[c], q);
+    int32_t stop;
+    t = walk(L, L->start[c], q, &stop);
+    if (t == WALK_OUTSIDE && L->convex) t = -1;
+    else if (t < 0) t = scan(L, q);
   }
-  if (bary) {
-    if (t >= 0) barycentric(L->m, t, q, bary);
-    else bary[0] = bary[1] = bary[2] = NAN;
+  if (t < 0) {
+    if (bary) bary[0] = bary[1] = bary[2] = NAN;
+    return -1;
   }
-  return t;
+  if (bary) barycentric(L->rec + t, q, bary);
+  return L->rec[t].id;
 }
 
 frond_status frond_locate_many(const frond_locator *L, frond_index m, const double *q,
@@ -177,15 +182,12 @@ frond_status frond_locate_many(const frond_locator *L, frond_index m, const doub
 /* ---- construction ----------------------------------------------------------- */
 
 /* One boundary loop with no reflex turn: then leaving through a boundary edge
- * proves a point outside the mesh. */
-static int is_convex(const frond_mesh *m, int *nomem)
+ * proves a point outside the mesh.  -1 when out of memory. */
+static int is_convex(const frond_mesh *m)
 {
   frond_index n = m->n, nbound = 0, first = -1;
   frond_index *next = frond__malloc_array(n, sizeof *next);
-  if (!next) {
-    *nomem = 1;
-    return 0;
-  }
+  if (!next) return -1;
   for (frond_index v = 0; v < n; v++) next[v] = -1;
   int convex = 1;
   for (frond_index i = 0; i < 3 * m->ntri && convex; i++) {
@@ -197,10 +199,11 @@ static int is_convex(const frond_mesh *m, int *nomem)
     first = a;
     nbound++;
   }
+  const double *xy = m->xy;
   for (frond_index a = 0; a < n && convex; a++) {
     if (next[a] < 0) continue;
     frond_index b = next[a], c = next[b];
-    if (c < 0 || frond__orient2d(vxy(m, a), vxy(m, b), vxy(m, c)) < 0) convex = 0;
+    if (c < 0 || frond__orient2d(xy + 2 * a, xy + 2 * b, xy + 2 * c) < 0) convex = 0;
   }
   if (convex && first >= 0) {
     frond_index len = 0, v = first;
@@ -214,16 +217,60 @@ static int is_convex(const frond_mesh *m, int *nomem)
   return convex;
 }
 
-static void tri_cells(const frond_locator *L, const frond_mesh *m, frond_index t, frond_index *c)
+/* The records in Hilbert order of the triangles' centroids.  0 or NOMEM. */
+static frond_status build_records(frond_locator *L, double x0, double y0, double ext)
 {
-  const frond_index *v = m->tri + 3 * t;
-  double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
-  for (int k = 0; k < 3; k++) {
-    const double *p = vxy(m, v[k]);
-    bx0 = fmin(bx0, p[0]);
-    bx1 = fmax(bx1, p[0]);
-    by0 = fmin(by0, p[1]);
-    by1 = fmax(by1, p[1]);
+  const frond_mesh *m = L->m;
+  int32_t nt = (int32_t)m->ntri;
+  uint64_t *w = frond__malloc_array(2 * (frond_index)nt, sizeof *w);
+  L->rec = frond__malloc_array(nt, sizeof *L->rec);
+  if (!w || !L->rec) {
+    free(w);
+    return FROND_ERR_NOMEM;
+  }
+  frond__hilbert_table h;
+  frond__hilbert_init(&h);
+  double scale = 65535.0 / ext;
+  for (int32_t t = 0; t < nt; t++) {
+    const frond_index *v = m->tri + 3 * (size_t)t;
+    double cx = 0, cy = 0;
+    for (int k = 0; k < 3; k++) {
+      cx += m->xy[2 * v[k]];
+      cy += m->xy[2 * v[k] + 1];
+    }
+    double fx = (cx / 3 - x0) * scale, fy = (cy / 3 - y0) * scale;
+    uint32_t ix = fx >= 65535.0 ? 65535u : fx > 0 ? (uint32_t)fx : 0u;
+    uint32_t iy = fy >= 65535.0 ? 65535u : fy > 0 ? (uint32_t)fy : 0u;
+    w[t] = (uint64_t)frond__hilbert_key(&h, ix, iy) << 32 | (uint32_t)t;
+  }
+  frond__radix_sort(w, w + nt, (size_t)nt, 32, 64);
+  /* the record number of each mesh triangle, in the second half of w; the
+   * records are then written in mesh order, reading the mesh sequentially */
+  int32_t *pos = (int32_t *)(w + nt);
+  for (int32_t j = 0; j < nt; j++) pos[(uint32_t)w[j]] = j;
+  for (int32_t t = 0; t < nt; t++) {
+    loc_tri *r = L->rec + pos[t];
+    for (int k = 0; k < 3; k++) {
+      frond_index v = m->tri[3 * (size_t)t + k], u = m->nb[3 * (size_t)t + k];
+      r->p[2 * k] = m->xy[2 * v];
+      r->p[2 * k + 1] = m->xy[2 * v + 1];
+      r->nb[k] = u >= 0 ? pos[u] : -1;
+    }
+    r->id = t;
+  }
+  free(w);
+  return FROND_OK;
+}
+
+static void rec_cells(const frond_locator *L, const loc_tri *r, frond_index *c)
+{
+  double bx0 = r->p[0], by0 = r->p[1], bx1 = r->p[0], by1 = r->p[1];
+  for (int k = 1; k < 3; k++) {
+    double x = r->p[2 * k], y = r->p[2 * k + 1];
+    bx0 = x < bx0 ? x : bx0;
+    bx1 = x > bx1 ? x : bx1;
+    by0 = y < by0 ? y : by0;
+    by1 = y > by1 ? y : by1;
   }
   c[0] = cell_coord(bx0, L->x0, L->lsx, L->lnx);
   c[1] = cell_coord(bx1, L->x0, L->lsx, L->lnx);
@@ -231,21 +278,20 @@ static void tri_cells(const frond_locator *L, const frond_mesh *m, frond_index t
   c[3] = cell_coord(by1, L->y0, L->lsy, L->lny);
 }
 
-/* Triangles by cell for non-convex meshes.  A grid as fine as the start grid
+/* Records by cell for non-convex meshes.  A grid as fine as the start grid
  * unless long triangles would make the lists too big: then coarser. */
 static frond_status build_lists(frond_locator *L)
 {
-  const frond_mesh *m = L->m;
-  frond_index budget = 16 * m->ntri + L->nx * L->ny, total;
+  frond_index budget = 16 * (frond_index)L->nrec + L->nx * L->ny, total;
   L->lnx = L->nx;
   L->lny = L->ny;
   for (;;) {
     L->lsx = L->sx * (double)L->lnx / (double)L->nx;
     L->lsy = L->sy * (double)L->lny / (double)L->ny;
     total = 0;
-    for (frond_index t = 0; t < m->ntri; t++) {
+    for (int32_t t = 0; t < L->nrec; t++) {
       frond_index c[4];
-      tri_cells(L, m, t, c);
+      rec_cells(L, L->rec + t, c);
       total += (c[1] - c[0] + 1) * (c[3] - c[2] + 1);
     }
     if (total <= budget || (L->lnx == 1 && L->lny == 1)) break;
@@ -254,32 +300,68 @@ static frond_status build_lists(frond_locator *L)
   }
   frond_index ncell = L->lnx * L->lny;
   L->lrow = frond__calloc_array(ncell + 1, sizeof *L->lrow);
-  L->ltri = frond__malloc_array(total, sizeof *L->ltri);
-  if (!L->lrow || !L->ltri) return FROND_ERR_NOMEM;
-  for (frond_index t = 0; t < m->ntri; t++) {
+  L->lrec = frond__malloc_array(total, sizeof *L->lrec);
+  if (!L->lrow || !L->lrec) return FROND_ERR_NOMEM;
+  for (int32_t t = 0; t < L->nrec; t++) {
     frond_index c[4];
-    tri_cells(L, m, t, c);
+    rec_cells(L, L->rec + t, c);
     for (frond_index cy = c[2]; cy <= c[3]; cy++)
       for (frond_index cx = c[0]; cx <= c[1]; cx++) L->lrow[cy * L->lnx + cx + 1]++;
   }
   for (frond_index c = 0; c < ncell; c++) L->lrow[c + 1] += L->lrow[c];
-  for (frond_index t = 0; t < m->ntri; t++) {
+  for (int32_t t = 0; t < L->nrec; t++) {
     frond_index c[4];
-    tri_cells(L, m, t, c);
+    rec_cells(L, L->rec + t, c);
     for (frond_index cy = c[2]; cy <= c[3]; cy++)
-      for (frond_index cx = c[0]; cx <= c[1]; cx++) L->ltri[L->lrow[cy * L->lnx + cx]++] = t;
+      for (frond_index cx = c[0]; cx <= c[1]; cx++) L->lrec[L->lrow[cy * L->lnx + cx]++] = t;
   }
   for (frond_index c = ncell; c > 0; c--) L->lrow[c] = L->lrow[c - 1];
   L->lrow[0] = 0;
   return FROND_OK;
 }
 
+/* Each cell starts from a triangle whose centroid lies in it (records are
+ * visited in memory order, so this is one sequential pass); the few cells
+ * without one borrow from the nearest filled cell of their row, or row. */
+static void fill_start(frond_locator *L)
+{
+  frond_index nx = L->nx, ny = L->ny;
+  int32_t *start = L->start;
+  for (frond_index c = 0; c < nx * ny; c++) start[c] = -1;
+  for (int32_t t = 0; t < L->nrec; t++) {
+    const double *p = L->rec[t].p;
+    double cx = (p[0] + p[2] + p[4]) / 3, cy = (p[1] + p[3] + p[5]) / 3;
+    start[cell_coord(cy, L->y0, L->sy, ny) * nx + cell_coord(cx, L->x0, L->sx, nx)] = t;
+  }
+  frond_index last_row = -1;
+  for (frond_index y = 0; y < ny; y++) {
+    int32_t *row = start + y * nx, carry = -1;
+    for (frond_index x = 0; x < nx; x++) {
+      if (row[x] >= 0) carry = row[x];
+      else row[x] = carry;
+    }
+    carry = -1;
+    for (frond_index x = nx - 1; x >= 0; x--) {
+      if (row[x] >= 0) carry = row[x];
+      else row[x] = carry;
+    }
+    if (row[0] >= 0) {
+      /* fill the empty rows above the previous filled one */
+      for (frond_index e = last_row + 1; e < y; e++) memcpy(start + e * nx, row, sizeof *row * (size_t)nx);
+      last_row = y;
+    }
+  }
+  for (frond_index e = last_row + 1; e < ny; e++)
+    memcpy(start + e * nx, start + last_row * nx, sizeof *start * (size_t)nx);
+}
+
 void frond_locator_destroy(frond_locator **L)
 {
   if (!L || !*L) return;
+  free((*L)->rec);
   free((*L)->start);
   free((*L)->lrow);
-  free((*L)->ltri);
+  free((*L)->lrec);
   free(*L);
   *L = NULL;
 }
@@ -290,25 +372,27 @@ frond_status frond_locator_create(frond_locator **out, const frond_mesh *m, fron
   *out = NULL;
   if (!m || m->ntri < 1)
     return frond__fail(err, FROND_ERR_INVALID, "frond_locator_create: no mesh or no triangles");
+  if (m->ntri > INT32_MAX / 2)
+    return frond__fail(err, FROND_ERR_RANGE, "frond_locator_create: %lld triangles are too many",
+                       (long long)m->ntri);
+  /* the sites' box (a site no triangle uses only widens the grid a little) */
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (frond_index i = 0; i < m->n; i++) {
+    const double *p = m->xy + 2 * i;
+    x0 = p[0] < x0 ? p[0] : x0;
+    x1 = p[0] > x1 ? p[0] : x1;
+    y0 = p[1] < y0 ? p[1] : y0;
+    y1 = p[1] > y1 ? p[1] : y1;
+  }
+  double w = x1 - x0, h = y1 - y0;
+  if (!(w > 0 && h > 0))
+    return frond__fail(err, FROND_ERR_INVALID, "frond_locator_create: the mesh has no area");
   frond_locator *L = calloc(1, sizeof *L);
   if (!L) return frond__fail(err, FROND_ERR_NOMEM, "out of memory creating a locator");
   L->m = m;
-  int nomem = 0;
-  L->convex = is_convex(m, &nomem);
+  L->nrec = (int32_t)m->ntri;
+  L->convex = is_convex(m);
 
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-  for (frond_index i = 0; i < 3 * m->ntri; i++) {
-    const double *p = vxy(m, m->tri[i]);
-    x0 = fmin(x0, p[0]);
-    x1 = fmax(x1, p[0]);
-    y0 = fmin(y0, p[1]);
-    y1 = fmax(y1, p[1]);
-  }
-  double w = x1 - x0, h = y1 - y0;
-  if (!(w > 0 && h > 0)) {
-    frond_locator_destroy(&L);
-    return frond__fail(err, FROND_ERR_INVALID, "frond_locator_create: the mesh has no area");
-  }
   double cells = fmax(1.0, (double)m->n / 2);
   double fx = sqrt(cells * w / h);
   L->nx = fx < 1 ? 1 : fx > cells ? (frond_index)cells : (frond_index)fx;
@@ -319,27 +403,13 @@ frond_status frond_locator_create(frond_locator **out, const frond_mesh *m, fron
   L->sx = (double)L->nx / w;
   L->sy = (double)L->ny / h;
   L->start = frond__malloc_array(L->nx * L->ny, sizeof *L->start);
-  if (nomem || !L->start || (!L->convex && build_lists(L) != FROND_OK)) {
+  if (L->convex < 0 || !L->start || build_records(L, x0, y0, fmax(w, h)) != FROND_OK ||
+      (!L->convex && build_lists(L) != FROND_OK)) {
     frond_locator_destroy(&L);
     return frond__fail(err, FROND_ERR_NOMEM, "out of memory creating a locator");
   }
 
-  /* serpentine over the cells, each walk starting where the last one ended */
-  frond_index t = 0;
-  for (frond_index cy = 0; cy < L->ny; cy++) {
-    for (frond_index j = 0; j < L->nx; j++) {
-      frond_index cx = cy % 2 ? L->nx - 1 - j : j, stop;
-      double q[2] = {x0 + (cx + 0.5) * (w / (double)L->nx), y0 + (cy + 0.5) * (h / (double)L->ny)};
-      frond_index r = walk(m, t, q, &stop);
-      if (r < 0 && !L->convex) {
-        /* a centre in a hole or beyond a concavity: a triangle meeting the cell */
-        frond_index c = cell_coord(q[1], L->y0, L->lsy, L->lny) * L->lnx +
-                        cell_coord(q[0], L->x0, L->lsx, L->lnx);
-        if (L->lrow[c + 1] > L->lrow[c]) stop = L->ltri[L->lrow[c]];
-      }
-      L->start[cy * L->nx + cx] = t = r >= 0 ? r : stop;
-    }
-  }
+  fill_start(L);
   *out = L;
   return FROND_OK;
 }

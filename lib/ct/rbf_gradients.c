@@ -1,0 +1,415 @@
+/* RBF gradient estimators for the Clough-Tocher schemes.
+ *
+ * rbf-global: one RBF through every node; vertex and edge-midpoint gradients
+ * are those of the RBF, so every edge gets one midpoint gradient and the CT
+ * surface is C1.
+ *
+ * rbf-local: the seed paper's local variant.  For each triangle, the nearest
+ * `neighbors` (5) nodes to each vertex and to the centroid form a stencil of
+ * about 20 nodes; a small RBF on it gives gradients at the triangle's vertices
+ * and edge midpoints.  Neighbouring triangles' stencils differ, so their
+ * estimates at a shared vertex or edge differ too, which would break C1.  We
+ * resolve it by averaging: a vertex gets the mean of its triangles'
+ * estimates, an edge midpoint the mean of its two triangles' estimates.  This
+ * keeps the seed's stencils and cost (one small solve per triangle) and makes
+ * the surface C1.  c comes from one run of the shape strategy over all nodes,
+ * as in the seed, for up to RIPPA_ALL nodes; beyond that a dense run is out of
+ * reach and c is the median of the strategy's choice on RIPPA_PATCHES patches
+ * spread over the mesh; per_patch_c runs it on every patch. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/internal.h"
+#include "../mesh/knn.h"
+#include "../rbf/rbf_impl.h"
+#include "gradient_impl.h"
+
+enum { RIPPA_ALL = 1000, RIPPA_PATCHES = 64, STENCIL_SEEDS = 4 };
+
+/* ---- shared configuration ------------------------------------------------------- */
+
+static const frond_kernel *kernel_of(const frond_gradient_problem *p)
+{
+  return p->kernel ? p->kernel : frond_kernel_mq;
+}
+
+static const frond_solver *solver_of(const frond_gradient_problem *p)
+{
+  return p->solver ? p->solver : frond_solver_tsvd;
+}
+
+static int degree_of(const frond_gradient_problem *p)
+{
+  return p->degree < -1 ? kernel_of(p)->min_degree : p->degree;
+}
+
+/* ---- rbf-global --------------------------------------------------------------------- */
+
+typedef struct edge_list {
+  const frond_mesh *m;
+  frond_index count;
+  double *xy;        /* midpoints */
+  frond_index *slot; /* 2 per edge: 3t+k of both sides (-1 on the hull) */
+} edge_list;
+
+static void edge_collect(void *ctx, frond_index t, int k, frond_index t2, int k2)
+{
+  edge_list *e = ctx;
+  const frond_index *tri = frond_mesh_triangles(e->m);
+  const double *xy = frond_mesh_xy(e->m);
+  frond_index a = tri[3 * t + (k + 1) % 3], b = tri[3 * t + (k + 2) % 3];
+  e->xy[2 * e->count] = 0.5 * (xy[2 * a] + xy[2 * b]);
+  e->xy[2 * e->count + 1] = 0.5 * (xy[2 * a + 1] + xy[2 * b + 1]);
+  e->slot[2 * e->count] = 3 * t + k;
+  e->slot[2 * e->count + 1] = t2 >= 0 ? 3 * t2 + k2 : -1;
+  e->count++;
+}
+
+static frond_status rbf_global_estimate(const frond_gradient_problem *p, double *grad,
+                                        double *mid, frond_error *err)
+{
+  frond_status st = frond__gradient_check(p, "rbf-global", err);
+  if (st < 0) return st;
+  const frond_mesh *m = p->mesh;
+  frond_index n = frond_mesh_npoints(m), nt = frond_mesh_ntriangles(m);
+  frond_rbf *r = NULL;
+  st = frond_rbf_create(&r, kernel_of(p), err);
+  if (st < 0) return st;
+  if (p->shape) st = frond_rbf_set_shape(r, p->shape);
+  else if (kernel_of(p)->uses_c) st = frond_rbf_set_c(r, p->c);
+  if (st >= 0) st = frond_rbf_set_degree(r, p->degree < -1 ? FROND_DEGREE_DEFAULT : p->degree);
+  if (st >= 0) st = frond_rbf_set_solver(r, solver_of(p));
+  if (st >= 0 && p->solver_opts) st = frond_rbf_set_solver_options(r, p->solver_opts);
+  frond_status warn = st >= 0 ? frond_rbf_fit(r, n, frond_mesh_xy(m), 1, p->f) : st;
+  if (warn < 0) {
+    frond__fail(err, warn, "rbf-global: %s", frond_rbf_last_message(r));
+    frond_rbf_destroy(&r);
+    return warn;
+  }
+  char note[FROND_MESSAGE_MAX];
+  snprintf(note, sizeof note, "%s", frond_rbf_last_message(r));
+  st = frond_rbf_eval(r, n, frond_mesh_xy(m), NULL, grad, NULL);
+  if (st >= 0 && mid) {
+    /* each edge once: the midpoint gradient must be the same from both sides */
+    edge_list e = {m, 0, frond__malloc_array(2 * 3 * nt, sizeof(double)),
+                   frond__malloc_array(2 * 3 * nt, sizeof(frond_index))};
+    double *g = frond__malloc_array(2 * 3 * nt, sizeof(double));
+    if (!e.xy || !e.slot || !g) st = FROND_ERR_NOMEM;
+    if (st >= 0) {
+      frond__for_each_edge(m, edge_collect, &e);
+      st = frond_rbf_eval(r, e.count, e.xy, NULL, g, NULL);
+    }
+    for (frond_index i = 0; st >= 0 && i < e.count; i++)
+      for (int side = 0; side < 2; side++) {
+        frond_index s = e.slot[2 * i + side];
+        if (s < 0) continue;
+        mid[2 * s] = g[2 * i];
+        mid[2 * s + 1] = g[2 * i + 1];
+      }
+    free(e.xy);
+    free(e.slot);
+    free(g);
+  }
+  frond_rbf_destroy(&r);
+  if (st < 0) return frond__fail(err, st, "rbf-global: %s", frond_strerror(st));
+  if (warn > 0) frond__fail(err, warn, "rbf-global: %s", note);
+  return warn;
+}
+
+const frond_gradient_estimator frond__gradient_rbf_global_desc = {
+    .name = "rbf-global",
+    .description = "one RBF through every node (the seed's global hybrid)",
+    .gives_midpoints = 1,
+    .estimate = rbf_global_estimate,
+};
+
+/* ---- rbf-local ------------------------------------------------------------------------ */
+
+/* Scratch for one local fit, sized for the largest stencil. */
+typedef struct local_work {
+  int cap;           /* stencil capacity */
+  frond_index *idx;  /* stencil node indices */
+  double *sxy, *sf;  /* stencil sites and values */
+  double *M, *B;     /* system and right-hand side */
+  frond_index knn[FROND__KNN_MAX];
+} local_work;
+
+static void local_free(local_work *w)
+{
+  free(w->idx);
+  free(w->sxy);
+  free(w->sf);
+  free(w->M);
+  free(w->B);
+}
+
+static int local_alloc(local_work *w, int cap)
+{
+  memset(w, 0, sizeof *w);
+  w->cap = cap;
+  int N = cap + 10;
+  w->idx = malloc(sizeof(frond_index) * (size_t)cap);
+  w->sxy = malloc(sizeof(double) * 2 * (size_t)cap);
+  w->sf = malloc(sizeof(double) * (size_t)cap);
+  w->M = malloc(sizeof(double) * (size_t)N * (size_t)N);
+  w->B = malloc(sizeof(double) * (size_t)N);
+  return w->idx && w->sxy && w->sf && w->M && w->B;
+}
+
+/* The stencil of triangle t: nearest nodes of its vertices and centroid,
+ * without repeats.  Returns its size. */
+static int local_stencil(const frond_gradient_problem *p, const frond__knn *knn, frond_index t,
+                         int k, local_work *w)
+{
+  const frond_index *tri = frond_mesh_triangles(p->mesh);
+  const double *xy = frond_mesh_xy(p->mesh);
+  double seeds[2 * STENCIL_SEEDS] = {0};
+  for (int v = 0; v < 3; v++) {
+    frond_index i = tri[3 * t + v];
+    seeds[2 * v] = xy[2 * i];
+    seeds[2 * v + 1] = xy[2 * i + 1];
+    seeds[6] += xy[2 * i] / 3;
+    seeds[7] += xy[2 * i + 1] / 3;
+  }
+  int len = 0;
+  for (int s = 0; s < STENCIL_SEEDS; s++) {
+    int got = frond__knn_query(knn, seeds[2 * s], seeds[2 * s + 1], k, w->knn, NULL);
+    for (int j = 0; j < got; j++) {
+      int seen = 0;
+      for (int q = 0; q < len && !seen; q++) seen = w->idx[q] == w->knn[j];
+      if (!seen && len < w->cap) w->idx[len++] = w->knn[j];
+    }
+  }
+  for (int j = 0; j < len; j++) {
+    w->sxy[2 * j] = xy[2 * w->idx[j]];
+    w->sxy[2 * j + 1] = xy[2 * w->idx[j] + 1];
+    w->sf[j] = p->f[w->idx[j]];
+  }
+  return len;
+}
+
+/* Fit the stencil's RBF and write its gradient at npt points pts into g.
+ * The degree drops (to 0, then -1) when the stencil cannot carry it. */
+static frond_status local_fit(const frond_gradient_problem *p, double c, int m, local_work *w,
+                              int npt, const double *pts, double *g, frond_error *err)
+{
+  const frond_kernel *k = kernel_of(p);
+  frond__frame fr;
+  frond__frame_of(m, w->sxy, &fr);
+  int degree = degree_of(p);
+  while (degree >= 0 && frond__check_unisolvent(m, w->sxy, degree, &fr, NULL) < 0) degree--;
+  int np = frond_poly_count(degree);
+  frond_index N = m + np;
+  frond_status st = frond__assemble(k, c, m, w->sxy, degree, &fr, w->M, N, err);
+  if (st < 0) return st;
+  frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = N, .symmetric = 1, .a = w->M, .lda = N};
+  const frond_solver *s = solver_of(p);
+  frond_factor *f = NULL;
+  st = frond_factor_create(&f, s, &A, p->solver_opts, NULL);
+  if (st < 0 || (st == FROND_WARN_ILL_CONDITIONED && !(s->flags & FROND_SOLVER_RANK_REVEALING))) {
+    frond_factor_destroy(&f);
+    st = frond_factor_create(&f, frond_solver_tsvd, &A, p->solver_opts, err);
+    if (st < 0) return st;
+  }
+  memcpy(w->B, w->sf, sizeof(double) * (size_t)m);
+  for (int a = 0; a < np; a++) w->B[m + a] = 0;
+  st = frond_factor_solve(f, 1, w->B, N, err);
+  frond_factor_destroy(&f);
+  if (st < 0) return st;
+  for (int q = 0; q < npt; q++) {
+    double x = pts[2 * q], y = pts[2 * q + 1], gx = 0, gy = 0;
+    for (int j = 0; j < m; j++) {
+      double dx = x - w->sxy[2 * j], dy = y - w->sxy[2 * j + 1];
+      double d = k->dphi_over_r(sqrt(dx * dx + dy * dy), c) * w->B[j];
+      gx += d * dx;
+      gy += d * dy;
+    }
+    if (np > 0) {
+      double pu[10], pv[10];
+      frond__poly_eval(degree, (x - fr.cx) / fr.scale, (y - fr.cy) / fr.scale, NULL, pu, pv, NULL);
+      for (int a = 0; a < np; a++) {
+        gx += w->B[m + a] * pu[a] / fr.scale;
+        gy += w->B[m + a] * pv[a] / fr.scale;
+      }
+    }
+    g[2 * q] = gx;
+    g[2 * q + 1] = gy;
+  }
+  return FROND_OK;
+}
+
+/* c for the local fits: see the file comment. */
+static frond_status local_c(const frond_gradient_problem *p, const frond__knn *knn, int k,
+                            double *c, frond_error *err)
+{
+  const frond_kernel *kern = kernel_of(p);
+  if (!kern->uses_c) {
+    *c = 0;
+    return FROND_OK;
+  }
+  if (!p->shape) {
+    if (!(p->c > 0) || !isfinite(p->c))
+      return frond__fail(err, FROND_ERR_INVALID, "rbf-local: c must be positive, got %g", p->c);
+    *c = p->c;
+    return FROND_OK;
+  }
+  frond_shape_problem sp;
+  frond_shape_problem_init(&sp);
+  sp.kernel = kern;
+  sp.degree = p->degree;
+  sp.solver = solver_of(p);
+  sp.solver_opts = p->solver_opts;
+  sp.nvalues = 1;
+  frond_shape_result res;
+  frond_index n = frond_mesh_npoints(p->mesh), nt = frond_mesh_ntriangles(p->mesh);
+  if (n <= RIPPA_ALL) {
+    sp.n = n;
+    sp.xy = frond_mesh_xy(p->mesh);
+    sp.values = p->f;
+    frond_status st = frond_shape_choose(p->shape, &sp, &res, err);
+    if (st < 0) return st;
+    *c = res.c;
+    return FROND_OK;
+  }
+  local_work w;
+  double cs[RIPPA_PATCHES];
+  int got = 0;
+  if (!local_alloc(&w, STENCIL_SEEDS * k)) {
+    local_free(&w);
+    return frond__fail(err, FROND_ERR_NOMEM, "rbf-local: out of memory");
+  }
+  for (int i = 0; i < RIPPA_PATCHES; i++) {
+    frond_index t = (frond_index)((double)i * (double)nt / RIPPA_PATCHES);
+    sp.n = local_stencil(p, knn, t, k, &w);
+    sp.xy = w.sxy;
+    sp.values = w.sf;
+    if (frond_shape_choose(p->shape, &sp, &res, NULL) >= 0 && res.c > 0) cs[got++] = res.c;
+  }
+  local_free(&w);
+  if (got == 0)
+    return frond__fail(err, FROND_ERR_INVALID, "rbf-local: the %s strategy failed on every patch",
+                       p->shape->name);
+  for (int i = 1; i < got; i++) /* insertion sort for the median */
+    for (int j = i; j > 0 && cs[j - 1] > cs[j]; j--) {
+      double tmp = cs[j];
+      cs[j] = cs[j - 1];
+      cs[j - 1] = tmp;
+    }
+  *c = got % 2 ? cs[got / 2] : 0.5 * (cs[got / 2 - 1] + cs[got / 2]);
+  return FROND_OK;
+}
+
+static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *grad, double *mid,
+                                       frond_error *err)
+{
+  frond_status st = frond__gradient_check(p, "rbf-local", err);
+  if (st < 0) return st;
+  const frond_mesh *m = p->mesh;
+  const frond_index n = frond_mesh_npoints(m), nt = frond_mesh_ntriangles(m);
+  const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
+  const double *xy = frond_mesh_xy(m);
+  int k = p->neighbors > 0 ? p->neighbors : 5;
+  if (k > FROND__KNN_MAX) k = FROND__KNN_MAX;
+  frond__knn *knn = NULL;
+  st = frond__knn_create(&knn, n, xy, err);
+  if (st < 0) return st;
+  double c = 0;
+  st = local_c(p, knn, k, &c, err);
+  /* per triangle: gradients at its 3 vertices and 3 edge midpoints */
+  double *tg = st >= 0 ? frond__malloc_array(12 * nt, sizeof(double)) : NULL;
+  if (st >= 0 && !tg) st = frond__fail(err, FROND_ERR_NOMEM, "rbf-local: out of memory");
+  int failed = 0;
+  frond_error first = {FROND_OK, ""};
+#pragma omp parallel if (nt > 64)
+  {
+    local_work w;
+    int ok = st >= 0 && local_alloc(&w, STENCIL_SEEDS * k);
+#pragma omp for schedule(dynamic, 64)
+    for (frond_index t = 0; t < nt; t++) {
+      if (!ok || failed) continue;
+      double pts[12];
+      for (int v = 0; v < 3; v++) {
+        frond_index a = tri[3 * t + (v + 1) % 3], b = tri[3 * t + (v + 2) % 3], i = tri[3 * t + v];
+        pts[2 * v] = xy[2 * i];
+        pts[2 * v + 1] = xy[2 * i + 1];
+        pts[6 + 2 * v] = 0.5 * (xy[2 * a] + xy[2 * b]);
+        pts[6 + 2 * v + 1] = 0.5 * (xy[2 * a + 1] + xy[2 * b + 1]);
+      }
+      int len = local_stencil(p, knn, t, k, &w);
+      double ct = c;
+      frond_error e = {FROND_OK, ""};
+      frond_status ts = FROND_OK;
+      if (p->per_patch_c && p->shape && kernel_of(p)->uses_c) {
+        frond_shape_problem sp;
+        frond_shape_result res;
+        frond_shape_problem_init(&sp);
+        sp.n = len, sp.xy = w.sxy, sp.nvalues = 1, sp.values = w.sf, sp.kernel = kernel_of(p);
+        sp.degree = p->degree, sp.solver = solver_of(p), sp.solver_opts = p->solver_opts;
+        ts = frond_shape_choose(p->shape, &sp, &res, &e);
+        if (ts >= 0) ct = res.c;
+      }
+      if (ts >= 0) ts = local_fit(p, ct, len, &w, 6, pts, tg + 12 * t, &e);
+      if (ts < 0) {
+#pragma omp critical(frond_rbf_local)
+        if (!failed) {
+          failed = 1;
+          first = e;
+          frond__error_prefix(&first, "rbf-local");
+        }
+      }
+    }
+    if (ok) local_free(&w);
+    else if (st >= 0) {
+#pragma omp atomic write
+      failed = 1;
+    }
+  }
+  if (st >= 0 && failed) {
+    st = first.code < 0 ? first.code : FROND_ERR_NOMEM;
+    if (err) *err = first;
+  }
+  if (st >= 0) {
+    /* average the triangles' estimates at shared vertices and edges: C1 */
+    frond_index *count = frond__calloc_array(n, sizeof(frond_index));
+    if (!count) st = frond__fail(err, FROND_ERR_NOMEM, "rbf-local: out of memory");
+    for (frond_index i = 0; st >= 0 && i < 2 * n; i++) grad[i] = 0;
+    for (frond_index t = 0; st >= 0 && t < nt; t++)
+      for (int v = 0; v < 3; v++) {
+        frond_index i = tri[3 * t + v];
+        grad[2 * i] += tg[12 * t + 2 * v];
+        grad[2 * i + 1] += tg[12 * t + 2 * v + 1];
+        count[i]++;
+      }
+    for (frond_index i = 0; st >= 0 && i < n; i++)
+      if (count[i] > 0) {
+        grad[2 * i] /= (double)count[i];
+        grad[2 * i + 1] /= (double)count[i];
+      }
+    free(count);
+    for (frond_index t = 0; st >= 0 && mid && t < nt; t++)
+      for (int e = 0; e < 3; e++) {
+        frond_index u = nb[3 * t + e];
+        double gx = tg[12 * t + 6 + 2 * e], gy = tg[12 * t + 6 + 2 * e + 1];
+        if (u >= 0)
+          for (int j = 0; j < 3; j++)
+            if (nb[3 * u + j] == t) {
+              gx = 0.5 * (gx + tg[12 * u + 6 + 2 * j]);
+              gy = 0.5 * (gy + tg[12 * u + 6 + 2 * j + 1]);
+            }
+        mid[6 * t + 2 * e] = gx;
+        mid[6 * t + 2 * e + 1] = gy;
+      }
+  }
+  free(tg);
+  frond__knn_destroy(&knn);
+  return st;
+}
+
+const frond_gradient_estimator frond__gradient_rbf_local_desc = {
+    .name = "rbf-local",
+    .description = "small RBFs on nearest-node stencils per triangle, averaged at shared "
+                   "vertices and edges (the seed's local hybrid, made C1)",
+    .gives_midpoints = 1,
+    .estimate = rbf_local_estimate,
+};

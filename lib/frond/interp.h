@@ -1,0 +1,91 @@
+/* frond_interp: one interface over every interpolation scheme.
+ *
+ *   rbf            the global RBF interpolant (frond_rbf)
+ *   ct-rbf-local   Clough-Tocher on the Delaunay triangulation, gradients from
+ *                  local RBFs (the seed's local hybrid; the default)
+ *   ct-rbf-global  Clough-Tocher, gradients and edge-midpoint normal
+ *                  derivatives from one global RBF (the seed's global hybrid)
+ *   ct-nielson     Clough-Tocher, Nielson's minimum-norm-network gradients
+ *                  (what scipy's CloughTocher2DInterpolator does)
+ *   ct-lsq         Clough-Tocher, local weighted quadratic least squares
+ *   ct-user        Clough-Tocher, gradients given by the caller
+ *   linear         piecewise linear on the Delaunay triangulation
+ *
+ * Triangulation schemes give NaN outside the convex hull of the sites unless
+ * extrapolation is on ("extrapolate" option): then a local RBF on the nearest
+ * sites of each outside point is evaluated (for ct-rbf-global: the global RBF). */
+#ifndef FROND_INTERP_H
+#define FROND_INTERP_H
+
+#include "core.h"
+#include "gradient.h"
+#include "kernel.h"
+#include "mesh.h"
+#include "points.h"
+#include "shape.h"
+#include "solver.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct frond_scheme frond_scheme;
+typedef struct frond_interp frond_interp;
+
+extern const frond_scheme *const frond_scheme_rbf;
+extern const frond_scheme *const frond_scheme_ct_rbf_local;
+extern const frond_scheme *const frond_scheme_ct_rbf_global;
+extern const frond_scheme *const frond_scheme_ct_nielson;
+extern const frond_scheme *const frond_scheme_ct_lsq;
+extern const frond_scheme *const frond_scheme_ct_user;
+extern const frond_scheme *const frond_scheme_linear;
+
+const frond_scheme *frond_scheme_by_name(const char *name);
+const frond_scheme *frond_scheme_at(int i);
+const char *frond_scheme_name(const frond_scheme *s);
+const char *frond_scheme_description(const frond_scheme *s);
+/* 1 when the scheme works on a triangulation (NaN outside unless extrapolating). */
+int frond_scheme_is_triangulated(const frond_scheme *s);
+
+/* Create an interpolator for scheme s (NULL: ct-rbf-local).  Defaults: kernel
+ * mq, shape rippa, the kernel's minimum degree, solver tsvd, no extrapolation. */
+frond_status frond_interp_create(frond_interp **out, const frond_scheme *s, frond_error *err);
+void frond_interp_destroy(frond_interp **it);
+
+frond_status frond_interp_set_kernel(frond_interp *it, const frond_kernel *k);
+frond_status frond_interp_set_shape(frond_interp *it, const frond_shape *s);
+frond_status frond_interp_set_c(frond_interp *it, double c);
+frond_status frond_interp_set_degree(frond_interp *it, int degree);
+frond_status frond_interp_set_solver(frond_interp *it, const frond_solver *s);
+/* Gradients for ct-user: grad (2 per site) and optional mid (6 per triangle
+ * of the triangulation the fit makes or is given); copied at fit time, so
+ * they must stay valid until then. */
+frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, const double *mid);
+
+/* The string layer shared with the CLI.  Keys: those of frond_rbf_set_option
+ * (kernel, shape, c, degree, solver, tsvd.tol, rippa.norm, rippa.cmin,
+ * rippa.cmax, rippa.scan), plus extrapolate (0|1), local.neighbors (1..64),
+ * local.per_patch_c (0|1), delaunay (incremental|qhull), element (full|reduced). */
+frond_status frond_interp_set_option(frond_interp *it, const char *key, const char *value);
+
+/* Fit the sites and the first value set of p.  Triangulation schemes build
+ * the Delaunay triangulation of the sites. */
+frond_status frond_interp_fit(frond_interp *it, const frond_points *p);
+/* Fit on a triangulation the caller made (its vertices are the sites, with
+ * values f): the leaf pipeline's meshes. */
+frond_status frond_interp_fit_mesh(frond_interp *it, const frond_mesh *mesh, const double *f);
+
+/* Values (and gradients, 2 per point, when grad is not NULL) at m points. */
+frond_status frond_interp_eval(const frond_interp *it, frond_index m, const double *q,
+                               double *val, double *grad);
+
+const char *frond_interp_last_message(const frond_interp *it);
+/* The triangulation of the fit (NULL for rbf or before a fit). */
+const frond_mesh *frond_interp_mesh(const frond_interp *it);
+/* The c used (NaN where none applies). */
+double frond_interp_c(const frond_interp *it);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

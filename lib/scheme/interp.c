@@ -1,0 +1,449 @@
+/* frond_interp: one face over every interpolation scheme.  A scheme is a row
+ * of a table: its family (global RBF, Clough-Tocher, piecewise linear) gives
+ * the fit and evaluation, and CT rows name their gradient estimator. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/internal.h"
+#include "../rbf/rbf_impl.h"
+#include "frond/ct.h"
+#include "frond/interp.h"
+
+typedef struct scheme_family scheme_family;
+
+struct frond_scheme {
+  const char *name;
+  const char *description;
+  const scheme_family *family;
+  const char *estimator; /* CT rows: the gradient estimator's name */
+};
+
+struct frond_interp {
+  const frond_scheme *scheme;
+  frond_rbf *cfg; /* configuration (kernel, shape, c, solver...) and the rbf scheme's model */
+  int extrapolate, neighbors, per_patch_c, reduced;
+  frond_delaunay_method delaunay;
+  const double *user_grad, *user_mid;
+  /* the fit */
+  int fitted;
+  frond_mesh *mesh;       /* owned when made by the fit */
+  const frond_mesh *use;  /* the mesh in use (owned or the caller's) */
+  frond_locator *loc;
+  frond_ct *ct;
+  double *f;              /* values at the mesh vertices (linear, extrapolation) */
+  double c;
+  frond_error err;
+};
+
+struct scheme_family {
+  frond_status (*fit)(frond_interp *it, const frond_mesh *mesh, const double *f);
+  frond_status (*eval)(const frond_interp *it, frond_index m, const double *q, double *val,
+                       double *grad);
+};
+
+/* ---- the families ------------------------------------------------------------ */
+
+static frond_status rbf_fit(frond_interp *it, const frond_mesh *mesh, const double *f)
+{
+  frond_status st = frond_rbf_fit(it->cfg, frond_mesh_npoints(mesh), frond_mesh_xy(mesh), 1, f);
+  if (st != FROND_OK) frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->cfg));
+  it->c = frond_rbf_c(it->cfg);
+  return st;
+}
+
+static frond_status rbf_eval(const frond_interp *it, frond_index m, const double *q, double *val,
+                             double *grad)
+{
+  return frond_rbf_eval(it->cfg, m, q, val, grad, NULL);
+}
+
+/* Outside the triangulation: a local RBF on the nearest sites of each point. */
+enum { EXTRAPOLATE_SITES = 20 };
+
+static frond_status extrapolate_point(const frond_interp *it, const double *q, double *val,
+                                      double *grad)
+{
+  const frond_mesh *m = it->use;
+  const double *xy = frond_mesh_xy(m);
+  frond_index n = frond_mesh_npoints(m), k = n < EXTRAPOLATE_SITES ? n : EXTRAPOLATE_SITES;
+  /* k nearest by a partial selection: outside points are few, and this keeps
+   * the evaluation free of shared mutable state */
+  frond_index idx[EXTRAPOLATE_SITES];
+  double d2[EXTRAPOLATE_SITES];
+  int len = 0;
+  for (frond_index i = 0; i < n; i++) {
+    double dx = xy[2 * i] - q[0], dy = xy[2 * i + 1] - q[1], d = dx * dx + dy * dy;
+    if (len == k && d >= d2[k - 1]) continue;
+    int j = len < k ? len++ : (int)k - 1;
+    while (j > 0 && d2[j - 1] > d) {
+      d2[j] = d2[j - 1];
+      idx[j] = idx[j - 1];
+      j--;
+    }
+    d2[j] = d;
+    idx[j] = i;
+  }
+  double sxy[2 * EXTRAPOLATE_SITES], sf[EXTRAPOLATE_SITES];
+  for (int j = 0; j < len; j++) {
+    sxy[2 * j] = xy[2 * idx[j]];
+    sxy[2 * j + 1] = xy[2 * idx[j] + 1];
+    sf[j] = it->f[idx[j]];
+  }
+  frond_rbf *r = NULL;
+  frond_status st = frond_rbf_create(&r, it->cfg->kernel, NULL);
+  if (st < 0) return st;
+  if (it->cfg->kernel->uses_c) {
+    if (it->c > 0) st = frond_rbf_set_c(r, it->c);
+    else st = frond_rbf_set_shape(r, frond_shape_franke);
+  }
+  if (st >= 0) st = frond_rbf_fit(r, len, sxy, 1, sf);
+  if (st >= 0) st = frond_rbf_eval(r, 1, q, val, grad, NULL);
+  frond_rbf_destroy(&r);
+  return st < 0 ? st : FROND_OK;
+}
+
+static frond_status extrapolate_outside(const frond_interp *it, frond_index m, const double *q,
+                                        double *val, double *grad)
+{
+  for (frond_index i = 0; i < m; i++) {
+    if (!isnan(val[i])) continue;
+    double g[2];
+    frond_status st = extrapolate_point(it, q + 2 * i, &val[i], grad ? g : NULL);
+    if (st < 0) return st;
+    if (grad) {
+      grad[2 * i] = g[0];
+      grad[2 * i + 1] = g[1];
+    }
+  }
+  return FROND_OK;
+}
+
+static frond_status mesh_setup(frond_interp *it, const frond_mesh *mesh, const double *f)
+{
+  frond_index n = frond_mesh_npoints(mesh);
+  it->f = frond__malloc_array(n, sizeof(double));
+  if (!it->f) return frond__fail(&it->err, FROND_ERR_NOMEM, "out of memory");
+  memcpy(it->f, f, sizeof(double) * (size_t)n);
+  return frond_locator_create(&it->loc, mesh, &it->err);
+}
+
+static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const double *f)
+{
+  frond_status st = mesh_setup(it, mesh, f);
+  if (st < 0) return st;
+  const frond_gradient_estimator *est = frond_gradient_by_name(it->scheme->estimator);
+  if (!est) return frond__fail(&it->err, FROND_ERR_UNKNOWN_NAME, "no estimator '%s'",
+                               it->scheme->estimator);
+  const frond_rbf *cfg = it->cfg;
+  frond_gradient_problem p;
+  frond_gradient_problem_init(&p);
+  p.mesh = mesh;
+  p.f = f;
+  p.kernel = cfg->kernel;
+  p.shape = cfg->shape;
+  p.c = cfg->c_fixed;
+  p.degree = cfg->degree_req;
+  p.solver = cfg->solver;
+  p.solver_opts = &cfg->sopts;
+  p.neighbors = it->neighbors;
+  p.per_patch_c = it->per_patch_c;
+  p.user_grad = it->user_grad;
+  p.user_mid = it->user_mid;
+  frond_index n = frond_mesh_npoints(mesh), nt = frond_mesh_ntriangles(mesh);
+  double *grad = frond__malloc_array(2 * n, sizeof(double));
+  int with_mid = !it->reduced && (est->gives_midpoints || (p.user_mid != NULL));
+  double *mid = with_mid ? frond__malloc_array(6 * nt, sizeof(double)) : NULL;
+  if (!grad || (with_mid && !mid)) {
+    free(grad);
+    free(mid);
+    return frond__fail(&it->err, FROND_ERR_NOMEM, "out of memory");
+  }
+  frond_status warn = est->estimate(&p, grad, mid, &it->err);
+  char note[FROND_MESSAGE_MAX] = "";
+  if (warn > 0) snprintf(note, sizeof note, "%s", it->err.message);
+  if (warn >= 0) st = frond_ct_create(&it->ct, mesh, f, grad, mid, &it->err);
+  free(grad);
+  free(mid);
+  if (warn < 0) return warn;
+  if (st < 0) return st;
+  it->c = cfg->kernel->uses_c ? (cfg->shape ? NAN : cfg->c_fixed) : NAN;
+  if (warn > 0) frond__fail(&it->err, warn, "%s", note);
+  return warn;
+}
+
+static frond_status ct_eval(const frond_interp *it, frond_index m, const double *q, double *val,
+                            double *grad)
+{
+  frond_status st = frond_ct_eval(it->ct, it->loc, m, q, val, grad, NULL);
+  if (st < 0 || !it->extrapolate) return st;
+  return extrapolate_outside(it, m, q, val, grad);
+}
+
+static frond_status linear_fit(frond_interp *it, const frond_mesh *mesh, const double *f)
+{
+  return mesh_setup(it, mesh, f);
+}
+
+static frond_status linear_eval(const frond_interp *it, frond_index m, const double *q,
+                                double *val, double *grad)
+{
+  const frond_index *tri = frond_mesh_triangles(it->use);
+  const double *xy = frond_mesh_xy(it->use);
+#pragma omp parallel for schedule(static) if (m > 4096)
+  for (frond_index i = 0; i < m; i++) {
+    double b[3];
+    frond_index t = frond_locate(it->loc, q[2 * i], q[2 * i + 1], b);
+    if (t < 0) {
+      val[i] = NAN;
+      if (grad) grad[2 * i] = grad[2 * i + 1] = NAN;
+      continue;
+    }
+    const frond_index *v = tri + 3 * t;
+    double f0 = it->f[v[0]], f1 = it->f[v[1]], f2 = it->f[v[2]];
+    val[i] = b[0] * f0 + b[1] * f1 + b[2] * f2;
+    if (grad) {
+      /* the plane through the three vertices */
+      double x0 = xy[2 * v[0]], y0 = xy[2 * v[0] + 1];
+      double x1 = xy[2 * v[1]] - x0, y1 = xy[2 * v[1] + 1] - y0;
+      double x2 = xy[2 * v[2]] - x0, y2 = xy[2 * v[2] + 1] - y0;
+      double det = x1 * y2 - x2 * y1;
+      grad[2 * i] = ((f1 - f0) * y2 - (f2 - f0) * y1) / det;
+      grad[2 * i + 1] = ((f2 - f0) * x1 - (f1 - f0) * x2) / det;
+    }
+  }
+  if (!it->extrapolate) return FROND_OK;
+  return extrapolate_outside(it, m, q, val, grad);
+}
+
+static const scheme_family family_rbf = {rbf_fit, rbf_eval};
+static const scheme_family family_ct = {ct_fit, ct_eval};
+static const scheme_family family_linear = {linear_fit, linear_eval};
+
+static const frond_scheme scheme_table[] = {
+    {"ct-rbf-local", "Clough-Tocher with local RBF gradients (the seed's local hybrid)",
+     &family_ct, "rbf-local"},
+    {"ct-rbf-global", "Clough-Tocher with global RBF gradients (the seed's global hybrid)",
+     &family_ct, "rbf-global"},
+    {"ct-nielson", "Clough-Tocher with Nielson's minimum-norm-network gradients (as scipy)",
+     &family_ct, "nielson"},
+    {"ct-lsq", "Clough-Tocher with local quadratic least-squares gradients", &family_ct, "lsq"},
+    {"ct-user", "Clough-Tocher with gradients given by the caller", &family_ct, "user"},
+    {"linear", "piecewise linear on the Delaunay triangulation", &family_linear, NULL},
+    {"rbf", "the global RBF interpolant", &family_rbf, NULL},
+};
+enum { SCHEME_COUNT = sizeof scheme_table / sizeof scheme_table[0] };
+
+const frond_scheme *const frond_scheme_ct_rbf_local = &scheme_table[0];
+const frond_scheme *const frond_scheme_ct_rbf_global = &scheme_table[1];
+const frond_scheme *const frond_scheme_ct_nielson = &scheme_table[2];
+const frond_scheme *const frond_scheme_ct_lsq = &scheme_table[3];
+const frond_scheme *const frond_scheme_ct_user = &scheme_table[4];
+const frond_scheme *const frond_scheme_linear = &scheme_table[5];
+const frond_scheme *const frond_scheme_rbf = &scheme_table[6];
+
+const frond_scheme *frond_scheme_by_name(const char *name)
+{
+  if (!name) return NULL;
+  for (int i = 0; i < SCHEME_COUNT; i++)
+    if (!strcmp(scheme_table[i].name, name)) return &scheme_table[i];
+  return NULL;
+}
+
+const frond_scheme *frond_scheme_at(int i)
+{
+  return i >= 0 && i < SCHEME_COUNT ? &scheme_table[i] : NULL;
+}
+
+const char *frond_scheme_name(const frond_scheme *s) { return s ? s->name : NULL; }
+const char *frond_scheme_description(const frond_scheme *s) { return s ? s->description : NULL; }
+int frond_scheme_is_triangulated(const frond_scheme *s) { return s && s->family != &family_rbf; }
+
+/* ---- the object -------------------------------------------------------------------- */
+
+static void clear_fit(frond_interp *it)
+{
+  frond_ct_destroy(&it->ct);
+  frond_locator_destroy(&it->loc);
+  frond_mesh_destroy(&it->mesh);
+  free(it->f);
+  it->f = NULL;
+  it->use = NULL;
+  it->fitted = 0;
+  it->c = NAN;
+}
+
+frond_status frond_interp_create(frond_interp **out, const frond_scheme *s, frond_error *err)
+{
+  if (!out) return frond__fail(err, FROND_ERR_INVALID, "frond_interp_create: out is NULL");
+  *out = NULL;
+  frond_interp *it = calloc(1, sizeof *it);
+  if (!it) return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
+  frond_status st = frond_rbf_create(&it->cfg, frond_kernel_mq, err);
+  if (st < 0) {
+    free(it);
+    return st;
+  }
+  it->scheme = s ? s : frond_scheme_ct_rbf_local;
+  it->delaunay = FROND_DELAUNAY_INCREMENTAL;
+  it->c = NAN;
+  *out = it;
+  return FROND_OK;
+}
+
+void frond_interp_destroy(frond_interp **it)
+{
+  if (!it || !*it) return;
+  clear_fit(*it);
+  frond_rbf_destroy(&(*it)->cfg);
+  free(*it);
+  *it = NULL;
+}
+
+/* Forward a setter to the configuration and keep its message. */
+static frond_status forwarded(frond_interp *it, frond_status st)
+{
+  if (st < 0) frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->cfg));
+  else clear_fit(it);
+  return st;
+}
+
+frond_status frond_interp_set_kernel(frond_interp *it, const frond_kernel *k)
+{
+  return it ? forwarded(it, frond_rbf_set_kernel(it->cfg, k)) : FROND_ERR_INVALID;
+}
+frond_status frond_interp_set_shape(frond_interp *it, const frond_shape *s)
+{
+  return it ? forwarded(it, frond_rbf_set_shape(it->cfg, s)) : FROND_ERR_INVALID;
+}
+frond_status frond_interp_set_c(frond_interp *it, double c)
+{
+  return it ? forwarded(it, frond_rbf_set_c(it->cfg, c)) : FROND_ERR_INVALID;
+}
+frond_status frond_interp_set_degree(frond_interp *it, int degree)
+{
+  return it ? forwarded(it, frond_rbf_set_degree(it->cfg, degree)) : FROND_ERR_INVALID;
+}
+frond_status frond_interp_set_solver(frond_interp *it, const frond_solver *s)
+{
+  return it ? forwarded(it, frond_rbf_set_solver(it->cfg, s)) : FROND_ERR_INVALID;
+}
+
+frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, const double *mid)
+{
+  if (!it) return FROND_ERR_INVALID;
+  clear_fit(it);
+  it->user_grad = grad;
+  it->user_mid = mid;
+  return FROND_OK;
+}
+
+static int parse_flag(const char *v, int *out)
+{
+  if (!strcmp(v, "1") || !strcmp(v, "yes") || !strcmp(v, "true")) return *out = 1, 1;
+  if (!strcmp(v, "0") || !strcmp(v, "no") || !strcmp(v, "false")) return *out = 0, 1;
+  return 0;
+}
+
+frond_status frond_interp_set_option(frond_interp *it, const char *key, const char *value)
+{
+  if (!it) return FROND_ERR_INVALID;
+  if (!key || !value) return frond__fail(&it->err, FROND_ERR_INVALID, "option key or value is NULL");
+  if (!strcmp(key, "extrapolate") || !strcmp(key, "local.per_patch_c")) {
+    int flag;
+    if (!parse_flag(value, &flag))
+      return frond__fail(&it->err, FROND_ERR_INVALID, "%s must be 0 or 1, got '%s'", key, value);
+    clear_fit(it);
+    *(key[0] == 'e' ? &it->extrapolate : &it->per_patch_c) = flag;
+    return FROND_OK;
+  }
+  if (!strcmp(key, "local.neighbors")) {
+    char *end;
+    long k = strtol(value, &end, 10);
+    if (*value == '\0' || *end != '\0' || k < 1 || k > 64)
+      return frond__fail(&it->err, FROND_ERR_INVALID, "local.neighbors must be 1..64, got '%s'",
+                         value);
+    clear_fit(it);
+    it->neighbors = (int)k;
+    return FROND_OK;
+  }
+  if (!strcmp(key, "delaunay")) {
+    if (strcmp(value, "incremental") && strcmp(value, "qhull"))
+      return frond__fail(&it->err, FROND_ERR_INVALID,
+                         "delaunay must be incremental or qhull, got '%s'", value);
+    clear_fit(it);
+    it->delaunay = value[0] == 'q' ? FROND_DELAUNAY_QHULL : FROND_DELAUNAY_INCREMENTAL;
+    return FROND_OK;
+  }
+  if (!strcmp(key, "element")) {
+    if (strcmp(value, "full") && strcmp(value, "reduced"))
+      return frond__fail(&it->err, FROND_ERR_INVALID, "element must be full or reduced, got '%s'",
+                         value);
+    clear_fit(it);
+    it->reduced = value[0] == 'r';
+    return FROND_OK;
+  }
+  frond_status st = frond_rbf_set_option(it->cfg, key, value);
+  if (st == FROND_ERR_UNKNOWN_NAME && strstr(frond_rbf_last_message(it->cfg), "option"))
+    return frond__fail(&it->err, st, "unknown option '%s'", key);
+  return forwarded(it, st);
+}
+
+static frond_status fit_common(frond_interp *it, const frond_mesh *mesh, const double *f)
+{
+  it->use = mesh;
+  frond_status st = it->scheme->family->fit(it, mesh, f);
+  if (st < 0) {
+    frond_error keep = it->err;
+    clear_fit(it);
+    it->err = keep;
+    return st;
+  }
+  it->fitted = 1;
+  return st;
+}
+
+frond_status frond_interp_fit(frond_interp *it, const frond_points *p)
+{
+  if (!it) return FROND_ERR_INVALID;
+  frond_error_clear(&it->err);
+  clear_fit(it);
+  if (!p || frond_points_nvalues(p) < 1)
+    return frond__fail(&it->err, FROND_ERR_INVALID, "fit needs points with values");
+  if (it->scheme->family == &family_rbf) {
+    frond_status st = frond_rbf_fit_points(it->cfg, p);
+    if (st != FROND_OK) frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->cfg));
+    if (st >= 0) {
+      it->fitted = 1;
+      it->c = frond_rbf_c(it->cfg);
+    }
+    return st;
+  }
+  frond_status st = frond_mesh_delaunay(&it->mesh, frond_points_count(p), frond_points_xy(p),
+                                        it->delaunay, &it->err);
+  if (st < 0) return st;
+  return fit_common(it, it->mesh, frond_points_values(p));
+}
+
+frond_status frond_interp_fit_mesh(frond_interp *it, const frond_mesh *mesh, const double *f)
+{
+  if (!it) return FROND_ERR_INVALID;
+  frond_error_clear(&it->err);
+  clear_fit(it);
+  if (!mesh || !f) return frond__fail(&it->err, FROND_ERR_INVALID, "fit_mesh needs a mesh and values");
+  return fit_common(it, mesh, f);
+}
+
+frond_status frond_interp_eval(const frond_interp *it, frond_index m, const double *q,
+                               double *val, double *grad)
+{
+  if (!it) return FROND_ERR_INVALID;
+  if (!it->fitted) return FROND_ERR_STATE;
+  if (m < 0 || (m > 0 && (!q || !val))) return FROND_ERR_INVALID;
+  if (m == 0) return FROND_OK;
+  return it->scheme->family->eval(it, m, q, val, grad);
+}
+
+const char *frond_interp_last_message(const frond_interp *it) { return it ? it->err.message : ""; }
+const frond_mesh *frond_interp_mesh(const frond_interp *it) { return it && it->fitted ? it->use : NULL; }
+double frond_interp_c(const frond_interp *it) { return it && it->fitted ? it->c : NAN; }
