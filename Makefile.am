@@ -9,7 +9,8 @@ include_HEADERS = lib/frond.h
 frondincludedir = $(includedir)/frond
 frondinclude_HEADERS = \
 	lib/frond/core.h lib/frond/points.h lib/frond/kernel.h \
-	lib/frond/solver.h lib/frond/shape.h lib/frond/rbf.h
+	lib/frond/solver.h lib/frond/shape.h lib/frond/rbf.h lib/frond/mesh.h \
+	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h
 
 lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c lib/core/alloc.c \
@@ -22,8 +23,15 @@ lib_libfrond_la_SOURCES = \
 	lib/solver/lu.c lib/solver/cholesky.c lib/solver/tsvd.c \
 	lib/shape/shape_impl.h lib/shape/registry.c lib/shape/franke.c lib/shape/hardy.c \
 	lib/shape/rippa.c lib/shape/fixed.c \
-	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/system.c lib/rbf/eval.c
-lib_libfrond_la_LIBADD = $(LAPACK_LIBS) $(LIBS)
+	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/system.c lib/rbf/eval.c \
+	lib/mesh/mesh_impl.h lib/mesh/mesh.c lib/mesh/predicates.h lib/mesh/predicates.c \
+	lib/mesh/hilbert.h lib/mesh/delaunay.c lib/mesh/qhull.c lib/mesh/locate.c \
+	lib/mesh/knn.h lib/mesh/knn.c \
+	lib/ct/ct_impl.h lib/ct/element.c lib/ct/surface.c lib/ct/gradient_impl.h \
+	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
+	lib/scheme/interp.c
+lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS)
+lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(LAPACK_LIBS) $(LIBS)
 lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
 
 pkgconfigdir = $(libdir)/pkgconfig
@@ -41,7 +49,8 @@ AM_TESTS_ENVIRONMENT = \
 	FROND_SRCDIR='$(abs_top_srcdir)'; export FROND_SRCDIR; \
 	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA;
 
-CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh
+CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
+	tests/cli/test_schemes.sh
 # the README's library example is built and run with the tests
 check_PROGRAMS = examples/rbf_basic
 examples_rbf_basic_SOURCES = examples/rbf_basic.c
@@ -49,7 +58,8 @@ examples_rbf_basic_LDADD = lib/libfrond.la -lm
 TESTS = $(CLI_TESTS) examples/rbf_basic
 if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
-	tests/test_rbf tests/test_toms792
+	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct \
+	tests/test_interp
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -72,15 +82,26 @@ tests_test_rbf_LDADD = $(TEST_COMMON_LDADD)
 tests_test_toms792_SOURCES = tests/test_toms792.c tests/testutil.h tests/testutil.c
 tests_test_toms792_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_toms792_LDADD = $(TEST_COMMON_LDADD)
+tests_test_mesh_SOURCES = tests/test_mesh.c tests/testutil.h tests/testutil.c
+tests_test_mesh_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_mesh_LDADD = $(TEST_COMMON_LDADD)
+tests_test_ct_SOURCES = tests/test_ct.c tests/testutil.h tests/testutil.c
+tests_test_ct_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_ct_LDADD = $(TEST_COMMON_LDADD)
+tests_test_interp_SOURCES = tests/test_interp.c tests/testutil.h tests/testutil.c
+tests_test_interp_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_interp_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
 endif
 
 # ---- benchmarks (not tests) ----------------------------------------------------------
-EXTRA_PROGRAMS = bench/bench_dense
+EXTRA_PROGRAMS = bench/bench_dense bench/bench_delaunay
 bench_bench_dense_SOURCES = bench/bench_dense.c
 bench_bench_dense_LDADD = lib/libfrond.la $(LAPACK_LIBS) -lm
+bench_bench_delaunay_SOURCES = bench/bench_delaunay.c
+bench_bench_delaunay_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \

@@ -11,8 +11,9 @@
  *           assembly, factorization, condition estimate and solve, against
  *           dgetrf alone on the same (n+1) x (n+1) matrix [A 1; 1^T 0], which
  *           this file assembles itself with the MQ formula (its assembly time,
- *           one thread, into memory already touched, is shown for scale).  The ratio is the
- *           price of everything frond does beyond the LU factorization.
+ *           one thread, into memory already touched, is shown for scale).  The
+ *           ratio is the price of everything frond does beyond the LU
+ *           factorization.
  *   eval    frond_rbf_eval of m queries (default 100,000): values only, and
  *           values with gradients; Mevals/s = m n / time / 1e6.  For scale, a
  *           plain fused single-threaded loop sum_j a_j sqrt(c^2 + r_j^2) over
@@ -238,7 +239,8 @@ int main(int argc, char **argv)
     } else if (!strcmp(argv[i], "-r") && i + 1 < argc) {
       repeats = atoi(argv[++i]);
     } else if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
-      printf("usage: bench_dense [-m QUERIES] [-r REPEATS] [N ...]   (default N: 1000 2000 4000)\n");
+      printf("usage: bench_dense [-m QUERIES] [-r REPEATS] [N ...]"
+             "   (default N: 1000 2000 4000)\n");
       return 0;
     } else {
       char *end;
@@ -272,7 +274,8 @@ int main(int argc, char **argv)
   }
 
   printf("### Fit: frond_rbf_fit (mq, fixed c, lu, degree 0) vs dgetrf alone\n\n");
-  printf("| n | c | frond fit s | dgetrf s | frond fit / dgetrf | bench assembly s (1 thread, warm memory) "
+  printf("| n | c | frond fit s | dgetrf s | frond fit / dgetrf "
+         "| bench assembly s (1 thread, warm memory) "
          "| coef rel diff |\n");
   printf("|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int k = 0; k < ns; k++)

@@ -9,7 +9,7 @@ Franke's rule c = 1.25 D / sqrt(n) (D from `frond shape --strategy franke`).
           in this process; the constructor (fit) and __call__ (evaluation) are
           timed separately.  scipy's multiquadric is -sqrt(1 + (eps r)^2), which
           with a constant term gives the same interpolant as sqrt(c^2 + r^2).
-  frond   `frond interp --kernel mq --shape C --solver lu --degree 0 DATA QUERY > OUT`
+  frond   `frond interp --scheme rbf --kernel mq --shape C --solver lu --degree 0 DATA QUERY > OUT`
           as a whole process reading and writing text (wall clock).  The fit is
           the same command with a one-line QUERY; evaluation is the difference.
 
@@ -151,8 +151,8 @@ def frond_c(frond, data_path):
 
 
 def run_frond(frond, c, data_path, query_path, out_path):
-    cmd = [frond.program, 'interp', '--kernel', 'mq', '--shape', '%.17g' % c, '--solver', 'lu',
-           '--degree', '0', data_path, query_path]
+    cmd = [frond.program, 'interp', '--scheme', 'rbf', '--kernel', 'mq', '--shape', '%.17g' % c,
+           '--solver', 'lu', '--degree', '0', data_path, query_path]
     with open(out_path, 'w') as out:
         t0 = time.perf_counter()
         proc = subprocess.run(cmd, stdout=out, stderr=subprocess.PIPE, text=True,
@@ -211,7 +211,8 @@ def markdown(rows, env, args, probe):
                'c = 1.25 D / sqrt(n) from `frond shape --strategy franke`')
     out.append('- scipy: `RBFInterpolator(sites, f, kernel="multiquadric", epsilon=1/c, degree=0)` '
                'in-process; fit = constructor, eval = `__call__` on the queries')
-    out.append('- frond: `frond interp --kernel mq --shape C --solver lu --degree 0 DATA QUERY > OUT` '
+    out.append('- frond: `frond interp --scheme rbf --kernel mq --shape C --solver lu --degree 0 '
+               'DATA QUERY > OUT` '
                'as a whole process (text in, text out, wall clock); frond fit = the same with a '
                'one-line QUERY; frond eval = whole - fit')
     out.append('- each time is the minimum of the repeats (3 for n <= 4000, 1 above, unless '
@@ -260,7 +261,8 @@ def main():
         tw = start([wrapper, 'interp', '--help'], dict(os.environ))
         tp = start([program, 'interp', '--help'], penv)
         env.append(f'frond is run as {shown(program)} with LD_LIBRARY_PATH set, not through '
-                   f'the libtool wrapper {shown(wrapper)}: `frond interp --help` takes {tw:.3f} s through '
+                   f'the libtool wrapper {shown(wrapper)}: `frond interp --help` takes '
+                   f'{tw:.3f} s through '
                    f'the wrapper and {tp:.3f} s direct')
     for line in env:
         print('# ' + line)
@@ -309,7 +311,10 @@ def main():
             fvals = read_values(out_path, args.queries)
             tf, _ = run_frond(frond, c, data_path, one_path, out_path + '.1')
             best['ffit'] = min(best['ffit'], tf)
+        # NaN (frond printed nan somewhere) counts as disagreement
         rel = float(np.max(np.abs(fvals - sval)) / np.max(np.abs(sval)))
+        if not np.isfinite(rel):
+            rel = np.inf
         row = dict(n=n, c=c, sfit=best['sfit'], seval=best['seval'], stotal=best['stotal'],
                    ffit=best['ffit'], feval=max(best['fwhole'] - best['ffit'], 0.0),
                    fwhole=best['fwhole'], ratio=best['fwhole'] / best['stotal'], rel=rel)
@@ -333,7 +338,8 @@ def main():
         print(f'agreement: frond equals scipy to {args.tol:g} relative at every n')
     if args.markdown:
         text = markdown(rows, env, args, probe)
-        text += ('\nAgreement: ' + (f'frond and scipy differ by more than {args.tol:g} at n = {failed}.'
+        text += ('\nAgreement: ' + (f'frond and scipy differ by more than {args.tol:g} '
+                                    f'at n = {failed}.'
                                     if failed else f'frond equals scipy to {args.tol:g} '
                                     '(relative to max |scipy|) at every n.') + '\n')
         with open(args.markdown, 'w') as fh:

@@ -115,6 +115,13 @@ cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n
     "fused loop is the benchmark's plain single-threaded double loop over frond's coefficients."
   echo
   cat "$TMP/dense.md"
-} > "$OUT"
+} > "$TMP/benchmarks.md"
+if [ "${status:-0}" != 0 ]; then
+  # frond and scipy disagree (or a run failed): that is no benchmark, and the
+  # last good page stays as it is.
+  cat "$TMP/benchmarks.md" >&2
+  echo "run_bench.sh: rbf_vs_scipy.py failed (exit $status); $OUT left unchanged" >&2
+  exit 1
+fi
+cat "$TMP/benchmarks.md" > "$OUT"
 [ "$OUT" = /dev/stdout ] || echo "wrote $OUT" >&2
-exit "${status:-0}"

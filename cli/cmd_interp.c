@@ -8,26 +8,11 @@
 
 static const char *const SUB = "interp";
 
-/* Every scheme of the CLI contract.  Only rbf has a library module yet; the
- * others are reserved so that scripts written against the contract get a
- * clear "not yet" rather than "unknown". */
-typedef struct scheme_entry {
-  const char *name;
-  int available;
-  const char *summary;
-} scheme_entry;
-
-static const scheme_entry schemes[] = {
-  {"rbf", 1, "global RBF interpolant with polynomial augmentation"},
-  {"ct-rbf-global", 0, "Clough-Tocher, gradients from a global RBF"},
-  {"ct-rbf-local", 0, "Clough-Tocher, gradients from local RBFs"},
-  {"ct-nielson", 0, "Clough-Tocher, Nielson's minimum-norm gradients"},
-  {"ct-lsq", 0, "Clough-Tocher, least-squares gradients"},
-  {"linear", 0, "piecewise linear on the Delaunay triangulation"},
-  {"pu-rbf", 0, "partition-of-unity RBF for large N"},
-};
-
-enum { NSCHEMES = (int)(sizeof schemes / sizeof schemes[0]) };
+/* Schemes come from the library's registry; these names are reserved for
+ * schemes of later releases, so that scripts get "not yet", not "unknown". */
+static const char *const reserved_schemes[] = {"pu-rbf"};
+enum { NRESERVED = (int)(sizeof reserved_schemes / sizeof reserved_schemes[0]) };
+#define DEFAULT_SCHEME "ct-rbf-local"
 
 enum {
   OPT_SCHEME = 1,
@@ -75,22 +60,12 @@ static void help(FILE *f)
           "skipped.  Either file may be '-' for standard input.\n"
           "\n"
           "options:\n"
-          "  --scheme NAME       interpolation scheme (default rbf):\n");
-  for (int i = 0; i < NSCHEMES; i++)
-    if (schemes[i].available) fprintf(f, "                        %-14s %s\n", schemes[i].name,
-                                      schemes[i].summary);
+          "  --scheme NAME       interpolation scheme (default " DEFAULT_SCHEME "):\n");
+  for (int i = 0; frond_scheme_at(i); i++)
+    fprintf(f, "                        %-14s %s\n", frond_scheme_name(frond_scheme_at(i)),
+            frond_scheme_description(frond_scheme_at(i)));
   fprintf(f, "                      reserved, not available yet:");
-  int col = 50;
-  for (int i = 0; i < NSCHEMES; i++) {
-    if (schemes[i].available) continue;
-    int len = (int)strlen(schemes[i].name) + 1;
-    if (col + len > 80) {
-      fprintf(f, "\n                       ");
-      col = 23;
-    }
-    fprintf(f, " %s", schemes[i].name);
-    col += len;
-  }
+  for (int i = 0; i < NRESERVED; i++) fprintf(f, " %s", reserved_schemes[i]);
   fputc('\n', f);
   fprintf(f, "  --kernel NAME       radial kernel (default mq):\n");
   for (int i = 0; frond_kernel_at(i); i++) {
@@ -107,14 +82,17 @@ static void help(FILE *f)
           "  --degree D          polynomial augmentation degree, -1..3 (default: the\n"
           "                      kernel's minimum)\n"
           "  --gradient          also print df/dx df/dy\n"
-          "  --laplacian         also print the Laplacian (last column)\n"
-          "  --extrapolate       evaluate outside the triangulation (triangulation schemes;\n"
-          "                      rbf always extrapolates)\n"
+          "  --laplacian         also print the Laplacian (last column; scheme rbf)\n"
+          "  --extrapolate       outside the triangulation, evaluate a local RBF on the\n"
+          "                      nearest sites instead of printing nan (rbf always\n"
+          "                      extrapolates)\n"
           "  --tsvd-tol X        tsvd: drop singular values below X times the largest\n"
           "  --norm l1|l2        rippa: norm of the leave-one-out errors (default l1)\n"
           "  --merge-duplicates  average the values of coincident sites instead of failing\n"
           "  --option KEY=VALUE  set a library option (repeatable): kernel, shape, c, degree,\n"
-          "                      solver, tsvd.tol, rippa.norm, rippa.cmin, rippa.cmax, rippa.scan\n"
+          "                      solver, tsvd.tol, rippa.norm, rippa.cmin, rippa.cmax, rippa.scan;\n"
+          "                      triangulation schemes also local.neighbors, local.per_patch_c,\n"
+          "                      delaunay (incremental|qhull), element (full|reduced)\n"
           "  -v, --verbose       report c, degree, rank and condition on stderr\n"
           "  -h, --help          print this help\n"
           "\n"
@@ -130,7 +108,7 @@ typedef struct interp_args {
   const char *degree;
   const char *tsvd_tol;
   const char *norm;
-  int gradient, laplacian, merge, verbose;
+  int gradient, laplacian, extrapolate, merge, verbose;
   const char **keyvals; /* --option arguments, in order */
   int nkeyvals;
   const char *positional[2];
@@ -159,7 +137,7 @@ static int parse_args(int argc, char **argv, interp_args *a)
     case OPT_DEGREE: a->degree = v; break;
     case OPT_GRADIENT: a->gradient = 1; break;
     case OPT_LAPLACIAN: a->laplacian = 1; break;
-    case OPT_EXTRAPOLATE: break; /* the RBF is defined everywhere */
+    case OPT_EXTRAPOLATE: a->extrapolate = 1; break;
     case OPT_TSVD_TOL: a->tsvd_tol = v; break;
     case OPT_NORM: a->norm = v; break;
     case OPT_MERGE: a->merge = 1; break;
@@ -177,22 +155,24 @@ static int parse_args(int argc, char **argv, interp_args *a)
 }
 
 /* Check everything that needs no file, so that a typo costs no fit. */
-static int validate(const interp_args *a, const frond_kernel **kernel)
+static int validate(const interp_args *a, const frond_kernel **kernel, const frond_scheme **scheme)
 {
   int rc;
-  const scheme_entry *scheme = NULL;
-  const char *sname = a->scheme ? a->scheme : "rbf";
-  for (int i = 0; i < NSCHEMES; i++)
-    if (strcmp(schemes[i].name, sname) == 0) scheme = &schemes[i];
-  if (!scheme) {
+  const char *sname = a->scheme ? a->scheme : DEFAULT_SCHEME;
+  *scheme = frond_scheme_by_name(sname);
+  if (!*scheme) {
+    for (int i = 0; i < NRESERVED; i++)
+      if (strcmp(sname, reserved_schemes[i]) == 0) {
+        cli_error(SUB, "scheme '%s' is not available yet", sname);
+        return CLI_EXIT_FAIL;
+      }
     char names[256] = "";
-    for (int i = 0; i < NSCHEMES; i++) cli_list_append(names, sizeof names, schemes[i].name);
+    for (int i = 0; frond_scheme_at(i); i++)
+      cli_list_append(names, sizeof names, frond_scheme_name(frond_scheme_at(i)));
     return cli_bad_value(SUB, "unknown scheme '%s' (valid: %s)", sname, names);
   }
-  if (!scheme->available) {
-    cli_error(SUB, "scheme '%s' is not available yet (use --scheme rbf)", sname);
-    return CLI_EXIT_FAIL;
-  }
+  if (a->laplacian && *scheme != frond_scheme_rbf)
+    return cli_usage_error(SUB, "--laplacian needs --scheme rbf");
 
   if ((rc = cli_find_kernel(SUB, a->kernel ? a->kernel : "mq", kernel)) != CLI_EXIT_OK) return rc;
 
@@ -240,26 +220,46 @@ static int validate(const interp_args *a, const frond_kernel **kernel)
   return CLI_EXIT_OK;
 }
 
-/* Set one option through the library's string layer, so that the CLI and the
- * library agree on names and ranges. */
-static int set_option(frond_rbf *r, const char *what, const char *key, const char *value)
+/* What options are set on: the rbf scheme's frond_rbf or a frond_interp,
+ * both through the library's string layer, so that the CLI and the library
+ * agree on names and ranges. */
+typedef struct option_target {
+  void *obj;
+  frond_status (*set)(void *obj, const char *key, const char *value);
+  const char *(*message)(const void *obj);
+} option_target;
+
+static frond_status rbf_set(void *o, const char *k, const char *v)
 {
-  frond_status st = frond_rbf_set_option(r, key, value);
+  return frond_rbf_set_option(o, k, v);
+}
+static const char *rbf_msg(const void *o) { return frond_rbf_last_message(o); }
+static frond_status interp_set(void *o, const char *k, const char *v)
+{
+  return frond_interp_set_option(o, k, v);
+}
+static const char *interp_msg(const void *o) { return frond_interp_last_message(o); }
+
+static int set_option(const option_target *t, const char *what, const char *key,
+                      const char *value)
+{
+  frond_status st = t->set(t->obj, key, value);
   if (st >= 0) return CLI_EXIT_OK;
-  const char *msg = frond_rbf_last_message(r);
+  const char *msg = t->message(t->obj);
   if (!msg || !*msg) msg = frond_strerror(st);
   cli_error(SUB, "%s: %s", what, msg);
   return st == FROND_ERR_INVALID || st == FROND_ERR_UNKNOWN_NAME ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
 }
 
-static int configure(frond_rbf *r, const interp_args *a)
+static int configure(const option_target *t, const interp_args *a)
 {
   int rc;
-  if (a->shape && (rc = set_option(r, "--shape", "shape", a->shape))) return rc;
-  if (a->solver && (rc = set_option(r, "--solver", "solver", a->solver))) return rc;
-  if (a->degree && (rc = set_option(r, "--degree", "degree", a->degree))) return rc;
-  if (a->tsvd_tol && (rc = set_option(r, "--tsvd-tol", "tsvd.tol", a->tsvd_tol))) return rc;
-  if (a->norm && (rc = set_option(r, "--norm", "rippa.norm", a->norm))) return rc;
+  if (a->kernel && (rc = set_option(t, "--kernel", "kernel", a->kernel))) return rc;
+  if (a->shape && (rc = set_option(t, "--shape", "shape", a->shape))) return rc;
+  if (a->solver && (rc = set_option(t, "--solver", "solver", a->solver))) return rc;
+  if (a->degree && (rc = set_option(t, "--degree", "degree", a->degree))) return rc;
+  if (a->tsvd_tol && (rc = set_option(t, "--tsvd-tol", "tsvd.tol", a->tsvd_tol))) return rc;
+  if (a->norm && (rc = set_option(t, "--norm", "rippa.norm", a->norm))) return rc;
   for (int i = 0; i < a->nkeyvals; i++) {
     const char *kv = a->keyvals[i];
     const char *eq = strchr(kv, '=');
@@ -268,7 +268,7 @@ static int configure(frond_rbf *r, const interp_args *a)
     if (len >= sizeof key) return cli_bad_value(SUB, "--option: key too long: '%s'", kv);
     memcpy(key, kv, len);
     key[len] = '\0';
-    if ((rc = set_option(r, "--option", key, eq + 1))) return rc;
+    if ((rc = set_option(t, "--option", key, eq + 1))) return rc;
   }
   return CLI_EXIT_OK;
 }
@@ -295,7 +295,24 @@ static void report_fit(const frond_rbf *r, double seconds)
  * enough that 10^7 queries need no 10^7-sized scratch. */
 #define CHUNK 4096
 
-static int evaluate(const frond_rbf *r, const frond_points *query, int gradient, int laplacian)
+typedef frond_status (*eval_fn)(const void *obj, frond_index m, const double *q, double *val,
+                                double *grad, double *lap);
+
+static frond_status rbf_eval(const void *o, frond_index m, const double *q, double *val,
+                             double *grad, double *lap)
+{
+  return frond_rbf_eval(o, m, q, val, grad, lap);
+}
+
+static frond_status interp_eval(const void *o, frond_index m, const double *q, double *val,
+                                double *grad, double *lap)
+{
+  (void)lap; /* validate() allows --laplacian with rbf only */
+  return frond_interp_eval(o, m, q, val, grad);
+}
+
+static int evaluate(const void *obj, eval_fn eval, const frond_points *query, int gradient,
+                    int laplacian)
 {
   /* Static rather than 128 KiB of stack; the command is single-threaded. */
   static double val[CHUNK], grad[2 * CHUNK], lap[CHUNK];
@@ -305,11 +322,9 @@ static int evaluate(const frond_rbf *r, const frond_points *query, int gradient,
   for (frond_index start = 0; start < m; start += CHUNK) {
     frond_index len = m - start < CHUNK ? m - start : CHUNK;
     const double *qc = q + 2 * start;
-    frond_status st =
-        frond_rbf_eval(r, len, qc, val, gradient ? grad : NULL, laplacian ? lap : NULL);
+    frond_status st = eval(obj, len, qc, val, gradient ? grad : NULL, laplacian ? lap : NULL);
     if (st < 0) {
-      const char *msg = frond_rbf_last_message(r);
-      cli_error(SUB, "evaluation failed: %s", msg && *msg ? msg : frond_strerror(st));
+      cli_error(SUB, "evaluation failed: %s", frond_strerror(st));
       return CLI_EXIT_FAIL;
     }
     /* One fprintf per line: the formatting, not the RBF, dominates the
@@ -332,55 +347,100 @@ static int evaluate(const frond_rbf *r, const frond_points *query, int gradient,
   return CLI_EXIT_OK;
 }
 
-static int run(const interp_args *a)
+/* Fit with the rbf scheme (frond_rbf: Laplacians, fit diagnostics). */
+static int run_rbf(const interp_args *a, const frond_kernel *kernel, const frond_points *data,
+                   const frond_points *query, const char *data_name)
 {
-  const frond_kernel *kernel = NULL;
-  frond_points *data = NULL, *query = NULL;
   frond_rbf *r = NULL;
   frond_error err;
-  int rc = validate(a, &kernel);
-  if (rc != CLI_EXIT_OK) return rc;
-
-  const char *data_path = a->positional[0], *query_path = a->positional[1];
-  unsigned flags = a->merge ? FROND_READ_MERGE_DUPLICATES : 0;
-  if ((rc = cli_read_points(SUB, &data, data_path, FROND_READ_XYF, flags))) goto done;
-  if ((rc = cli_read_points(SUB, &query, query_path, FROND_READ_XY, 0))) goto done;
-
   frond_error_clear(&err);
   frond_status st = frond_rbf_create(&r, kernel, &err);
   if (st < 0) {
     cli_error(SUB, "%s", cli_message(&err, st));
-    rc = CLI_EXIT_FAIL;
-    goto done;
+    return CLI_EXIT_FAIL;
   }
-  if ((rc = configure(r, a))) goto done;
-
+  option_target t = {r, rbf_set, rbf_msg};
+  int rc = configure(&t, a);
   const frond_kernel *used = frond_rbf_kernel(r);
-  if (a->shape && used && !used->uses_c)
+  if (!rc && a->shape && used && !used->uses_c)
     cli_warning(SUB, "kernel %s has no shape parameter; --shape ignored", used->name);
-
-  if (a->verbose)
+  if (!rc && a->verbose)
     cli_note(SUB, "fitting %lld sites...", (long long)frond_points_count(data));
   double t0 = cli_seconds();
-  st = frond_rbf_fit_points(r, data);
+  st = rc ? FROND_OK : frond_rbf_fit_points(r, data);
   double t1 = cli_seconds();
-  const char *data_name = strcmp(data_path, "-") == 0 ? "<stdin>" : data_path;
-  if (st != FROND_OK) {
+  if (!rc && st != FROND_OK) {
     const char *msg = frond_rbf_last_message(r);
     if (!msg || !*msg) msg = frond_strerror(st);
     if (st < 0) {
       cli_error(SUB, "%s: %s", data_name, msg);
       rc = CLI_EXIT_FAIL;
-      goto done;
+    } else {
+      cli_warning(SUB, "%s: %s", data_name, msg);
     }
-    cli_warning(SUB, "%s: %s", data_name, msg);
   }
-  if (a->verbose) report_fit(r, t1 - t0);
-
-  rc = evaluate(r, query, a->gradient, a->laplacian);
-
-done:
+  if (!rc && a->verbose) report_fit(r, t1 - t0);
+  if (!rc) rc = evaluate(r, rbf_eval, query, a->gradient, a->laplacian);
   frond_rbf_destroy(&r);
+  return rc;
+}
+
+/* Fit with a triangulation scheme through frond_interp. */
+static int run_interp(const interp_args *a, const frond_scheme *scheme, const frond_points *data,
+                      const frond_points *query, const char *data_name)
+{
+  frond_interp *it = NULL;
+  frond_error err;
+  frond_error_clear(&err);
+  frond_status st = frond_interp_create(&it, scheme, &err);
+  if (st < 0) {
+    cli_error(SUB, "%s", cli_message(&err, st));
+    return CLI_EXIT_FAIL;
+  }
+  option_target t = {it, interp_set, interp_msg};
+  int rc = configure(&t, a);
+  if (!rc && a->extrapolate) rc = set_option(&t, "--extrapolate", "extrapolate", "1");
+  if (!rc && a->verbose)
+    cli_note(SUB, "%s: fitting %lld sites...", frond_scheme_name(scheme),
+             (long long)frond_points_count(data));
+  double t0 = cli_seconds();
+  st = rc ? FROND_OK : frond_interp_fit(it, data);
+  if (!rc && st != FROND_OK) {
+    const char *msg = frond_interp_last_message(it);
+    if (!msg || !*msg) msg = frond_strerror(st);
+    if (st < 0) {
+      cli_error(SUB, "%s: %s", data_name, msg);
+      rc = CLI_EXIT_FAIL;
+    } else {
+      cli_warning(SUB, "%s: %s", data_name, msg);
+    }
+  }
+  if (!rc && a->verbose) {
+    const frond_mesh *m = frond_interp_mesh(it);
+    cli_note(SUB, "%s: %lld sites, %lld triangles, fit %.3f s", frond_scheme_name(scheme),
+             (long long)frond_mesh_npoints(m), (long long)frond_mesh_ntriangles(m),
+             cli_seconds() - t0);
+  }
+  if (!rc) rc = evaluate(it, interp_eval, query, a->gradient, 0);
+  frond_interp_destroy(&it);
+  return rc;
+}
+
+static int run(const interp_args *a)
+{
+  const frond_kernel *kernel = NULL;
+  const frond_scheme *scheme = NULL;
+  frond_points *data = NULL, *query = NULL;
+  int rc = validate(a, &kernel, &scheme);
+  if (rc != CLI_EXIT_OK) return rc;
+  const char *data_path = a->positional[0], *query_path = a->positional[1];
+  unsigned flags = a->merge ? FROND_READ_MERGE_DUPLICATES : 0;
+  if (!(rc = cli_read_points(SUB, &data, data_path, FROND_READ_XYF, flags)) &&
+      !(rc = cli_read_points(SUB, &query, query_path, FROND_READ_XY, 0))) {
+    const char *data_name = strcmp(data_path, "-") == 0 ? "<stdin>" : data_path;
+    rc = scheme == frond_scheme_rbf ? run_rbf(a, kernel, data, query, data_name)
+                                    : run_interp(a, scheme, data, query, data_name);
+  }
   frond_points_destroy(&query);
   frond_points_destroy(&data);
   return rc;

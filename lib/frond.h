@@ -9,5 +9,9 @@
 #include <frond/solver.h>
 #include <frond/shape.h>
 #include <frond/rbf.h>
+#include <frond/mesh.h>
+#include <frond/ct.h>
+#include <frond/gradient.h>
+#include <frond/interp.h>
 
 #endif

@@ -19,6 +19,10 @@
 #include "frond/mesh.h"
 #include "testutil.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 /* Check's assertions report every pass to the parent process (a write per
  * call), which would dominate loops of millions of checks: inside loops,
  * test and only call into Check on failure. */
@@ -202,15 +206,15 @@ static frond_index *canonical_triangles(const frond_mesh *m)
   frond_index nt = frond_mesh_ntriangles(m);
   frond_index *t = malloc(sizeof *t * 3 * (size_t)nt);
   memcpy(t, frond_mesh_triangles(m), sizeof *t * 3 * (size_t)nt);
+  /* min, max and the rest, not a swap loop: clang 14 -march=native
+   * (AVX-512) miscompiles the three-element bubble sort */
   for (frond_index i = 0; i < nt; i++) {
-    frond_index *v = t + 3 * i;
-    for (int a = 0; a < 2; a++)
-      for (int b = 0; b < 2 - a; b++)
-        if (v[b] > v[b + 1]) {
-          frond_index s = v[b];
-          v[b] = v[b + 1];
-          v[b + 1] = s;
-        }
+    frond_index *v = t + 3 * i, a = v[0], b = v[1], c = v[2];
+    frond_index lo = a < b ? (a < c ? a : c) : (b < c ? b : c);
+    frond_index hi = a > b ? (a > c ? a : c) : (b > c ? b : c);
+    v[0] = lo;
+    v[1] = a + b + c - lo - hi;
+    v[2] = hi;
   }
   qsort(t, (size_t)nt, 3 * sizeof *t, cmp_triple);
   return t;
@@ -408,6 +412,7 @@ START_TEST(test_delaunay_matches_qhull)
     frond_index n = sizes[i];
     double *xy = test_random_sites(n, 7 + (unsigned)i);
     frond_mesh *a = delaunay_ok(n, xy, FROND_DELAUNAY_INCREMENTAL), *b = NULL;
+    check_delaunay(a, n);
     frond_error err;
     frond_status st = frond_mesh_delaunay(&b, n, xy, FROND_DELAUNAY_QHULL, &err);
 #ifdef FROND_HAVE_QHULL
@@ -492,6 +497,11 @@ START_TEST(test_delaunay_circle)
     xy[2 * i] = 0.5 + 0.5 * cos(t);
     xy[2 * i + 1] = 0.5 + 0.5 * sin(t);
   }
+  m = delaunay_ok(n, xy, FROND_DELAUNAY_INCREMENTAL);
+  check_delaunay(m, n);
+  frond_mesh_destroy(&m);
+  /* and the centre, inside every circumcircle: one huge cavity */
+  xy[0] = xy[1] = 0.5;
   m = delaunay_ok(n, xy, FROND_DELAUNAY_INCREMENTAL);
   check_delaunay(m, n);
   frond_mesh_destroy(&m);
@@ -851,6 +861,11 @@ START_TEST(test_locate_many_orders)
   frond_locator *L = locator_ok(m);
   frond_index *tri = malloc(sizeof *tri * (size_t)nq);
   double *bary = malloc(sizeof *bary * 3 * (size_t)nq);
+  q[2 * 1000] = NAN; /* a non-finite query is outside */
+  q[2 * 2001 + 1] = -INFINITY;
+  ck_assert_int_eq(frond_locate_many(L, nq, q, tri, bary), FROND_OK);
+  ck_assert(tri[1000] == -1 && isnan(bary[3 * 1000]) && tri[2001] == -1);
+  q[2 * 1000] = q[2 * 2001 + 1] = 0.5;
   ck_assert_int_eq(frond_locate_many(L, nq, q, tri, bary), FROND_OK);
   for (frond_index i = 0; i < nq; i += 97) check_located(m, q + 2 * i, tri[i], bary + 3 * i);
   for (frond_index i = 0; i < nq; i++) {
@@ -966,6 +981,51 @@ START_TEST(test_locate_nonconvex)
 }
 END_TEST
 
+/* A star: a fan of long triangles around a centre with spikes between them.
+ * Non-convex, and the long triangles cross many cells, so the cell lists
+ * are built on a coarser grid. */
+START_TEST(test_locate_star)
+{
+  const int K = 1500;
+  frond_index n = 2 * K + 1, nt = 2 * K;
+  double *xy = malloc(sizeof *xy * 2 * (size_t)n);
+  frond_index *tri = malloc(sizeof *tri * 3 * (size_t)nt);
+  xy[0] = xy[1] = 0;
+  for (int i = 0; i < K; i++) {
+    double a = 2 * M_PI * i / K, b = 2 * M_PI * (i + 0.5) / K;
+    xy[2 * (1 + i)] = 0.9 * cos(a);
+    xy[2 * (1 + i) + 1] = 0.9 * sin(a);
+    xy[2 * (1 + K + i)] = cos(b);
+    xy[2 * (1 + K + i) + 1] = sin(b);
+  }
+  for (int i = 0; i < K; i++) {
+    frond_index q0 = 1 + i, q1 = 1 + (i + 1) % K, p = 1 + K + i;
+    frond_index fan[3] = {0, q0, q1}, spike[3] = {q0, p, q1};
+    memcpy(tri + 6 * i, fan, sizeof fan);
+    memcpy(tri + 6 * i + 3, spike, sizeof spike);
+  }
+  frond_mesh *m;
+  frond_error err;
+  ck_assert_int_eq(frond_mesh_from_triangles(&m, n, xy, nt, tri, &err), FROND_OK);
+  frond_locator *L = locator_ok(m);
+  unsigned long long s = 17;
+  int outside = 0;
+  for (int i = 0; i < 2000; i++) {
+    double r = 0.85 + 0.2 * test_uniform(&s), t = 2 * M_PI * test_uniform(&s), bary[3];
+    if (i % 4 == 0) r = 0.95 * test_uniform(&s);
+    double q[2] = {r * cos(t), r * sin(t)};
+    frond_index found = frond_locate(L, q[0], q[1], bary);
+    check_located(m, q, found, bary);
+    outside += found < 0;
+  }
+  ck_assert_int_gt(outside, 100);
+  frond_locator_destroy(&L);
+  frond_mesh_destroy(&m);
+  free(tri);
+  free(xy);
+}
+END_TEST
+
 START_TEST(test_locator_errors)
 {
   frond_locator *L = (frond_locator *)&L;
@@ -1015,6 +1075,7 @@ int main(void)
   tcase_add_test(tc, test_locate_many_orders);
   tcase_add_test(tc, test_locate_vertices_edges);
   tcase_add_test(tc, test_locate_nonconvex);
+  tcase_add_test(tc, test_locate_star);
   tcase_add_test(tc, test_locator_errors);
   suite_add_tcase(s, tc);
   return test_run_suite(s);

@@ -27,17 +27,22 @@ typedef enum frond_delaunay_method {
 } frond_delaunay_method;
 
 /* The Delaunay triangulation of n sites (xy interleaved).  Cocircular sites
- * (lattices) give one valid Delaunay triangulation.  Errors: FROND_ERR_TOO_FEW
- * (n < 3), FROND_ERR_DUPLICATE (coincident sites, with their indices),
- * FROND_ERR_INVALID (non-finite coordinates, or all sites collinear: "sites are
- * collinear"), FROND_ERR_UNSUPPORTED (Qhull not built in), FROND_ERR_NOMEM. */
+ * (lattices) give one valid Delaunay triangulation; collinear sites on the
+ * hull stay hull vertices (no zero-area triangles).  Triangles come numbered
+ * in a spatially coherent order.  Errors: FROND_ERR_TOO_FEW (n < 3),
+ * FROND_ERR_DUPLICATE (coincident sites, with their indices),
+ * FROND_ERR_INVALID (non-finite coordinates or beyond 1e60 in magnitude, or
+ * all sites collinear: "sites are collinear"), FROND_ERR_UNSUPPORTED (Qhull
+ * not built in), FROND_ERR_RANGE (more than about 1.3e8 sites for the
+ * incremental method), FROND_ERR_NOMEM. */
 frond_status frond_mesh_delaunay(frond_mesh **out, frond_index n, const double *xy,
                                  frond_delaunay_method method, frond_error *err);
 
 /* A mesh from a caller's triangulation: ntri triples of 0-based vertex
  * indices.  Orientation is fixed to counter-clockwise; neighbours are found.
- * Errors: FROND_ERR_INVALID (index out of range, degenerate triangle, an edge
- * shared by more than two triangles), FROND_ERR_NOMEM. */
+ * Errors: FROND_ERR_INVALID (n < 3, ntri < 1, a non-finite coordinate, index
+ * out of range, degenerate triangle, an edge shared by more than two
+ * triangles or by two on the same side of it), FROND_ERR_NOMEM. */
 frond_status frond_mesh_from_triangles(frond_mesh **out, frond_index n, const double *xy,
                                        frond_index ntri, const frond_index *tri,
                                        frond_error *err);
@@ -51,8 +56,10 @@ const frond_index *frond_mesh_triangles(const frond_mesh *m); /* 3 * ntriangles 
 const frond_index *frond_mesh_neighbors(const frond_mesh *m); /* 3 * ntriangles */
 
 /* Check the structure (orientation, neighbour symmetry) and, when delaunay is
- * 1, the empty-circumcircle property of every interior edge with the exact
- * in-circle predicate.  FROND_ERR_INVALID with the first offending triangle. */
+ * 1, that it is the Delaunay triangulation of its sites: the empty-circumcircle
+ * property of every interior edge with the exact in-circle predicate, every
+ * site a vertex, and one convex boundary loop.  FROND_ERR_INVALID with the
+ * first offending triangle, edge or site. */
 frond_status frond_mesh_validate(const frond_mesh *m, int delaunay, frond_error *err);
 
 /* ---- exact geometric predicates ----------------------------------------- */
@@ -69,17 +76,25 @@ double frond_incircle(const double *a, const double *b, const double *c, const d
 typedef struct frond_locator frond_locator;
 
 /* A locator over mesh m (which must outlive it): a bucket grid of start
- * triangles seeding a straight walk, so that a query costs O(1) expected for
- * well-spread sites, whatever the query order.  Thread-safe once built. */
+ * triangles seeding a walk, so that a query costs O(1) expected for
+ * well-spread sites, whatever the query order.  Keeps its own copy of the
+ * triangles (64 bytes each) for locality.  Meshes with holes or concavities
+ * work too (a slower fallback decides where a walk leaves the mesh).
+ * Thread-safe once built.  FROND_ERR_INVALID (no mesh or no area),
+ * FROND_ERR_RANGE (2^30 triangles or more), FROND_ERR_NOMEM. */
 frond_status frond_locator_create(frond_locator **out, const frond_mesh *m, frond_error *err);
 void frond_locator_destroy(frond_locator **L);
 
-/* The triangle containing (x, y), or -1 outside the triangulation.  bary (may
- * be NULL) receives the barycentric coordinates with respect to the triangle's
- * vertices in order.  Points on an edge or vertex are inside. */
+/* The triangle containing (x, y), or -1 outside the triangulation (and for
+ * non-finite x or y).  bary (may be NULL) receives the barycentric
+ * coordinates with respect to the triangle's vertices in order (nonnegative,
+ * summing to 1; NaN outside).  Points on an edge or vertex are inside, by
+ * the exact orientation predicate. */
 frond_index frond_locate(const frond_locator *L, double x, double y, double bary[3]);
 
-/* Locate m points q (interleaved): tri[i] (-1 outside), bary[3*i..] (may be NULL). */
+/* Locate m points q (interleaved): tri[i] (-1 outside), bary[3*i..] (may be
+ * NULL; NaN outside).  Runs on OpenMP threads for large m.  FROND_ERR_INVALID
+ * for NULL arguments. */
 frond_status frond_locate_many(const frond_locator *L, frond_index m, const double *q,
                                frond_index *tri, double *bary);
 

@@ -534,8 +534,9 @@ frond_status frond_mesh_delaunay(frond_mesh **out, frond_index n, const double *
   if (!xy) return frond__fail(err, FROND_ERR_INVALID, "frond_mesh_delaunay: xy is NULL");
   for (frond_index i = 0; i < 2 * n; i++)
     if (!(fabs(xy[i]) <= COORD_LIMIT))
-      return frond__fail(err, FROND_ERR_INVALID, "site %lld: coordinate %g is %s", (long long)(i / 2),
-                         xy[i], isfinite(xy[i]) ? "beyond 1e60 in magnitude" : "not finite");
+      return frond__fail(err, FROND_ERR_INVALID, "site %lld: coordinate %g is %s",
+                         (long long)(i / 2), xy[i],
+                         isfinite(xy[i]) ? "beyond 1e60 in magnitude" : "not finite");
   switch (method) {
   case FROND_DELAUNAY_INCREMENTAL: return delaunay_incremental(out, n, xy, err);
   case FROND_DELAUNAY_QHULL: {

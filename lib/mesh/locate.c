@@ -148,17 +148,18 @@ static void barycentric(const loc_tri *r, const double *q, double bary[3])
   for (int k = 0; k < 3; k++) bary[k] = w[k] / sum;
 }
 
-frond_index frond_locate(const frond_locator *L, double x, double y, double bary[3])
+static inline frond_index start_cell(const frond_locator *L, double x, double y)
 {
-  double q[2] = {x, y};
-  int32_t t = -1;
-  if (L && isfinite(x) && isfinite(y)) {
-    frond_index c = cell_coord(y, L->y0, L->sy, L->ny) * L->nx + cell_coord(x, L->x0, L->sx, L->nx);
-    int32_t stop;
-    t = walk(L, L->start[c], q, &stop);
-    if (t == WALK_OUTSIDE && L->convex) t = -1;
-    else if (t < 0) t = scan(L, q);
-  }
+  return cell_coord(y, L->y0, L->sy, L->ny) * L->nx + cell_coord(x, L->x0, L->sx, L->nx);
+}
+
+/* Locate q from record t; the answer and bary as frond_locate gives them. */
+static frond_index locate_from(const frond_locator *L, int32_t t, const double *q, double *bary)
+{
+  int32_t stop;
+  t = walk(L, t, q, &stop);
+  if (t == WALK_OUTSIDE && L->convex) t = -1;
+  else if (t < 0) t = scan(L, q);
   if (t < 0) {
     if (bary) bary[0] = bary[1] = bary[2] = NAN;
     return -1;
@@ -167,15 +168,60 @@ frond_index frond_locate(const frond_locator *L, double x, double y, double bary
   return L->rec[t].id;
 }
 
+frond_index frond_locate(const frond_locator *L, double x, double y, double bary[3])
+{
+  double q[2] = {x, y};
+  if (!L || !isfinite(x) || !isfinite(y)) {
+    if (bary) bary[0] = bary[1] = bary[2] = NAN;
+    return -1;
+  }
+  return locate_from(L, L->start[start_cell(L, x, y)], q, bary);
+}
+
+#if defined(__GNUC__)
+#define PREFETCH(p) __builtin_prefetch(p)
+#else
+#define PREFETCH(p) ((void)(p))
+#endif
+
+/* Queries go in batches: the start records of a whole batch are requested
+ * from memory before the first walk needs one, so that their cache misses
+ * overlap instead of following one another (random queries on a large mesh
+ * are bound by memory latency, not by arithmetic). */
+#define BATCH 16
+
 frond_status frond_locate_many(const frond_locator *L, frond_index m, const double *q,
                                frond_index *tri, double *bary)
 {
   if (!L || m < 0 || (m > 0 && (!q || !tri))) return FROND_ERR_INVALID;
+  frond_index nbatch = (m + BATCH - 1) / BATCH;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) if (m >= PARALLEL_MIN)
 #endif
-  for (frond_index i = 0; i < m; i++)
-    tri[i] = frond_locate(L, q[2 * i], q[2 * i + 1], bary ? bary + 3 * i : NULL);
+  for (frond_index b = 0; b < nbatch; b++) {
+    frond_index i0 = b * BATCH, len = m - i0 < BATCH ? m - i0 : BATCH;
+    frond_index cell[BATCH];
+    int32_t st[BATCH];
+    for (frond_index j = 0; j < len; j++) {
+      const double *p = q + 2 * (i0 + j);
+      cell[j] = isfinite(p[0]) && isfinite(p[1]) ? start_cell(L, p[0], p[1]) : -1;
+      if (cell[j] >= 0) PREFETCH(L->start + cell[j]);
+    }
+    for (frond_index j = 0; j < len; j++)
+      if (cell[j] >= 0) {
+        st[j] = L->start[cell[j]];
+        PREFETCH(L->rec + st[j]);
+      }
+    for (frond_index j = 0; j < len; j++) {
+      double *bj = bary ? bary + 3 * (i0 + j) : NULL;
+      if (cell[j] < 0) {
+        tri[i0 + j] = -1;
+        if (bj) bj[0] = bj[1] = bj[2] = NAN;
+      } else {
+        tri[i0 + j] = locate_from(L, st[j], q + 2 * (i0 + j), bj);
+      }
+    }
+  }
   return FROND_OK;
 }
 
@@ -231,6 +277,9 @@ static frond_status build_records(frond_locator *L, double x0, double y0, double
   frond__hilbert_table h;
   frond__hilbert_init(&h);
   double scale = 65535.0 / ext;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) if (nt >= 16 * PARALLEL_MIN)
+#endif
   for (int32_t t = 0; t < nt; t++) {
     const frond_index *v = m->tri + 3 * (size_t)t;
     double cx = 0, cy = 0;
@@ -248,6 +297,9 @@ static frond_status build_records(frond_locator *L, double x0, double y0, double
    * records are then written in mesh order, reading the mesh sequentially */
   int32_t *pos = (int32_t *)(w + nt);
   for (int32_t j = 0; j < nt; j++) pos[(uint32_t)w[j]] = j;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) if (nt >= 16 * PARALLEL_MIN)
+#endif
   for (int32_t t = 0; t < nt; t++) {
     loc_tri *r = L->rec + pos[t];
     for (int k = 0; k < 3; k++) {
@@ -347,7 +399,8 @@ static void fill_start(frond_locator *L)
     }
     if (row[0] >= 0) {
       /* fill the empty rows above the previous filled one */
-      for (frond_index e = last_row + 1; e < y; e++) memcpy(start + e * nx, row, sizeof *row * (size_t)nx);
+      for (frond_index e = last_row + 1; e < y; e++)
+        memcpy(start + e * nx, row, sizeof *row * (size_t)nx);
       last_row = y;
     }
   }

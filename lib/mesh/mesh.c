@@ -104,8 +104,9 @@ frond_status frond__mesh_build_neighbors(frond_mesh *m, frond_error *err)
       if (same >= 0) {
         /* both counter-clockwise with the edge in the same direction: they lie on
          * the same side of it and overlap */
-        st = frond__fail(err, FROND_ERR_INVALID, "triangles %lld and %lld overlap at edge (%lld, %lld)",
-                         (long long)t, (long long)same, (long long)a, (long long)b);
+        st = frond__fail(err, FROND_ERR_INVALID,
+                         "triangles %lld and %lld overlap at edge (%lld, %lld)", (long long)t,
+                         (long long)same, (long long)a, (long long)b);
         break;
       }
       nb[3 * t + k] = other;
@@ -143,7 +144,8 @@ frond_status frond_mesh_from_triangles(frond_mesh **out, frond_index n, const do
                          (long long)t, (long long)a, (long long)b, (long long)c,
                          (long long)(n - 1));
     }
-    double o = a == b || b == c || a == c ? 0.0 : frond__orient2d(xy + 2 * a, xy + 2 * b, xy + 2 * c);
+    double o = a == b || b == c || a == c ? 0.0
+                                          : frond__orient2d(xy + 2 * a, xy + 2 * b, xy + 2 * c);
     if (o == 0.0) {
       frond_mesh_destroy(&m);
       return frond__fail(err, FROND_ERR_INVALID,

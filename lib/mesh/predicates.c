@@ -13,10 +13,11 @@
  *
  * Requires IEEE 754 double arithmetic with round-to-nearest-even and no extra
  * precision (SSE2 on x86-64; not x87, not -ffast-math).  Products are made
- * exact with fma where the target has a fast one, because then the compiler
- * may also contract a*b+c on its own, which would break Dekker's splitting;
- * otherwise with Dekker/Veltkamp splitting.  Overflow and underflow are not
- * handled (coordinates beyond about 1e±70 may fail). */
+ * exact with fma where the target has one, because then the compiler may
+ * also contract a*b+c across statements on its own (GCC does by default),
+ * which would break Dekker's splitting; otherwise with Dekker/Veltkamp
+ * splitting.  Overflow and underflow are not handled: frond_mesh_delaunay
+ * refuses coordinates beyond 1e60 in magnitude. */
 #include <math.h>
 
 #include "predicates.h"
@@ -28,7 +29,7 @@
 #define ICC_BOUND_B ((4.0 + 48.0 * EPS) * EPS)
 #define ICC_BOUND_C ((44.0 + 576.0 * EPS) * EPS * EPS)
 
-#if defined(FP_FAST_FMA) || defined(__FP_FAST_FMA)
+#if defined(FP_FAST_FMA) || defined(__FP_FAST_FMA) || defined(__FMA__) || defined(__ARM_FEATURE_FMA)
 #define USE_FMA 1
 #else
 #define USE_FMA 0

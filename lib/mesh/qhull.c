@@ -122,6 +122,8 @@ frond_status frond__delaunay_qhull(frond_mesh **out, frond_index n, const double
   /* Qhull's API takes non-const arrays; give it copies */
   memcpy(pts, xy, sizeof *pts * 2 * (size_t)n);
   memcpy(options, qhull_options, sizeof options);
+  /* no QHULL_LIB_CHECK: on a mismatch it prints and exits, and the build
+   * already compiled against this library's headers */
   qh_zero(qh, errfile);
   int code = qh_new_qhull(qh, 2, (int)n, pts, False, options, NULL, errfile);
   frond_status st;

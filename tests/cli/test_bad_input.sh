@@ -56,8 +56,10 @@ expect_fail "one site with the default (rippa) shape" "one.txt" -- \
   "$FROND" interp "$D/one.txt" "$D/q.txt"
 printf '0 0 1\n1 1 2\n' >"$D/two-sites.txt"
 expect_fail "two sites with --kernel tps --degree 1" "two-sites.txt" -- \
-  "$FROND" interp --kernel tps --degree 1 "$D/two-sites.txt" "$D/q.txt"
+  "$FROND" interp --scheme rbf --kernel tps --degree 1 "$D/two-sites.txt" "$D/q.txt"
 check "  ... and the message says why" grep -q "polynomial" "$ERR"
+expect_fail "two sites for the default (triangulated) scheme" "needs 3 sites" -- \
+  "$FROND" interp "$D/two-sites.txt" "$D/q.txt"
 
 printf '0 0 1\n1 0 2\n0 1 3\n1 0 4\n' >"$D/dup.txt"
 expect_fail "duplicate sites, named by line" "dup.txt" -- "$FROND" interp "$D/dup.txt" "$D/q.txt"
@@ -68,7 +70,7 @@ expect_fail "collinear sites with --degree 1" "collinear" -- \
 expect_fail "collinear sites with tps (degree 1 by default)" "collinear.txt" -- \
   "$FROND" interp --kernel tps "$D/collinear.txt" "$D/q.txt"
 expect_fail "cholesky on a system that is not positive definite" "cholesky" -- \
-  "$FROND" interp --kernel mq --shape 0.5 --solver cholesky "$D/good.txt" "$D/q.txt"
+  "$FROND" interp --scheme rbf --kernel mq --shape 0.5 --solver cholesky "$D/good.txt" "$D/q.txt"
 
 {
   printf '0 0 1\n'
@@ -97,8 +99,8 @@ expect_fail "a missing DATA file" "nosuch.txt" -- "$FROND" interp "$D/nosuch.txt
 expect_fail "a missing QUERY file" "noquery.txt" -- "$FROND" interp "$D/good.txt" "$D/noquery.txt"
 expect_fail "a directory as DATA" "$D" -- "$FROND" interp "$D" "$D/q.txt"
 
-expect_fail "a scheme that is not available yet" "scheme 'ct-nielson' is not available yet" -- \
-  "$FROND" interp --scheme ct-nielson "$D/good.txt" "$D/q.txt"
+expect_fail "a scheme that is not available yet" "scheme 'pu-rbf' is not available yet" -- \
+  "$FROND" interp --scheme pu-rbf "$D/good.txt" "$D/q.txt"
 run "$FROND" interp --solver cholmod "$D/good.txt" "$D/q.txt"
 if [ "$STATUS" -ne 0 ]; then
   expect_fail "a solver not built in" "solver 'cholmod' is not built" -- \
@@ -109,6 +111,8 @@ fi
 
 # Wrong command lines: status 2.
 export EXPECT_STATUS=2
+expect_fail "--laplacian with a triangulation scheme" "--laplacian needs --scheme rbf" -- \
+  "$FROND" interp --laplacian "$D/good.txt" "$D/q.txt"
 
 expect_fail "an unknown kernel, with the valid names" "unknown kernel 'nosuch'" -- \
   "$FROND" interp --kernel nosuch "$D/good.txt" "$D/q.txt"

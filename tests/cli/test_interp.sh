@@ -40,7 +40,7 @@ all_finite() {
 }
 
 # ---- output layout -----------------------------------------------------------
-if expect_ok "default fit runs" -- "$FROND" interp "$TMP/lin.txt" "$TMP/q.txt"; then
+if expect_ok "default fit runs" -- "$FROND" interp --scheme rbf --scheme rbf "$TMP/lin.txt" "$TMP/q.txt"; then
   check "one line per query, in query order, 3 columns" same_xy "$OUT" "$TMP/q.txt" 3
   check "all values finite" all_finite "$OUT"
   cp "$OUT" "$TMP/default.out"
@@ -60,7 +60,7 @@ at_sites() {
 for f in lin bump; do
   for shape in franke 0.1; do
     if expect_ok "$f, --shape $shape, at the data sites" -- \
-      "$FROND" interp --shape "$shape" "$TMP/$f.txt" "$TMP/qs.txt"; then
+      "$FROND" interp --scheme rbf --shape "$shape" "$TMP/$f.txt" "$TMP/qs.txt"; then
       d=$(at_sites "$TMP/$f.txt")
       check "$f, --shape $shape: values at the sites reproduce f to 1e-8 ($d)" le "$d" 1e-8
     fi
@@ -70,23 +70,23 @@ done
 # costs exactness at the sites beyond rounding; 1e-6 still holds.
 for f in lin bump; do
   if expect_ok "$f, default (rippa) at the data sites" -- \
-    "$FROND" interp "$TMP/$f.txt" "$TMP/qs.txt"; then
+    "$FROND" interp --scheme rbf --scheme rbf "$TMP/$f.txt" "$TMP/qs.txt"; then
     d=$(at_sites "$TMP/$f.txt")
     check "$f, default: values at the sites reproduce f to 1e-6 ($d)" le "$d" 1e-6
   fi
 done
-if expect_ok "tps at the data sites" -- "$FROND" interp --kernel tps "$TMP/bump.txt" "$TMP/qs.txt"
+if expect_ok "tps at the data sites" -- "$FROND" interp --scheme rbf --kernel tps "$TMP/bump.txt" "$TMP/qs.txt"
 then
   d=$(at_sites "$TMP/bump.txt")
   check "tps: values at the sites reproduce f to 1e-8 ($d)" le "$d" 1e-8
 fi
 
 # ---- polynomial reproduction --------------------------------------------------
-if expect_ok "tps fit" -- "$FROND" interp --kernel tps "$TMP/lin.txt" "$TMP/q.txt"; then
+if expect_ok "tps fit" -- "$FROND" interp --scheme rbf --kernel tps "$TMP/lin.txt" "$TMP/q.txt"; then
   d=$(max_abs_diff "$OUT" 3 '1 + x + 2*y')
   check "tps (degree 1) reproduces a linear function everywhere to 1e-6 ($d)" le "$d" 1e-6
 fi
-if expect_ok "tps --gradient" -- "$FROND" interp --kernel tps --gradient "$TMP/lin.txt" "$TMP/q.txt"
+if expect_ok "tps --gradient" -- "$FROND" interp --scheme rbf --kernel tps --gradient "$TMP/lin.txt" "$TMP/q.txt"
 then
   check "--gradient prints 5 columns in query order" same_xy "$OUT" "$TMP/q.txt" 5
   dx=$(max_abs_diff "$OUT" 4 1)
@@ -95,7 +95,7 @@ then
     awk '{ print ($1 > $2 ? $1 : $2) }')" 1e-5
 fi
 if expect_ok "phs3 degree 2 --gradient --laplacian" -- \
-  "$FROND" interp --kernel phs3 --degree 2 --gradient --laplacian "$TMP/quad.txt" "$TMP/q.txt"
+  "$FROND" interp --scheme rbf --kernel phs3 --degree 2 --gradient --laplacian "$TMP/quad.txt" "$TMP/q.txt"
 then
   check "--gradient --laplacian prints 6 columns" same_xy "$OUT" "$TMP/q.txt" 6
   d=$(max_abs_diff "$OUT" 3 'x*x + y*y')
@@ -107,32 +107,32 @@ then
   d=$(max_abs_diff "$OUT" 6 4)
   check "Laplacian of x^2 + y^2 is 4 to 1e-5 ($d)" le "$d" 1e-5
 fi
-if expect_ok "--laplacian alone" -- "$FROND" interp --laplacian "$TMP/bump.txt" "$TMP/qin.txt"; then
+if expect_ok "--laplacian alone" -- "$FROND" interp --scheme rbf --laplacian "$TMP/bump.txt" "$TMP/qin.txt"; then
   check "--laplacian alone prints 4 columns" same_xy "$OUT" "$TMP/qin.txt" 4
   check "Laplacian values finite" all_finite "$OUT"
 fi
 
 # ---- shape strategies -----------------------------------------------------------
 for shape in 0.3 franke hardy rippa; do
-  if expect_ok "--shape $shape runs" -- "$FROND" interp --shape "$shape" "$TMP/bump.txt" \
+  if expect_ok "--shape $shape runs" -- "$FROND" interp --scheme rbf --shape "$shape" "$TMP/bump.txt" \
     "$TMP/qin.txt"; then
     check "--shape $shape: one finite line per query" same_xy "$OUT" "$TMP/qin.txt" 3
     check "--shape $shape: values finite" all_finite "$OUT"
   fi
 done
-if expect_ok "--option shape=0.3" -- "$FROND" interp --option shape=0.3 "$TMP/bump.txt" \
+if expect_ok "--option shape=0.3" -- "$FROND" interp --scheme rbf --option shape=0.3 "$TMP/bump.txt" \
   "$TMP/qin.txt"; then
   cp "$OUT" "$TMP/opt.out"
-  run "$FROND" interp --shape 0.3 "$TMP/bump.txt" "$TMP/qin.txt"
+  run "$FROND" interp --scheme rbf --shape 0.3 "$TMP/bump.txt" "$TMP/qin.txt"
   check "--option shape=0.3 equals --shape 0.3" same_numbers "$OUT" "$TMP/opt.out"
 fi
-expect_ok "--norm l2 runs" -- "$FROND" interp --norm l2 "$TMP/bump.txt" "$TMP/qin.txt"
-expect_ok "--tsvd-tol 1e-12 runs" -- "$FROND" interp --tsvd-tol 1e-12 "$TMP/bump.txt" \
+expect_ok "--norm l2 runs" -- "$FROND" interp --scheme rbf --norm l2 "$TMP/bump.txt" "$TMP/qin.txt"
+expect_ok "--tsvd-tol 1e-12 runs" -- "$FROND" interp --scheme rbf --tsvd-tol 1e-12 "$TMP/bump.txt" \
   "$TMP/qin.txt"
 
 # ---- every kernel ---------------------------------------------------------------
 for k in mq imq gaussian tps phs3 phs5 phs7 wendland-c2 wendland-c4 wendland-c6; do
-  if expect_ok "--kernel $k runs" -- "$FROND" interp --kernel "$k" "$TMP/bump.txt" "$TMP/q.txt"
+  if expect_ok "--kernel $k runs" -- "$FROND" interp --scheme rbf --kernel "$k" "$TMP/bump.txt" "$TMP/q.txt"
   then
     check "--kernel $k: one line per query" same_xy "$OUT" "$TMP/q.txt" 3
     check "--kernel $k: values finite" all_finite "$OUT"
@@ -144,7 +144,7 @@ done
 # applies; c = 0.1 keeps the condition number moderate for 200 sites.
 for s in lu cholesky tsvd; do
   if expect_ok "--solver $s (imq, c 0.1, degree -1)" -- \
-    "$FROND" interp --kernel imq --shape 0.1 --degree -1 --solver "$s" "$TMP/bump.txt" \
+    "$FROND" interp --scheme rbf --kernel imq --shape 0.1 --degree -1 --solver "$s" "$TMP/bump.txt" \
     "$TMP/q.txt"; then
     cp "$OUT" "$TMP/solver-$s.out"
   fi
@@ -157,9 +157,9 @@ agree() {
 check "lu and tsvd agree to 1e-6" agree "$TMP/solver-lu.out" "$TMP/solver-tsvd.out"
 check "cholesky and tsvd agree to 1e-6" agree "$TMP/solver-cholesky.out" "$TMP/solver-tsvd.out"
 if expect_ok "--solver lu with mq degree 0" -- \
-  "$FROND" interp --shape 0.1 --solver lu "$TMP/bump.txt" "$TMP/q.txt"; then
+  "$FROND" interp --scheme rbf --shape 0.1 --solver lu "$TMP/bump.txt" "$TMP/q.txt"; then
   cp "$OUT" "$TMP/mq-lu.out"
-  run "$FROND" interp --shape 0.1 --solver tsvd "$TMP/bump.txt" "$TMP/q.txt"
+  run "$FROND" interp --scheme rbf --shape 0.1 --solver tsvd "$TMP/bump.txt" "$TMP/q.txt"
   check "mq: lu and tsvd agree to 1e-6" agree "$TMP/mq-lu.out" "$OUT"
 fi
 
@@ -171,15 +171,15 @@ if [ -s "$TMP/default.out" ]; then
     awk '{ printf "%s,%s,\t%s\r\n", $1, $2, $3 }' "$TMP/lin.txt"
   } >"$TMP/lin.csv"
   if expect_ok "commas, tabs, CRLF, comments and blank lines" -- \
-    "$FROND" interp "$TMP/lin.csv" "$TMP/q.txt"; then
+    "$FROND" interp --scheme rbf --scheme rbf "$TMP/lin.csv" "$TMP/q.txt"; then
     check "CSV data gives the same output" same_numbers "$OUT" "$TMP/default.out"
   fi
-  "$FROND" interp - "$TMP/q.txt" <"$TMP/lin.txt" >"$OUT" 2>"$ERR"
+  "$FROND" interp --scheme rbf - "$TMP/q.txt" <"$TMP/lin.txt" >"$OUT" 2>"$ERR"
   check "DATA from standard input gives the same output" same_numbers "$OUT" "$TMP/default.out"
-  "$FROND" interp "$TMP/lin.txt" - <"$TMP/q.txt" >"$OUT" 2>"$ERR"
+  "$FROND" interp --scheme rbf --scheme rbf "$TMP/lin.txt" - <"$TMP/q.txt" >"$OUT" 2>"$ERR"
   check "QUERY from standard input gives the same output" same_numbers "$OUT" "$TMP/default.out"
   if expect_ok "--extrapolate is accepted" -- \
-    "$FROND" interp --extrapolate "$TMP/lin.txt" "$TMP/q.txt"; then
+    "$FROND" interp --scheme rbf --extrapolate "$TMP/lin.txt" "$TMP/q.txt"; then
     check "--extrapolate changes nothing for rbf" same_numbers "$OUT" "$TMP/default.out"
   fi
   if expect_ok "--kernel=mq --scheme=rbf (= syntax)" -- \
@@ -199,14 +199,14 @@ fi
 } >"$TMP/dup.txt"
 echo "0.5 0.5" >"$TMP/qdup.txt"
 if expect_ok "--merge-duplicates" -- \
-  "$FROND" interp --merge-duplicates --kernel tps "$TMP/dup.txt" "$TMP/qdup.txt"; then
+  "$FROND" interp --scheme rbf --merge-duplicates --kernel tps "$TMP/dup.txt" "$TMP/qdup.txt"; then
   d=$(max_abs_diff "$OUT" 3 2)
   check "merged site takes the mean value 2 ($d)" le "$d" 1e-8
 fi
 
 # ---- a warning is one stderr line, and the result still comes ---------------------
 # A Gaussian this flat is numerically singular; tsvd truncates and says so.
-run "$FROND" interp --kernel gaussian --shape 5 "$TMP/bump.txt" "$TMP/q.txt"
+run "$FROND" interp --scheme rbf --kernel gaussian --shape 5 "$TMP/bump.txt" "$TMP/q.txt"
 check "a fit warning: exit 0, one line per query" \
   eval 'test "$STATUS" -eq 0 && test "$(count_lines "$OUT")" -eq "$NQ"'
 check "a fit warning is exactly one stderr line" \
@@ -215,7 +215,7 @@ check "the warning says 'warning' once" \
   eval 'test "$(grep -o "warning" "$ERR" | wc -l)" -eq 1'
 
 # ---- verbose --------------------------------------------------------------------------
-run "$FROND" interp -v "$TMP/lin.txt" "$TMP/q.txt"
+run "$FROND" interp --scheme rbf -v "$TMP/lin.txt" "$TMP/q.txt"
 check "--verbose exits 0" test "$STATUS" -eq 0
 check "--verbose says it is fitting" grep -q '^frond interp: fitting 200 sites' "$ERR"
 check "--verbose reports c, degree, rank and rcond" \
@@ -223,7 +223,7 @@ check "--verbose reports c, degree, rank and rcond" \
 check "--verbose leaves stdout unchanged" same_numbers "$OUT" "$TMP/default.out"
 
 # ---- help ---------------------------------------------------------------------------------
-run "$FROND" interp --help
+run "$FROND" interp --scheme rbf --help
 check "interp --help exits 0 with usage on stdout" \
   eval 'test "$STATUS" -eq 0 && grep -q "^usage: frond interp" "$OUT" && test ! -s "$ERR"'
 lists_kernels() {
@@ -245,7 +245,7 @@ check "frond --version" \
 
 # ---- a full disk is an error, not a silent truncation -------------------------------------
 if [ -w /dev/full ]; then
-  "$FROND" interp --kernel tps "$TMP/lin.txt" "$TMP/q.txt" >/dev/full 2>"$ERR"
+  "$FROND" interp --scheme rbf --kernel tps "$TMP/lin.txt" "$TMP/q.txt" >/dev/full 2>"$ERR"
   STATUS=$?
   : >"$OUT"
   check "writing to a full disk fails with one line" eval \

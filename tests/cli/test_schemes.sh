@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# frond interp with the triangulation schemes: every scheme runs, the default
+# is ct-rbf-local, the sites are reproduced, nan outside the hull unless
+# --extrapolate, and the CT schemes beat piecewise linear.
+. "$(dirname "$0")/common.sh"
+
+random_sites 300 2024 >"$TMP/sites.txt"
+with_values 'exp(-((x-0.4)^2 + (y-0.6)^2) * 3) + 0.5*sin(3*x)' <"$TMP/sites.txt" >"$TMP/bump.txt"
+{
+  random_sites 200 99 | awk '{ printf "%.6f %.6f\n", 0.1 + 0.8*$1, 0.1 + 0.8*$2 }'
+  echo "1.5 -0.25" # outside the hull
+} >"$TMP/q.txt"
+NQ=$(count_lines "$TMP/q.txt")
+
+# rms_bump OUT: RMS error of column 3 against the bump, over the finite rows.
+rms_bump() {
+  awk '$3 != "nan" { x = $1; y = $2; e = $3 - (exp(-((x-0.4)^2 + (y-0.6)^2) * 3) + 0.5*sin(3*x))
+        s += e * e; n++ } END { printf "%.6g\n", sqrt(s / n) }' "$1"
+}
+
+for s in ct-rbf-local ct-rbf-global ct-nielson ct-lsq linear; do
+  if expect_ok "--scheme $s runs" -- "$FROND" interp --scheme "$s" "$TMP/bump.txt" "$TMP/q.txt"; then
+    check "  $s: one line per query" test "$(count_lines "$OUT")" -eq "$NQ"
+    check "  $s: nan outside the hull" eval 'tail -n 1 "$OUT" | grep -qw nan'
+    cp "$OUT" "$TMP/out-$s.txt"
+  fi
+  if expect_ok "$s at the data sites" -- "$FROND" interp --scheme "$s" "$TMP/bump.txt" \
+    "$TMP/sites.txt"; then
+    paste -d ' ' "$OUT" "$TMP/bump.txt" >"$TMP/both.txt"
+    check "  $s reproduces the data at the sites" \
+      le "$(awk '{ d = $3 - $6; if (d < 0) d = -d; if (d > m) m = d } END { print m + 0 }' \
+        "$TMP/both.txt")" 1e-8
+  fi
+done
+
+run "$FROND" interp "$TMP/bump.txt" "$TMP/q.txt"
+check "the default scheme is ct-rbf-local" same_numbers "$OUT" "$TMP/out-ct-rbf-local.txt"
+lin=$(rms_bump "$TMP/out-linear.txt")
+for s in ct-rbf-local ct-rbf-global ct-nielson ct-lsq; do
+  e=$(rms_bump "$TMP/out-$s.txt")
+  check "$s (rms $e) is at least 3x more accurate than linear (rms $lin)" \
+    le "$(awk -v e="$e" 'BEGIN { print 3 * e }')" "$lin"
+done
+
+if expect_ok "--extrapolate" -- "$FROND" interp --extrapolate "$TMP/bump.txt" "$TMP/q.txt"; then
+  check "  the outside point gets a finite value" eval '! grep -qw nan "$OUT"'
+fi
+if expect_ok "--gradient with ct-rbf-global" -- \
+  "$FROND" interp --scheme ct-rbf-global --gradient "$TMP/bump.txt" "$TMP/q.txt"; then
+  check "  five columns" eval 'head -n 1 "$OUT" | awk "{ exit NF != 5 }"'
+fi
+expect_ok "--option local.neighbors=8" -- \
+  "$FROND" interp --option local.neighbors=8 "$TMP/bump.txt" "$TMP/q.txt"
+expect_ok "--option delaunay=qhull" -- \
+  "$FROND" interp --option delaunay=qhull "$TMP/bump.txt" "$TMP/q.txt"
+paste -d ' ' "$OUT" "$TMP/out-ct-rbf-local.txt" >"$TMP/both.txt"
+# the same triangles in another order: equal up to the rounding of Rippa's search
+check "  qhull's triangulation gives the same surface" \
+  le "$(awk '$3 != "nan" { d = $3 - $6; if (d < 0) d = -d; if (d > m) m = d }
+             END { print m + 0 }' "$TMP/both.txt")" 1e-6
+expect_fail "--option local.neighbors=0" "local.neighbors" -- \
+  "$FROND" interp --option local.neighbors=0 "$TMP/bump.txt" "$TMP/q.txt"
+printf '0 0 1\n1 1 2\n2 2 3\n3 3 4\n' >"$TMP/line.txt"
+expect_fail "collinear sites cannot be triangulated" "collinear" -- \
+  "$FROND" interp --scheme linear "$TMP/line.txt" "$TMP/q.txt"
+
+finish

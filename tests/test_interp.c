@@ -1,0 +1,215 @@
+/* frond_interp: every scheme behind one interface; C1 of the CT schemes
+ * across edges; NaN outside the hull and extrapolation; caller meshes. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static frond_points *sample(frond_index n, unsigned long long seed, int fn)
+{
+  double *xy = test_random_sites(n, seed), *f = malloc(sizeof(double) * (size_t)n);
+  for (frond_index i = 0; i < n; i++) f[i] = test_function(fn, xy[2 * i], xy[2 * i + 1]);
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, n, 1, xy, f, NULL), FROND_OK);
+  free(xy);
+  free(f);
+  return p;
+}
+
+static frond_interp *fitted(const char *scheme, const frond_points *p)
+{
+  frond_interp *it = NULL;
+  ck_assert_int_eq(frond_interp_create(&it, frond_scheme_by_name(scheme), NULL), FROND_OK);
+  frond_status st = frond_interp_fit(it, p);
+  ck_assert_msg(st >= 0, "%s: %s", scheme, frond_interp_last_message(it));
+  return it;
+}
+
+static const char *const schemes[] = {"ct-rbf-local", "ct-rbf-global", "ct-nielson", "ct-lsq",
+                                      "linear", "rbf"};
+enum { NSCHEMES = sizeof schemes / sizeof schemes[0] };
+
+START_TEST(exact_at_sites)
+{
+  frond_points *p = sample(150, 3, 1);
+  frond_interp *it = fitted(schemes[_i], p);
+  frond_index n = frond_points_count(p);
+  double *v = malloc(sizeof(double) * n);
+  ck_assert_int_eq(frond_interp_eval(it, n, frond_points_xy(p), v, NULL), FROND_OK);
+  for (frond_index i = 0; i < n; i++)
+    ck_assert_msg(fabs(v[i] - frond_points_values(p)[i]) < 1e-7, "%s site %lld: %g vs %g",
+                  schemes[_i], (long long)i, v[i], frond_points_values(p)[i]);
+  free(v);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+}
+END_TEST
+
+/* RMS error on Franke's function at 2000 random points inside the hull. */
+static double rms_error(const char *scheme, int n)
+{
+  frond_points *p = sample(n, 11, 1);
+  frond_interp *it = fitted(scheme, p);
+  enum { M = 2000 };
+  double *q = test_random_sites(M, 12), v[M], s = 0;
+  int in = 0;
+  frond_interp_eval(it, M, q, v, NULL);
+  for (int i = 0; i < M; i++)
+    if (!isnan(v[i])) {
+      s += pow(v[i] - test_function(1, q[2 * i], q[2 * i + 1]), 2);
+      in++;
+    }
+  free(q);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  return sqrt(s / in);
+}
+
+START_TEST(ct_beats_linear)
+{
+  double lin = rms_error("linear", 400);
+  for (int i = 0; i < 4; i++) {
+    double e = rms_error(schemes[i], 400);
+    ck_assert_msg(e < 0.5 * lin, "%s rms %g vs linear %g", schemes[i], e, lin);
+  }
+}
+END_TEST
+
+START_TEST(ct_is_c1_across_edges)
+{
+  /* value and gradient from both sides of every interior edge, at 3 points */
+  frond_points *p = sample(120, 5, 3);
+  frond_interp *it = fitted(schemes[_i], p);
+  const frond_mesh *m = frond_interp_mesh(it);
+  const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
+  const double *xy = frond_mesh_xy(m);
+  double worst_v = 0, worst_g = 0;
+  for (frond_index t = 0; t < frond_mesh_ntriangles(m); t++)
+    for (int k = 0; k < 3; k++) {
+      frond_index u = nb[3 * t + k];
+      if (u < t) continue;
+      frond_index a = tri[3 * t + (k + 1) % 3], b = tri[3 * t + (k + 2) % 3];
+      double ex = xy[2 * b] - xy[2 * a], ey = xy[2 * b + 1] - xy[2 * a + 1];
+      double len = hypot(ex, ey), nx = ey / len, ny = -ex / len, h = 1e-12 * len;
+      for (int s = 1; s <= 3; s++) {
+        double px = xy[2 * a] + ex * s / 4.0, py = xy[2 * a + 1] + ey * s / 4.0;
+        double q[4] = {px - h * nx, py - h * ny, px + h * nx, py + h * ny}, v[2], g[4];
+        frond_interp_eval(it, 2, q, v, g);
+        worst_v = fmax(worst_v, fabs(v[0] - v[1]));
+        worst_g = fmax(worst_g, hypot(g[0] - g[2], g[1] - g[3]));
+      }
+    }
+  /* the points sit 2e-12 edge lengths apart, so even the steep cubics of thin
+   * hull triangles change by far less than these bounds between them */
+  ck_assert_msg(worst_v < 1e-10, "%s: value jump %g", schemes[_i], worst_v);
+  ck_assert_msg(worst_g < 1e-7, "%s: gradient jump %g", schemes[_i], worst_g);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+}
+END_TEST
+
+START_TEST(outside_is_nan_unless_extrapolating)
+{
+  frond_points *p = sample(80, 7, 4);
+  frond_interp *it = fitted("ct-rbf-local", p);
+  double q[4] = {1.5, 0.5, -0.2, -0.3}, v[2], g[4];
+  ck_assert_int_eq(frond_interp_eval(it, 2, q, v, g), FROND_OK);
+  ck_assert(isnan(v[0]) && isnan(v[1]) && isnan(g[0]));
+  ck_assert_int_eq(frond_interp_set_option(it, "extrapolate", "1"), FROND_OK);
+  ck_assert_int_ge(frond_interp_fit(it, p), 0);
+  ck_assert_int_eq(frond_interp_eval(it, 2, q, v, g), FROND_OK);
+  ck_assert(isfinite(v[0]) && isfinite(v[1]) && isfinite(g[0]) && isfinite(g[3]));
+  /* function 4 is smooth: a short extrapolation stays close */
+  ck_assert_double_eq_tol(v[0], test_function(4, 1.5, 0.5), 0.2);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+}
+END_TEST
+
+START_TEST(user_gradients_reproduce_a_cubic)
+{
+  /* exact vertex and midpoint gradients of a cubic: the full CT element is exact */
+  frond_index n = 60;
+  double *xy = test_random_sites(n, 9), f[60], g[120];
+#define CUBIC(x, y) (1 + (x) - 2 * (y) + (x) * (y) + 0.5 * (x) * (x) * (x) - (x) * (y) * (y))
+  for (int i = 0; i < n; i++) {
+    double x = xy[2 * i], y = xy[2 * i + 1];
+    f[i] = CUBIC(x, y);
+    g[2 * i] = 1 + y + 1.5 * x * x - y * y;
+    g[2 * i + 1] = -2 + x - 2 * x * y;
+  }
+  frond_mesh *m = NULL;
+  ck_assert_int_eq(frond_mesh_delaunay(&m, n, xy, FROND_DELAUNAY_INCREMENTAL, NULL), FROND_OK);
+  frond_index nt = frond_mesh_ntriangles(m);
+  const frond_index *tri = frond_mesh_triangles(m);
+  double *mid = malloc(sizeof(double) * 6 * nt);
+  for (frond_index t = 0; t < nt; t++)
+    for (int k = 0; k < 3; k++) {
+      frond_index a = tri[3 * t + (k + 1) % 3], b = tri[3 * t + (k + 2) % 3];
+      double x = 0.5 * (xy[2 * a] + xy[2 * b]), y = 0.5 * (xy[2 * a + 1] + xy[2 * b + 1]);
+      mid[6 * t + 2 * k] = 1 + y + 1.5 * x * x - y * y;
+      mid[6 * t + 2 * k + 1] = -2 + x - 2 * x * y;
+    }
+  frond_interp *it = NULL;
+  frond_interp_create(&it, frond_scheme_ct_user, NULL);
+  frond_interp_set_gradients(it, g, mid);
+  ck_assert_int_eq(frond_interp_fit_mesh(it, m, f), FROND_OK);
+  double *q = test_random_sites(300, 10), v[300];
+  frond_interp_eval(it, 300, q, v, NULL);
+  for (int i = 0; i < 300; i++)
+    if (!isnan(v[i])) ck_assert_double_eq_tol(v[i], CUBIC(q[2 * i], q[2 * i + 1]), 1e-11);
+  frond_interp_destroy(&it);
+  frond_mesh_destroy(&m);
+  free(mid);
+  free(xy);
+  free(q);
+}
+END_TEST
+
+START_TEST(options_and_errors)
+{
+  frond_interp *it = NULL;
+  ck_assert_int_eq(frond_interp_create(&it, NULL, NULL), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(it, "local.neighbors", "8"), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(it, "local.neighbors", "0"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(it, "extrapolate", "maybe"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(it, "delaunay", "qhull"), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(it, "delaunay", "magic"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(it, "element", "reduced"), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(it, "kernel", "phs3"), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(it, "kernel", "nope"), FROND_ERR_UNKNOWN_NAME);
+  ck_assert_int_eq(frond_interp_set_option(it, "bogus", "1"), FROND_ERR_UNKNOWN_NAME);
+  ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "bogus"));
+  double q[2] = {0.5, 0.5}, v;
+  ck_assert_int_eq(frond_interp_eval(it, 1, q, &v, NULL), FROND_ERR_STATE);
+  /* collinear sites cannot be triangulated */
+  double line[8] = {0, 0, 1, 1, 2, 2, 3, 3}, f[4] = {1, 2, 3, 4};
+  frond_points *p = NULL;
+  frond_points_create(&p, 4, 1, line, f, NULL);
+  ck_assert_int_lt(frond_interp_fit(it, p), 0);
+  ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "collinear"));
+  frond_points_destroy(&p);
+  frond_interp_destroy(&it);
+  frond_interp_destroy(&it);
+  ck_assert_ptr_nonnull(frond_scheme_by_name("linear"));
+  ck_assert_ptr_null(frond_scheme_by_name("pu-rbf"));
+}
+END_TEST
+
+static Suite *suite(void)
+{
+  Suite *s = suite_create("interp");
+  TCase *t = tcase_create("interp");
+  tcase_set_timeout(t, 120);
+  tcase_add_loop_test(t, exact_at_sites, 0, NSCHEMES);
+  tcase_add_test(t, ct_beats_linear);
+  tcase_add_loop_test(t, ct_is_c1_across_edges, 0, 4);
+  tcase_add_test(t, outside_is_nan_unless_extrapolating);
+  tcase_add_test(t, user_gradients_reproduce_a_cubic);
+  tcase_add_test(t, options_and_errors);
+  suite_add_tcase(s, t);
+  return s;
+}
+
+int main(void) { return test_run_suite(suite()); }
