@@ -58,7 +58,7 @@ examples_rbf_basic_LDADD = lib/libfrond.la -lm
 TESTS = $(CLI_TESTS) examples/rbf_basic
 if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
-	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct \
+	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
@@ -88,6 +88,9 @@ tests_test_mesh_LDADD = $(TEST_COMMON_LDADD)
 tests_test_ct_SOURCES = tests/test_ct.c tests/testutil.h tests/testutil.c
 tests_test_ct_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_ct_LDADD = $(TEST_COMMON_LDADD)
+tests_test_gradient_SOURCES = tests/test_gradient.c tests/testutil.h tests/testutil.c
+tests_test_gradient_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_gradient_LDADD = $(TEST_COMMON_LDADD)
 tests_test_interp_SOURCES = tests/test_interp.c tests/testutil.h tests/testutil.c
 tests_test_interp_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_interp_LDADD = $(TEST_COMMON_LDADD)

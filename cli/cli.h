@@ -118,6 +118,15 @@ static inline double cli_num(double v) { return v != v ? fabs(v) : v; }
  * returns CLI_EXIT_OK or CLI_EXIT_FAIL.  name is used in the message. */
 int cli_close_output(const char *sub, FILE *f, const char *name);
 
+/* Ask a threaded OpenBLAS (when that is the BLAS loaded) for one thread
+ * (single != 0) or for all cores.  Small dense systems, as in Rippa's search
+ * on a few hundred sites or the Clough-Tocher schemes' patches, run several
+ * times faster single-threaded: OpenBLAS wakes its whole pool for every small
+ * call.  The library leaves this process-wide setting to the application. */
+void cli_blas_single_thread(int single);
+/* Sites from which a dense global fit uses every core. */
+#define CLI_BLAS_THREADS_MIN 1500
+
 /* Seconds on a monotonic-enough wall clock, for --verbose timings. */
 double cli_seconds(void);
 

@@ -90,6 +90,7 @@ int cli_cmd_demo(int argc, char **argv)
   }
   for (int i = 0; i < M; i++) ssm += (truth[i] - mean) * (truth[i] - mean);
 
+  cli_blas_single_thread(1); /* 100-site systems: threads only cost */
   printf("frond %s demo: Franke's function at %d Halton sites, errors on a %dx%d grid\n",
          frond_version(), n, G, G);
   printf("%-12s %-7s %10s %6s %11s %11s %11s %8s\n", "kernel", "c by", "c", "degree",

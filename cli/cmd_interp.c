@@ -360,6 +360,8 @@ static int run_rbf(const interp_args *a, const frond_kernel *kernel, const frond
     return CLI_EXIT_FAIL;
   }
   option_target t = {r, rbf_set, rbf_msg};
+  /* threads pay off from a few thousand sites (LU, evaluation) */
+  cli_blas_single_thread(frond_points_count(data) < CLI_BLAS_THREADS_MIN);
   int rc = configure(&t, a);
   const frond_kernel *used = frond_rbf_kernel(r);
   if (!rc && a->shape && used && !used->uses_c)
@@ -398,6 +400,7 @@ static int run_interp(const interp_args *a, const frond_scheme *scheme, const fr
     return CLI_EXIT_FAIL;
   }
   option_target t = {it, interp_set, interp_msg};
+  cli_blas_single_thread(1); /* only small dense systems here */
   int rc = configure(&t, a);
   if (!rc && a->extrapolate) rc = set_option(&t, "--extrapolate", "extrapolate", "1");
   if (!rc && a->verbose)

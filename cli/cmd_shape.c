@@ -344,6 +344,7 @@ static int run(const shape_args *a)
   const char *name = strcmp(a->data, "-") == 0 ? "<stdin>" : a->data;
   if (a->verbose) cli_note(SUB, "%s on %lld sites...", s.strategy->name, (long long)p->n);
   double t0 = cli_seconds();
+  cli_blas_single_thread(p->n < CLI_BLAS_THREADS_MIN);
   frond_status st = frond_shape_choose(s.strategy, p, &res, &err);
   double t1 = cli_seconds();
   if (st < 0) {

@@ -1,8 +1,10 @@
 /* Helpers shared by the frond subcommands. */
+#define _GNU_SOURCE /* RTLD_DEFAULT */
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
+#include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -325,4 +327,13 @@ double cli_seconds(void)
   struct timespec ts;
   if (timespec_get(&ts, TIME_UTC) != TIME_UTC) return 0.0;
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void cli_blas_single_thread(int single)
+{
+  /* Looked up at run time: frond links any LAPACK, not only OpenBLAS. */
+  void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+  int (*procs)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "openblas_get_num_procs");
+  /* a thread count the user asked for wins */
+  if (set && procs && !getenv("OPENBLAS_NUM_THREADS")) set(single ? 1 : procs());
 }

@@ -347,6 +347,7 @@ START_TEST(test_incircle_ulp_scan)
   for (int o = 0; o < 3; o++) {
     double a[2] = {ox[o] + 1, oy[o]}, b[2] = {ox[o], oy[o] + 1}, c[2] = {ox[o] - 1, oy[o]};
     double d0[2] = {ox[o] + 0.6, oy[o] - 0.8};
+    int inside = 0, outside = 0;
     for (int i = -12; i <= 12; i++)
       for (int j = -12; j <= 12; j++) {
         double d[2] = {d0[0], d0[1]};
@@ -356,7 +357,12 @@ START_TEST(test_incircle_ulp_scan)
         REQUIRE_EQ(sign_of(frond_incircle(a, b, c, d)), want);
         REQUIRE_EQ(sign_of(frond_incircle(b, c, a, d)), want);
         REQUIRE_EQ(sign_of(frond_incircle(b, a, c, d)), -want);
+        inside += want > 0;
+        outside += want < 0;
       }
+    /* the scan straddles the circle */
+    ck_assert_int_gt(inside, 0);
+    ck_assert_int_gt(outside, 0);
   }
 }
 END_TEST
@@ -430,6 +436,36 @@ START_TEST(test_delaunay_matches_qhull)
     frond_mesh_destroy(&a);
     frond_mesh_destroy(&b);
     free(xy);
+  }
+}
+END_TEST
+
+/* Nearly collinear and nearly coincident sites: exact predicates triangulate
+ * them; Qhull may give up within its precision, and then says why. */
+START_TEST(test_delaunay_near_degenerate)
+{
+  double line[100], pair[8] = {0, 0, 1, 0, 0, 1, 1e-17, 0};
+  for (int i = 0; i < 50; i++) {
+    line[2 * i] = i;
+    line[2 * i + 1] = 2.0 * i + 1;
+  }
+  line[2 * 25 + 1] += 1e-13;
+  const double *sets[2] = {line, pair};
+  const frond_index sizes[2] = {50, 4};
+  for (int k = 0; k < 2; k++) {
+    frond_mesh *m = delaunay_ok(sizes[k], sets[k], FROND_DELAUNAY_INCREMENTAL);
+    check_delaunay(m, sizes[k]);
+    frond_mesh_destroy(&m);
+    frond_error err;
+    frond_status st = frond_mesh_delaunay(&m, sizes[k], sets[k], FROND_DELAUNAY_QHULL, &err);
+    if (st == FROND_OK) {
+      check_delaunay(m, sizes[k]);
+      frond_mesh_destroy(&m);
+    } else if (st != FROND_ERR_UNSUPPORTED) {
+      ck_assert_int_eq(st, FROND_ERR_INVALID);
+      ck_assert_msg(strstr(err.message, "Qhull"), "message: %s", err.message);
+      ck_assert_ptr_null(m);
+    }
   }
 }
 END_TEST
@@ -1056,6 +1092,7 @@ int main(void)
   tcase_add_test(tc, test_delaunay_circle);
   tcase_add_test(tc, test_delaunay_collinear_hull);
   tcase_add_test(tc, test_delaunay_clusters);
+  tcase_add_test(tc, test_delaunay_near_degenerate);
   tcase_add_test(tc, test_delaunay_collinear_error);
   tcase_add_test(tc, test_delaunay_duplicates);
   tcase_add_test(tc, test_delaunay_bad_arguments);

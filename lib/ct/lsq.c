@@ -26,15 +26,15 @@
 #endif
 
 #include "core/internal.h"
-#include "frond/gradient.h"
+#include "gradient_impl.h"
 
 #define DEFAULT_NEIGHBORS 12
 #define MIN_NEIGHBORS 5 /* unknowns of the quadratic */
 #define NCOEF 5
 
-/* R over the k-th distance: the k-th neighbour keeps a small weight (1/120
- * of the weight at distance R/2) instead of Renka's zero, so k is the number
- * of points that count. */
+/* R over the k-th distance: the k-th neighbour keeps a small weight (1/100
+ * of the weight at distance R/2) instead of Renka's zero, so that k is the
+ * number of points that count. */
 #define RADIUS_FACTOR 1.1
 
 /* Smallest acceptable reciprocal condition of the column-scaled quadratic
@@ -359,8 +359,8 @@ static void fit_vertex(workspace *w, const double *xy, const double *f, frond_in
  * two sites a cell), as order[r] = site and rank[site] = r.  The sites,
  * values and adjacency are copied in this order, so that consecutive
  * vertices share most of their neighbourhoods and a search finds them in
- * cache: on 10^5 sites given in random order it halves the time.  Returns 0
- * when out of memory. */
+ * cache: on 10^5 sites given in random order it cuts the time threefold.
+ * Returns 0 when out of memory. */
 static int spatial_order(frond_index n, const double *xy, frond_index *order, frond_index *rank)
 {
   frond_index *cell = rank; /* the cell of each site until the ranks are known */

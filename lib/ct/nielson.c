@@ -33,7 +33,7 @@
 #include <stdlib.h>
 
 #include "core/internal.h"
-#include "frond/gradient.h"
+#include "gradient_impl.h"
 
 #define DEFAULT_TOL 1e-6
 #define DEFAULT_MAX_ITER 400

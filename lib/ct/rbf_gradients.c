@@ -132,6 +132,9 @@ typedef struct local_work {
   frond_index *idx;  /* stencil node indices */
   double *sxy, *sf;  /* stencil sites and values */
   double *M, *B;     /* system and right-hand side */
+  double *LU;        /* LU factors of M */
+  int *piv;
+  frond_index fallbacks; /* patches that LU could not take */
   frond_index knn[FROND__KNN_MAX];
 } local_work;
 
@@ -142,6 +145,8 @@ static void local_free(local_work *w)
   free(w->sf);
   free(w->M);
   free(w->B);
+  free(w->LU);
+  free(w->piv);
 }
 
 static int local_alloc(local_work *w, int cap)
@@ -154,39 +159,133 @@ static int local_alloc(local_work *w, int cap)
   w->sf = malloc(sizeof(double) * (size_t)cap);
   w->M = malloc(sizeof(double) * (size_t)N * (size_t)N);
   w->B = malloc(sizeof(double) * (size_t)N);
-  return w->idx && w->sxy && w->sf && w->M && w->B;
+  w->LU = malloc(sizeof(double) * (size_t)N * (size_t)N);
+  w->piv = malloc(sizeof(int) * (size_t)N);
+  return w->idx && w->sxy && w->sf && w->M && w->B && w->LU && w->piv;
+}
+
+/* Where stencils come from: the grid for the centroids, and each vertex's
+ * nearest nodes found once (a vertex belongs to about six triangles). */
+typedef struct stencil_source {
+  const frond__knn *knn;
+  int k;
+  frond_index *vnn; /* k per vertex, -1 past the end when n < k */
+} stencil_source;
+
+static void source_free(stencil_source *src)
+{
+  free(src->vnn);
+  src->vnn = NULL;
+}
+
+static frond_status source_init(stencil_source *src, const frond_mesh *m, const frond__knn *knn,
+                                int k, frond_error *err)
+{
+  frond_index n = frond_mesh_npoints(m);
+  const double *xy = frond_mesh_xy(m);
+  src->knn = knn;
+  src->k = k;
+  src->vnn = frond__malloc_array(n * k, sizeof(frond_index));
+  if (!src->vnn) return frond__fail(err, FROND_ERR_NOMEM, "rbf-local: out of memory");
+#pragma omp parallel for schedule(static) if (n > 4096)
+  for (frond_index i = 0; i < n; i++) {
+    frond_index *row = src->vnn + i * k;
+    int got = frond__knn_query(knn, xy[2 * i], xy[2 * i + 1], k, row, NULL);
+    for (int j = got; j < k; j++) row[j] = -1;
+  }
+  return FROND_OK;
+}
+
+static void stencil_add(local_work *w, int *len, const frond_index *cand, int count)
+{
+  for (int j = 0; j < count && cand[j] >= 0; j++) {
+    int seen = 0;
+    for (int q = 0; q < *len && !seen; q++) seen = w->idx[q] == cand[j];
+    if (!seen && *len < w->cap) w->idx[(*len)++] = cand[j];
+  }
 }
 
 /* The stencil of triangle t: nearest nodes of its vertices and centroid,
  * without repeats.  Returns its size. */
-static int local_stencil(const frond_gradient_problem *p, const frond__knn *knn, frond_index t,
-                         int k, local_work *w)
+static int local_stencil(const frond_gradient_problem *p, const stencil_source *src,
+                         frond_index t, local_work *w)
 {
   const frond_index *tri = frond_mesh_triangles(p->mesh);
   const double *xy = frond_mesh_xy(p->mesh);
-  double seeds[2 * STENCIL_SEEDS] = {0};
+  int len = 0, k = src->k;
+  double cx = 0, cy = 0;
   for (int v = 0; v < 3; v++) {
     frond_index i = tri[3 * t + v];
-    seeds[2 * v] = xy[2 * i];
-    seeds[2 * v + 1] = xy[2 * i + 1];
-    seeds[6] += xy[2 * i] / 3;
-    seeds[7] += xy[2 * i + 1] / 3;
+    stencil_add(w, &len, src->vnn + i * k, k);
+    cx += xy[2 * i] / 3;
+    cy += xy[2 * i + 1] / 3;
   }
-  int len = 0;
-  for (int s = 0; s < STENCIL_SEEDS; s++) {
-    int got = frond__knn_query(knn, seeds[2 * s], seeds[2 * s + 1], k, w->knn, NULL);
-    for (int j = 0; j < got; j++) {
-      int seen = 0;
-      for (int q = 0; q < len && !seen; q++) seen = w->idx[q] == w->knn[j];
-      if (!seen && len < w->cap) w->idx[len++] = w->knn[j];
-    }
-  }
+  int got = frond__knn_query(src->knn, cx, cy, k, w->knn, NULL);
+  stencil_add(w, &len, w->knn, got);
   for (int j = 0; j < len; j++) {
     w->sxy[2 * j] = xy[2 * w->idx[j]];
     w->sxy[2 * j + 1] = xy[2 * w->idx[j] + 1];
     w->sf[j] = p->f[w->idx[j]];
   }
   return len;
+}
+
+/* Solve the patch system M x = [f; 0] into w->B by LU with partial pivoting,
+ * written out here rather than called from LAPACK: at order ~20 the call
+ * overhead dominates, and OpenBLAS called from inside OpenMP threads hands
+ * even small LAPACK steps to its own thread pool, which then fights OpenMP's
+ * threads for the cores (it made the fit ten times slower).  Returns -1,
+ * leaving the decision to a rank-revealing solver, when a pivot is tiny
+ * against the largest: a cheap but conservative sign of ill-conditioning. */
+static int small_lu_solve(local_work *w, int N, int m, int np)
+{
+  double *a = w->LU;
+  memcpy(a, w->M, sizeof(double) * (size_t)N * (size_t)N);
+  double pmax = 0, pmin = INFINITY;
+  for (int k = 0; k < N; k++) {
+    int p = k;
+    double best = fabs(a[k + k * N]);
+    for (int i = k + 1; i < N; i++)
+      if (fabs(a[i + k * N]) > best) best = fabs(a[i + k * N]), p = i;
+    w->piv[k] = p;
+    if (!(best > 0)) return -1;
+    if (p != k)
+      for (int j = 0; j < N; j++) {
+        double t = a[k + j * N];
+        a[k + j * N] = a[p + j * N];
+        a[p + j * N] = t;
+      }
+    pmax = fmax(pmax, best);
+    pmin = fmin(pmin, best);
+    double inv = 1.0 / a[k + k * N];
+    for (int i = k + 1; i < N; i++) a[i + k * N] *= inv;
+    for (int j = k + 1; j < N; j++) {
+      double akj = a[k + j * N];
+      if (akj == 0) continue;
+      for (int i = k + 1; i < N; i++) a[i + j * N] -= a[i + k * N] * akj;
+    }
+  }
+  if (pmin < 1e-14 * pmax) return -1;
+  double *x = w->B;
+  memcpy(x, w->sf, sizeof(double) * (size_t)m);
+  for (int i = 0; i < np; i++) x[m + i] = 0;
+  /* the rows of L were swapped with the rest: apply every interchange to the
+   * right-hand side first, then the forward substitution (as dgetrs does) */
+  for (int k = 0; k < N; k++) {
+    int p = w->piv[k];
+    if (p != k) {
+      double t = x[k];
+      x[k] = x[p];
+      x[p] = t;
+    }
+  }
+  for (int k = 0; k < N; k++)
+    for (int i = k + 1; i < N; i++) x[i] -= a[i + k * N] * x[k];
+  for (int k = N - 1; k >= 0; k--) {
+    x[k] /= a[k + k * N];
+    for (int i = 0; i < k; i++) x[i] -= a[i + k * N] * x[k];
+  }
+  return 0;
 }
 
 /* Fit the stencil's RBF and write its gradient at npt points pts into g.
@@ -204,19 +303,23 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, int m, 
   frond_status st = frond__assemble(k, c, m, w->sxy, degree, &fr, w->M, N, err);
   if (st < 0) return st;
   frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = N, .symmetric = 1, .a = w->M, .lda = N};
-  const frond_solver *s = solver_of(p);
-  frond_factor *f = NULL;
-  st = frond_factor_create(&f, s, &A, p->solver_opts, NULL);
-  if (st < 0 || (st == FROND_WARN_ILL_CONDITIONED && !(s->flags & FROND_SOLVER_RANK_REVEALING))) {
-    frond_factor_destroy(&f);
-    st = frond_factor_create(&f, frond_solver_tsvd, &A, p->solver_opts, err);
+  if (small_lu_solve(w, (int)N, m, np) != 0) {
+    /* singular or ill-conditioned for LU: the configured solver, tsvd by default */
+    const frond_solver *s = solver_of(p);
+    frond_factor *f = NULL;
+    st = frond_factor_create(&f, s, &A, p->solver_opts, err);
+    if (st >= 0 && s != frond_solver_tsvd && st != FROND_OK) {
+      frond_factor_destroy(&f);
+      st = frond_factor_create(&f, frond_solver_tsvd, &A, p->solver_opts, err);
+    }
     if (st < 0) return st;
+    memcpy(w->B, w->sf, sizeof(double) * (size_t)m);
+    for (int a = 0; a < np; a++) w->B[m + a] = 0;
+    st = frond_factor_solve(f, 1, w->B, N, err);
+    frond_factor_destroy(&f);
+    if (st < 0) return st;
+    w->fallbacks++;
   }
-  memcpy(w->B, w->sf, sizeof(double) * (size_t)m);
-  for (int a = 0; a < np; a++) w->B[m + a] = 0;
-  st = frond_factor_solve(f, 1, w->B, N, err);
-  frond_factor_destroy(&f);
-  if (st < 0) return st;
   for (int q = 0; q < npt; q++) {
     double x = pts[2 * q], y = pts[2 * q + 1], gx = 0, gy = 0;
     for (int j = 0; j < m; j++) {
@@ -240,8 +343,8 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, int m, 
 }
 
 /* c for the local fits: see the file comment. */
-static frond_status local_c(const frond_gradient_problem *p, const frond__knn *knn, int k,
-                            double *c, frond_error *err)
+static frond_status local_c(const frond_gradient_problem *p, const stencil_source *src, double *c,
+                            frond_error *err)
 {
   const frond_kernel *kern = kernel_of(p);
   if (!kern->uses_c) {
@@ -261,9 +364,9 @@ static frond_status local_c(const frond_gradient_problem *p, const frond__knn *k
   sp.solver = solver_of(p);
   sp.solver_opts = p->solver_opts;
   sp.nvalues = 1;
-  frond_shape_result res;
   frond_index n = frond_mesh_npoints(p->mesh), nt = frond_mesh_ntriangles(p->mesh);
   if (n <= RIPPA_ALL) {
+    frond_shape_result res;
     sp.n = n;
     sp.xy = frond_mesh_xy(p->mesh);
     sp.values = p->f;
@@ -272,21 +375,27 @@ static frond_status local_c(const frond_gradient_problem *p, const frond__knn *k
     *c = res.c;
     return FROND_OK;
   }
-  local_work w;
   double cs[RIPPA_PATCHES];
-  int got = 0;
-  if (!local_alloc(&w, STENCIL_SEEDS * k)) {
+#pragma omp parallel
+  {
+    local_work w;
+    int ok = local_alloc(&w, STENCIL_SEEDS * src->k);
+    frond_shape_problem q = sp;
+#pragma omp for schedule(dynamic, 1)
+    for (int i = 0; i < RIPPA_PATCHES; i++) {
+      frond_shape_result res;
+      cs[i] = NAN;
+      if (!ok) continue;
+      q.n = local_stencil(p, src, (frond_index)((double)i * (double)nt / RIPPA_PATCHES), &w);
+      q.xy = w.sxy;
+      q.values = w.sf;
+      if (frond_shape_choose(p->shape, &q, &res, NULL) >= 0 && res.c > 0) cs[i] = res.c;
+    }
     local_free(&w);
-    return frond__fail(err, FROND_ERR_NOMEM, "rbf-local: out of memory");
   }
-  for (int i = 0; i < RIPPA_PATCHES; i++) {
-    frond_index t = (frond_index)((double)i * (double)nt / RIPPA_PATCHES);
-    sp.n = local_stencil(p, knn, t, k, &w);
-    sp.xy = w.sxy;
-    sp.values = w.sf;
-    if (frond_shape_choose(p->shape, &sp, &res, NULL) >= 0 && res.c > 0) cs[got++] = res.c;
-  }
-  local_free(&w);
+  int got = 0;
+  for (int i = 0; i < RIPPA_PATCHES; i++)
+    if (cs[i] > 0) cs[got++] = cs[i];
   if (got == 0)
     return frond__fail(err, FROND_ERR_INVALID, "rbf-local: the %s strategy failed on every patch",
                        p->shape->name);
@@ -314,8 +423,10 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
   frond__knn *knn = NULL;
   st = frond__knn_create(&knn, n, xy, err);
   if (st < 0) return st;
+  stencil_source src = {knn, k, NULL};
+  st = source_init(&src, m, knn, k, err);
   double c = 0;
-  st = local_c(p, knn, k, &c, err);
+  if (st >= 0) st = local_c(p, &src, &c, err);
   /* per triangle: gradients at its 3 vertices and 3 edge midpoints */
   double *tg = st >= 0 ? frond__malloc_array(12 * nt, sizeof(double)) : NULL;
   if (st >= 0 && !tg) st = frond__fail(err, FROND_ERR_NOMEM, "rbf-local: out of memory");
@@ -336,7 +447,7 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
         pts[6 + 2 * v] = 0.5 * (xy[2 * a] + xy[2 * b]);
         pts[6 + 2 * v + 1] = 0.5 * (xy[2 * a + 1] + xy[2 * b + 1]);
       }
-      int len = local_stencil(p, knn, t, k, &w);
+      int len = local_stencil(p, &src, t, &w);
       double ct = c;
       frond_error e = {FROND_OK, ""};
       frond_status ts = FROND_OK;
@@ -402,6 +513,7 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
       }
   }
   free(tg);
+  source_free(&src);
   frond__knn_destroy(&knn);
   return st;
 }
