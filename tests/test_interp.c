@@ -46,13 +46,16 @@ START_TEST(exact_at_sites)
 }
 END_TEST
 
-/* RMS error on Franke's function at 2000 random points inside the hull. */
-static double rms_error(const char *scheme, int n)
+/* RMS error on Franke's function at 2000 random points inside the hull, or
+ * (inset > 0) in the square [inset, 1 - inset]^2, away from the long thin
+ * triangles along the hull where every CT variant is at its worst. */
+static double rms_error_in(const char *scheme, int n, double inset)
 {
   frond_points *p = sample(n, 11, 1);
   frond_interp *it = fitted(scheme, p);
   enum { M = 2000 };
   double *q = test_random_sites(M, 12), v[M], s = 0;
+  for (int i = 0; i < 2 * M; i++) q[i] = inset + (1 - 2 * inset) * q[i];
   int in = 0;
   frond_interp_eval(it, M, q, v, NULL);
   for (int i = 0; i < M; i++)
@@ -66,6 +69,8 @@ static double rms_error(const char *scheme, int n)
   return sqrt(s / in);
 }
 
+static double rms_error(const char *scheme, int n) { return rms_error_in(scheme, n, 0); }
+
 START_TEST(ct_beats_linear)
 {
   double lin = rms_error("linear", 400);
@@ -73,6 +78,16 @@ START_TEST(ct_beats_linear)
     double e = rms_error(schemes[i], 400);
     ck_assert_msg(e < 0.5 * lin, "%s rms %g vs linear %g", schemes[i], e, lin);
   }
+}
+END_TEST
+
+START_TEST(local_patches_beyond_the_global_rippa_limit)
+{
+  /* past 1000 sites c comes from patches and the patch solves take the small
+   * LU path: the surface must stay as accurate as Nielson's */
+  double local = rms_error_in("ct-rbf-local", 3000, 0.05);
+  double nielson = rms_error_in("ct-nielson", 3000, 0.05);
+  ck_assert_msg(local < 0.5 * nielson, "ct-rbf-local rms %g vs ct-nielson %g", local, nielson);
 }
 END_TEST
 
@@ -204,6 +219,7 @@ static Suite *suite(void)
   tcase_set_timeout(t, 120);
   tcase_add_loop_test(t, exact_at_sites, 0, NSCHEMES);
   tcase_add_test(t, ct_beats_linear);
+  tcase_add_test(t, local_patches_beyond_the_global_rippa_limit);
   tcase_add_loop_test(t, ct_is_c1_across_edges, 0, 4);
   tcase_add_test(t, outside_is_nan_unless_extrapolating);
   tcase_add_test(t, user_gradients_reproduce_a_cubic);

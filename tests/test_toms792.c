@@ -49,6 +49,74 @@ static double mean_sse_ssm(const char *file, int *warnings)
   return mean;
 }
 
+/* The same for a frond_interp scheme, over the grid points inside the hull
+ * (triangulated schemes give NaN outside). */
+static double scheme_sse_ssm(const char *file, const char *scheme)
+{
+  char path[4096];
+  frond_points *p = NULL;
+  frond_error err;
+  ck_assert_ptr_nonnull(test_data_path(path, sizeof path, file));
+  ck_assert_msg(frond_points_read(&p, path, FROND_READ_XY, 0, &err) == FROND_OK, "%s", err.message);
+  frond_index n = frond_points_count(p);
+  const double *xy = frond_points_xy(p);
+  double q[2 * 1089], v[1089], t[1089], *f = malloc(sizeof(double) * (size_t)n), mean = 0;
+  for (int i = 0; i < 1089; i++) {
+    q[2 * i] = (i % 33) / 32.0;
+    q[2 * i + 1] = (i / 33) / 32.0;
+  }
+  for (int k = 1; k <= 10; k++) {
+    for (frond_index i = 0; i < n; i++) f[i] = test_function(k, xy[2 * i], xy[2 * i + 1]);
+    frond_points *pk = NULL;
+    ck_assert_int_eq(frond_points_create(&pk, n, 1, xy, f, NULL), FROND_OK);
+    frond_interp *it = NULL;
+    frond_interp_create(&it, frond_scheme_by_name(scheme), NULL);
+    frond_status st = frond_interp_fit(it, pk);
+    ck_assert_msg(st >= 0, "%s %s f%d: %s", file, scheme, k, frond_interp_last_message(it));
+    ck_assert_int_eq(frond_interp_eval(it, 1089, q, v, NULL), FROND_OK);
+    double tm = 0, sse = 0, ssm = 0;
+    int in = 0;
+    for (int i = 0; i < 1089; i++)
+      if (!isnan(v[i])) {
+        t[i] = test_function(k, q[2 * i], q[2 * i + 1]);
+        tm += t[i];
+        in++;
+      }
+    tm /= in;
+    for (int i = 0; i < 1089; i++)
+      if (!isnan(v[i])) {
+        ck_assert(isfinite(v[i]));
+        sse += (v[i] - t[i]) * (v[i] - t[i]);
+        ssm += (t[i] - tm) * (t[i] - tm);
+      }
+    ck_assert_int_gt(in, 800); /* the hull of each set covers most of the square */
+    mean += sse / ssm / 10;
+    frond_interp_destroy(&it);
+    frond_points_destroy(&pk);
+  }
+  free(f);
+  frond_points_destroy(&p);
+  return mean;
+}
+
+/* Node set 1 with the hybrid: ct-rbf-global at most 0.0029 (60% of CSHEP2D's
+ * published 0.0049); both hybrids better than Nielson's gradients (the
+ * estimator of scipy's CloughTocher2DInterpolator), the global one by 40%. */
+START_TEST(hybrid_node_sets_1_and_4)
+{
+  static const char *sets[] = {"toms792/nodes1_franke100.txt", "toms792/nodes4_random100.txt"};
+  for (int s = 0; s < 2; s++) {
+    double g = scheme_sse_ssm(sets[s], "ct-rbf-global");
+    double l = scheme_sse_ssm(sets[s], "ct-rbf-local");
+    double nl = scheme_sse_ssm(sets[s], "ct-nielson");
+    printf("%s: ct-rbf-global %.6f, ct-rbf-local %.6f, ct-nielson %.6f\n", sets[s], g, l, nl);
+    if (s == 0) ck_assert_msg(g <= 0.0029, "ct-rbf-global %g > 0.0029", g);
+    ck_assert_msg(g <= 0.6 * nl, "%s: ct-rbf-global %g vs nielson %g", sets[s], g, nl);
+    ck_assert_msg(l <= nl, "%s: ct-rbf-local %g vs nielson %g", sets[s], l, nl);
+  }
+}
+END_TEST
+
 /* Node set 1: the target is a mean SSE/SSM of at most 0.001 (CSHEP2D's
  * published figure is 0.004865). */
 START_TEST(node_set_1)
@@ -98,6 +166,7 @@ int main(void)
   tcase_add_test(t, node_set_1);
   tcase_add_test(t, node_sets_4_and_5);
   tcase_add_test(t, node_sets_2_and_3);
+  tcase_add_test(t, hybrid_node_sets_1_and_4);
   suite_add_tcase(s, t);
   return test_run_suite(s);
 }

@@ -12,7 +12,7 @@
 
 #include "internal.h"
 
-enum { HUGE_ALIGN = 1 << 21, HUGE_MIN = 1 << 23 };
+enum { HUGE_ALIGN = 1 << 21, HUGE_MIN = 1 << 21 };
 
 static void *alloc_bytes(size_t bytes)
 {
