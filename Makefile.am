@@ -39,7 +39,8 @@ pkgconfig_DATA = frond.pc
 
 # ---- the command line ----------------------------------------------------------
 bin_PROGRAMS = cli/frond
-cli_frond_SOURCES = cli/main.c cli/cli.h cli/common.c cli/cmd_interp.c cli/cmd_shape.c cli/cmd_demo.c
+cli_frond_SOURCES = cli/main.c cli/cli.h cli/common.c cli/cmd_interp.c cli/cmd_shape.c cli/cmd_demo.c \
+	cli/cmd_compare.c
 cli_frond_LDADD = lib/libfrond.la
 cli_frond_LDFLAGS = $(AM_LDFLAGS) $(OPENMP_CFLAGS)
 
@@ -50,7 +51,7 @@ AM_TESTS_ENVIRONMENT = \
 	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA;
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
-	tests/cli/test_schemes.sh
+	tests/cli/test_schemes.sh tests/cli/test_compare.sh
 # the README's library example is built and run with the tests
 check_PROGRAMS = examples/rbf_basic
 examples_rbf_basic_SOURCES = examples/rbf_basic.c
@@ -100,11 +101,13 @@ check-local:
 endif
 
 # ---- benchmarks (not tests) ----------------------------------------------------------
-EXTRA_PROGRAMS = bench/bench_dense bench/bench_delaunay
+EXTRA_PROGRAMS = bench/bench_dense bench/bench_delaunay bench/bench_ct
 bench_bench_dense_SOURCES = bench/bench_dense.c
 bench_bench_dense_LDADD = lib/libfrond.la $(LAPACK_LIBS) -lm
 bench_bench_delaunay_SOURCES = bench/bench_delaunay.c
 bench_bench_delaunay_LDADD = lib/libfrond.la -lm
+bench_bench_ct_SOURCES = bench/bench_ct.c
+bench_bench_ct_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \

@@ -290,6 +290,26 @@ int main(int argc, char **argv)
     printf("| %d | %.3f | %.0f | %.3f | %.0f | %.3f | %.0f |\n", res[k].n, res[k].t_val,
            w / res[k].t_val, res[k].t_grad, w / res[k].t_grad, res[k].t_ref, w / res[k].t_ref);
   }
+
+  /* what these show, from the numbers above only */
+  double rlo = INFINITY, rhi = 0, dmax = 0, vlo = INFINITY, vhi = 0, glo = INFINITY, ghi = 0;
+  for (int k = 0; k < ns; k++) {
+    double r = res[k].t_fit / res[k].t_getrf;
+    rlo = fmin(rlo, r);
+    rhi = fmax(rhi, r);
+    dmax = fmax(dmax, res[k].coef_diff);
+    vlo = fmin(vlo, res[k].t_ref / res[k].t_val);
+    vhi = fmax(vhi, res[k].t_ref / res[k].t_val);
+    glo = fmin(glo, res[k].t_grad / res[k].t_val);
+    ghi = fmax(ghi, res[k].t_grad / res[k].t_val);
+  }
+  printf("\nWhat these show: over n = %d to %d, frond's whole fit took %.2f to %.2f times "
+         "dgetrf alone on the same matrix, and its coefficients differed from the benchmark's "
+         "own dgetrs solution by at most %.1e (relative).  frond_rbf_eval ran %.2f to %.2f "
+         "times as fast (on its OpenMP threads) as the plain single-threaded loop over the "
+         "same coefficients, and "
+         "values with gradients took %.2f to %.2f times as long as values alone.\n",
+         res[0].n, res[ns - 1].n, rlo, rhi, dmax, vlo, vhi, glo, ghi);
   free(res);
   return 0;
 }

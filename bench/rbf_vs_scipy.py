@@ -227,6 +227,17 @@ def markdown(rows, env, args, probe):
     for r in rows:
         out.append('| ' + ' | '.join(fmt_row(r)) + ' |')
     out.append('')
+    if rows:
+        ratios = [r['ratio'] for r in rows]
+        lo, hi = rows[ratios.index(min(ratios))], rows[ratios.index(max(ratios))]
+        out.append(f'What these show: the whole frond process (text in and out included) took '
+                   f'{lo["ratio"]:.2f} (n = {lo["n"]}) to {hi["ratio"]:.2f} (n = {hi["n"]}) times '
+                   'scipy\'s in-process fit and evaluation; at the largest n, '
+                   f'{rows[-1]["n"]}, frond\'s fit took {rows[-1]["ffit"]:.3f} s against scipy\'s '
+                   f'{rows[-1]["sfit"]:.3f} s and its evaluation {rows[-1]["feval"]:.3f} s against '
+                   f'{rows[-1]["seval"]:.3f} s.  The two interpolants differed by at most '
+                   f'{max(r["rel"] for r in rows):.1e} relative to max |scipy|.')
+        out.append('')
     return '\n'.join(out)
 
 

@@ -135,5 +135,6 @@ double cli_seconds(void);
 int cli_cmd_interp(int argc, char **argv);
 int cli_cmd_shape(int argc, char **argv);
 int cli_cmd_demo(int argc, char **argv);
+int cli_cmd_compare(int argc, char **argv);
 
 #endif

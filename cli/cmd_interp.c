@@ -347,6 +347,19 @@ static int evaluate(const void *obj, eval_fn eval, const frond_points *query, in
   return CLI_EXIT_OK;
 }
 
+/* A fit's status as one stderr line: an error (exit 1) or a warning (go on). */
+static int report_status(frond_status st, const char *msg, const char *data_name)
+{
+  if (st == FROND_OK) return CLI_EXIT_OK;
+  if (!msg || !*msg) msg = frond_strerror(st);
+  if (st > 0) {
+    cli_warning(SUB, "%s: %s", data_name, msg);
+    return CLI_EXIT_OK;
+  }
+  cli_error(SUB, "%s: %s", data_name, msg);
+  return CLI_EXIT_FAIL;
+}
+
 /* Fit with the rbf scheme (frond_rbf: Laplacians, fit diagnostics). */
 static int run_rbf(const interp_args *a, const frond_kernel *kernel, const frond_points *data,
                    const frond_points *query, const char *data_name)
@@ -371,16 +384,7 @@ static int run_rbf(const interp_args *a, const frond_kernel *kernel, const frond
   double t0 = cli_seconds();
   st = rc ? FROND_OK : frond_rbf_fit_points(r, data);
   double t1 = cli_seconds();
-  if (!rc && st != FROND_OK) {
-    const char *msg = frond_rbf_last_message(r);
-    if (!msg || !*msg) msg = frond_strerror(st);
-    if (st < 0) {
-      cli_error(SUB, "%s: %s", data_name, msg);
-      rc = CLI_EXIT_FAIL;
-    } else {
-      cli_warning(SUB, "%s: %s", data_name, msg);
-    }
-  }
+  if (!rc) rc = report_status(st, frond_rbf_last_message(r), data_name);
   if (!rc && a->verbose) report_fit(r, t1 - t0);
   if (!rc) rc = evaluate(r, rbf_eval, query, a->gradient, a->laplacian);
   frond_rbf_destroy(&r);
@@ -408,16 +412,7 @@ static int run_interp(const interp_args *a, const frond_scheme *scheme, const fr
              (long long)frond_points_count(data));
   double t0 = cli_seconds();
   st = rc ? FROND_OK : frond_interp_fit(it, data);
-  if (!rc && st != FROND_OK) {
-    const char *msg = frond_interp_last_message(it);
-    if (!msg || !*msg) msg = frond_strerror(st);
-    if (st < 0) {
-      cli_error(SUB, "%s: %s", data_name, msg);
-      rc = CLI_EXIT_FAIL;
-    } else {
-      cli_warning(SUB, "%s: %s", data_name, msg);
-    }
-  }
+  if (!rc) rc = report_status(st, frond_interp_last_message(it), data_name);
   if (!rc && a->verbose) {
     const frond_mesh *m = frond_interp_mesh(it);
     cli_note(SUB, "%s: %lld sites, %lld triangles, fit %.3f s", frond_scheme_name(scheme),

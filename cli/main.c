@@ -15,6 +15,7 @@ static const cli_command commands[] = {
   {"interp", "interpolate scattered data x y f at query points x y", cli_cmd_interp},
   {"shape", "choose the kernel shape parameter c (rippa, franke, hardy)", cli_cmd_shape},
   {"demo", "a built-in accuracy table (no files needed)", cli_cmd_demo},
+  {"compare", "every scheme on one data set: a table of errors and times", cli_cmd_compare},
 };
 
 enum { NCOMMANDS = (int)(sizeof commands / sizeof commands[0]) };

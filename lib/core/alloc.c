@@ -1,8 +1,9 @@
-/* Checked allocation.  Large arrays (dense systems of thousands of sites)
+/* Checked allocation (and the bounding box, a helper every module needs).  Large arrays (dense systems of thousands of sites)
  * are aligned to 2 MiB and marked for transparent huge pages on Linux: first
  * touching 70 MB in 4 KiB pages costs a fault per page, which on a virtual
  * machine took longer than the LU factorization itself. */
 #define _DEFAULT_SOURCE /* madvise */
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -45,4 +46,16 @@ void *frond__calloc_array(frond_index count, size_t size)
   void *p = alloc_bytes(bytes);
   if (p) memset(p, 0, bytes);
   return p;
+}
+
+void frond__bbox(frond_index n, const double *xy, double box[4])
+{
+  box[0] = box[2] = INFINITY;
+  box[1] = box[3] = -INFINITY;
+  for (frond_index i = 0; i < n; i++) {
+    box[0] = fmin(box[0], xy[2 * i]);
+    box[1] = fmax(box[1], xy[2 * i]);
+    box[2] = fmin(box[2], xy[2 * i + 1]);
+    box[3] = fmax(box[3], xy[2 * i + 1]);
+  }
 }

@@ -42,6 +42,9 @@ void frond__error_prefix(frond_error *err, const char *prefix);
 void *frond__malloc_array(frond_index count, size_t size);
 void *frond__calloc_array(frond_index count, size_t size);
 
+/* The bounding box of n >= 1 sites: box = {xmin, xmax, ymin, ymax}. */
+void frond__bbox(frond_index n, const double *xy, double box[4]);
+
 /* 1 when v fits in a LAPACK int. */
 static inline int frond__fits_int(frond_index v) { return v >= 0 && v <= INT_MAX; }
 

@@ -368,13 +368,9 @@ static int spatial_order(frond_index n, const double *xy, frond_index *order, fr
   if (g < 1) g = 1;
   frond_index *count = frond__calloc_array(g * g + 1, sizeof *count);
   if (!count) return 0;
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (frond_index i = 0; i < n; i++) {
-    x0 = fmin(x0, xy[2 * i]);
-    x1 = fmax(x1, xy[2 * i]);
-    y0 = fmin(y0, xy[2 * i + 1]);
-    y1 = fmax(y1, xy[2 * i + 1]);
-  }
+  double b[4];
+  frond__bbox(n, xy, b);
+  double x0 = b[0], x1 = b[1], y0 = b[2], y1 = b[3];
   double sx = x1 > x0 ? (double)g / (x1 - x0) : 0, sy = y1 > y0 ? (double)g / (y1 - y0) : 0;
   for (frond_index i = 0; i < n; i++) {
     frond_index cx = (frond_index)((xy[2 * i] - x0) * sx);

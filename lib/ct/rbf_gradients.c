@@ -438,7 +438,10 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
     int ok = st >= 0 && local_alloc(&w, STENCIL_SEEDS * k);
 #pragma omp for schedule(dynamic, 64)
     for (frond_index t = 0; t < nt; t++) {
-      if (!ok || failed) continue;
+      int stop;
+#pragma omp atomic read
+      stop = failed;
+      if (!ok || stop) continue;
       double pts[12];
       for (int v = 0; v < 3; v++) {
         frond_index a = tri[3 * t + (v + 1) % 3], b = tri[3 * t + (v + 2) % 3], i = tri[3 * t + v];

@@ -30,13 +30,9 @@ frond_status frond__knn_create(frond__knn **out, frond_index n, const double *xy
   if (n < 1 || !xy) return frond__fail(err, FROND_ERR_INVALID, "knn: no sites");
   frond__knn *g = calloc(1, sizeof *g);
   if (!g) return frond__fail(err, FROND_ERR_NOMEM, "knn: out of memory");
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (frond_index i = 0; i < n; i++) {
-    xmin = fmin(xmin, xy[2 * i]);
-    xmax = fmax(xmax, xy[2 * i]);
-    ymin = fmin(ymin, xy[2 * i + 1]);
-    ymax = fmax(ymax, xy[2 * i + 1]);
-  }
+  double b[4];
+  frond__bbox(n, xy, b);
+  double xmin = b[0], xmax = b[1], ymin = b[2], ymax = b[3];
   double w = xmax - xmin, hh = ymax - ymin, area = w * hh;
   double h = area > 0 ? sqrt(2.0 * area / (double)n) : fmax(w, hh) / (double)n;
   if (!(h > 0)) h = 1.0;

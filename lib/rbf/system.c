@@ -12,16 +12,11 @@ int frond_poly_count(int degree) { return degree < 0 ? 0 : (degree + 1) * (degre
 
 void frond__frame_of(frond_index n, const double *xy, frond__frame *f)
 {
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (frond_index i = 0; i < n; i++) {
-    xmin = fmin(xmin, xy[2 * i]);
-    xmax = fmax(xmax, xy[2 * i]);
-    ymin = fmin(ymin, xy[2 * i + 1]);
-    ymax = fmax(ymax, xy[2 * i + 1]);
-  }
-  f->cx = 0.5 * (xmin + xmax);
-  f->cy = 0.5 * (ymin + ymax);
-  f->scale = 0.5 * fmax(xmax - xmin, ymax - ymin);
+  double b[4];
+  frond__bbox(n, xy, b);
+  f->cx = 0.5 * (b[0] + b[1]);
+  f->cy = 0.5 * (b[2] + b[3]);
+  f->scale = 0.5 * fmax(b[1] - b[0], b[3] - b[2]);
   if (!(f->scale > 0)) f->scale = 1.0;
 }
 
