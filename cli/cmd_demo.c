@@ -48,8 +48,9 @@ static void demo_help(void)
   printf("usage: frond demo [--sites N]\n"
          "\n"
          "Fit Franke's function at N Halton sites (default 100) with every kernel\n"
-         "(the global RBF interpolant, TSVD solver) and print the errors on a\n"
-         "33 x 33 grid of the unit square.  Needs no files.\n");
+         "(the global RBF interpolant, TSVD solver) and with every Clough-Tocher\n"
+         "scheme, and print the errors on a 33 x 33 grid of the unit square.\n"
+         "Needs no files.\n");
 }
 
 int cli_cmd_demo(int argc, char **argv)
@@ -125,7 +126,51 @@ int cli_cmd_demo(int argc, char **argv)
     frond_rbf_destroy(&r);
   }
   printf("(c by rippa: leave-one-out optimum; franke: 1.25 D/sqrt(n); hardy: 0.815 x mean "
-         "nearest-neighbour distance)\n");
+         "nearest-neighbour distance)\n\n");
+
+  /* the Clough-Tocher schemes on the same sites, errors inside the hull */
+  frond_points *pts = NULL;
+  frond_error perr;
+  if (frond_points_create(&pts, n, 1, xy, f, &perr) < 0) {
+    cli_error(demo_sub, "%s", perr.message);
+    status = CLI_EXIT_FAIL;
+  }
+  printf("%-14s %11s %11s %11s %7s %8s\n", "scheme", "max error", "rms error", "SSE/SSM",
+         "tested", "seconds");
+  for (int i = 0; pts && frond_scheme_at(i); i++) {
+    const frond_scheme *sch = frond_scheme_at(i);
+    if (sch == frond_scheme_ct_user) continue;
+    frond_interp *it = NULL;
+    double t0 = cli_seconds();
+    frond_status st = frond_interp_create(&it, sch, &perr);
+    if (st >= 0) st = frond_interp_fit(it, pts);
+    if (st >= 0) st = frond_interp_eval(it, M, q, v, NULL);
+    double secs = cli_seconds() - t0;
+    if (st < 0) {
+      cli_error(demo_sub, "%s: %s", frond_scheme_name(sch),
+                it ? frond_interp_last_message(it) : perr.message);
+      status = CLI_EXIT_FAIL;
+      frond_interp_destroy(&it);
+      continue;
+    }
+    double emax = 0, sse = 0, tm = 0, ssm_in = 0;
+    int in = 0;
+    for (int j = 0; j < M; j++)
+      if (!isnan(v[j])) tm += truth[j], in++;
+    tm /= in > 0 ? in : 1;
+    for (int j = 0; j < M; j++)
+      if (!isnan(v[j])) {
+        double e = v[j] - truth[j];
+        emax = fmax(emax, fabs(e));
+        sse += e * e;
+        ssm_in += (truth[j] - tm) * (truth[j] - tm);
+      }
+    printf("%-14s %11.3e %11.3e %11.3e %7d %8.3f\n", frond_scheme_name(sch), emax,
+           sqrt(sse / in), sse / ssm_in, in, secs);
+    frond_interp_destroy(&it);
+  }
+  printf("(triangulation schemes are measured at the grid points inside the hull of the sites)\n");
+  frond_points_destroy(&pts);
   free(xy), free(f), free(q), free(v);
   int out = cli_close_output(demo_sub, stdout, "standard output");
   return status != CLI_EXIT_OK ? status : out;
