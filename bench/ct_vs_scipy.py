@@ -112,7 +112,8 @@ SCIPY_COLUMNS = ['function', 'scipy construct s', 'scipy eval s', 'scipy total s
                  'scipy eval s (row-sorted queries)', 'RMS error', 'interior RMS error',
                  'non-finite inside', 'NaN = outside']
 FROND_COLUMNS = ['function', 'scheme', 'frond whole s', 'frond fit s', 'frond eval s',
-                 'frond/scipy', 'whole s (1 thread)', 'frond/scipy (1 thread)', 'RMS error',
+                 'frond/scipy', 'whole s (1 thread)', 'frond/scipy (1 thread)',
+                 'frond/scipy (scipy on row-sorted queries)', 'RMS error',
                  'RMS / scipy RMS', 'interior RMS error', 'interior RMS / scipy',
                  'max |frond - scipy|', 'interior max |frond - scipy|', 'non-finite inside',
                  'NaN = scipy NaN']
@@ -131,7 +132,8 @@ def scipy_cells(s):
 def frond_cells(r):
     return [r['fname'], r['scheme'], '%.3f' % r['whole'], '%.3f' % r['fit'],
             '%.3f' % r['eval'], '%.3f' % r['ratio'], '%.3f' % r['whole1'],
-            '%.3f' % r['ratio1'], '%.2e' % r['rms'], '%.2f' % r['rms_ratio'],
+            '%.3f' % r['ratio1'], '%.3f' % r['ratio_sorted'], '%.2e' % r['rms'],
+            '%.2f' % r['rms_ratio'],
             '%.2e' % r['rms_in'], '%.2f' % r['rms_in_ratio'], '%.1e' % r['maxdiff'],
             '%.1e' % r['maxdiff_in'], str(r['bad']), yes(r['nan_ok'])]
 
@@ -161,7 +163,7 @@ def summary(srows, frows):
     for r in frows:
         by_f.setdefault(r['fname'], []).append(r)
     ratios = [r['ratio'] for r in frows]
-    parts.append(f'Over both functions and all {len(SCHEMES)} schemes, the whole frond process '
+    parts.append('Over every function and scheme above, the whole frond process '
                  f'(text in and out included) took {min(ratios):.2f} to {max(ratios):.2f} times '
                  'the time scipy spent in-process on construction and evaluation '
                  f'({min(r["ratio1"] for r in frows):.2f} to {max(r["ratio1"] for r in frows):.2f}'
@@ -169,7 +171,10 @@ def summary(srows, frows):
     s0 = srows[0]
     parts.append(f'Of scipy\'s {s0["total"]:.2f} s on {s0["fname"]}, {s0["eval"]:.2f} s was the '
                  'evaluation of the random-order queries; the same queries sorted along rows '
-                 f'took it {s0["eval_sorted"]:.2f} s.')
+                 f'took it {s0["eval_sorted"]:.2f} s, and against scipy\'s construction plus that '
+                 'sorted evaluation frond\'s whole process took '
+                 f'{min(r["ratio_sorted"] for r in frows):.2f} to '
+                 f'{max(r["ratio_sorted"] for r in frows):.2f} times as long.')
     for s in srows:
         rs = by_f[s['fname']]
         nl = next((r for r in rs if r['scheme'] == 'ct-nielson'), None)
@@ -291,7 +296,8 @@ def main():
             b = fbest[s]
             r = dict(fname=fname, scheme=s, whole=b['whole'], fit=b['fit'],
                      eval=max(b['whole'] - b['fit'], 0.0), ratio=b['whole'] / best['total'],
-                     whole1=b['whole1'], ratio1=b['whole1'] / best['total'], rms=rms_f,
+                     whole1=b['whole1'], ratio1=b['whole1'] / best['total'],
+                     ratio_sorted=b['whole'] / (best['fit'] + best['eval_sorted']), rms=rms_f,
                      rms_ratio=rms_f / rms, rms_in=rms_in_f, rms_in_ratio=rms_in_f / rms_in,
                      maxdiff=maxdiff, maxdiff_in=maxdiff_in, bad=bad_f, nan_ok=nan_ok)
             frows.append(r)
@@ -330,7 +336,7 @@ def main():
         out.append('- scipy: `CloughTocher2DInterpolator(sites, f)` in-process (single-threaded); '
                    'construct = the constructor, eval = `__call__` on the queries, total = '
                    'construct + eval; row-sorted = `__call__` on the same queries sorted along '
-                   'rows of height 1/1000, for scale')
+                   'rows of height 1/1000, for scale (frond always gets them in random order)')
         out.append('- frond: `frond interp --scheme S DATA QUERY > OUT` as a whole process '
                    '(text in, text out, wall clock, OpenMP threads as the environment gives); '
                    'frond fit = the same with a one-line QUERY; eval = whole - fit; 1 thread = '

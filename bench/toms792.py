@@ -187,45 +187,76 @@ def short(label):
     return label.replace("frond ", "").replace(" (published)", "")
 
 
-def summary(toms, rand):
+def gradient_check(frond, nodes, tmp):
+    """Largest difference between frond ct-nielson's vertex gradients and
+    scipy's estimate_gradients_2d_global (the gradients of its
+    CloughTocher2DInterpolator, iterated to convergence) on nodes, test
+    function 7, relative to the largest gradient; None when scipy lacks it."""
+    try:
+        from scipy.interpolate.interpnd import estimate_gradients_2d_global
+        from scipy.spatial import Delaunay
+    except ImportError:
+        return None
+    exe, env = frond
+    f = test_function(7, nodes[:, 0], nodes[:, 1])
+    data, query = os.path.join(tmp, "gdata.txt"), os.path.join(tmp, "gquery.txt")
+    np.savetxt(data, np.c_[nodes, f], fmt="%.17g")
+    np.savetxt(query, nodes, fmt="%.17g")
+    out = subprocess.run([exe, "interp", "--scheme", "ct-nielson", "--gradient", data, query],
+                         capture_output=True, text=True, env=env)
+    if out.returncode != 0:
+        sys.exit(f"toms792.py: frond interp --gradient failed: {out.stderr.strip()}")
+    g = np.loadtxt(out.stdout.splitlines())[:, 3:5]
+    gs = estimate_gradients_2d_global(Delaunay(nodes), f, maxiter=100000, tol=1e-12)
+    return float(np.max(np.abs(g - gs)) / np.max(np.abs(gs)))
+
+
+def summary(toms, rand, hull_rows, grad_diff):
     """Sentences computed from the measured means, so that they stay true
     when the numbers change."""
     col = {l: i for i, l in enumerate(LABELS)}
-    out = []
+    allsets = toms + rand
+    nt, na = len(toms), len(allsets)
+    mq, tps, stps = "frond rbf MQ, Rippa c, TSVD", "frond rbf TPS", "scipy RBFInterpolator (TPS)"
+    sct, nielson = "scipy CloughTocher2D", "frond ct-nielson"
+    tri_cols = [i for i, t in enumerate(TRIANGULATED) if t]
 
     def count(sets, a, b):
         return sum(1 for s in sets if s[3][col[a]] < s[3][col[b]])
 
-    allsets = toms + rand
-    nt, na = len(toms), len(allsets)
-    best = []
-    for name, _, _, means in allsets:
-        m = np.array([v for v in means[:-1]])
-        best.append(short(LABELS[int(np.nanargmin(m))]))
-    out.append("Lowest mean SSE/SSM among the measured methods (CSHEP2D aside), per node set: "
+    out = []
+    out.append(f"Whole grid: frond's MQ interpolant with Rippa's c has a lower mean SSE/SSM than "
+               f"CSHEP2D's published figures on {count(toms, mq, CSHEP)} of {nt} TOMS node sets "
+               f"and than the thin-plate spline (frond's or scipy's) on "
+               f"{count(allsets, mq, stps)} of {na} node sets.")
+    diff = max(abs(s[3][col[tps]] - s[3][col[stps]]) / s[3][col[stps]] for s in allsets)
+    out.append(f"frond's TPS and scipy's RBFInterpolator (the same interpolant) agree to a "
+               f"relative {diff:.1e} in mean SSE/SSM.")
+    best = [short(LABELS[min(tri_cols, key=lambda i: s[3][i])]) for s in allsets]
+    out.append("Inside the hull, the lowest triangulated mean SSE/SSM per node set: "
                + "; ".join(f"{s[0]}: {b}" for s, b in zip(allsets, best)) + ".")
-    out.append(f"frond's MQ interpolant with Rippa's c is below CSHEP2D's published mean on "
-               f"{count(toms, 'frond rbf MQ, Rippa c, TSVD', CSHEP)} of {nt} TOMS node sets, "
-               f"and below scipy's TPS RBFInterpolator on "
-               f"{count(allsets, 'frond rbf MQ, Rippa c, TSVD', 'scipy RBFInterpolator (TPS)')} "
-               f"of {na} node sets.")
-    diff = max(abs(s[3][col["frond rbf TPS"]] - s[3][col["scipy RBFInterpolator (TPS)"]])
-               / s[3][col["scipy RBFInterpolator (TPS)"]] for s in allsets)
-    out.append(f"frond's TPS and scipy's TPS (the same interpolant) agree to a relative "
-               f"{diff:.1e} in mean SSE/SSM.")
     for a in ["frond ct-rbf-global", "frond ct-rbf-local"]:
-        out.append(f"{short(a)} is below scipy's Clough-Tocher (Nielson gradients) on "
-                   f"{count(allsets, a, 'scipy CloughTocher2D')} of {na} node sets and below "
-                   f"frond's ct-nielson on {count(allsets, a, 'frond ct-nielson')} of {na}.")
-    diff = max(abs(s[3][col["frond ct-nielson"]] - s[3][col["scipy CloughTocher2D"]])
-               / s[3][col["scipy CloughTocher2D"]] for s in allsets)
-    out.append(f"frond's ct-nielson and scipy's CloughTocher2DInterpolator (the same estimator "
-               f"family) differ by at most a relative {diff:.2g} in mean SSE/SSM.")
-    out.append(f"Every CT scheme is below piecewise linear on "
-               + ", ".join(f"{count(allsets, a, 'frond linear')}" for a in
-                           ["frond ct-rbf-global", "frond ct-rbf-local", "frond ct-nielson",
-                            "frond ct-lsq"])
-               + f" of {na} node sets (ct-rbf-global, ct-rbf-local, ct-nielson, ct-lsq).")
+        out.append(f"{short(a)} is below scipy's CloughTocher2DInterpolator on "
+                   f"{count(allsets, a, sct)} of {na} node sets and below frond's ct-nielson on "
+                   f"{count(allsets, a, nielson)} of {na}.")
+    ct = ["frond ct-rbf-global", "frond ct-rbf-local", "frond ct-nielson", "frond ct-lsq"]
+    out.append("Each Clough-Tocher scheme is below piecewise linear on "
+               + ", ".join(f"{count(allsets, a, 'frond linear')}" for a in ct)
+               + f" of {na} node sets (" + ", ".join(short(a) for a in ct) + ").")
+    imq = RBF_COLUMNS.index(col[mq])
+    below = sum(1 for (_, means, hull) in hull_rows
+                if hull[imq] < min(means[i] for i in tri_cols))
+    out.append(f"Measured on the hull like the triangulated schemes, the MQ interpolant is "
+               f"below the best triangulated column on {below} of {len(hull_rows)} node sets.")
+    diff = max(abs(s[3][col[nielson]] - s[3][col[sct]]) / s[3][col[sct]] for s in allsets)
+    sentence = (f"frond's ct-nielson and scipy's CloughTocher2DInterpolator differ by up to a "
+                f"relative {diff:.2g} in mean SSE/SSM")
+    if grad_diff is not None:
+        sentence += (f", although their vertex gradients agree (node set 1, function 7: largest "
+                     f"difference {grad_diff:.1e} of the largest gradient, against scipy's "
+                     f"estimate_gradients_2d_global iterated to 1e-12), so the difference is "
+                     f"not in the gradients")
+    out.append(sentence + ".")
     return out
 
 
@@ -263,7 +294,10 @@ def main():
             hull_rows.append((full, rows.mean(axis=0), rbf_hull.mean(axis=0)))
     t1, t2 = set_table(toms, short), set_table(rand, short)
     print(t1 + "\n\n" + t2)
-    notes = summary(toms, rand)
+    with tempfile.TemporaryDirectory() as tmp:
+        grad_diff = gradient_check(
+            frond, np.loadtxt(os.path.join(args.data, "toms792", NODE_SETS[0] + ".txt")), tmp)
+    notes = summary(toms, rand, hull_rows, grad_diff)
     print("\n".join(notes))
     if not args.markdown:
         return 0

@@ -142,6 +142,25 @@ START_TEST(outside_is_nan_unless_extrapolating)
 }
 END_TEST
 
+START_TEST(global_hybrid_extrapolates_with_its_rbf)
+{
+  /* outside the hull ct-rbf-global is its global RBF: the rbf scheme's values */
+  frond_points *p = sample(60, 8, 4);
+  frond_interp *ct = NULL, *rbf = fitted("rbf", p);
+  frond_interp_create(&ct, frond_scheme_ct_rbf_global, NULL);
+  frond_interp_set_option(ct, "extrapolate", "1");
+  ck_assert_int_ge(frond_interp_fit(ct, p), 0);
+  double q[4] = {1.3, 0.4, 0.5, -0.25}, a[2], b[2];
+  frond_interp_eval(ct, 2, q, a, NULL);
+  frond_interp_eval(rbf, 2, q, b, NULL);
+  ck_assert_double_eq_tol(a[0], b[0], 1e-12);
+  ck_assert_double_eq_tol(a[1], b[1], 1e-12);
+  frond_interp_destroy(&ct);
+  frond_interp_destroy(&rbf);
+  frond_points_destroy(&p);
+}
+END_TEST
+
 START_TEST(user_gradients_reproduce_a_cubic)
 {
   /* exact vertex and midpoint gradients of a cubic: the full CT element is exact */
@@ -223,6 +242,7 @@ static Suite *suite(void)
   tcase_add_loop_test(t, ct_is_c1_across_edges, 0, 4);
   tcase_add_test(t, outside_is_nan_unless_extrapolating);
   tcase_add_test(t, user_gradients_reproduce_a_cubic);
+  tcase_add_test(t, global_hybrid_extrapolates_with_its_rbf);
   tcase_add_test(t, options_and_errors);
   suite_add_tcase(s, t);
   return s;

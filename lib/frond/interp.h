@@ -12,8 +12,10 @@
  *   linear         piecewise linear on the Delaunay triangulation
  *
  * Triangulation schemes give NaN outside the convex hull of the sites unless
- * extrapolation is on ("extrapolate" option): then a local RBF on the nearest
- * sites of each outside point is evaluated (for ct-rbf-global: the global RBF). */
+ * extrapolation is on ("extrapolate" option): then ct-rbf-global evaluates
+ * its global RBF there, and the other schemes a local RBF on the 20 nearest
+ * sites of each outside point (for ct-rbf-local, the kind of RBF its own
+ * patches use). */
 #ifndef FROND_INTERP_H
 #define FROND_INTERP_H
 

@@ -32,6 +32,7 @@ struct frond_interp {
   frond_locator *loc;
   frond_ct *ct;
   double *f;              /* values at the mesh vertices (linear, extrapolation) */
+  int global_outside;     /* ct-rbf-global: cfg holds the fitted global RBF */
   double c;
   frond_error err;
 };
@@ -109,7 +110,9 @@ static frond_status extrapolate_outside(const frond_interp *it, frond_index m, c
   for (frond_index i = 0; i < m; i++) {
     if (!isnan(val[i])) continue;
     double g[2];
-    frond_status st = extrapolate_point(it, q + 2 * i, &val[i], grad ? g : NULL);
+    frond_status st = it->global_outside
+                          ? frond_rbf_eval(it->cfg, 1, q + 2 * i, &val[i], grad ? g : NULL, NULL)
+                          : extrapolate_point(it, q + 2 * i, &val[i], grad ? g : NULL);
     if (st < 0) return st;
     if (grad) {
       grad[2 * i] = g[0];
@@ -168,6 +171,13 @@ static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const doubl
   if (warn < 0) return warn;
   if (st < 0) return st;
   it->c = cfg->kernel->uses_c ? (cfg->shape ? NAN : cfg->c_fixed) : NAN;
+  if (it->extrapolate && est == frond_gradient_rbf_global) {
+    /* outside the hull, ct-rbf-global evaluates its own global RBF */
+    st = frond_rbf_fit(it->cfg, frond_mesh_npoints(mesh), frond_mesh_xy(mesh), 1, f);
+    if (st < 0) return frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->cfg));
+    it->global_outside = 1;
+    it->c = frond_rbf_c(it->cfg);
+  }
   if (warn > 0) frond__fail(&it->err, warn, "%s", note);
   return warn;
 }
@@ -270,6 +280,7 @@ static void clear_fit(frond_interp *it)
   it->f = NULL;
   it->use = NULL;
   it->fitted = 0;
+  it->global_outside = 0;
   it->c = NAN;
 }
 
