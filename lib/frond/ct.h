@@ -4,11 +4,10 @@
  * with one cubic in Bezier form on each; the 19 Bezier ordinates are fixed by
  * the vertex values and gradients and, on each edge, the normal derivative at
  * the edge midpoint, and the surface is C1 across every edge (inner and
- * outer).  In the reduced variant (Lancaster's, as in the seed paper and
- * scipy's CloughTocher2DInterpolator) the midpoint normal derivative is the
- * mean of the normal components of the two vertex gradients, i.e. the normal
- * derivative varies linearly along the edge; it reproduces quadratics, the
- * full element reproduces cubics. */
+ * outer).  In the reduced variant (Lancaster's, as in the seed paper) the
+ * midpoint normal derivative is the mean of the normal components of the two
+ * vertex gradients, i.e. the normal derivative varies linearly along the
+ * edge; it reproduces quadratics, the full element reproduces cubics. */
 #ifndef FROND_CT_H
 #define FROND_CT_H
 

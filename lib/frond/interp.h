@@ -6,7 +6,8 @@
  *   ct-rbf-global  Clough-Tocher, gradients and edge-midpoint normal
  *                  derivatives from one global RBF (the seed's global hybrid)
  *   ct-nielson     Clough-Tocher, Nielson's minimum-norm-network gradients
- *                  (what scipy's CloughTocher2DInterpolator does)
+ *                  (the gradients scipy's CloughTocher2DInterpolator uses; its
+ *                  element's edge condition differs from frond's reduced one)
  *   ct-lsq         Clough-Tocher, local weighted quadratic least squares
  *   ct-user        Clough-Tocher, gradients given by the caller
  *   linear         piecewise linear on the Delaunay triangulation

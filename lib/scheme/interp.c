@@ -235,7 +235,7 @@ static const frond_scheme scheme_table[] = {
      &family_ct, "rbf-local"},
     {"ct-rbf-global", "Clough-Tocher with global RBF gradients (the seed's global hybrid)",
      &family_ct, "rbf-global"},
-    {"ct-nielson", "Clough-Tocher with Nielson's minimum-norm-network gradients (as scipy)",
+    {"ct-nielson", "Clough-Tocher with Nielson's minimum-norm-network gradients (scipy's estimate)",
      &family_ct, "nielson"},
     {"ct-lsq", "Clough-Tocher with local quadratic least-squares gradients", &family_ct, "lsq"},
     {"ct-user", "Clough-Tocher with gradients given by the caller", &family_ct, "user"},
