@@ -111,6 +111,6 @@ bench_bench_ct_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
-	bench/run_bench.sh bench/rbf_vs_scipy.py bench/toms792.py \
+	bench/run_bench.sh bench/rbf_vs_scipy.py bench/ct_vs_scipy.py bench/toms792.py \
 	doc/manual.md doc/accuracy.md doc/benchmarks.md
 dist_man_MANS = doc/frond.1

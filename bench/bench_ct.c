@@ -20,8 +20,10 @@
  *           only and values with gradients, on omp_get_max_threads() threads
  *           and on one (omp_set_num_threads(1) around the call); the rate is
  *           queries per second per thread.  The RMS error against Franke's
- *           function over the queries inside the hull is shown for both
- *           schemes, with the count of non-finite values there (should be 0).
+ *           function over the queries inside the hull, and over those in
+ *           [0.05, 0.95]^2 (away from the thin triangles along the hull), is
+ *           shown for both schemes, with the count of non-finite values inside
+ *           the hull or finite ones outside it (should be 0).
  *
  * OpenBLAS runs on one thread, as the CLI sets it (the local fits are small
  * dense systems); OPENBLAS_NUM_THREADS, when set, wins.  Times are wall clock
@@ -118,7 +120,7 @@ typedef struct result {
   frond_index n, ntri;
   double t_del, t_loc;
   double t_fit[2], t_fitmesh[2]; /* [0] ct-rbf-local, [1] ct-nielson */
-  double rms[2];
+  double rms[2], rms_in[2]; /* over the hull; over [0.05, 0.95]^2 */
   frond_index bad[2], outside;
   double t_val, t_grad, t_val1, t_grad1; /* eval: threads, one thread */
 } result;
@@ -227,8 +229,8 @@ static void bench_one(frond_index n, frond_index m, const double *q, int repeats
     st = frond_locator_create(&own, frond_interp_mesh(it), &err);
     if (st != FROND_OK) die("frond_locator_create", st, err.message);
     L = own;
-    double sum = 0;
-    frond_index inside = 0, bad = 0, outside = 0;
+    double sum = 0, sum_in = 0;
+    frond_index inside = 0, interior = 0, bad = 0, outside = 0;
     for (frond_index i = 0; i < m; i++) {
       if (frond_locate(L, q[2 * i], q[2 * i + 1], NULL) < 0) {
         outside++;
@@ -242,9 +244,14 @@ static void bench_one(frond_index n, frond_index m, const double *q, int repeats
       double e = val[i] - franke(q[2 * i], q[2 * i + 1]);
       sum += e * e;
       inside++;
+      if (q[2 * i] >= 0.05 && q[2 * i] <= 0.95 && q[2 * i + 1] >= 0.05 && q[2 * i + 1] <= 0.95) {
+        sum_in += e * e;
+        interior++;
+      }
     }
     frond_locator_destroy(&own);
     r->rms[s] = sqrt(sum / (double)(inside ? inside : 1));
+    r->rms_in[s] = sqrt(sum_in / (double)(interior ? interior : 1));
     r->bad[s] = bad;
     r->outside = outside;
     frond_interp_destroy(&it);
@@ -350,14 +357,16 @@ int main(int argc, char **argv)
 
   printf("\n### Accuracy on the same queries (Franke's function 1)\n\n");
   printf("| n | queries outside the hull | ct-rbf-local RMS error | ct-nielson RMS error "
-         "| ct-nielson / ct-rbf-local | non-finite inside, or finite outside |\n");
-  printf("|---:|---:|---:|---:|---:|---:|\n");
+         "| ct-nielson / ct-rbf-local | ct-rbf-local interior RMS | ct-nielson interior RMS "
+         "| ct-nielson / ct-rbf-local (interior) | non-finite inside, or finite outside |\n");
+  printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   int failed = 0;
   for (int k = 0; k < ns; k++) {
     const result *r = &res[k];
-    printf("| %lld | %lld | %.2e | %.2e | %.1f | %lld, %lld |\n", (long long)r->n,
-           (long long)r->outside, r->rms[0], r->rms[1], r->rms[1] / r->rms[0],
-           (long long)r->bad[0], (long long)r->bad[1]);
+    printf("| %lld | %lld | %.2e | %.2e | %.2f | %.2e | %.2e | %.2f | %lld, %lld |\n",
+           (long long)r->n, (long long)r->outside, r->rms[0], r->rms[1], r->rms[1] / r->rms[0],
+           r->rms_in[0], r->rms_in[1], r->rms_in[1] / r->rms_in[0], (long long)r->bad[0],
+           (long long)r->bad[1]);
     failed |= r->bad[0] || r->bad[1];
   }
 
@@ -378,9 +387,11 @@ int main(int argc, char **argv)
          (long long)m, m / a->t_val1 / 1e6, (long long)a->n, m / b->t_val1 / 1e6,
          (long long)b->n, m / a->t_grad1 / 1e6, m / b->t_grad1 / 1e6, threads,
          m / b->t_val / 1e6 / threads, (long long)b->n);
-  printf("The RMS error went from %.2e to %.2e (ct-rbf-local) and from %.2e to %.2e "
-         "(ct-nielson) over that range%s.\n",
-         a->rms[0], b->rms[0], a->rms[1], b->rms[1],
+  printf("The RMS error over the hull went from %.2e to %.2e (ct-rbf-local) and from %.2e to "
+         "%.2e (ct-nielson) over that range, and over the interior [0.05, 0.95]^2 from %.2e to "
+         "%.2e and from %.2e to %.2e%s.\n",
+         a->rms[0], b->rms[0], a->rms[1], b->rms[1], a->rms_in[0], b->rms_in[0], a->rms_in[1],
+         b->rms_in[1],
          failed ? "; SOME VALUES WERE NON-FINITE INSIDE THE HULL OR FINITE OUTSIDE IT"
                 : ", with no non-finite value inside the hull and NaN at every query outside");
   free(res);

@@ -7,7 +7,8 @@ query points uniform in the unit square in random order (default 200,000; a
 few fall outside the convex hull of the sites).
 
   scipy   CloughTocher2DInterpolator(sites, f) in this process (Qhull's
-          Delaunay triangulation, Nielson's gradients, the reduced CT element);
+          Delaunay triangulation, Nielson's minimum-norm-network gradients and
+          scipy's own CT element, whose edge condition differs from frond's);
           the constructor and __call__(queries) are timed separately.  For
           scale, __call__ on the same queries sorted along rows is timed too.
   frond   `frond interp --scheme S DATA QUERY > OUT` as a whole process reading

@@ -1,15 +1,17 @@
 #!/bin/sh
 # Run frond's benchmarks and write doc/benchmarks.md.
 #
-#   bench/run_bench.sh            the full run (about ten minutes; n = 8000 needs
-#                                 ~1-2 GB, the CT scaling at n = 10^6 ~2 GB)
+#   bench/run_bench.sh            the full run (about a quarter of an hour; n = 8000
+#                                 needs ~1-2 GB)
 #   bench/run_bench.sh --quick    small sizes, to check the script; prints to stdout
 #                                 unless OUT is set
 #   bench/run_bench.sh --ct-only  rerun only the Clough-Tocher benchmarks and keep
 #                                 the RBF sections of the current page verbatim
 #
 # Environment: BUILD (default: ../_build beside this script), OUT (default
-# doc/benchmarks.md), PYTHON (default /usr/bin/python3: Debian's numpy and scipy).
+# doc/benchmarks.md), PAGE (the page --ct-only takes the RBF sections from;
+# default doc/benchmarks.md), PYTHON (default /usr/bin/python3: Debian's numpy
+# and scipy).
 # Speed is compared with the peer in one run and reported as ratios; the
 # machine is shared and noisy, and no number here is an assertion.
 set -eu
@@ -26,11 +28,11 @@ for arg in "$@"; do
   case $arg in
     --quick) QUICK=1 ;;
     --ct-only) CT_ONLY=1 ;;
-    -h | --help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_bench.sh: unknown argument '$arg'" >&2; exit 2 ;;
   esac
 done
-PAGE="$SRC/doc/benchmarks.md"
+PAGE=${PAGE:-"$SRC/doc/benchmarks.md"}
 if [ "$QUICK" = 1 ]; then
   SCIPY_ARGS="--sizes 500 1000 --queries 20000 --repeat 1"
   DENSE_ARGS="-m 20000 -r 1 500 1000"
@@ -209,7 +211,7 @@ cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n
     "ct-rbf-local fit on all OpenMP threads and, with \`omp_set_num_threads(1)\` around the call, on" \
     "one; Mq/s/thread = queries / time / threads / 1e6. Build times are the minimum of 2 runs for" \
     "n <= 10^5 and one run above; evaluation times the minimum of 2. RMS errors are over the" \
-    "queries inside the hull."
+    "queries inside the hull and, for interior, in [0.05, 0.95]^2."
   echo
   cat "$TMP/bench_ct.md"
 } > "$TMP/benchmarks.md"

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "../mesh/mesh_impl.h"
 #include "ct_impl.h"
 #include "core/internal.h"
 
@@ -147,8 +148,12 @@ frond_status frond_ct_eval(const frond_ct *ct, const frond_locator *L, frond_ind
   for (frond_index blk = 0; blk < nblocks; blk++) {
     frond_index i0 = blk * BLOCK, m = nq - i0 < BLOCK ? nq - i0 : BLOCK;
     frond_index t[BLOCK], e[BLOCK];
+    for (frond_index j = 0; j < m; j += FROND__LOCATE_BATCH) {
+      frond_index len = m - j < FROND__LOCATE_BATCH ? m - j : FROND__LOCATE_BATCH;
+      frond__locate_batch(L, len, q + 2 * (i0 + j), t + j, NULL);
+    }
     for (frond_index j = 0; j < m; j++) {
-      frond_index tj = frond_locate(L, q[2 * (i0 + j)], q[2 * (i0 + j) + 1], NULL);
+      frond_index tj = t[j];
       /* a locator of another mesh must not send us out of bounds */
       t[j] = tj < ntri ? tj : -1;
       e[j] = t[j];

@@ -188,7 +188,33 @@ frond_index frond_locate(const frond_locator *L, double x, double y, double bary
  * from memory before the first walk needs one, so that their cache misses
  * overlap instead of following one another (random queries on a large mesh
  * are bound by memory latency, not by arithmetic). */
-#define BATCH 16
+#define BATCH FROND__LOCATE_BATCH
+
+void frond__locate_batch(const frond_locator *L, frond_index len, const double *q,
+                         frond_index *tri, double *bary)
+{
+  frond_index cell[BATCH];
+  int32_t st[BATCH];
+  for (frond_index j = 0; j < len; j++) {
+    const double *p = q + 2 * j;
+    cell[j] = isfinite(p[0]) && isfinite(p[1]) ? start_cell(L, p[0], p[1]) : -1;
+    if (cell[j] >= 0) PREFETCH(L->start + cell[j]);
+  }
+  for (frond_index j = 0; j < len; j++)
+    if (cell[j] >= 0) {
+      st[j] = L->start[cell[j]];
+      PREFETCH(L->rec + st[j]);
+    }
+  for (frond_index j = 0; j < len; j++) {
+    double *bj = bary ? bary + 3 * j : NULL;
+    if (cell[j] < 0) {
+      tri[j] = -1;
+      if (bj) bj[0] = bj[1] = bj[2] = NAN;
+    } else {
+      tri[j] = locate_from(L, st[j], q + 2 * j, bj);
+    }
+  }
+}
 
 frond_status frond_locate_many(const frond_locator *L, frond_index m, const double *q,
                                frond_index *tri, double *bary)
@@ -200,27 +226,7 @@ frond_status frond_locate_many(const frond_locator *L, frond_index m, const doub
 #endif
   for (frond_index b = 0; b < nbatch; b++) {
     frond_index i0 = b * BATCH, len = m - i0 < BATCH ? m - i0 : BATCH;
-    frond_index cell[BATCH];
-    int32_t st[BATCH];
-    for (frond_index j = 0; j < len; j++) {
-      const double *p = q + 2 * (i0 + j);
-      cell[j] = isfinite(p[0]) && isfinite(p[1]) ? start_cell(L, p[0], p[1]) : -1;
-      if (cell[j] >= 0) PREFETCH(L->start + cell[j]);
-    }
-    for (frond_index j = 0; j < len; j++)
-      if (cell[j] >= 0) {
-        st[j] = L->start[cell[j]];
-        PREFETCH(L->rec + st[j]);
-      }
-    for (frond_index j = 0; j < len; j++) {
-      double *bj = bary ? bary + 3 * (i0 + j) : NULL;
-      if (cell[j] < 0) {
-        tri[i0 + j] = -1;
-        if (bj) bj[0] = bj[1] = bj[2] = NAN;
-      } else {
-        tri[i0 + j] = locate_from(L, st[j], q + 2 * (i0 + j), bj);
-      }
-    }
+    frond__locate_batch(L, len, q + 2 * i0, tri + i0, bary ? bary + 3 * i0 : NULL);
   }
   return FROND_OK;
 }

@@ -34,4 +34,12 @@ frond_status frond__delaunay_qhull(frond_mesh **out, frond_index n, const double
                                    frond_error *err);
 #endif
 
+/* Locate len <= FROND__LOCATE_BATCH points q (interleaved) into tri (and
+ * bary when not NULL) without threads: the start triangles of the whole batch
+ * are prefetched before any walk, so their memory latencies overlap.  For
+ * callers that already run in parallel (the CT evaluation). */
+#define FROND__LOCATE_BATCH 16
+void frond__locate_batch(const frond_locator *L, frond_index len, const double *q,
+                         frond_index *tri, double *bary);
+
 #endif

@@ -70,28 +70,40 @@ frond_status frond__check_unisolvent(frond_index n, const double *xy, int degree
   return FROND_OK;
 }
 
+/* Column j of the kernel block: squared distances into r2, kernel values into
+ * out (which may be r2). */
+static void assemble_column(const frond_kernel *k, double c, frond_index n, const double *xy,
+                            frond_index j, double *r2, double *out)
+{
+  double xj = xy[2 * j], yj = xy[2 * j + 1];
+  for (frond_index i = 0; i < n; i++) {
+    double dx = xy[2 * i] - xj, dy = xy[2 * i + 1] - yj;
+    r2[i] = dx * dx + dy * dy;
+  }
+  k->phi_block(n, r2, c, out);
+}
+
 frond_status frond__assemble(const frond_kernel *k, double c, frond_index n, const double *xy,
                              int degree, const frond__frame *f, double *M, frond_index ld,
                              frond_error *err)
 {
   int np = frond_poly_count(degree);
   int nomem = 0;
-  /* Column by column: squared distances, then one vectorisable kernel call. */
-#pragma omp parallel reduction(| : nomem) if (n >= 256)
-  {
-    double *col = frond__malloc_array(n, sizeof(double));
-    if (!col) nomem = 1;
+  /* Column by column: squared distances, then one vectorisable kernel call.
+   * Small systems (the local patches, thousands of them) stay out of OpenMP
+   * altogether: even a region with a false if() costs futex calls. */
+  if (n < 256) {
+    for (frond_index j = 0; j < n; j++) assemble_column(k, c, n, xy, j, M + j * ld, M + j * ld);
+  } else {
+#pragma omp parallel reduction(| : nomem)
+    {
+      double *col = frond__malloc_array(n, sizeof(double));
+      if (!col) nomem = 1;
 #pragma omp for schedule(static)
-    for (frond_index j = 0; j < n; j++) {
-      if (!col) continue;
-      double xj = xy[2 * j], yj = xy[2 * j + 1];
-      for (frond_index i = 0; i < n; i++) {
-        double dx = xy[2 * i] - xj, dy = xy[2 * i + 1] - yj;
-        col[i] = dx * dx + dy * dy;
-      }
-      k->phi_block(n, col, c, M + j * ld);
+      for (frond_index j = 0; j < n; j++)
+        if (col) assemble_column(k, c, n, xy, j, col, M + j * ld);
+      free(col);
     }
-    free(col);
   }
   if (nomem)
     return frond__fail(err, FROND_ERR_NOMEM, "out of memory assembling %lld sites",
