@@ -10,12 +10,12 @@ frondincludedir = $(includedir)/frond
 frondinclude_HEADERS = \
 	lib/frond/core.h lib/frond/points.h lib/frond/kernel.h \
 	lib/frond/solver.h lib/frond/shape.h lib/frond/rbf.h lib/frond/mesh.h \
-	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h
+	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h
 
 lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c lib/core/alloc.c \
 	lib/core/points_impl.h lib/core/points.c lib/core/reader.c \
-	lib/core/decimal.h lib/core/decimal.c \
+	lib/core/decimal.h lib/core/decimal.c lib/core/testfun.c \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
 	lib/kernel/phs.c lib/kernel/wendland.c \

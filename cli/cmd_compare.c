@@ -18,48 +18,6 @@ enum { GRID = 33, NGRID = GRID * GRID };
 enum { MIN_FIT_SITES = 3 };
 #define DEFAULT_HOLDOUT 0.2
 
-/* ---- Renka & Brown's test functions ------------------------------------------
- * The ten functions of R. J. Renka and R. Brown, "Algorithm 792: Accuracy tests
- * of ACM algorithms for interpolation of scattered data in the plane", ACM
- * TOMS 25 (1999) 78-94; the same formulas as tests/testutil.c test_function
- * and bench/toms792.py. */
-
-static const char *const test_function_names[10] = {
-    "Franke's exponential", "cliff",      "saddle",
-    "gentle",               "steep",      "sphere",
-    "trig",                 "synergistic Gaussian", "cloverleaf asymmetric peak/valley",
-    "cosine peak"};
-
-static double test_function(int k, double x, double y)
-{
-  switch (k) {
-  case 1:
-    return 0.75 * exp(-(pow(9 * x - 2, 2) + pow(9 * y - 2, 2)) / 4) +
-           0.75 * exp(-pow(9 * x + 1, 2) / 49 - (9 * y + 1) / 10) +
-           0.5 * exp(-(pow(9 * x - 7, 2) + pow(9 * y - 3, 2)) / 4) -
-           0.2 * exp(-pow(9 * x - 4, 2) - pow(9 * y - 7, 2));
-  case 2: return (tanh(9 * (y - x)) + 1) / 9;
-  case 3: return (1.25 + cos(5.4 * y)) / (6 + 6 * pow(3 * x - 1, 2));
-  case 4: return exp(-5.0625 * (pow(x - .5, 2) + pow(y - .5, 2))) / 3;
-  case 5: return exp(-20.25 * (pow(x - .5, 2) + pow(y - .5, 2))) / 3;
-  case 6: return sqrt(64 - 81 * (pow(x - .5, 2) + pow(y - .5, 2))) / 9 - 0.5;
-  case 7: return 2 * cos(10 * x) * sin(10 * y) + sin(10 * x * y);
-  case 8: {
-    double t1 = exp(-pow(5 - 10 * x, 2) / 2), t2 = exp(-pow(5 - 10 * y, 2) / 2);
-    return t1 + 0.75 * t2 * (1 + t1);
-  }
-  case 9: {
-    double t1 = exp((10 - 20 * x) / 3), t2 = exp((10 - 20 * y) / 3);
-    double t3 = 1 / (1 + t1), t4 = 1 / (1 + t2);
-    return pow(pow(20.0 / 3, 3) * t1 * t2, 2) * pow(t3 * t4, 5) * (t1 - 2 * t3) * (t2 - 2 * t4);
-  }
-  case 10: {
-    double r = sqrt(pow(80 * x - 40, 2) + pow(90 * y - 45, 2));
-    return exp(-0.04 * r) * cos(0.15 * r);
-  }
-  }
-  return NAN;
-}
 
 /* ---- the rows ------------------------------------------------------------------ */
 
@@ -383,7 +341,7 @@ static void help(FILE *f)
           "                      on the %dx%d grid of the unit square\n",
           GRID, GRID);
   for (int k = 0; k < 10; k++) fprintf(f, "                        %2d  %s\n", k + 1,
-                                       test_function_names[k]);
+                                       frond_test_function_name(k + 1));
   fprintf(f,
           "  --holdout FRACTION  (the default, %.1f) fit DATA (x y f) without a pseudo-random\n"
           "                      FRACTION of its points, in (0, 1), and measure the errors\n"
@@ -604,7 +562,7 @@ static int make_problem(const compare_args *a, const frond_points *data, frond_p
       cli_error(SUB, "out of memory");
       return CLI_EXIT_FAIL;
     }
-    for (frond_index i = 0; i < n; i++) f[i] = test_function(a->function, xy[2 * i], xy[2 * i + 1]);
+    for (frond_index i = 0; i < n; i++) f[i] = frond_test_function(a->function, xy[2 * i], xy[2 * i + 1]);
     frond_status st = frond_points_create(fit, n, 1, xy, f, &err);
     free(f);
     if (st < 0) {
@@ -616,11 +574,11 @@ static int make_problem(const compare_args *a, const frond_points *data, frond_p
     for (int i = 0; i < NGRID; i++) {
       ts->q[2 * i] = (i % GRID) / (GRID - 1.0);
       ts->q[2 * i + 1] = (i / GRID) / (GRID - 1.0);
-      ts->t[i] = test_function(a->function, ts->q[2 * i], ts->q[2 * i + 1]);
+      ts->t[i] = frond_test_function(a->function, ts->q[2 * i], ts->q[2 * i + 1]);
     }
     snprintf(what, what_size,
              "f%d (%s) at the %lld sites of %s; errors on the %dx%d grid of the unit square",
-             a->function, test_function_names[a->function - 1], (long long)n, name, GRID, GRID);
+             a->function, frond_test_function_name(a->function), (long long)n, name, GRID, GRID);
     return CLI_EXIT_OK;
   }
 

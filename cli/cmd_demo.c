@@ -13,13 +13,7 @@ static const char *demo_sub = "demo";
 static const cli_option demo_options[] = {
     {"sites", 'n', 1, 1}, {"help", 'h', 0, 2}, {NULL, 0, 0, 0}};
 
-static double franke(double x, double y)
-{
-  return 0.75 * exp(-(pow(9 * x - 2, 2) + pow(9 * y - 2, 2)) / 4) +
-         0.75 * exp(-pow(9 * x + 1, 2) / 49 - (9 * y + 1) / 10) +
-         0.5 * exp(-(pow(9 * x - 7, 2) + pow(9 * y - 3, 2)) / 4) -
-         0.2 * exp(-pow(9 * x - 4, 2) - pow(9 * y - 7, 2));
-}
+static double franke(double x, double y) { return frond_test_function(1, x, y); }
 
 /* The radical inverse of i in base b: a low-discrepancy coordinate. */
 static double halton(long i, int b)

@@ -13,5 +13,6 @@
 #include <frond/ct.h>
 #include <frond/gradient.h>
 #include <frond/interp.h>
+#include <frond/testfun.h>
 
 #endif
