@@ -435,6 +435,7 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
 #pragma omp parallel if (nt > 64)
   {
     local_work w;
+    memset(&w, 0, sizeof w);
     int ok = st >= 0 && local_alloc(&w, STENCIL_SEEDS * k);
 #pragma omp for schedule(dynamic, 64)
     for (frond_index t = 0; t < nt; t++) {
@@ -465,16 +466,18 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
       }
       if (ts >= 0) ts = local_fit(p, ct, len, &w, 6, pts, tg + 12 * t, &e);
       if (ts < 0) {
+        if (e.code == FROND_OK) e.code = ts;
 #pragma omp critical(frond_rbf_local)
-        if (!failed) {
-          failed = 1;
+        if (first.code == FROND_OK) {
           first = e;
           frond__error_prefix(&first, "rbf-local");
+#pragma omp atomic write
+          failed = 1;
         }
       }
     }
-    if (ok) local_free(&w);
-    else if (st >= 0) {
+    local_free(&w);
+    if (!ok && st >= 0) {
 #pragma omp atomic write
       failed = 1;
     }
