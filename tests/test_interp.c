@@ -128,6 +128,7 @@ START_TEST(outside_is_nan_unless_extrapolating)
 {
   frond_points *p = sample(80, 7, 4);
   frond_interp *it = fitted("ct-rbf-local", p);
+  ck_assert(frond_interp_c(it) > 0); /* one global Rippa run on 80 nodes */
   double q[4] = {1.5, 0.5, -0.2, -0.3}, v[2], g[4];
   ck_assert_int_eq(frond_interp_eval(it, 2, q, v, g), FROND_OK);
   ck_assert(isnan(v[0]) && isnan(v[1]) && isnan(g[0]));
@@ -155,6 +156,9 @@ START_TEST(global_hybrid_extrapolates_with_its_rbf)
   frond_interp_eval(rbf, 2, q, b, NULL);
   ck_assert_double_eq_tol(a[0], b[0], 1e-12);
   ck_assert_double_eq_tol(a[1], b[1], 1e-12);
+  /* the same c, reported by both */
+  ck_assert(frond_interp_c(ct) > 0);
+  ck_assert_double_eq_tol(frond_interp_c(ct), frond_interp_c(rbf), 1e-12);
   frond_interp_destroy(&ct);
   frond_interp_destroy(&rbf);
   frond_points_destroy(&p);

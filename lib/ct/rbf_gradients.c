@@ -89,6 +89,7 @@ static frond_status rbf_global_estimate(const frond_gradient_problem *p, double 
   }
   char note[FROND_MESSAGE_MAX];
   snprintf(note, sizeof note, "%s", frond_rbf_last_message(r));
+  if (p->c_used) *p->c_used = kernel_of(p)->uses_c ? frond_rbf_c(r) : NAN;
   st = frond_rbf_eval(r, n, frond_mesh_xy(m), NULL, grad, NULL);
   if (st >= 0 && mid) {
     /* each edge once: the midpoint gradient must be the same from both sides */
@@ -427,6 +428,8 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
   st = source_init(&src, m, knn, k, err);
   double c = 0;
   if (st >= 0) st = local_c(p, &src, &c, err);
+  if (st >= 0 && p->c_used)
+    *p->c_used = kernel_of(p)->uses_c && !p->per_patch_c ? c : NAN;
   /* per triangle: gradients at its 3 vertices and 3 edge midpoints */
   double *tg = st >= 0 ? frond__malloc_array(12 * nt, sizeof(double)) : NULL;
   if (st >= 0 && !tg) st = frond__fail(err, FROND_ERR_NOMEM, "rbf-local: out of memory");

@@ -43,6 +43,8 @@ typedef struct frond_gradient_problem {
   /* user */
   const double *user_grad; /* 2 per vertex */
   const double *user_mid;  /* 6 per triangle, or NULL */
+  /* output: when not NULL, the c the RBF estimators used (NaN elsewhere) */
+  double *c_used;
 } frond_gradient_problem;
 
 /* Fill every field with its default (neighbors 0, per_patch_c 0, c NaN...). */

@@ -85,7 +85,8 @@ frond_status frond_interp_eval(const frond_interp *it, frond_index m, const doub
 const char *frond_interp_last_message(const frond_interp *it);
 /* The triangulation of the fit (NULL for rbf or before a fit). */
 const frond_mesh *frond_interp_mesh(const frond_interp *it);
-/* The c used (NaN where none applies). */
+/* The c used (NaN where none applies: kernels without c, the nielson, lsq
+ * and linear schemes, and rbf-local with a c per patch). */
 double frond_interp_c(const frond_interp *it);
 
 #ifdef __cplusplus

@@ -153,6 +153,8 @@ static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const doubl
   p.per_patch_c = it->per_patch_c;
   p.user_grad = it->user_grad;
   p.user_mid = it->user_mid;
+  double c_used = NAN;
+  p.c_used = &c_used;
   frond_index n = frond_mesh_npoints(mesh), nt = frond_mesh_ntriangles(mesh);
   double *grad = frond__malloc_array(2 * n, sizeof(double));
   int with_mid = !it->reduced && (est->gives_midpoints || (p.user_mid != NULL));
@@ -170,7 +172,7 @@ static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const doubl
   free(mid);
   if (warn < 0) return warn;
   if (st < 0) return st;
-  it->c = cfg->kernel->uses_c ? (cfg->shape ? NAN : cfg->c_fixed) : NAN;
+  it->c = c_used;
   if (it->extrapolate && est == frond_gradient_rbf_global) {
     /* outside the hull, ct-rbf-global evaluates its own global RBF */
     st = frond_rbf_fit(it->cfg, frond_mesh_npoints(mesh), frond_mesh_xy(mesh), 1, f);
