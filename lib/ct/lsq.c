@@ -27,6 +27,7 @@
 
 #include "core/internal.h"
 #include "gradient_impl.h"
+#include "mesh/mesh_impl.h"
 
 #define DEFAULT_NEIGHBORS 12
 #define MIN_NEIGHBORS 5 /* unknowns of the quadratic */
@@ -53,44 +54,6 @@
 /* Fewer vertices than this are not worth the threads. */
 #define PARALLEL_MIN 2048
 
-/* The vertex adjacency of m in the numbering rank (vertex v is rank[v]):
- * every edge once, stored in both directions, start[r]..start[r+1] indexing
- * adj (interior edges from the triangle of lower index).  The same
- * construction as in nielson.c, renumbered. */
-static frond_status vertex_adjacency(const frond_mesh *m, const frond_index *rank,
-                                     frond_index **start_out, frond_index **adj_out)
-{
-  frond_index n = frond_mesh_npoints(m), ntri = frond_mesh_ntriangles(m);
-  const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
-  frond_index *start = frond__calloc_array(n + 1, sizeof *start);
-  frond_index *adj = frond__malloc_array(6 * ntri, sizeof *adj);
-  frond_index *fill = frond__malloc_array(n, sizeof *fill);
-  if (!start || !adj || !fill) {
-    free(start);
-    free(adj);
-    free(fill);
-    return FROND_ERR_NOMEM;
-  }
-  for (frond_index t = 0; t < ntri; t++)
-    for (int k = 0; k < 3; k++)
-      if (nb[3 * t + k] < 0 || nb[3 * t + k] > t) {
-        start[rank[tri[3 * t + (k + 1) % 3]] + 1]++;
-        start[rank[tri[3 * t + (k + 2) % 3]] + 1]++;
-      }
-  for (frond_index i = 0; i < n; i++) start[i + 1] += start[i];
-  memcpy(fill, start, (size_t)n * sizeof *fill);
-  for (frond_index t = 0; t < ntri; t++)
-    for (int k = 0; k < 3; k++)
-      if (nb[3 * t + k] < 0 || nb[3 * t + k] > t) {
-        frond_index a = rank[tri[3 * t + (k + 1) % 3]], b = rank[tri[3 * t + (k + 2) % 3]];
-        adj[fill[a]++] = b;
-        adj[fill[b]++] = a;
-      }
-  free(fill);
-  *start_out = start;
-  *adj_out = adj;
-  return FROND_OK;
-}
 
 /* One thread's scratch: search state and the fitting matrix. */
 typedef struct workspace {
@@ -418,7 +381,7 @@ static frond_status lsq_estimate(const frond_gradient_problem *p, double *grad, 
 #endif
   workspace *ws = calloc((size_t)nthreads, sizeof *ws);
   int nomem = !order || !rank || !xs || !fs || !ws || !spatial_order(n, xy, order, rank) ||
-              vertex_adjacency(m, rank, &start, &adj) != FROND_OK;
+              frond__mesh_vertex_adjacency(m, rank, &start, &adj) != FROND_OK;
   for (int t = 0; t < nthreads && !nomem; t++) nomem = !workspace_alloc(&ws[t], n, k);
 
   if (!nomem) {

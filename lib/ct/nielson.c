@@ -34,6 +34,7 @@
 
 #include "core/internal.h"
 #include "gradient_impl.h"
+#include "mesh/mesh_impl.h"
 
 #define DEFAULT_TOL 1e-6
 #define DEFAULT_MAX_ITER 400
@@ -44,47 +45,6 @@
  * the minimum-norm choice, zero, rather than amplified rounding. */
 #define RANK_TOL 1e-12
 
-/* The vertex adjacency of m: every edge of the triangulation once, stored in
- * both directions, start[i]..start[i+1] indexing adj.  Interior edges are
- * taken from the triangle of lower index, hull edges from their only one. */
-static frond_status vertex_adjacency(const frond_mesh *m, frond_index **start_out,
-                                     frond_index **adj_out)
-{
-  frond_index n = frond_mesh_npoints(m), ntri = frond_mesh_ntriangles(m);
-  const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
-  frond_index *start = frond__calloc_array(n + 1, sizeof *start);
-  frond_index *adj = frond__malloc_array(6 * ntri, sizeof *adj);
-  if (!start || !adj) {
-    free(start);
-    free(adj);
-    return FROND_ERR_NOMEM;
-  }
-  for (frond_index t = 0; t < ntri; t++)
-    for (int k = 0; k < 3; k++)
-      if (nb[3 * t + k] < 0 || nb[3 * t + k] > t) {
-        start[tri[3 * t + (k + 1) % 3] + 1]++;
-        start[tri[3 * t + (k + 2) % 3] + 1]++;
-      }
-  for (frond_index i = 0; i < n; i++) start[i + 1] += start[i];
-  frond_index *fill = frond__malloc_array(n, sizeof *fill);
-  if (!fill) {
-    free(start);
-    free(adj);
-    return FROND_ERR_NOMEM;
-  }
-  for (frond_index i = 0; i < n; i++) fill[i] = start[i];
-  for (frond_index t = 0; t < ntri; t++)
-    for (int k = 0; k < 3; k++)
-      if (nb[3 * t + k] < 0 || nb[3 * t + k] > t) {
-        frond_index a = tri[3 * t + (k + 1) % 3], b = tri[3 * t + (k + 2) % 3];
-        adj[fill[a]++] = b;
-        adj[fill[b]++] = a;
-      }
-  free(fill);
-  *start_out = start;
-  *adj_out = adj;
-  return FROND_OK;
-}
 
 /* The (pseudo-)inverse of the symmetric matrix [q0 q1; q1 q2] into inv[3]. */
 static void sym2_pinv(double q0, double q1, double q2, double inv[3])
@@ -167,7 +127,7 @@ static frond_status nielson_estimate(const frond_gradient_problem *p, double *gr
   int max_iter = p->max_iter > 0 ? p->max_iter : DEFAULT_MAX_ITER;
 
   frond_index *start = NULL, *adj = NULL;
-  if (vertex_adjacency(m, &start, &adj) != FROND_OK)
+  if (frond__mesh_vertex_adjacency(m, NULL, &start, &adj) != FROND_OK)
     return frond__fail(err, FROND_ERR_NOMEM, "nielson: out of memory");
   frond_index nadj = start[n];
   /* Per directed edge u = e / L^(3/2), so that (e.g_j) e / L^3 = (u.g_j) u;

@@ -303,3 +303,41 @@ int frond__find_duplicate(frond_index n, const double *xy, frond_index *i, frond
   free(r);
   return found;
 }
+
+frond_status frond__mesh_vertex_adjacency(const frond_mesh *m, const frond_index *rank,
+                                          frond_index **start_out, frond_index **adj_out)
+{
+  frond_index n = frond_mesh_npoints(m), ntri = frond_mesh_ntriangles(m);
+  const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
+  frond_index *start = frond__calloc_array(n + 1, sizeof *start);
+  frond_index *adj = frond__malloc_array(6 * ntri, sizeof *adj);
+  frond_index *fill = frond__malloc_array(n, sizeof *fill);
+  if (!start || !adj || !fill) {
+    free(start);
+    free(adj);
+    free(fill);
+    return FROND_ERR_NOMEM;
+  }
+#define FROND__RANK(v) (rank ? rank[v] : (v))
+  for (frond_index t = 0; t < ntri; t++)
+    for (int k = 0; k < 3; k++)
+      if (nb[3 * t + k] < 0 || nb[3 * t + k] > t) {
+        start[FROND__RANK(tri[3 * t + (k + 1) % 3]) + 1]++;
+        start[FROND__RANK(tri[3 * t + (k + 2) % 3]) + 1]++;
+      }
+  for (frond_index i = 0; i < n; i++) start[i + 1] += start[i];
+  memcpy(fill, start, (size_t)n * sizeof *fill);
+  for (frond_index t = 0; t < ntri; t++)
+    for (int k = 0; k < 3; k++)
+      if (nb[3 * t + k] < 0 || nb[3 * t + k] > t) {
+        frond_index a = FROND__RANK(tri[3 * t + (k + 1) % 3]);
+        frond_index b = FROND__RANK(tri[3 * t + (k + 2) % 3]);
+        adj[fill[a]++] = b;
+        adj[fill[b]++] = a;
+      }
+#undef FROND__RANK
+  free(fill);
+  *start_out = start;
+  *adj_out = adj;
+  return FROND_OK;
+}

@@ -42,4 +42,11 @@ frond_status frond__delaunay_qhull(frond_mesh **out, frond_index n, const double
 void frond__locate_batch(const frond_locator *L, frond_index len, const double *q,
                          frond_index *tri, double *bary);
 
+/* The vertex adjacency of m: every edge once, stored in both directions,
+ * start[r]..start[r+1] indexing adj, in the numbering rank (vertex v is
+ * rank[v]; NULL for the mesh's own).  Interior edges are taken from the
+ * triangle of lower index.  The caller frees both arrays. */
+frond_status frond__mesh_vertex_adjacency(const frond_mesh *m, const frond_index *rank,
+                                          frond_index **start_out, frond_index **adj_out);
+
 #endif
