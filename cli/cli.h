@@ -105,6 +105,15 @@ int cli_check_shape_value(const char *sub, const char *text, int *is_number, dou
 int cli_read_points(const char *sub, frond_points **out, const char *path, frond_read_mode mode,
                     unsigned flags);
 
+/* Fields on the first data row of stream f (0 when it has none), by the
+ * reader's rules: blanks, tabs and commas separate, '#' starts a comment.
+ * Consumes input: callers rewind or read from a spooled copy. */
+int cli_count_columns(FILE *f);
+
+/* A rewound temporary copy of the rest of f, so that a pipe can be read
+ * twice; NULL on a read or write error. */
+FILE *cli_spool(FILE *f);
+
 /* Give stdout a large buffer: output is many short lines. */
 void cli_buffer_stdout(void);
 

@@ -433,30 +433,6 @@ static int parse_args(int argc, char **argv, compare_args *a)
   return -1;
 }
 
-/* Fields on the first data row of stream f (0 when it has none), by the
- * reader's rules: blanks, tabs and commas separate, '#' starts a comment. */
-static int first_row_fields(FILE *f)
-{
-  int c, fields = 0, in_field = 0, comment = 0;
-  while ((c = getc(f)) != EOF) {
-    if (c == '\n') {
-      if (fields > 0) break;
-      in_field = comment = 0;
-      continue;
-    }
-    if (comment) continue;
-    if (c == '#') {
-      comment = 1;
-      in_field = 0;
-    } else if (c == ' ' || c == '\t' || c == ',' || c == '\r') {
-      in_field = 0;
-    } else if (!in_field) {
-      in_field = 1;
-      fields++;
-    }
-  }
-  return fields;
-}
 
 /* --function: DATA as x y or x y f... (values to be replaced). */
 static int read_sites(const char *path, frond_points **out)
@@ -465,27 +441,17 @@ static int read_sites(const char *path, frond_points **out)
   FILE *f = NULL;
   if (strcmp(path, "-") == 0) {
     /* standard input cannot be read twice: keep a copy to look at first */
-    f = tmpfile();
+    f = cli_spool(stdin);
     if (!f) {
-      cli_error(SUB, "<stdin>: cannot make a temporary copy");
+      cli_error(SUB, "<stdin>: cannot read it into a temporary copy");
       return CLI_EXIT_FAIL;
     }
-    char buf[1 << 16];
-    size_t len;
-    while ((len = fread(buf, 1, sizeof buf, stdin)) > 0)
-      if (fwrite(buf, 1, len, f) != len) break;
-    if (ferror(stdin) || ferror(f)) {
-      fclose(f);
-      cli_error(SUB, "<stdin>: read error");
-      return CLI_EXIT_FAIL;
-    }
-    rewind(f);
   } else {
     f = fopen(path, "rb");
     /* cannot open: let the reader say why, in its words */
     if (!f) return cli_read_points(SUB, out, path, FROND_READ_XY, 0);
   }
-  int fields = first_row_fields(f);
+  int fields = cli_count_columns(f);
   frond_read_mode mode = fields <= 2 ? FROND_READ_XY : FROND_READ_XYF_ANY;
   int rc;
   if (f != NULL && strcmp(path, "-") != 0) {

@@ -195,52 +195,6 @@ static int validate(const shape_args *a, shape_setup *s)
   return CLI_EXIT_OK;
 }
 
-/* Fields on the first data line (blank lines and '#' comments skipped), read
- * without a line buffer so that any line length is fine; the reader proper
- * diagnoses whatever is wrong with the file.  0 when no data line. */
-static int count_columns(FILE *f)
-{
-  int ch, fields = 0, in_field = 0, in_comment = 0;
-  while ((ch = getc(f)) != EOF) {
-    if (ch == '\n') {
-      if (fields > 0) return fields;
-      in_field = in_comment = 0;
-      continue;
-    }
-    if (in_comment) continue;
-    if (ch == '#') {
-      in_comment = 1;
-      in_field = 0;
-    } else if (ch == ' ' || ch == '\t' || ch == ',' || ch == '\r') {
-      in_field = 0;
-    } else if (!in_field) {
-      in_field = 1;
-      fields++;
-    }
-  }
-  return fields;
-}
-
-/* Copy f into a temporary file so that it can be read twice (pipes). */
-static FILE *spool(FILE *f)
-{
-  FILE *t = tmpfile();
-  if (!t) return NULL;
-  char buf[65536];
-  size_t got;
-  while ((got = fread(buf, 1, sizeof buf, f)) > 0)
-    if (fwrite(buf, 1, got, t) != got) {
-      fclose(t);
-      return NULL;
-    }
-  if (ferror(f) || fflush(t) != 0) {
-    fclose(t);
-    return NULL;
-  }
-  rewind(t);
-  return t;
-}
-
 /* Sites for the strategies that need no values: "x y" files and "x y f ..."
  * files both make sense, so the first data line decides the reader mode. */
 static int read_sites(const char *path, unsigned flags, frond_points **out)
@@ -255,7 +209,7 @@ static int read_sites(const char *path, unsigned flags, frond_points **out)
   FILE *src = f;
   long start = ftell(f);
   if (start < 0 || fseek(f, start, SEEK_SET) != 0) {
-    src = spool(f);
+    src = cli_spool(f);
     start = 0;
     if (!src) {
       cli_error(SUB, "%s: cannot read: %s", name, strerror(errno));
@@ -263,7 +217,7 @@ static int read_sites(const char *path, unsigned flags, frond_points **out)
       return CLI_EXIT_FAIL;
     }
   }
-  int columns = count_columns(src);
+  int columns = cli_count_columns(src);
   int rc = CLI_EXIT_OK;
   if (ferror(src) || fseek(src, start, SEEK_SET) != 0) {
     cli_error(SUB, "%s: cannot read: %s", name, strerror(errno));

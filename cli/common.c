@@ -337,3 +337,45 @@ void cli_blas_single_thread(int single)
   /* a thread count the user asked for wins */
   if (set && procs && !getenv("OPENBLAS_NUM_THREADS")) set(single ? 1 : procs());
 }
+
+int cli_count_columns(FILE *f)
+{
+  int ch, fields = 0, in_field = 0, in_comment = 0;
+  while ((ch = getc(f)) != EOF) {
+    if (ch == '\n') {
+      if (fields > 0) return fields;
+      in_field = in_comment = 0;
+      continue;
+    }
+    if (in_comment) continue;
+    if (ch == '#') {
+      in_comment = 1;
+      in_field = 0;
+    } else if (ch == ' ' || ch == '\t' || ch == ',' || ch == '\r') {
+      in_field = 0;
+    } else if (!in_field) {
+      in_field = 1;
+      fields++;
+    }
+  }
+  return fields;
+}
+
+FILE *cli_spool(FILE *f)
+{
+  FILE *t = tmpfile();
+  if (!t) return NULL;
+  char buf[65536];
+  size_t got;
+  while ((got = fread(buf, 1, sizeof buf, f)) > 0)
+    if (fwrite(buf, 1, got, t) != got) {
+      fclose(t);
+      return NULL;
+    }
+  if (ferror(f) || fflush(t) != 0) {
+    fclose(t);
+    return NULL;
+  }
+  rewind(t);
+  return t;
+}
