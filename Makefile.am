@@ -3,6 +3,10 @@ AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)
 AM_CFLAGS = $(FROND_CFLAGS) $(OPENMP_CFLAGS)
 AM_LDFLAGS = $(FROND_LDFLAGS)
 
+LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/frame.c \
+	lib/leaf/outline.c lib/leaf/nodes.c lib/leaf/smooth.c lib/leaf/score.c lib/leaf/display.c \
+	lib/leaf/output.c
+
 # ---- the library ------------------------------------------------------------
 lib_LTLIBRARIES = lib/libfrond.la
 include_HEADERS = lib/frond.h
@@ -10,12 +14,15 @@ frondincludedir = $(includedir)/frond
 frondinclude_HEADERS = \
 	lib/frond/core.h lib/frond/points.h lib/frond/kernel.h \
 	lib/frond/solver.h lib/frond/shape.h lib/frond/rbf.h lib/frond/mesh.h \
-	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h
+	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h \
+	lib/frond/scan.h lib/frond/picture.h lib/frond/qmesh.h lib/frond/synth.h lib/frond/droplet.h \
+	lib/frond/leaf.h
 
 lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c lib/core/alloc.c \
 	lib/core/points_impl.h lib/core/points.c lib/core/reader.c \
-	lib/core/decimal.h lib/core/decimal.c lib/core/testfun.c \
+	lib/core/decimal.h lib/core/decimal.c lib/core/testfun.c lib/core/stats.c \
+	lib/core/scan.c lib/core/ply.c lib/core/surface_write.c \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
 	lib/kernel/phs.c lib/kernel/wendland.c \
@@ -26,12 +33,13 @@ lib_libfrond_la_SOURCES = \
 	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/system.c lib/rbf/eval.c \
 	lib/mesh/mesh_impl.h lib/mesh/mesh.c lib/mesh/predicates.h lib/mesh/predicates.c \
 	lib/mesh/hilbert.h lib/mesh/delaunay.c lib/mesh/qhull.c lib/mesh/locate.c \
-	lib/mesh/knn.h lib/mesh/knn.c \
+	lib/mesh/knn.h lib/mesh/knn.c lib/mesh/qmesh.c \
 	lib/ct/ct_impl.h lib/ct/element.c lib/ct/surface.c lib/ct/gradient_impl.h \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
-	lib/scheme/interp.c
-lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS)
-lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(LAPACK_LIBS) $(LIBS)
+	lib/scheme/interp.c \
+	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES)
+lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS)
+lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(LAPACK_LIBS) $(LIBS)
 lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
 
 pkgconfigdir = $(libdir)/pkgconfig
@@ -40,7 +48,7 @@ pkgconfig_DATA = frond.pc
 # ---- the command line ----------------------------------------------------------
 bin_PROGRAMS = cli/frond
 cli_frond_SOURCES = cli/main.c cli/cli.h cli/common.c cli/cmd_interp.c cli/cmd_shape.c cli/cmd_demo.c \
-	cli/cmd_compare.c
+	cli/cmd_compare.c cli/cmd_synth_leaf.c cli/cmd_droplet.c cli/cmd_leaf.c
 cli_frond_LDADD = lib/libfrond.la
 cli_frond_LDFLAGS = $(AM_LDFLAGS) $(OPENMP_CFLAGS)
 
@@ -51,16 +59,22 @@ AM_TESTS_ENVIRONMENT = \
 	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA;
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
-	tests/cli/test_schemes.sh tests/cli/test_compare.sh
+	tests/cli/test_schemes.sh tests/cli/test_compare.sh \
+	tests/cli/test_leaf.sh
 # the README's library example is built and run with the tests
-check_PROGRAMS = examples/rbf_basic
+check_PROGRAMS = examples/rbf_basic examples/droplet examples/leaf
+examples_leaf_SOURCES = examples/leaf.c
+examples_leaf_LDADD = lib/libfrond.la -lm
+examples_droplet_SOURCES = examples/droplet.c
+examples_droplet_LDADD = lib/libfrond.la -lm
 examples_rbf_basic_SOURCES = examples/rbf_basic.c
 examples_rbf_basic_LDADD = lib/libfrond.la -lm
-TESTS = $(CLI_TESTS) examples/rbf_basic
+TESTS = $(CLI_TESTS) examples/rbf_basic examples/droplet examples/leaf
 if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
-	tests/test_interp
+	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
+	tests/test_droplet
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -95,6 +109,21 @@ tests_test_gradient_LDADD = $(TEST_COMMON_LDADD)
 tests_test_interp_SOURCES = tests/test_interp.c tests/testutil.h tests/testutil.c
 tests_test_interp_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_interp_LDADD = $(TEST_COMMON_LDADD)
+tests_test_scan_SOURCES = tests/test_scan.c tests/testutil.h tests/testutil.c
+tests_test_scan_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_scan_LDADD = $(TEST_COMMON_LDADD)
+tests_test_picture_SOURCES = tests/test_picture.c tests/testutil.h tests/testutil.c
+tests_test_picture_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_picture_LDADD = $(TEST_COMMON_LDADD) $(CAIRO_LIBS)
+tests_test_qmesh_SOURCES = tests/test_qmesh.c tests/testutil.h tests/testutil.c
+tests_test_qmesh_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_qmesh_LDADD = $(TEST_COMMON_LDADD)
+tests_test_synth_SOURCES = tests/test_synth.c tests/testutil.h tests/testutil.c
+tests_test_synth_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_synth_LDADD = $(TEST_COMMON_LDADD)
+tests_test_droplet_SOURCES = tests/test_droplet.c tests/testutil.h tests/testutil.c
+tests_test_droplet_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_droplet_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
@@ -111,6 +140,9 @@ bench_bench_ct_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
-	bench/run_bench.sh bench/rbf_vs_scipy.py bench/ct_vs_scipy.py bench/toms792.py \
+	bench/run_bench.sh bench/rbf_vs_scipy.py bench/ct_vs_scipy.py bench/toms792.py bench/leaves.py \
 	doc/manual.md doc/accuracy.md doc/benchmarks.md
 dist_man_MANS = doc/frond.1
+
+clean-local:
+	rm -rf examples/leaf-output

@@ -98,8 +98,17 @@ AM_CONDITIONAL([HAVE_PETSC], [test $have_petsc = yes])
 
 dnl ---- Gmsh (C API) ----------------------------------------------------------
 have_gmsh=no
-AC_CHECK_HEADER([gmshc.h], [AC_CHECK_LIB([gmsh], [gmshInitialize], [have_gmsh=yes; GMSH_LIBS="-lgmsh"])])
-AS_IF([test $have_gmsh = yes], [AC_DEFINE([FROND_HAVE_GMSH], [1], [Gmsh C API available])])
+dnl Found at configure time but loaded with dlopen on first use (lib/mesh/qmesh.c):
+dnl linking it would cost every frond program Gmsh's ~90 libraries at start-up.
+AC_CHECK_HEADER([gmshc.h], [AC_CHECK_LIB([gmsh], [gmshInitialize], [have_gmsh=yes])])
+AS_IF([test $have_gmsh = yes], [
+  AC_DEFINE([FROND_HAVE_GMSH], [1], [Gmsh C API available])
+  gmsh_so=`$CC -print-file-name=libgmsh.so 2>/dev/null`
+  gmsh_soname=`objdump -p "$gmsh_so" 2>/dev/null | awk '[$]1 == "SONAME" { print [$]2 }'`
+  AS_IF([test -z "$gmsh_soname"], [gmsh_soname=libgmsh.so])
+  AC_DEFINE_UNQUOTED([FROND_GMSH_SONAME], ["$gmsh_soname"], [Gmsh's shared library, for dlopen])
+  AC_SEARCH_LIBS([dlopen], [dl])
+])
 AC_SUBST([GMSH_LIBS])
 AM_CONDITIONAL([HAVE_GMSH], [test $have_gmsh = yes])
 

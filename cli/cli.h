@@ -145,5 +145,8 @@ int cli_cmd_interp(int argc, char **argv);
 int cli_cmd_shape(int argc, char **argv);
 int cli_cmd_demo(int argc, char **argv);
 int cli_cmd_compare(int argc, char **argv);
+int cli_cmd_leaf(int argc, char **argv);
+int cli_cmd_synth_leaf(int argc, char **argv);
+int cli_cmd_droplet(int argc, char **argv);
 
 #endif

@@ -16,6 +16,9 @@ static const cli_command commands[] = {
   {"shape", "choose the kernel shape parameter c (rippa, franke, hardy)", cli_cmd_shape},
   {"demo", "a built-in accuracy table (no files needed)", cli_cmd_demo},
   {"compare", "every scheme on one data set: a table of errors and times", cli_cmd_compare},
+  {"leaf", "a leaf scan to a measured, pictured C1 surface", cli_cmd_leaf},
+  {"synth-leaf", "a synthetic leaf scan with a known true surface", cli_cmd_synth_leaf},
+  {"droplet", "droplet paths down a fitted leaf surface", cli_cmd_droplet},
 };
 
 enum { NCOMMANDS = (int)(sizeof commands / sizeof commands[0]) };

@@ -14,5 +14,11 @@
 #include <frond/gradient.h>
 #include <frond/interp.h>
 #include <frond/testfun.h>
+#include <frond/scan.h>
+#include <frond/picture.h>
+#include <frond/qmesh.h>
+#include <frond/synth.h>
+#include <frond/droplet.h>
+#include <frond/leaf.h>
 
 #endif

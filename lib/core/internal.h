@@ -45,6 +45,11 @@ void *frond__calloc_array(frond_index count, size_t size);
 /* The bounding box of n >= 1 sites: box = {xmin, xmax, ymin, ymax}. */
 void frond__bbox(frond_index n, const double *xy, double box[4]);
 
+/* The k-th smallest of a[0..n-1] (0-based; a is reordered), and the median
+ * (a reordered; NaN when n = 0).  No NaN in a. */
+double frond__nth(double *a, frond_index n, frond_index k);
+double frond__median(double *a, frond_index n);
+
 /* 1 when v fits in a LAPACK int. */
 static inline int frond__fits_int(frond_index v) { return v >= 0 && v <= INT_MAX; }
 

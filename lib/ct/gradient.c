@@ -32,6 +32,7 @@ void frond_gradient_problem_init(frond_gradient_problem *p)
   memset(p, 0, sizeof *p);
   p->c = NAN;
   p->degree = FROND_SHAPE_DEGREE_DEFAULT;
+  p->global_c_max = 1000;
 }
 
 frond_status frond__gradient_check(const frond_gradient_problem *p, const char *who,

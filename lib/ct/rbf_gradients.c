@@ -13,7 +13,7 @@
  * estimates, an edge midpoint the mean of its two triangles' estimates.  This
  * keeps the seed's stencils and cost (one small solve per triangle) and makes
  * the surface C1.  c comes from one run of the shape strategy over all nodes,
- * as in the seed, for up to RIPPA_ALL nodes; beyond that a dense run is out of
+ * as in the seed, for up to global_c_max nodes; beyond that a dense run is out of
  * reach and c is the median of the strategy's choice on RIPPA_PATCHES patches
  * spread over the mesh; per_patch_c runs it on every patch. */
 #include <math.h>
@@ -25,7 +25,7 @@
 #include "../rbf/rbf_impl.h"
 #include "gradient_impl.h"
 
-enum { RIPPA_ALL = 1000, RIPPA_PATCHES = 64, STENCIL_SEEDS = 4 };
+enum { RIPPA_PATCHES = 64, STENCIL_SEEDS = 4 };
 
 /* ---- shared configuration ------------------------------------------------------- */
 
@@ -366,7 +366,7 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
   sp.solver_opts = p->solver_opts;
   sp.nvalues = 1;
   frond_index n = frond_mesh_npoints(p->mesh), nt = frond_mesh_ntriangles(p->mesh);
-  if (n <= RIPPA_ALL) {
+  if (n <= p->global_c_max) {
     frond_shape_result res;
     sp.n = n;
     sp.xy = frond_mesh_xy(p->mesh);

@@ -68,7 +68,9 @@ frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, co
 /* The string layer shared with the CLI.  Keys: those of frond_rbf_set_option
  * (kernel, shape, c, degree, solver, tsvd.tol, rippa.norm, rippa.cmin,
  * rippa.cmax, rippa.scan), plus extrapolate (0|1), local.neighbors (1..64),
- * local.per_patch_c (0|1), delaunay (incremental|qhull), element (full|reduced). */
+ * local.per_patch_c (0|1), local.global_c_max (nodes up to which rbf-local's c
+ * comes from one global run of the shape strategy, default 1000; beyond, the
+ * median over 64 patches), delaunay (incremental|qhull), element (full|reduced). */
 frond_status frond_interp_set_option(frond_interp *it, const char *key, const char *value);
 
 /* Fit the sites and the first value set of p.  Triangulation schemes build

@@ -23,6 +23,7 @@ struct frond_interp {
   const frond_scheme *scheme;
   frond_rbf *cfg; /* configuration (kernel, shape, c, solver...) and the rbf scheme's model */
   int extrapolate, neighbors, per_patch_c, reduced;
+  frond_index global_c_max;
   frond_delaunay_method delaunay;
   const double *user_grad, *user_mid;
   /* the fit */
@@ -151,6 +152,7 @@ static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const doubl
   p.solver_opts = &cfg->sopts;
   p.neighbors = it->neighbors;
   p.per_patch_c = it->per_patch_c;
+  p.global_c_max = it->global_c_max;
   p.user_grad = it->user_grad;
   p.user_mid = it->user_mid;
   double c_used = NAN;
@@ -299,6 +301,7 @@ frond_status frond_interp_create(frond_interp **out, const frond_scheme *s, fron
   }
   it->scheme = s ? s : frond_scheme_ct_rbf_local;
   it->delaunay = FROND_DELAUNAY_INCREMENTAL;
+  it->global_c_max = 1000;
   it->c = NAN;
   *out = it;
   return FROND_OK;
@@ -368,6 +371,16 @@ frond_status frond_interp_set_option(frond_interp *it, const char *key, const ch
       return frond__fail(&it->err, FROND_ERR_INVALID, "%s must be 0 or 1, got '%s'", key, value);
     clear_fit(it);
     *(key[0] == 'e' ? &it->extrapolate : &it->per_patch_c) = flag;
+    return FROND_OK;
+  }
+  if (!strcmp(key, "local.global_c_max")) {
+    char *end;
+    long long k = strtoll(value, &end, 10);
+    if (*value == '\0' || *end != '\0' || k < 0)
+      return frond__fail(&it->err, FROND_ERR_INVALID,
+                         "local.global_c_max must be an integer >= 0, got '%s'", value);
+    clear_fit(it);
+    it->global_c_max = (frond_index)k;
     return FROND_OK;
   }
   if (!strcmp(key, "local.neighbors")) {

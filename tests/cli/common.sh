@@ -84,7 +84,8 @@ expect_fail() {
 }
 
 # expect_ok DESC -- CMD...
-# Exit status 0; stderr may hold only warning lines ("frond SUB: warning: ...").
+# Exit status 0; stderr may hold only warning lines ("frond SUB: warning: ...")
+# and progress lines ("frond SUB: STEP 1.23 s").
 # The output stays in $OUT for further checks.
 expect_ok() {
   local desc=$1
@@ -95,7 +96,8 @@ expect_ok() {
     fail "$desc" "exit status $STATUS"
     return 1
   fi
-  if grep -qv '^frond [a-z-]*: warning: ' "$ERR"; then
+  # warnings, and the progress lines of steps that took over a second
+  if grep -Ev '^frond [a-z-]*: (warning: |[a-z]+ +[0-9.]+ s$)' "$ERR" | grep -q .; then
     fail "$desc" "stderr holds more than warnings"
     return 1
   fi

@@ -1,0 +1,413 @@
+/* frond leaf: a leaf scan to a measured, pictured C1 surface. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+
+static const char *const SUB = "leaf";
+
+enum {
+  OPT_OUT = 1,
+  OPT_SCHEME,
+  OPT_VALUES,
+  OPT_BOUNDARY,
+  OPT_ALPHA,
+  OPT_NODES,
+  OPT_EDGE,
+  OPT_NODE_FRACTION,
+  OPT_MAX_FRACTION,
+  OPT_TOLERANCE,
+  OPT_GUIDE,
+  OPT_PETIOLE,
+  OPT_OUTLIERS,
+  OPT_SMOOTH_K,
+  OPT_FOLD_MAX,
+  OPT_OPTION,
+  OPT_FRAME,
+  OPT_TRUTH,
+  OPT_VERBOSE,
+  OPT_QUIET,
+  OPT_HELP
+};
+
+static const cli_option options[] = {
+  {"out", 'o', 1, OPT_OUT},
+  {"scheme", 0, 1, OPT_SCHEME},
+  {"values", 0, 1, OPT_VALUES},
+  {"boundary", 0, 1, OPT_BOUNDARY},
+  {"alpha", 0, 1, OPT_ALPHA},
+  {"nodes", 0, 1, OPT_NODES},
+  {"edge", 0, 1, OPT_EDGE},
+  {"node-fraction", 0, 1, OPT_NODE_FRACTION},
+  {"max-fraction", 0, 1, OPT_MAX_FRACTION},
+  {"tolerance", 0, 1, OPT_TOLERANCE},
+  {"guide", 0, 1, OPT_GUIDE},
+  {"petiole", 0, 1, OPT_PETIOLE},
+  {"outliers", 0, 1, OPT_OUTLIERS},
+  {"smooth-k", 0, 1, OPT_SMOOTH_K},
+  {"fold-max", 0, 1, OPT_FOLD_MAX},
+  {"option", 0, 1, OPT_OPTION},
+  {"frame", 0, 1, OPT_FRAME},
+  {"truth", 0, 1, OPT_TRUTH},
+  {"verbose", 'v', 0, OPT_VERBOSE},
+  {"quiet", 'q', 0, OPT_QUIET},
+  {"help", 'h', 0, OPT_HELP},
+  {NULL, 0, 0, 0},
+};
+
+static void help(FILE *f)
+{
+  fprintf(f,
+          "usage: frond leaf SCAN --out DIR [options]\n"
+          "\n"
+          "Fit a C1 surface to a laser scan of one leaf and measure it, as in the seed\n"
+          "paper: clean the scan, rotate it into its least-squares plane, find its\n"
+          "outline, choose triangulation nodes among the scan points (at most 10%%),\n"
+          "give them values, fit a Clough-Tocher scheme, and test the surface on every\n"
+          "scan point that is not a node.  SCAN: x y z text (extra columns ignored) or\n"
+          "PLY (ASCII or binary).  Prints the seed's Table 1 figures; writes into DIR\n"
+          "(created if missing): report.json, points.txt (u v w_data w_fit tested),\n"
+          "nodes.txt, triangles.txt, surface.ply, surface.vtu and leaf.png.\n"
+          "\n"
+          "options (defaults in brackets):\n"
+          "  --scheme NAME        ct-rbf-local | ct-rbf-global | ct-nielson | ct-lsq | linear\n"
+          "                       [ct-rbf-local]\n"
+          "  --values smooth|raw  node heights: a robust local quadratic fit of the\n"
+          "                       neighbouring scan points, or the seed's raw heights [smooth]\n"
+          "  --boundary concave|convex|FILE\n"
+          "                       outline: concave (alpha shape), the convex hull, or given\n"
+          "                       points (x y z scanner or u v plane coordinates, in order\n"
+          "                       along the margin), snapped to scan points [concave]\n"
+          "  --alpha X            concave outline: longest boundary edge kept, in mean\n"
+          "                       spacings [4]\n"
+          "  --nodes gmsh|greedy|auto\n"
+          "                       a Gmsh quality mesh snapped to scan points (the seed's\n"
+          "                       EasyMesh route), or greedy error-driven insertion [auto:\n"
+          "                       gmsh when built in]\n"
+          "  --edge H             target edge length, plane units [from --node-fraction]\n"
+          "  --node-fraction F    share of the points to use as nodes [0.09]\n"
+          "  --max-fraction F     hard cap on that share [0.10]\n"
+          "  --tolerance T        greedy: stop when every error is below T [0]\n"
+          "  --guide none|u|v     the seed's guide line through the centre [none]\n"
+          "  --petiole trim|keep  cut the petiole off the blade before fitting (a\n"
+          "                       morphological opening of the outline) or keep it [trim]\n"
+          "  --outliers S|off     gross-outlier threshold in robust sigmas [8]\n"
+          "  --smooth-k K         neighbours of a smoothed node value [60]\n"
+          "  --fold-max F         largest share of folded points accepted [0.05]\n"
+          "  --option KEY=VALUE   any leaf option (noise.k, ...) or fit.KEY for the scheme\n"
+          "                       (fit.local.neighbors=6, fit.shape=franke, ...)\n"
+          "  --frame plane|scanner coordinates of the written files [plane]\n"
+          "  --truth FILE         the noiseless points of a synthetic scan (frond synth-leaf\n"
+          "                       --truth): also report the RMS error against the truth\n"
+          "  -v, --verbose        time every step on stderr (steps over 1 s always are)\n"
+          "  -q, --quiet          print nothing on stdout\n"
+          "  -h, --help           print this help\n"
+          "\n"
+          "A scan that folds over its plane (a curled leaf) is refused with the share of\n"
+          "its points that fold.  Exit status: 0 done, 1 bad input or failure, 2 usage.\n");
+}
+
+typedef struct progress_ctx {
+  int verbose;
+} progress_ctx;
+
+static void progress(void *ctx, const char *step, int done, double seconds)
+{
+  const progress_ctx *p = ctx;
+  if (done && (p->verbose || seconds > 1.0)) cli_note(SUB, "%-8s %.2f s", step, seconds);
+}
+
+/* A file of "x y z" rows where nan is allowed (the truth of a synthetic
+ * scan: its outliers have none); the sigma=... of a '#' header line, if any. */
+static int read_truth(const char *path, frond_index *n, double **xyz, double *sigma)
+{
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    cli_error(SUB, "%s: %s", path, strerror(errno));
+    return CLI_EXIT_FAIL;
+  }
+  frond_index cap = 4096, m = 0;
+  double *p = malloc((size_t)cap * 3 * sizeof *p);
+  char line[FROND_READ_LINE_MAX + 2];
+  long lineno = 0;
+  *sigma = NAN;
+  int rc = CLI_EXIT_OK;
+  while (p && fgets(line, sizeof line, f)) {
+    lineno++;
+    char *s = line;
+    while (*s == ' ' || *s == '\t') s++;
+    if (*s == '#') {
+      char *q = strstr(s, "sigma=");
+      if (q) *sigma = strtod(q + 6, NULL);
+      continue;
+    }
+    if (*s == '\n' || *s == '\r' || !*s) continue;
+    double v[3];
+    char *end = s;
+    for (int k = 0; k < 3; k++) {
+      char *start = end;
+      while (*start == ' ' || *start == '\t' || *start == ',') start++;
+      v[k] = strtod(start, &end);
+      if (end == start) {
+        cli_error(SUB, "%s:%ld: expected 3 numbers (x y z, nan allowed)", path, lineno);
+        rc = CLI_EXIT_FAIL;
+        goto done;
+      }
+    }
+    if (m == cap) {
+      cap *= 2;
+      double *np = realloc(p, (size_t)cap * 3 * sizeof *p);
+      if (!np) break;
+      p = np;
+    }
+    memcpy(p + 3 * m++, v, sizeof v);
+  }
+  if (!p) {
+    cli_error(SUB, "out of memory");
+    rc = CLI_EXIT_FAIL;
+  }
+done:
+  fclose(f);
+  if (rc != CLI_EXIT_OK) {
+    free(p);
+    return rc;
+  }
+  *n = m;
+  *xyz = p;
+  return CLI_EXIT_OK;
+}
+
+static int make_dir(const char *dir)
+{
+  struct stat sb;
+  if (stat(dir, &sb) == 0) {
+    if (S_ISDIR(sb.st_mode)) return CLI_EXIT_OK;
+    cli_error(SUB, "%s: exists and is not a directory", dir);
+    return CLI_EXIT_FAIL;
+  }
+  if (mkdir(dir, 0777) != 0) {
+    cli_error(SUB, "%s: cannot create: %s", dir, strerror(errno));
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_EXIT_OK;
+}
+
+/* leaf option name for each option id that maps onto one */
+static const char *leaf_key(int id)
+{
+  switch (id) {
+  case OPT_SCHEME: return "scheme";
+  case OPT_VALUES: return "values";
+  case OPT_ALPHA: return "alpha";
+  case OPT_NODES: return "nodes";
+  case OPT_EDGE: return "edge";
+  case OPT_NODE_FRACTION: return "node_fraction";
+  case OPT_MAX_FRACTION: return "max_fraction";
+  case OPT_TOLERANCE: return "tolerance";
+  case OPT_GUIDE: return "guide";
+  case OPT_OUTLIERS: return "outliers";
+  case OPT_SMOOTH_K: return "smooth.k";
+  case OPT_FOLD_MAX: return "fold.max";
+  default: return NULL;
+  }
+}
+
+static void print_table(const frond_leaf_report *R, const char *scheme, int raw, double truth_rms,
+                        double sigma)
+{
+  printf("scheme                %s (%s values)\n", scheme, raw ? "raw" : "smooth");
+  printf("scaled RMS            %.5f\n", R->scaled_rms);
+  printf("scaled maximum error  %.5f\n", R->scaled_max);
+  printf("noise floor (scaled)  %.5f\n", R->noise_floor);
+  printf("boundary points       %lld\n", (long long)R->boundary_points);
+  printf("points tested         %lld\n", (long long)R->points_tested);
+  printf("triangulation points  %lld\n", (long long)R->triangulation_points);
+  printf("outside points        %lld\n", (long long)R->outside_points);
+  printf("triangles             %lld\n", (long long)R->triangles);
+  printf("outliers removed      %lld\n", (long long)R->outliers_removed);
+  if (R->petiole_removed) printf("petiole points        %lld\n", (long long)R->petiole_removed);
+  printf("surface area          %.6g\n", R->surface_area);
+  printf("projected area        %.6g\n", R->projected_area);
+  if (isfinite(truth_rms)) {
+    printf("RMS vs truth          %.6g", truth_rms);
+    if (sigma > 0) printf(" (%.3f sigma)", truth_rms / sigma);
+    printf("\n");
+  }
+}
+
+int cli_cmd_leaf(int argc, char **argv)
+{
+  cli_parser p;
+  cli_parser_init(&p, SUB, argc, argv);
+  const char *scan = NULL, *out = NULL, *boundary = NULL, *frame = "plane", *truth = NULL;
+  int verbose = 0, quiet = 0;
+  frond_leaf *L = NULL;
+  frond_error err;
+  frond_error_clear(&err);
+  if (frond_leaf_create(&L, &err) != FROND_OK) {
+    cli_error(SUB, "%s", err.message);
+    return CLI_EXIT_FAIL;
+  }
+  int rc = CLI_EXIT_OK, id;
+  const char *value;
+  while ((id = cli_next(&p, options, &value)) != CLI_END) {
+    if (id == CLI_ERROR) {
+      rc = CLI_EXIT_USAGE;
+      goto done;
+    }
+    const char *key = leaf_key(id);
+    if (key) {
+      if (frond_leaf_set_option(L, key, value) != FROND_OK) {
+        rc = cli_bad_value(SUB, "--%s: %s", p.current ? p.current + 2 : key, frond_leaf_last_message(L));
+        goto done;
+      }
+      continue;
+    }
+    switch (id) {
+    case CLI_POSITIONAL:
+      if (scan) {
+        rc = cli_usage_error(SUB, "one SCAN only ('%s' and '%s')", scan, value);
+        goto done;
+      }
+      scan = value;
+      break;
+    case OPT_OUT: out = value; break;
+    case OPT_BOUNDARY: boundary = value; break;
+    case OPT_PETIOLE:
+      if (strcmp(value, "trim") && strcmp(value, "keep")) {
+        rc = cli_bad_value(SUB, "--petiole: '%s' is not trim or keep", value);
+        goto done;
+      }
+      frond_leaf_set_option(L, "petiole", value[0] == 't' ? "1" : "0");
+      break;
+    case OPT_FRAME:
+      if (strcmp(value, "plane") && strcmp(value, "scanner")) {
+        rc = cli_bad_value(SUB, "--frame: '%s' is not plane or scanner", value);
+        goto done;
+      }
+      frame = value;
+      break;
+    case OPT_TRUTH: truth = value; break;
+    case OPT_OPTION: {
+      const char *eq = strchr(value, '=');
+      if (!eq || eq == value) {
+        rc = cli_usage_error(SUB, "--option wants KEY=VALUE, not '%s'", value);
+        goto done;
+      }
+      char k[128];
+      size_t len = (size_t)(eq - value);
+      if (len >= sizeof k) len = sizeof k - 1;
+      memcpy(k, value, len);
+      k[len] = 0;
+      if (frond_leaf_set_option(L, k, eq + 1) != FROND_OK) {
+        rc = cli_bad_value(SUB, "--option %s", frond_leaf_last_message(L));
+        goto done;
+      }
+      break;
+    }
+    case OPT_VERBOSE: verbose = 1; break;
+    case OPT_QUIET: quiet = 1; break;
+    case OPT_HELP:
+      help(stdout);
+      goto done;
+    default: break;
+    }
+  }
+  if (!scan) {
+    rc = cli_usage_error(SUB, "no SCAN given");
+    goto done;
+  }
+  if (!out) {
+    rc = cli_usage_error(SUB, "no --out DIR given");
+    goto done;
+  }
+  if (boundary) {
+    if (!strcmp(boundary, "concave") || !strcmp(boundary, "convex")) {
+      frond_leaf_set_option(L, "boundary", boundary);
+    } else {
+      frond_points *bp = NULL;
+      /* 2 columns: plane coordinates; 3: scanner coordinates */
+      frond_index n = 0;
+      double *b = NULL;
+      if (frond_scan_read(boundary, &n, &b, &err) == FROND_OK) {
+        if (frond_leaf_set_boundary(L, n, 3, b) != FROND_OK) {
+          cli_error(SUB, "%s: %s", boundary, frond_leaf_last_message(L));
+          free(b);
+          rc = CLI_EXIT_FAIL;
+          goto done;
+        }
+        free(b);
+      } else if ((rc = cli_read_points(SUB, &bp, boundary, FROND_READ_XY, 0)) == CLI_EXIT_OK) {
+        if (frond_leaf_set_boundary(L, frond_points_count(bp), 2, frond_points_xy(bp)) != FROND_OK) {
+          cli_error(SUB, "%s: %s", boundary, frond_leaf_last_message(L));
+          rc = CLI_EXIT_FAIL;
+        }
+        frond_points_destroy(&bp);
+        if (rc != CLI_EXIT_OK) goto done;
+      } else {
+        goto done;
+      }
+    }
+  }
+  double t0 = cli_seconds();
+  frond_index n = 0;
+  double *xyz = NULL;
+  if (frond_scan_read(scan, &n, &xyz, &err) != FROND_OK) {
+    cli_error(SUB, "%s", cli_message(&err, err.code));
+    rc = CLI_EXIT_FAIL;
+    goto done;
+  }
+  if (verbose) cli_note(SUB, "read %lld points in %.2f s", (long long)n, cli_seconds() - t0);
+  /* the patches are small dense systems: one BLAS thread (see cli.h) */
+  cli_blas_single_thread(1);
+  progress_ctx pc = {verbose};
+  frond_leaf_set_progress(L, progress, &pc);
+  frond_status st = frond_leaf_run(L, n, xyz);
+  if (st < 0) {
+    cli_error(SUB, "%s: %s", scan, frond_leaf_last_message(L));
+    free(xyz);
+    rc = CLI_EXIT_FAIL;
+    goto done;
+  }
+  if (st > 0) cli_warning(SUB, "%s", frond_leaf_last_message(L));
+  double truth_rms = NAN, sigma = NAN;
+  if (truth) {
+    frond_index nt = 0;
+    double *tp = NULL;
+    if ((rc = read_truth(truth, &nt, &tp, &sigma)) != CLI_EXIT_OK) {
+      free(xyz);
+      goto done;
+    }
+    frond_index used = 0;
+    if (frond_leaf_truth_rms(L, nt, tp, sigma, &truth_rms, &used) != FROND_OK) {
+      cli_error(SUB, "%s: %s", truth, frond_leaf_last_message(L));
+      free(tp);
+      free(xyz);
+      rc = CLI_EXIT_FAIL;
+      goto done;
+    }
+    free(tp);
+  }
+  free(xyz);
+  if ((rc = make_dir(out)) != CLI_EXIT_OK) goto done;
+  double tw = cli_seconds();
+  if (frond_leaf_write(L, out, !strcmp(frame, "scanner")) != FROND_OK) {
+    cli_error(SUB, "%s", frond_leaf_last_message(L));
+    rc = CLI_EXIT_FAIL;
+    goto done;
+  }
+  double dt = cli_seconds() - tw;
+  if (verbose || dt > 1.0) cli_note(SUB, "%-8s %.2f s", "write", dt);
+  if (!quiet) {
+    const frond_leaf_report *R = frond_leaf_report_of(L);
+    print_table(R, R->scheme, R->raw_values, truth_rms, sigma);
+    printf("outputs in            %s\n", out);
+  }
+  if (verbose) cli_note(SUB, "total %.2f s", cli_seconds() - t0);
+done:
+  frond_leaf_destroy(&L);
+  return rc;
+}

@@ -1,0 +1,54 @@
+/* Synthetic leaf scans with a known true surface.
+ *
+ * A virtual leaf in its own frame (x along the midrib from the petiole to
+ * the tip, y across, z up): an ovate outline with a wavy margin, a V-shaped
+ * fold along the midrib, a curl of the blade towards the tip and across, a
+ * gentle random undulation, sampled by a virtual line scanner (parallel scan
+ * lines with jitter along them), given normal noise along z, a few gross
+ * outliers, an optional petiole, and finally moved by a rigid motion into
+ * "scanner" coordinates.  Every random choice comes from the seed, so a seed
+ * reproduces a scan exactly on every machine (a private xoshiro256** stream,
+ * no global state). */
+#ifndef FROND_SYNTH_H
+#define FROND_SYNTH_H
+
+#include "core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct frond_synth_leaf_options {
+  frond_index points;   /* scan points on the blade (default 4000) */
+  double length;        /* blade length, mm (default 80) */
+  double width;         /* blade width at its widest, mm (default 45) */
+  double fold;          /* midrib fold: rise of the margin per unit |y|, (default 0.12) */
+  double curl;          /* curvature of the blade along the midrib, 1/mm (default 0.004) */
+  double wave;          /* margin wave amplitude as a fraction of the width (default 0.03) */
+  int waves;            /* number of margin waves along each side (default 7) */
+  double undulation;    /* amplitude of the random surface undulation, mm (default 0.6) */
+  double noise;         /* noise sigma as a fraction of the height range (default 0.005) */
+  frond_index outliers; /* gross outliers (default 3) */
+  double petiole;       /* petiole length, mm (0: none, default 0) */
+  double tilt;          /* tilt of the leaf plane in the scanner frame, degrees (default 25) */
+  uint64_t seed;        /* random seed (default 1) */
+} frond_synth_leaf_options;
+
+/* Fill o with the defaults above. */
+void frond_synth_leaf_defaults(frond_synth_leaf_options *o);
+
+/* Make a scan.  *xyz (3 * *n, scanner coordinates) are the noisy points;
+ * *truth (3 * *n) the noiseless points they were made from (the true surface
+ * point each scan point measures), NaN for the gross outliers; *sigma the
+ * noise standard deviation in scanner units.  Both arrays are malloc'ed for
+ * the caller to free.  Errors: FROND_ERR_INVALID (an option out of range:
+ * points < 100 or > 10^7, non-positive sizes, noise < 0 or > 0.2, fold or
+ * curl so large the leaf is not a height field over its own plane),
+ * FROND_ERR_NOMEM. */
+frond_status frond_synth_leaf(const frond_synth_leaf_options *o, frond_index *n, double **xyz,
+                              double **truth, double *sigma, frond_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,140 @@
+/* The fitted surface refined for display: each triangle cut into refine^2
+ * similar ones, vertices shared along edges, heights and normals from the
+ * fit. */
+#ifdef HAVE_CONFIG_H
+#include "config.h"
+#endif
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "leaf_impl.h"
+
+frond_status frond_surface_display(const frond_interp *it, int refine, frond_index *nv_out,
+                                   double **uvw_out, double **normals_out, frond_index *nt_out,
+                                   frond_index **tri_out, frond_error *err)
+{
+  *nv_out = *nt_out = 0;
+  *uvw_out = NULL;
+  if (normals_out) *normals_out = NULL;
+  *tri_out = NULL;
+  const frond_mesh *m = it ? frond_interp_mesh(it) : NULL;
+  if (!m) return frond__fail(err, FROND_ERR_STATE, "display: no fitted triangulated surface");
+  if (refine < 1 || refine > 64) return frond__fail(err, FROND_ERR_INVALID, "display: refine must be 1..64");
+  frond_index nn = frond_mesh_npoints(m), nt = frond_mesh_ntriangles(m);
+  const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
+  const double *xy = frond_mesh_xy(m);
+  const int r = refine;
+  /* number the edges: a triangle owns an edge on the boundary or when it
+   * has the smaller index */
+  frond_index *eid = frond__malloc_array(3 * nt, sizeof *eid), ne = 0;
+  if (!eid) return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
+  for (frond_index t = 0; t < nt; t++)
+    for (int k = 0; k < 3; k++) {
+      frond_index u = nb[3 * t + k];
+      eid[3 * t + k] = (u < 0 || t < u) ? ne++ : -1;
+    }
+  for (frond_index t = 0; t < nt; t++)
+    for (int k = 0; k < 3; k++)
+      if (eid[3 * t + k] < 0) {
+        frond_index u = nb[3 * t + k];
+        for (int j = 0; j < 3; j++)
+          if (nb[3 * u + j] == t) eid[3 * t + k] = eid[3 * u + j];
+      }
+  frond_index per_edge = r - 1, per_tri = (frond_index)(r - 1) * (r - 2) / 2;
+  frond_index ebase = nn, tbase = nn + ne * per_edge;
+  frond_index nv = tbase + nt * per_tri, ns = nt * (frond_index)r * r;
+  double *uvw = frond__malloc_array(3 * nv, sizeof *uvw), *grad = frond__malloc_array(2 * nv, sizeof *grad);
+  double *q = frond__malloc_array(2 * nv, sizeof *q), *val = frond__malloc_array(nv, sizeof *val);
+  double *inward = frond__malloc_array(2 * nv, sizeof *inward);
+  frond_index *sub = frond__malloc_array(3 * ns, sizeof *sub);
+  frond_index *lat = frond__malloc_array((frond_index)(r + 1) * (r + 1), sizeof *lat);
+  frond_status st = FROND_ERR_NOMEM;
+  if (!uvw || !grad || !q || !val || !inward || !sub || !lat) goto fail;
+  frond_index w = 0;
+  for (frond_index t = 0; t < nt; t++) {
+    const frond_index *v = tri + 3 * t;
+    const double *A = xy + 2 * v[0], *B = xy + 2 * v[1], *C = xy + 2 * v[2];
+    double cx = (A[0] + B[0] + C[0]) / 3, cy = (A[1] + B[1] + C[1]) / 3;
+    frond_index tk = 0;
+    for (int j = 0; j <= r; j++)
+      for (int i = 0; i + j <= r; i++) {
+        frond_index g;
+        if (i == 0 && j == 0) g = v[0];
+        else if (i == r) g = v[1];
+        else if (j == r) g = v[2];
+        else {
+          int k = -1, s = 0; /* edge opposite vertex k, position s from vertex (k+1)%3 */
+          if (j == 0) k = 2, s = i;            /* v0 -> v1 */
+          else if (i + j == r) k = 0, s = j;   /* v1 -> v2 */
+          else if (i == 0) k = 1, s = r - j;   /* v2 -> v0 */
+          if (k >= 0) {
+            frond_index a = v[(k + 1) % 3], b = v[(k + 2) % 3];
+            if (a > b) s = r - s; /* count from the lower-numbered vertex */
+            g = ebase + eid[3 * t + k] * per_edge + (s - 1);
+          } else {
+            g = tbase + t * per_tri + tk++;
+          }
+        }
+        lat[j * (r + 1) + i] = g;
+        double l1 = (double)i / r, l2 = (double)j / r;
+        q[2 * g] = A[0] + l1 * (B[0] - A[0]) + l2 * (C[0] - A[0]);
+        q[2 * g + 1] = A[1] + l1 * (B[1] - A[1]) + l2 * (C[1] - A[1]);
+        inward[2 * g] = cx, inward[2 * g + 1] = cy;
+      }
+    for (int j = 0; j < r; j++)
+      for (int i = 0; i + j < r; i++) {
+        frond_index *s3 = sub + 3 * w++;
+        s3[0] = lat[j * (r + 1) + i], s3[1] = lat[j * (r + 1) + i + 1], s3[2] = lat[(j + 1) * (r + 1) + i];
+        if (i + j < r - 1) {
+          s3 = sub + 3 * w++;
+          s3[0] = lat[j * (r + 1) + i + 1], s3[1] = lat[(j + 1) * (r + 1) + i + 1];
+          s3[2] = lat[(j + 1) * (r + 1) + i];
+        }
+      }
+  }
+  st = frond_interp_eval(it, nv, q, val, grad);
+  if (st < 0) {
+    frond__fail(err, st, "display: %s", frond_interp_last_message(it));
+    goto fail;
+  }
+  /* a point on the mesh's boundary can round to just outside it: ask again
+   * a hair towards its triangle's centroid */
+  for (frond_index g = 0; g < nv; g++) {
+    if (isfinite(val[g])) continue;
+    double p[2] = {q[2 * g] + 1e-9 * (inward[2 * g] - q[2 * g]),
+                   q[2 * g + 1] + 1e-9 * (inward[2 * g + 1] - q[2 * g + 1])};
+    frond_interp_eval(it, 1, p, val + g, grad + 2 * g);
+  }
+  for (frond_index g = 0; g < nv; g++) {
+    uvw[3 * g] = q[2 * g], uvw[3 * g + 1] = q[2 * g + 1], uvw[3 * g + 2] = val[g];
+    if (!isfinite(val[g])) uvw[3 * g + 2] = 0, grad[2 * g] = grad[2 * g + 1] = 0;
+  }
+  if (normals_out) {
+    double *nrm = frond__malloc_array(3 * nv, sizeof *nrm);
+    if (!nrm) goto fail;
+    for (frond_index g = 0; g < nv; g++) {
+      double gx = grad[2 * g], gy = grad[2 * g + 1], s = 1 / sqrt(1 + gx * gx + gy * gy);
+      nrm[3 * g] = -gx * s, nrm[3 * g + 1] = -gy * s, nrm[3 * g + 2] = s;
+    }
+    *normals_out = nrm;
+  }
+  free(eid), free(grad), free(q), free(val), free(inward), free(lat);
+  *nv_out = nv;
+  *uvw_out = uvw;
+  *nt_out = ns;
+  *tri_out = sub;
+  return FROND_OK;
+fail:
+  if (st == FROND_ERR_NOMEM || st == FROND_OK) st = frond__fail(err, FROND_ERR_NOMEM, "out of memory");
+  free(eid), free(uvw), free(grad), free(q), free(val), free(inward), free(sub), free(lat);
+  return st;
+}
+
+frond_status frond_leaf_display(const frond_leaf *L, int refine, frond_index *nv, double **uvw,
+                                double **normals, frond_index *nt, frond_index **tri)
+{
+  if (!L || !nv || !uvw || !nt || !tri) return FROND_ERR_INVALID;
+  if (!L->have_result) return FROND_ERR_STATE;
+  return frond_surface_display(L->interp, refine, nv, uvw, normals, nt, tri, NULL);
+}

@@ -1,0 +1,131 @@
+/* The leaf's reference plane and the tests made in its frame: spacing and
+ * folds. */
+#ifdef HAVE_CONFIG_H
+#include "config.h"
+#endif
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../solver/lapack.h"
+#include "leaf_impl.h"
+
+frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned char *keep,
+                               double origin[3], double rotation[9], frond_error *err)
+{
+  double c[3] = {0, 0, 0};
+  frond_index m = 0;
+  for (frond_index i = 0; i < n; i++) {
+    if (keep && !keep[i]) continue;
+    for (int d = 0; d < 3; d++) c[d] += xyz[3 * i + d];
+    m++;
+  }
+  if (m < 3) return frond__fail(err, FROND_ERR_TOO_FEW, "fewer than 3 points for a plane");
+  for (int d = 0; d < 3; d++) c[d] /= (double)m;
+  /* The covariance's eigenvectors are the SVD's right singular vectors of
+   * the centred points; the 3x3 eigenproblem is the cheap way to them. */
+  double a[9] = {0};
+  for (frond_index i = 0; i < n; i++) {
+    if (keep && !keep[i]) continue;
+    double p[3] = {xyz[3 * i] - c[0], xyz[3 * i + 1] - c[1], xyz[3 * i + 2] - c[2]};
+    for (int r = 0; r < 3; r++)
+      for (int s = 0; s < 3; s++) a[3 * r + s] += p[r] * p[s];
+  }
+  int three = 3, info = 0, lwork = 64, liwork = 32, iwork[32];
+  double ev[3], work[64];
+  dsyevd_("V", "U", &three, a, &three, ev, work, &lwork, iwork, &liwork, &info, 1, 1);
+  if (info != 0) return frond__fail(err, FROND_ERR_LAPACK, "dsyevd failed (info %d)", info);
+  /* eigenvalues ascend: column 2 is the longest axis, column 0 the normal */
+  double axis[3][3];
+  for (int k = 0; k < 3; k++)
+    for (int d = 0; d < 3; d++) axis[k][d] = a[3 * (2 - k) + d];
+  /* Sign each in-plane axis by the third moment along it: a property of
+   * the cloud, so that moving the scan moves the frame with it. */
+  for (int k = 0; k < 2; k++) {
+    double m3 = 0;
+    for (frond_index i = 0; i < n; i++) {
+      if (keep && !keep[i]) continue;
+      double t = 0;
+      for (int d = 0; d < 3; d++) t += (xyz[3 * i + d] - c[d]) * axis[k][d];
+      m3 += t * t * t;
+    }
+    if (m3 < 0)
+      for (int d = 0; d < 3; d++) axis[k][d] = -axis[k][d];
+  }
+  /* a right-handed frame: normal = u x v */
+  axis[2][0] = axis[0][1] * axis[1][2] - axis[0][2] * axis[1][1];
+  axis[2][1] = axis[0][2] * axis[1][0] - axis[0][0] * axis[1][2];
+  axis[2][2] = axis[0][0] * axis[1][1] - axis[0][1] * axis[1][0];
+  memcpy(origin, c, sizeof c);
+  for (int k = 0; k < 3; k++)
+    for (int d = 0; d < 3; d++) rotation[3 * k + d] = axis[k][d];
+  return FROND_OK;
+}
+
+void frond_leaf_to_plane(const frond_leaf_report *r, frond_index n, const double *xyz, double *uvw)
+{
+  for (frond_index i = 0; i < n; i++) {
+    double p[3] = {xyz[3 * i] - r->origin[0], xyz[3 * i + 1] - r->origin[1],
+                   xyz[3 * i + 2] - r->origin[2]};
+    for (int k = 0; k < 3; k++)
+      uvw[3 * i + k] = r->rotation[3 * k] * p[0] + r->rotation[3 * k + 1] * p[1] +
+                       r->rotation[3 * k + 2] * p[2];
+  }
+}
+
+void frond_leaf_to_scanner(const frond_leaf_report *r, frond_index n, const double *uvw, double *xyz)
+{
+  for (frond_index i = 0; i < n; i++) {
+    double p[3] = {uvw[3 * i], uvw[3 * i + 1], uvw[3 * i + 2]};
+    for (int d = 0; d < 3; d++)
+      xyz[3 * i + d] = r->origin[d] + r->rotation[d] * p[0] + r->rotation[3 + d] * p[1] +
+                       r->rotation[6 + d] * p[2];
+  }
+}
+
+enum { SPACING_K = 8 };
+
+double frond__leaf_spacing(const frond__knn *g, frond_index n, const double *uvw)
+{
+  double *d = frond__malloc_array(n, sizeof *d);
+  if (!d) return NAN;
+  frond_index idx[SPACING_K];
+  for (frond_index i = 0; i < n; i++) {
+    int m = frond__knn_query(g, uvw[3 * i], uvw[3 * i + 1], SPACING_K, idx, NULL);
+    double best = INFINITY;
+    for (int j = 0; j < m; j++) {
+      if (idx[j] == i) continue;
+      double dx = uvw[3 * idx[j]] - uvw[3 * i], dy = uvw[3 * idx[j] + 1] - uvw[3 * i + 1],
+             dz = uvw[3 * idx[j] + 2] - uvw[3 * i + 2];
+      double r = dx * dx + dy * dy + dz * dz;
+      if (r > 0 && r < best) best = r;
+    }
+    d[i] = sqrt(best);
+  }
+  double med = frond__median(d, n);
+  free(d);
+  return med;
+}
+
+enum { FOLD_K = 13 };
+#define FOLD_RATIO 8.0
+
+double frond__leaf_fold_fraction(const frond__knn *g, frond_index n, const double *uvw,
+                                 double spacing)
+{
+  frond_index idx[FOLD_K];
+  double d2[FOLD_K];
+  frond_index folded = 0;
+  for (frond_index i = 0; i < n; i++) {
+    int m = frond__knn_query(g, uvw[3 * i], uvw[3 * i + 1], FOLD_K, idx, d2);
+    for (int j = 0; j < m; j++) {
+      double dw = fabs(uvw[3 * idx[j] + 2] - uvw[3 * i + 2]);
+      if (dw > FOLD_RATIO * (sqrt(d2[j]) + spacing)) {
+        folded++;
+        break;
+      }
+    }
+  }
+  return n > 0 ? (double)folded / (double)n : 0.0;
+}

@@ -1,0 +1,675 @@
+/* The leaf pipeline object: options, the run, the results. */
+#ifdef HAVE_CONFIG_H
+#include "config.h"
+#endif
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "frond/qmesh.h"
+#include "leaf_impl.h"
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void clear_results(frond_leaf *L)
+{
+  L->have_result = 0;
+  free(L->uvw), free(L->fit), free(L->role), free(L->removed_xyz), free(L->node_point);
+  free(L->node_values), free(L->outline), free(L->source);
+  L->source = NULL;
+  L->uvw = L->fit = L->removed_xyz = L->node_values = L->outline = NULL;
+  L->role = NULL;
+  L->node_point = NULL;
+  L->n = L->nremoved = L->noutline = 0;
+  frond_interp_destroy(&L->interp);
+  frond_mesh_destroy(&L->mesh);
+}
+
+frond_status frond_leaf_create(frond_leaf **out, frond_error *err)
+{
+  if (!out) return frond__fail(err, FROND_ERR_INVALID, "NULL output pointer");
+  frond_leaf *L = calloc(1, sizeof *L);
+  if (!L) return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
+  L->outlier_sigmas = 8;
+  L->petiole = 1;
+  L->boundary = LEAF_BOUNDARY_CONCAVE;
+  L->alpha = 4;
+  L->nodes = LEAF_NODES_AUTO;
+  L->node_fraction = 0.09;
+  L->max_fraction = 0.10;
+  L->guide = LEAF_GUIDE_NONE;
+  L->smooth_k = 60;
+  L->noise_k = 30;
+  L->stencil_k = 5;
+  L->scheme = frond_scheme_ct_rbf_local;
+  L->fold_max = 0.05;
+  *out = L;
+  return FROND_OK;
+}
+
+void frond_leaf_destroy(frond_leaf **L)
+{
+  if (!L || !*L) return;
+  clear_results(*L);
+  for (int i = 0; i < (*L)->nfit_opts; i++) free((*L)->fit_opts[i].key), free((*L)->fit_opts[i].value);
+  free((*L)->fit_opts);
+  free((*L)->given);
+  free((*L)->guide_uv);
+  free(*L);
+  *L = NULL;
+}
+
+const char *frond_leaf_last_message(const frond_leaf *L) { return L ? L->err.message : ""; }
+
+static int parse_number(const char *s, double *v)
+{
+  char *end;
+  double x = strtod(s, &end);
+  if (end == s || *end || !isfinite(x)) return -1;
+  *v = x;
+  return 0;
+}
+
+static frond_status bad_value(frond_leaf *L, const char *key, const char *value, const char *want)
+{
+  return frond__fail(&L->err, FROND_ERR_INVALID, "option %s: '%s' is not %s", key, value, want);
+}
+
+frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *value)
+{
+  if (!L) return FROND_ERR_INVALID;
+  if (!key || !value) return frond__fail(&L->err, FROND_ERR_INVALID, "option key or value is NULL");
+  double x = 0;
+  int isnum = parse_number(value, &x) == 0;
+  if (!strncmp(key, "fit.", 4)) {
+    /* checked now on a scratch interpolator, applied at fit time */
+    frond_interp *probe = NULL;
+    frond_status st = frond_interp_create(&probe, L->scheme, &L->err);
+    if (st == FROND_OK) st = frond_interp_set_option(probe, key + 4, value);
+    if (st != FROND_OK && probe)
+      frond__fail(&L->err, st, "option %s: %s", key, frond_interp_last_message(probe));
+    frond_interp_destroy(&probe);
+    if (st != FROND_OK) return st;
+    leaf_fit_option *o = realloc(L->fit_opts, (size_t)(L->nfit_opts + 1) * sizeof *o);
+    if (!o) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    L->fit_opts = o;
+    o[L->nfit_opts].key = strdup(key + 4);
+    o[L->nfit_opts].value = strdup(value);
+    if (!o[L->nfit_opts].key || !o[L->nfit_opts].value) {
+      free(o[L->nfit_opts].key), free(o[L->nfit_opts].value);
+      return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    }
+    if (!strcmp(key + 4, "local.neighbors")) L->stencil_k = atoi(value);
+    L->nfit_opts++;
+    return FROND_OK;
+  }
+  if (!strcmp(key, "outliers")) {
+    if (!strcmp(value, "off")) L->outlier_sigmas = 0;
+    else if (isnum && x > 0) L->outlier_sigmas = x;
+    else return bad_value(L, key, value, "a positive number or off");
+  } else if (!strcmp(key, "petiole")) {
+    if (strcmp(value, "0") && strcmp(value, "1")) return bad_value(L, key, value, "0 or 1");
+    L->petiole = value[0] == '1';
+  } else if (!strcmp(key, "boundary")) {
+    if (!strcmp(value, "concave")) L->boundary = LEAF_BOUNDARY_CONCAVE;
+    else if (!strcmp(value, "convex")) L->boundary = LEAF_BOUNDARY_CONVEX;
+    else if (!strcmp(value, "given")) L->boundary = LEAF_BOUNDARY_GIVEN;
+    else return bad_value(L, key, value, "concave, convex or given");
+  } else if (!strcmp(key, "alpha")) {
+    if (!isnum || x < 1) return bad_value(L, key, value, "a number >= 1");
+    L->alpha = x;
+  } else if (!strcmp(key, "nodes")) {
+    if (!strcmp(value, "auto")) L->nodes = LEAF_NODES_AUTO;
+    else if (!strcmp(value, "gmsh")) {
+      if (!frond_qmesh_available())
+        return frond__fail(&L->err, FROND_ERR_UNSUPPORTED, "nodes gmsh: built without Gmsh");
+      L->nodes = LEAF_NODES_GMSH;
+    } else if (!strcmp(value, "greedy")) L->nodes = LEAF_NODES_GREEDY;
+    else return bad_value(L, key, value, "gmsh, greedy or auto");
+  } else if (!strcmp(key, "edge")) {
+    if (!isnum || x < 0) return bad_value(L, key, value, "a number >= 0");
+    L->edge = x;
+  } else if (!strcmp(key, "node_fraction")) {
+    if (!isnum || !(x > 0) || x > 1) return bad_value(L, key, value, "in (0, 1]");
+    L->node_fraction = x;
+  } else if (!strcmp(key, "max_fraction")) {
+    if (!isnum || !(x > 0) || x > 1) return bad_value(L, key, value, "in (0, 1]");
+    L->max_fraction = x;
+  } else if (!strcmp(key, "tolerance")) {
+    if (!isnum || x < 0) return bad_value(L, key, value, "a number >= 0");
+    L->tolerance = x;
+  } else if (!strcmp(key, "guide")) {
+    if (!strcmp(value, "none")) L->guide = LEAF_GUIDE_NONE;
+    else if (!strcmp(value, "u")) L->guide = LEAF_GUIDE_U;
+    else if (!strcmp(value, "v")) L->guide = LEAF_GUIDE_V;
+    else return bad_value(L, key, value, "none, u or v");
+  } else if (!strcmp(key, "values")) {
+    if (!strcmp(value, "smooth")) L->raw_values = 0;
+    else if (!strcmp(value, "raw")) L->raw_values = 1;
+    else return bad_value(L, key, value, "smooth or raw");
+  } else if (!strcmp(key, "smooth.k") || !strcmp(key, "noise.k")) {
+    int lim = !strcmp(key, "smooth.k") ? FROND__KNN_MAX : FROND__KNN_MAX - 1;
+    if (!isnum || x != floor(x) || x < 6 || x > lim) {
+      char want[48];
+      snprintf(want, sizeof want, "an integer in 6..%d", lim);
+      return bad_value(L, key, value, want);
+    }
+    if (key[0] == 's') L->smooth_k = (int)x;
+    else L->noise_k = (int)x;
+  } else if (!strcmp(key, "scheme")) {
+    const frond_scheme *s = frond_scheme_by_name(value);
+    if (!s) return frond__fail(&L->err, FROND_ERR_UNKNOWN_NAME, "scheme: no scheme '%s'", value);
+    if (!frond_scheme_is_triangulated(s) || s == frond_scheme_ct_user)
+      return frond__fail(&L->err, FROND_ERR_INVALID,
+                         "scheme %s: the leaf pipeline needs a triangulated scheme that makes "
+                         "its own gradients (ct-rbf-local, ct-rbf-global, ct-nielson, ct-lsq, "
+                         "linear)",
+                         value);
+    L->scheme = s;
+  } else if (!strcmp(key, "fold.max")) {
+    if (!isnum || x < 0 || x > 1) return bad_value(L, key, value, "in [0, 1]");
+    L->fold_max = x;
+  } else {
+    return frond__fail(&L->err, FROND_ERR_UNKNOWN_NAME, "no leaf option '%s'", key);
+  }
+  return FROND_OK;
+}
+
+frond_status frond_leaf_set_boundary(frond_leaf *L, frond_index n, int dim, const double *pts)
+{
+  if (!L) return FROND_ERR_INVALID;
+  if (n < 3 || (dim != 2 && dim != 3) || !pts)
+    return frond__fail(&L->err, FROND_ERR_INVALID, "boundary: need 3 or more points of 2 or 3 numbers");
+  double *c = frond__malloc_array(n * dim, sizeof *c);
+  if (!c) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  for (frond_index i = 0; i < n * dim; i++)
+    if (!isfinite(pts[i])) {
+      free(c);
+      return frond__fail(&L->err, FROND_ERR_INVALID, "boundary point %lld is not finite",
+                         (long long)(i / dim + 1));
+    }
+  memcpy(c, pts, (size_t)(n * dim) * sizeof *c);
+  free(L->given);
+  L->given = c;
+  L->ngiven = n;
+  L->given_dim = dim;
+  L->boundary = LEAF_BOUNDARY_GIVEN;
+  return FROND_OK;
+}
+
+frond_status frond_leaf_set_guide(frond_leaf *L, frond_index n, const double *uv)
+{
+  if (!L) return FROND_ERR_INVALID;
+  if (n < 2 || !uv) return frond__fail(&L->err, FROND_ERR_INVALID, "guide: need 2 or more points");
+  double *c = frond__malloc_array(2 * n, sizeof *c);
+  if (!c) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  memcpy(c, uv, (size_t)(2 * n) * sizeof *c);
+  free(L->guide_uv);
+  L->guide_uv = c;
+  L->nguide = n;
+  return FROND_OK;
+}
+
+frond_status frond_leaf_set_progress(frond_leaf *L, frond_leaf_progress_fn fn, void *ctx)
+{
+  if (!L) return FROND_ERR_INVALID;
+  L->progress = fn;
+  L->progress_ctx = ctx;
+  return FROND_OK;
+}
+
+/* ---- accessors ----------------------------------------------------------------- */
+
+const frond_leaf_report *frond_leaf_report_of(const frond_leaf *L)
+{
+  return L && L->have_result ? &L->report : NULL;
+}
+frond_index frond_leaf_npoints(const frond_leaf *L) { return L && L->have_result ? L->n : 0; }
+const double *frond_leaf_points_uvw(const frond_leaf *L) { return L && L->have_result ? L->uvw : NULL; }
+const double *frond_leaf_points_fit(const frond_leaf *L) { return L && L->have_result ? L->fit : NULL; }
+const unsigned char *frond_leaf_points_role(const frond_leaf *L)
+{
+  return L && L->have_result ? L->role : NULL;
+}
+frond_index frond_leaf_nremoved(const frond_leaf *L) { return L && L->have_result ? L->nremoved : 0; }
+const double *frond_leaf_removed_xyz(const frond_leaf *L)
+{
+  return L && L->have_result ? L->removed_xyz : NULL;
+}
+const frond_index *frond_leaf_points_source(const frond_leaf *L)
+{
+  return L && L->have_result ? L->source : NULL;
+}
+
+frond_status frond_leaf_truth_rms(frond_leaf *L, frond_index n, const double *truth, double sigma,
+                                  double *rms, frond_index *count)
+{
+  if (!L || !truth || !rms) return FROND_ERR_INVALID;
+  if (!L->have_result) return frond__fail(&L->err, FROND_ERR_STATE, "no result to compare");
+  if (n != L->report.points)
+    return frond__fail(&L->err, FROND_ERR_INVALID, "truth has %lld points, the scan %lld",
+                       (long long)n, (long long)L->report.points);
+  frond_index m = 0;
+  double *q = frond__malloc_array(2 * L->n, sizeof *q), *w = frond__malloc_array(L->n, sizeof *w);
+  double *f = frond__malloc_array(L->n, sizeof *f);
+  if (!q || !w || !f) {
+    free(q), free(w), free(f);
+    return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  }
+  for (frond_index i = 0; i < L->n; i++) {
+    const double *t = truth + 3 * L->source[i];
+    if (L->role[i] != FROND_LEAF_TESTED || !isfinite(t[0] + t[1] + t[2])) continue;
+    double p[3];
+    frond_leaf_to_plane(&L->report, 1, t, p);
+    q[2 * m] = p[0], q[2 * m + 1] = p[1], w[m++] = p[2];
+  }
+  frond_status st = frond_interp_eval(L->interp, m, q, f, NULL);
+  double ss = 0;
+  frond_index used = 0;
+  for (frond_index j = 0; j < m && st >= 0; j++)
+    if (isfinite(f[j])) ss += (f[j] - w[j]) * (f[j] - w[j]), used++;
+  free(q), free(w), free(f);
+  if (st < 0) return frond__fail(&L->err, st, "%s", frond_interp_last_message(L->interp));
+  *rms = used ? sqrt(ss / (double)used) : NAN;
+  if (count) *count = used;
+  L->report.truth_rms = *rms;
+  L->report.truth_sigma = sigma;
+  return FROND_OK;
+}
+
+const frond_mesh *frond_leaf_mesh(const frond_leaf *L) { return L && L->have_result ? L->mesh : NULL; }
+const double *frond_leaf_node_values(const frond_leaf *L)
+{
+  return L && L->have_result ? L->node_values : NULL;
+}
+frond_index frond_leaf_outline(const frond_leaf *L, const double **uv)
+{
+  if (uv) *uv = L && L->have_result ? L->outline : NULL;
+  return L && L->have_result ? L->noutline : 0;
+}
+const frond_interp *frond_leaf_surface(const frond_leaf *L)
+{
+  return L && L->have_result ? L->interp : NULL;
+}
+
+/* ---- the run ------------------------------------------------------------------- */
+
+typedef struct step_clock {
+  frond_leaf *L;
+  const char *name;
+  double t0;
+} step_clock;
+
+static step_clock step_begin(frond_leaf *L, const char *name)
+{
+  if (L->progress) L->progress(L->progress_ctx, name, 0, 0.0);
+  return (step_clock){L, name, now()};
+}
+
+static void step_end(step_clock c)
+{
+  if (c.L->progress) c.L->progress(c.L->progress_ctx, c.name, 1, now() - c.t0);
+}
+
+/* Keep the points with keep[i]: move the others (scanner coordinates) to
+ * the removed list. */
+static frond_status split_kept(frond_leaf *L, frond_index n, const double *xyz,
+                               const unsigned char *keep, double **kept, frond_index *nkept)
+{
+  /* the kept points' indices in the run's input: composed over splits */
+  frond_index *src = frond__malloc_array(n, sizeof *src);
+  if (!src) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  frond_index ks = 0;
+  for (frond_index i = 0; i < n; i++)
+    if (keep[i]) src[ks++] = L->source ? L->source[i] : i;
+  free(L->source);
+  L->source = src;
+  frond_index m = 0;
+  for (frond_index i = 0; i < n; i++) m += keep[i] != 0;
+  double *k = frond__malloc_array(3 * (m ? m : 1), sizeof *k);
+  double *r = realloc(L->removed_xyz, (size_t)(3 * (L->nremoved + n - m) + 3) * sizeof *r);
+  if (!k || !r) {
+    free(k);
+    if (r) L->removed_xyz = r;
+    return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  }
+  L->removed_xyz = r;
+  frond_index w = 0;
+  for (frond_index i = 0; i < n; i++) {
+    double *dst = keep[i] ? k + 3 * w++ : r + 3 * L->nremoved++;
+    memcpy(dst, xyz + 3 * i, 3 * sizeof *dst);
+  }
+  *kept = k;
+  *nkept = m;
+  return FROND_OK;
+}
+
+/* The plane frame of the kept points; uvw filled. */
+static frond_status make_frame(frond_leaf *L, frond_index n, const double *xyz, double *uvw)
+{
+  frond_status st = frond__leaf_plane(n, xyz, NULL, L->report.origin, L->report.rotation, &L->err);
+  if (st == FROND_OK) frond_leaf_to_plane(&L->report, n, xyz, uvw);
+  return st;
+}
+
+static frond_status uv_knn(frond_index n, const double *uvw, double **xy, frond__knn **g,
+                           frond_error *err)
+{
+  *xy = frond__malloc_array(2 * n, sizeof **xy);
+  if (!*xy) return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
+  for (frond_index i = 0; i < n; i++) (*xy)[2 * i] = uvw[3 * i], (*xy)[2 * i + 1] = uvw[3 * i + 1];
+  return frond__knn_create(g, n, *xy, err);
+}
+
+/* Given boundary points to a loop of kept points: moved into the plane
+ * frame, snapped to the nearest scan point, repeats dropped, counter-clockwise. */
+static frond_status given_loop(frond_leaf *L, const frond__knn *g, frond_index *nloop,
+                               frond_index **loop)
+{
+  frond_index *lp = frond__malloc_array(L->ngiven, sizeof *lp);
+  if (!lp) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  frond_index m = 0;
+  for (frond_index i = 0; i < L->ngiven; i++) {
+    double p[3];
+    if (L->given_dim == 3) frond_leaf_to_plane(&L->report, 1, L->given + 3 * i, p);
+    else p[0] = L->given[2 * i], p[1] = L->given[2 * i + 1];
+    frond_index q;
+    frond__knn_query(g, p[0], p[1], 1, &q, NULL);
+    int seen = 0;
+    for (frond_index j = 0; j < m && !seen; j++) seen = lp[j] == q;
+    if (!seen) lp[m++] = q;
+  }
+  if (m < 3) {
+    free(lp);
+    return frond__fail(&L->err, FROND_ERR_INVALID,
+                       "boundary: the given points snap to fewer than 3 distinct scan points");
+  }
+  double area = 0;
+  for (frond_index i = 0, j = m - 1; i < m; j = i++)
+    area += L->uvw[3 * lp[j]] * L->uvw[3 * lp[i] + 1] - L->uvw[3 * lp[i]] * L->uvw[3 * lp[j] + 1];
+  if (area < 0)
+    for (frond_index i = 0; i < m / 2; i++) {
+      frond_index t = lp[i];
+      lp[i] = lp[m - 1 - i];
+      lp[m - 1 - i] = t;
+    }
+  *nloop = m;
+  *loop = lp;
+  return FROND_OK;
+}
+
+/* The target edge length for about `want` nodes: an equilateral mesh of
+ * area A and perimeter P has about A / (0.866 h^2) + P / (2h) nodes. */
+static double edge_for_nodes(double area, double perim, double want)
+{
+  /* want = cp x^2 + pp x with x = 1/h */
+  double cp = area / 0.8660254, pp = perim / 2;
+  double x = (-pp + sqrt(pp * pp + 4 * cp * want)) / (2 * cp);
+  return 1.0 / x;
+}
+
+frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
+{
+  if (!L) return FROND_ERR_INVALID;
+  frond_error_clear(&L->err);
+  clear_results(L);
+  memset(&L->report, 0, sizeof L->report);
+  if (!xyz || n < 1) return frond__fail(&L->err, FROND_ERR_TOO_FEW, "no scan points");
+  for (frond_index i = 0; i < 3 * n; i++)
+    if (!isfinite(xyz[i]))
+      return frond__fail(&L->err, FROND_ERR_INVALID, "scan point %lld is not finite",
+                         (long long)(i / 3 + 1));
+  frond_leaf_report *R = &L->report;
+  R->points = n;
+  R->scheme = frond_scheme_name(L->scheme);
+  R->raw_values = L->raw_values;
+  R->truth_rms = R->truth_sigma = NAN;
+  frond_status st = FROND_OK, warn = FROND_OK;
+  double *pts = NULL, *xy = NULL, *target = NULL, *loo = NULL, *nodexy = NULL;
+  unsigned char *keep = NULL, *inside = NULL;
+  frond_index *loop = NULL, *nodes = NULL, *tri = NULL, nloop = 0, nnodes = 0, ntri = 0;
+  frond__knn *g = NULL;
+
+  /* 1. clean: outliers tested in a first plane frame */
+  step_clock clk = step_begin(L, "clean");
+  keep = malloc((size_t)n);
+  double *tmp = frond__malloc_array(3 * n, sizeof *tmp);
+  if (!keep || !tmp) {
+    free(tmp);
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  memset(keep, 1, (size_t)n);
+  if ((st = make_frame(L, n, xyz, tmp)) == FROND_OK)
+    st = frond__leaf_outliers(n, tmp, L->outlier_sigmas, keep, &R->outliers_removed, &L->err);
+  free(tmp);
+  if (st != FROND_OK) goto done;
+  if ((st = split_kept(L, n, xyz, keep, &pts, &L->n)) != FROND_OK) goto done;
+  free(keep);
+  keep = NULL;
+  step_end(clk);
+  if (L->n < 50) {
+    st = frond__fail(&L->err, FROND_ERR_TOO_FEW, "only %lld points after cleaning (50 needed)",
+                     (long long)L->n);
+    goto done;
+  }
+
+  /* 2. frame, spacing, petiole (then the frame again without it), folds */
+  clk = step_begin(L, "frame");
+  L->uvw = frond__malloc_array(3 * L->n, sizeof *L->uvw);
+  if (!L->uvw) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  if ((st = make_frame(L, L->n, pts, L->uvw)) != FROND_OK) goto done;
+  if ((st = uv_knn(L->n, L->uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
+  double spacing = frond__leaf_spacing(g, L->n, L->uvw);
+  /* folds first: a curled leaf is refused whatever a trim would leave */
+  R->fold_fraction = frond__leaf_fold_fraction(g, L->n, L->uvw, spacing);
+  if (R->fold_fraction > L->fold_max) {
+    st = frond__fail(&L->err, FROND_ERR_INVALID,
+                     "the leaf folds over its least-squares plane: %.1f%% of its points lie "
+                     "over or under another part of it (at most %.1f%% allowed, option "
+                     "fold.max); a height-field fit would be wrong there",
+                     100 * R->fold_fraction, 100 * L->fold_max);
+    goto done;
+  }
+  if (L->petiole) {
+    keep = malloc((size_t)L->n);
+    if (!keep) {
+      st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+      goto done;
+    }
+    memset(keep, 1, (size_t)L->n);
+    st = frond__leaf_petiole(L->n, L->uvw, spacing, keep, &R->petiole_removed, &L->err);
+    if (st != FROND_OK) goto done;
+    if (R->petiole_removed > 0) {
+      double *rest = NULL;
+      frond_index m = 0;
+      if ((st = split_kept(L, L->n, pts, keep, &rest, &m)) != FROND_OK) goto done;
+      free(pts);
+      pts = rest;
+      L->n = m;
+      if ((st = make_frame(L, L->n, pts, L->uvw)) != FROND_OK) goto done;
+      frond__knn_destroy(&g);
+      free(xy);
+      xy = NULL;
+      if ((st = uv_knn(L->n, L->uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
+    }
+    free(keep);
+    keep = NULL;
+  }
+  step_end(clk);
+
+  /* 3. noise floor and smoothed heights */
+  clk = step_begin(L, "noise");
+  loo = frond__malloc_array(L->n, sizeof *loo);
+  if (!loo) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  if ((st = frond__leaf_loo_residuals(g, L->n, L->uvw, L->noise_k, loo, &L->err)) != FROND_OK)
+    goto done;
+  step_end(clk);
+
+  /* 4. outline */
+  clk = step_begin(L, "outline");
+  inside = malloc((size_t)L->n);
+  if (!inside) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  if (L->boundary == LEAF_BOUNDARY_GIVEN) {
+    if (!L->given) {
+      st = frond__fail(&L->err, FROND_ERR_INVALID, "boundary given but no boundary points set");
+      goto done;
+    }
+    if ((st = given_loop(L, g, &nloop, &loop)) != FROND_OK) goto done;
+    double *poly = frond__malloc_array(2 * nloop, sizeof *poly);
+    if (!poly) {
+      st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+      goto done;
+    }
+    for (frond_index i = 0; i < nloop; i++)
+      poly[2 * i] = L->uvw[3 * loop[i]], poly[2 * i + 1] = L->uvw[3 * loop[i] + 1];
+    for (frond_index i = 0; i < L->n; i++)
+      inside[i] = frond__point_in_polygon(nloop, poly, L->uvw[3 * i], L->uvw[3 * i + 1]);
+    for (frond_index i = 0; i < nloop; i++) inside[loop[i]] = 1;
+    free(poly);
+  } else {
+    double alpha = L->boundary == LEAF_BOUNDARY_CONVEX ? 0 : L->alpha;
+    if ((st = frond__leaf_outline(L->n, L->uvw, alpha, &nloop, &loop, inside, &L->err)) != FROND_OK)
+      goto done;
+  }
+  double area = 0, perim = 0;
+  for (frond_index i = 0, j = nloop - 1; i < nloop; j = i++) {
+    const double *a = L->uvw + 3 * loop[j], *b = L->uvw + 3 * loop[i];
+    area += 0.5 * (a[0] * b[1] - b[0] * a[1]);
+    perim += hypot(b[0] - a[0], b[1] - a[1]);
+  }
+  L->outline = frond__malloc_array(2 * nloop, sizeof *L->outline);
+  if (!L->outline) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  for (frond_index i = 0; i < nloop; i++)
+    L->outline[2 * i] = L->uvw[3 * loop[i]], L->outline[2 * i + 1] = L->uvw[3 * loop[i] + 1];
+  L->noutline = nloop;
+  step_end(clk);
+
+  /* 5. nodes */
+  clk = step_begin(L, "nodes");
+  frond_index nin = 0;
+  for (frond_index i = 0; i < L->n; i++) nin += inside[i] != 0;
+  frond_index cap = (frond_index)floor(L->max_fraction * (double)L->n);
+  frond_index want = (frond_index)floor(L->node_fraction * (double)L->n);
+  if (want > cap) want = cap;
+  if (want < 10 || nin < 20) {
+    st = frond__fail(&L->err, FROND_ERR_TOO_FEW, "too few points for a mesh: %lld inside the outline, "
+                     "a budget of %lld nodes", (long long)nin, (long long)want);
+    goto done;
+  }
+  double h = L->edge > 0 ? L->edge : edge_for_nodes(area, perim, (double)want);
+  target = frond__malloc_array(L->n, sizeof *target);
+  if (!target) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  int greedy = L->nodes == LEAF_NODES_GREEDY || (L->nodes == LEAF_NODES_AUTO && !frond_qmesh_available());
+  if (greedy) {
+    frond_index *all = frond__malloc_array(L->n, sizeof *all);
+    if (!all) {
+      st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+      goto done;
+    }
+    for (frond_index i = 0; i < L->n; i++) all[i] = i;
+    st = frond__leaf_smooth(g, L->uvw, L->smooth_k, L->n, all, target, &L->err);
+    free(all);
+    if (st != FROND_OK) goto done;
+  }
+  frond_index *bnd = frond__malloc_array(nloop, sizeof *bnd);
+  if (!bnd) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  memcpy(bnd, loop, (size_t)nloop * sizeof *bnd);
+  frond_index nb = L->boundary == LEAF_BOUNDARY_GIVEN ? nloop : frond__leaf_resample_loop(L->uvw, nloop, bnd, h);
+  st = frond__leaf_nodes(L, L->uvw, inside, loop, nloop, nb, bnd, h, greedy ? want : cap, target,
+                         &nnodes, &nodes, &ntri, &tri);
+  free(bnd);
+  if (st != FROND_OK) goto done;
+  step_end(clk);
+
+  /* 6. node values */
+  clk = step_begin(L, "values");
+  L->node_point = nodes;
+  nodes = NULL;
+  L->node_values = frond__malloc_array(nnodes, sizeof *L->node_values);
+  nodexy = frond__malloc_array(2 * nnodes, sizeof *nodexy);
+  if (!L->node_values || !nodexy) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  if (L->raw_values) {
+    for (frond_index i = 0; i < nnodes; i++) L->node_values[i] = L->uvw[3 * L->node_point[i] + 2];
+  } else if (greedy) {
+    for (frond_index i = 0; i < nnodes; i++) L->node_values[i] = target[L->node_point[i]];
+  } else if ((st = frond__leaf_smooth(g, L->uvw, L->smooth_k, nnodes, L->node_point,
+                                      L->node_values, &L->err)) != FROND_OK) {
+    goto done;
+  }
+  for (frond_index i = 0; i < nnodes; i++)
+    if (!isfinite(L->node_values[i])) L->node_values[i] = L->uvw[3 * L->node_point[i] + 2];
+  for (frond_index i = 0; i < nnodes; i++)
+    nodexy[2 * i] = L->uvw[3 * L->node_point[i]], nodexy[2 * i + 1] = L->uvw[3 * L->node_point[i] + 1];
+  if ((st = frond_mesh_from_triangles(&L->mesh, nnodes, nodexy, ntri, tri, &L->err)) != FROND_OK)
+    goto done;
+  step_end(clk);
+
+  /* 7. fit */
+  clk = step_begin(L, "fit");
+  if ((st = frond_interp_create(&L->interp, L->scheme, &L->err)) != FROND_OK) goto done;
+  /* a global Rippa run costs n^3 per trial c: beyond a few hundred nodes
+   * the patches' median keeps the pipeline within seconds */
+  st = frond_interp_set_option(L->interp, "local.global_c_max", "150");
+  for (int i = 0; i < L->nfit_opts && st == FROND_OK; i++)
+    st = frond_interp_set_option(L->interp, L->fit_opts[i].key, L->fit_opts[i].value);
+  if (st == FROND_OK) st = frond_interp_fit_mesh(L->interp, L->mesh, L->node_values);
+  if (st < 0) {
+    frond__fail(&L->err, st, "fit: %s", frond_interp_last_message(L->interp));
+    goto done;
+  }
+  if (st > 0) {
+    warn = st;
+    frond__fail(&L->err, st, "fit: %s", frond_interp_last_message(L->interp));
+    st = FROND_OK;
+  }
+  R->c = frond_interp_c(L->interp);
+  step_end(clk);
+
+  /* 8. score and measure */
+  clk = step_begin(L, "score");
+  R->triangulation_points = nnodes;
+  R->triangles = ntri;
+  if ((st = frond__leaf_score(L, loo)) != FROND_OK) goto done;
+  step_end(clk);
+  L->have_result = 1;
+
+done:
+  frond__knn_destroy(&g);
+  free(pts), free(xy), free(target), free(loo), free(nodexy), free(keep), free(inside);
+  free(loop), free(nodes), free(tri);
+  if (st != FROND_OK) {
+    clear_results(L);
+    return st;
+  }
+  return warn;
+}

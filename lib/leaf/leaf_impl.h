@@ -1,0 +1,164 @@
+/* The leaf pipeline's private state and the steps' internal interfaces. */
+#ifndef FROND_LEAF_IMPL_H
+#define FROND_LEAF_IMPL_H
+
+#include "../core/internal.h"
+#include "frond/leaf.h"
+#include "../mesh/knn.h"
+
+enum { LEAF_BOUNDARY_CONCAVE, LEAF_BOUNDARY_CONVEX, LEAF_BOUNDARY_GIVEN };
+enum { LEAF_NODES_AUTO, LEAF_NODES_GMSH, LEAF_NODES_GREEDY };
+enum { LEAF_GUIDE_NONE, LEAF_GUIDE_U, LEAF_GUIDE_V };
+
+typedef struct leaf_fit_option {
+  char *key, *value;
+} leaf_fit_option;
+
+struct frond_leaf {
+  /* options */
+  double outlier_sigmas; /* <= 0: off */
+  int petiole;
+  int boundary;
+  double alpha;
+  int nodes;
+  double edge, node_fraction, max_fraction, tolerance;
+  int guide;
+  int raw_values;
+  int smooth_k, noise_k, stencil_k;
+  const frond_scheme *scheme;
+  double fold_max;
+  leaf_fit_option *fit_opts;
+  int nfit_opts;
+  double *given;            /* given boundary points */
+  frond_index ngiven;
+  int given_dim;
+  double *guide_uv;
+  frond_index nguide;
+  frond_leaf_progress_fn progress;
+  void *progress_ctx;
+  frond_error err;
+
+  /* results of the last run */
+  int have_result;
+  frond_leaf_report report;
+  frond_index n;            /* kept points */
+  frond_index *source;      /* n: index in the scan given to run */
+  double *uvw;              /* 3n */
+  double *fit;              /* n */
+  unsigned char *role;      /* n */
+  frond_index nremoved;
+  double *removed_xyz;      /* 3 nremoved */
+  frond_mesh *mesh;         /* nodes = mesh vertices */
+  frond_index *node_point;  /* the kept point each node sits on */
+  double *node_values;
+  double *outline;          /* 2 noutline */
+  frond_index noutline;
+  frond_interp *interp;
+  frond_index tails_dropped;
+};
+
+/* ---- frame.c --------------------------------------------------------------- */
+
+/* The least-squares plane of the points with keep[i] != 0 (keep NULL: all):
+ * origin their centroid, rotation rows the principal axes (largest spread
+ * first, normal last), each axis signed by the point cloud's own third
+ * moment along it so that the frame moves with the scan.  Row-major 3x3. */
+frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned char *keep,
+                               double origin[3], double rotation[9], frond_error *err);
+
+/* Median distance from each point to its nearest neighbour in 3-D (found
+ * among its nearest neighbours in uv, which is exact for a height field and
+ * close for the rest): the scan's spacing, the unit of every threshold. */
+double frond__leaf_spacing(const frond__knn *g, frond_index n, const double *uvw);
+
+/* The share of points with a uv-neighbour on another part of the leaf: a
+ * height difference over 8 times (uv distance + spacing). */
+double frond__leaf_fold_fraction(const frond__knn *g, frond_index n, const double *uvw,
+                                 double spacing);
+
+/* ---- clean.c --------------------------------------------------------------- */
+
+/* Flag gross outliers (keep[i] = 0): isolated points (the mean 3-D distance
+ * to the 8 nearest neighbours beyond median + 3 sigmas MAD), then spikes
+ * (the leave-one-out local quadratic residual beyond sigmas robust sigmas).
+ * uvw in a plane frame. */
+frond_status frond__leaf_outliers(frond_index n, const double *uvw, double sigmas,
+                                  unsigned char *keep, frond_index *removed, frond_error *err);
+
+/* Flag the petiole (keep[i] = 0): parts of the projected outline that a
+ * morphological opening cuts off and that reach far from the blade. */
+frond_status frond__leaf_petiole(frond_index n, const double *uvw, double spacing,
+                                 unsigned char *keep, frond_index *removed, frond_error *err);
+
+/* ---- outline.c ------------------------------------------------------------- */
+
+/* The outline of n points in uv as a counter-clockwise loop of point
+ * indices (*loop, malloc'ed): the convex hull (alpha <= 0) or the concave
+ * outline that removes boundary triangles with an edge over alpha * the
+ * median spacing while the boundary stays a simple polygon.  inside[i] is 1
+ * for the points inside or on it. */
+frond_status frond__leaf_outline(frond_index n, const double *uvw, double alpha,
+                                 frond_index *nloop, frond_index **loop, unsigned char *inside,
+                                 frond_error *err);
+
+/* Pick loop vertices about h apart along the loop (at least 3): the mesh
+ * boundary, still made of scan points. */
+frond_index frond__leaf_resample_loop(const double *uvw, frond_index nloop, frond_index *loop,
+                                      double h);
+
+/* 1 when (x, y) is inside the polygon (even-odd rule). */
+int frond__point_in_polygon(frond_index n, const double *poly, double x, double y);
+
+/* ---- nodes.c --------------------------------------------------------------- */
+
+/* Choose nodes (indices of points, *nodes malloc'ed) and a triangulation
+ * (*tri, 3 per triangle, indices into nodes) inside the outline (the loop of
+ * noutline points), the boundary nodes starting from the resampled loop
+ * (nb points about h apart), at most cap nodes; target: the heights greedy
+ * insertion aims at. */
+frond_status frond__leaf_nodes(frond_leaf *L, const double *uvw, const unsigned char *inside,
+                               const frond_index *outline, frond_index noutline,
+                               frond_index nb, const frond_index *boundary, double h,
+                               frond_index cap, const double *target, frond_index *nnodes,
+                               frond_index **nodes, frond_index *ntri, frond_index **tri);
+
+/* The tail problem: drop boundary nodes until every triangle's local
+ * stencil spans a well-conditioned quadratic.  Returns how many went. */
+frond_status frond__leaf_fix_tails(const double *uvw, const double *poly, frond_index npoly,
+                                   int stencil_k, frond_index *nnodes, frond_index *nodes,
+                                   frond_index *ntri, frond_index **tri, frond_index *dropped,
+                                   frond_error *err);
+
+/* Delaunay triangulation of the nodes' uv restricted to the polygon (triangles
+ * whose centroid lies outside are dropped, then nodes in no triangle). */
+frond_status frond__leaf_triangulate(const double *uvw, const double *poly, frond_index npoly,
+                                     frond_index *nnodes, frond_index *nodes, frond_index *ntri,
+                                     frond_index **tri, frond_error *err);
+
+/* ---- smooth.c -------------------------------------------------------------- */
+
+/* The value at (x0, y0) of a polynomial of degree <= 2 fitted by weighted
+ * least squares to m points (idx into uvw; wt NULL for equal weights),
+ * dropping to degree 1 and 0 when the points do not determine a quadratic.
+ * Returns the degree used. */
+int frond__local_poly(const double *uvw, const frond_index *idx, int m, const double *wt,
+                      double x0, double y0, double *value);
+
+/* Smoothed heights at the query points q (indices of points): a robust
+ * (Tukey biweight) tricube-weighted local quadratic of the k nearest
+ * points. */
+frond_status frond__leaf_smooth(const frond__knn *g, const double *uvw, int k, frond_index m,
+                                const frond_index *q, double *value, frond_error *err);
+
+/* Leave-one-out residuals of the unweighted local quadratic on the k
+ * nearest other points, at every point: the scan's noise. */
+frond_status frond__leaf_loo_residuals(const frond__knn *g, frond_index n, const double *uvw,
+                                       int k, double *res, frond_error *err);
+
+/* ---- score.c --------------------------------------------------------------- */
+
+/* Evaluate the fit at every point, set roles and the report's error figures,
+ * areas and noise floor. */
+frond_status frond__leaf_score(frond_leaf *L, const double *loo_residuals);
+
+#endif

@@ -1,0 +1,126 @@
+/* Scoring and measuring the fitted leaf: the seed's Table 1 figures, the
+ * noise floor, the surface and projected areas. */
+#ifdef HAVE_CONFIG_H
+#include "config.h"
+#endif
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "leaf_impl.h"
+
+/* Dunavant's 7-point rule, exact for degree 5: barycentric points and
+ * weights summing to 1. */
+static const double quad_pts[7][3] = {
+  {1.0 / 3, 1.0 / 3, 1.0 / 3},
+  {0.059715871789770, 0.470142064105115, 0.470142064105115},
+  {0.470142064105115, 0.059715871789770, 0.470142064105115},
+  {0.470142064105115, 0.470142064105115, 0.059715871789770},
+  {0.797426985353087, 0.101286507323456, 0.101286507323456},
+  {0.101286507323456, 0.797426985353087, 0.101286507323456},
+  {0.101286507323456, 0.101286507323456, 0.797426985353087}};
+static const double quad_w[7] = {0.225,
+                                 0.132394152788506, 0.132394152788506, 0.132394152788506,
+                                 0.125939180544827, 0.125939180544827, 0.125939180544827};
+
+/* The surface area: the integral of sqrt(1 + |grad w|^2) over the mesh,
+ * each triangle split at its centroid into the Clough-Tocher micro
+ * triangles, on each of which the surface is one cubic. */
+static frond_status surface_area(const frond_interp *it, const frond_mesh *m, double *area,
+                                 double *projected, frond_error *err)
+{
+  frond_index nt = frond_mesh_ntriangles(m);
+  const frond_index *tri = frond_mesh_triangles(m);
+  const double *xy = frond_mesh_xy(m);
+  frond_index nq = nt * 3 * 7;
+  double *q = frond__malloc_array(2 * nq, sizeof *q), *grad = frond__malloc_array(2 * nq, sizeof *grad);
+  double *val = frond__malloc_array(nq, sizeof *val), *wa = frond__malloc_array(nq, sizeof *wa);
+  if (!q || !grad || !val || !wa) {
+    free(q), free(grad), free(val), free(wa);
+    return frond__fail(err, FROND_ERR_NOMEM, "out of memory measuring the area");
+  }
+  double proj = 0;
+  frond_index k = 0;
+  for (frond_index t = 0; t < nt; t++) {
+    const double *p[3] = {xy + 2 * tri[3 * t], xy + 2 * tri[3 * t + 1], xy + 2 * tri[3 * t + 2]};
+    double c[2] = {(p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3};
+    for (int s = 0; s < 3; s++) {
+      const double *a = p[s], *b = p[(s + 1) % 3];
+      double ar = 0.5 * fabs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+      proj += ar;
+      for (int j = 0; j < 7; j++, k++) {
+        const double *l = quad_pts[j];
+        q[2 * k] = l[0] * a[0] + l[1] * b[0] + l[2] * c[0];
+        q[2 * k + 1] = l[0] * a[1] + l[1] * b[1] + l[2] * c[1];
+        wa[k] = quad_w[j] * ar;
+      }
+    }
+  }
+  frond_status st = frond_interp_eval(it, nq, q, val, grad);
+  double s = 0;
+  if (st >= 0)
+    for (frond_index j = 0; j < nq; j++)
+      if (isfinite(grad[2 * j]))
+        s += wa[j] * sqrt(1 + grad[2 * j] * grad[2 * j] + grad[2 * j + 1] * grad[2 * j + 1]);
+  free(q), free(grad), free(val), free(wa);
+  if (st < 0) return frond__fail(err, st, "evaluating the area: %s", frond_interp_last_message(it));
+  *area = s;
+  *projected = proj;
+  return FROND_OK;
+}
+
+frond_status frond__leaf_score(frond_leaf *L, const double *loo)
+{
+  frond_leaf_report *R = &L->report;
+  frond_index n = L->n;
+  L->fit = frond__malloc_array(n, sizeof *L->fit);
+  L->role = malloc((size_t)n);
+  double *q = frond__malloc_array(2 * n, sizeof *q);
+  if (!L->fit || !L->role || !q) {
+    free(q);
+    return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory scoring the fit");
+  }
+  for (frond_index i = 0; i < n; i++) q[2 * i] = L->uvw[3 * i], q[2 * i + 1] = L->uvw[3 * i + 1];
+  frond_status st = frond_interp_eval(L->interp, n, q, L->fit, NULL);
+  free(q);
+  if (st < 0) return frond__fail(&L->err, st, "evaluating the fit: %s", frond_interp_last_message(L->interp));
+  for (frond_index i = 0; i < n; i++) L->role[i] = isfinite(L->fit[i]) ? FROND_LEAF_TESTED : FROND_LEAF_OUTSIDE;
+  frond_index nn = frond_mesh_npoints(L->mesh);
+  for (frond_index i = 0; i < nn; i++) {
+    L->role[L->node_point[i]] = FROND_LEAF_NODE;
+    /* at a node the surface interpolates the node value */
+  }
+  double lo = INFINITY, hi = -INFINITY, ss = 0, mx = 0, noise = 0;
+  frond_index tested = 0, outside = 0;
+  for (frond_index i = 0; i < n; i++) {
+    if (L->role[i] == FROND_LEAF_OUTSIDE) outside++;
+    if (L->role[i] != FROND_LEAF_TESTED) continue;
+    double w = L->uvw[3 * i + 2], e = L->fit[i] - w;
+    lo = fmin(lo, w), hi = fmax(hi, w);
+    ss += e * e;
+    mx = fmax(mx, fabs(e));
+    if (isfinite(loo[i])) noise += loo[i] * loo[i];
+    tested++;
+  }
+  R->points_tested = tested;
+  R->outside_points = outside;
+  R->height_range = tested > 1 ? hi - lo : NAN;
+  R->rms = tested ? sqrt(ss / (double)tested) : NAN;
+  R->max_error = tested ? mx : NAN;
+  R->noise_rms = tested ? sqrt(noise / (double)tested) : NAN;
+  double range = R->height_range > 0 ? R->height_range : NAN;
+  R->scaled_rms = R->rms / range;
+  R->scaled_max = R->max_error / range;
+  R->noise_floor = R->noise_rms / range;
+  /* boundary points: the mesh's vertices on its boundary edges */
+  const frond_index *tri = frond_mesh_triangles(L->mesh), *nb = frond_mesh_neighbors(L->mesh);
+  unsigned char *onb = calloc((size_t)nn, 1);
+  if (!onb) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  for (frond_index t = 0; t < frond_mesh_ntriangles(L->mesh); t++)
+    for (int k = 0; k < 3; k++)
+      if (nb[3 * t + k] < 0) onb[tri[3 * t + (k + 1) % 3]] = onb[tri[3 * t + (k + 2) % 3]] = 1;
+  R->boundary_points = 0;
+  for (frond_index i = 0; i < nn; i++) R->boundary_points += onb[i];
+  free(onb);
+  return surface_area(L->interp, L->mesh, &R->surface_area, &R->projected_area, &L->err);
+}

@@ -1,0 +1,125 @@
+#!/bin/bash
+# The leaf pipeline through the command line: a synthetic scan with a known
+# truth, the outputs and their agreement, invariance to rigid motion and
+# scale, the seed's protocol options, PLY input, refusal of a folded scan,
+# bad input, and (when ../shared/data is present) two real scans.
+source "$(dirname "$0")/common.sh"
+
+# json FILE KEY: a number from report.json
+json() { sed -n 's/^ *"'"$2"'": \([^,]*\),*$/\1/p' "$1" | head -n 1; }
+
+SCAN=$TMP/scan.xyz
+TRUTH=$TMP/truth.xyz
+expect_ok "synth-leaf writes a scan and its truth" -- \
+  "$FROND" synth-leaf --seed 11 --out "$SCAN" --truth "$TRUTH"
+check "scan and truth have the same number of points" \
+  test "$(grep -vc '^#' "$SCAN")" -eq "$(grep -vc '^#' "$TRUTH")"
+
+expect_ok "leaf runs on the synthetic scan" -- \
+  "$FROND" leaf "$SCAN" --truth "$TRUTH" --out "$TMP/a"
+for f in report.json points.txt nodes.txt triangles.txt surface.ply surface.vtu leaf.png; do
+  check "output $f written" test -s "$TMP/a/$f"
+done
+check "leaf.png is a PNG" bash -c "head -c 8 '$TMP/a/leaf.png' | od -An -tx1 | grep -q '89 50 4e 47'"
+check "stdout holds the seed's table" grep -q '^scaled RMS ' "$OUT"
+
+R=$TMP/a/report.json
+P=$TMP/a/points.txt
+# report.json agrees with points.txt: tested count, scaled RMS and max error
+read -r tested srms smax < <(awk '!/^#/ && $5 == 1 {
+    e = $4 - $3; s += e * e; n++; if (e < 0) e = -e; if (e > m) m = e
+    if (n == 1 || $3 < lo) lo = $3; if (n == 1 || $3 > hi) hi = $3 }
+  END { printf "%d %.12g %.12g\n", n, sqrt(s / n) / (hi - lo), m / (hi - lo) }' "$P")
+check "points_tested equals the tested rows" test "$(json "$R" points_tested)" -eq "$tested"
+check "scaled_rms equals that of the tested rows" \
+  awk -v a="$(json "$R" scaled_rms)" -v b="$srms" 'BEGIN { d = a - b; exit !(d < 1e-9 * b && d > -1e-9 * b) }'
+check "scaled_max equals that of the tested rows" \
+  awk -v a="$(json "$R" scaled_max)" -v b="$smax" 'BEGIN { d = a - b; exit !(d < 1e-9 * b && d > -1e-9 * b) }'
+check "every scan point has a row" \
+  test "$(grep -vc '^#' "$P")" -eq "$(grep -vc '^#' "$SCAN")"
+check "triangulation points equal nodes.txt's rows" \
+  test "$(json "$R" triangulation_points)" -eq "$(grep -vc '^#' "$TMP/a/nodes.txt")"
+check "triangles equal triangles.txt's rows" \
+  test "$(json "$R" triangles)" -eq "$(grep -vc '^#' "$TMP/a/triangles.txt")"
+check "at most 10% of the points are nodes" \
+  awk -v m="$(json "$R" triangulation_points)" -v n="$(json "$R" points)" 'BEGIN { exit !(m <= 0.10 * n) }'
+check "the synthetic outliers are removed" test "$(json "$R" outliers_removed)" -ge 3
+check "closer to the truth than the scan: RMS <= 0.35 sigma" le "$(json "$R" truth_rms_sigmas)" 0.35
+check "surface area exceeds projected area" \
+  awk -v s="$(json "$R" surface_area)" -v p="$(json "$R" projected_area)" 'BEGIN { exit !(s > p && p > 0) }'
+
+# invariance: rotate, scale by 3.7 and move the scan; scaled figures and
+# counts stay, areas scale by 3.7^2
+MOVED=$TMP/moved.xyz
+awk '!/^#/ { c = 0.6; s = 0.8; a = 0.28; b = 0.96
+  x = $1; y = $2; z = $3
+  x1 = c * x - s * y; y1 = s * x + c * y
+  y2 = a * y1 - b * z; z2 = b * y1 + a * z
+  printf "%.17g %.17g %.17g\n", 3.7 * x1 - 500, 3.7 * y2 + 20, 3.7 * z2 + 1000 }' "$SCAN" >"$MOVED"
+expect_ok "leaf runs on the moved and scaled scan" -- "$FROND" leaf "$MOVED" --out "$TMP/b"
+R2=$TMP/b/report.json
+for key in points_tested triangulation_points triangles outside_points outliers_removed; do
+  check "$key unchanged by motion and scale" test "$(json "$R" $key)" -eq "$(json "$R2" $key)"
+done
+same_rel() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t * (b < 0 ? -b : b)) }'; }
+check "scaled_rms unchanged by motion and scale" same_rel "$(json "$R" scaled_rms)" "$(json "$R2" scaled_rms)" 1e-6
+check "surface area scales with the square" \
+  same_rel "$(awk -v a="$(json "$R" surface_area)" 'BEGIN { printf "%.17g", a * 3.7 * 3.7 }')" "$(json "$R2" surface_area)" 1e-6
+
+# the seed's Table 1 protocol: given boundary, edge length, raw values, global hybrid
+expect_ok "convex boundary, raw values, ct-rbf-global, edge 6, guide v" -- \
+  "$FROND" leaf "$SCAN" --boundary convex --values raw --scheme ct-rbf-global --edge 6 --guide v --out "$TMP/c"
+check "raw node values are scan heights" \
+  bash -c "awk 'NR == FNR { if (!/^#/) h[\$1 \" \" \$2] = \$3; next } !/^#/ { if (!((\$1 \" \" \$2) in h) || h[\$1 \" \" \$2] != \$3) bad = 1 } END { exit bad }' '$TMP/c/points.txt' '$TMP/c/nodes.txt'"
+expect_ok "greedy insertion" -- "$FROND" leaf "$SCAN" --nodes greedy --out "$TMP/d"
+check "greedy keeps within the node budget" \
+  awk -v m="$(json "$TMP/d/report.json" triangulation_points)" -v n="$(json "$TMP/d/report.json" points)" 'BEGIN { exit !(m <= 0.10 * n) }'
+
+# PLY input gives the same fit as the text scan
+PLY=$TMP/scan.ply
+n=$(grep -vc '^#' "$SCAN")
+{ printf 'ply\nformat ascii 1.0\ncomment made by test_leaf\nelement vertex %d\nproperty double x\nproperty double y\nproperty double z\nend_header\n' "$n"
+  grep -v '^#' "$SCAN"; } >"$PLY"
+expect_ok "leaf reads ASCII PLY" -- "$FROND" leaf "$PLY" --out "$TMP/e"
+check "PLY and text give the same scaled RMS" \
+  test "$(json "$TMP/e/report.json" scaled_rms)" = "$(json "$R" scaled_rms)"
+
+# scanner-frame output: the first points.txt row is a scan point
+expect_ok "scanner-frame outputs" -- "$FROND" leaf "$SCAN" --frame scanner --out "$TMP/f"
+check "scanner-frame points are the scan's" bash -c "
+  awk 'NR == FNR { if (!/^#/) s[sprintf(\"%.6f %.6f %.6f\", \$1, \$2, \$3)] = 1; next }
+       !/^#/ && \$7 == 1 { n++; if (!(sprintf(\"%.6f %.6f %.6f\", \$1, \$2, \$3) in s)) bad++ }
+       END { exit !(n > 0 && bad == 0) }' '$SCAN' '$TMP/f/points.txt'"
+
+# a folded scan: a cylinder wrapped 300 degrees is not a height field over any plane
+awk 'BEGIN { for (i = 0; i < 3000; i++) { t = 5.2 * (i % 60) / 60; y = int(i / 60)
+  printf "%.9g %.9g %.9g\n", 10 * cos(t) + 0.01 * (i % 7), y, 10 * sin(t) } }' >"$TMP/curl.xyz"
+expect_fail "a curled scan is refused, saying how much folds" "folds over its least-squares plane" -- \
+  "$FROND" leaf "$TMP/curl.xyz" --out "$TMP/g"
+
+# bad input
+EXPECT_STATUS=2 expect_fail "no --out" "no --out DIR" -- "$FROND" leaf "$SCAN"
+EXPECT_STATUS=2 expect_fail "unknown option" "unknown option" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --bogus
+EXPECT_STATUS=2 expect_fail "bad --values" "smooth or raw" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --values soft
+EXPECT_STATUS=2 expect_fail "unknown fit option" "fit.nonsense" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --option fit.nonsense=1
+EXPECT_STATUS=2 expect_fail "non-triangulated scheme" "triangulated" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --scheme rbf
+EXPECT_STATUS=1 expect_fail "missing scan" "nope.xyz" -- "$FROND" leaf "$TMP/nope.xyz" --out "$TMP/h"
+printf '1 2 3\n4 5\n' >"$TMP/ragged.xyz"
+EXPECT_STATUS=1 expect_fail "short row names file and line" "ragged.xyz:2" -- "$FROND" leaf "$TMP/ragged.xyz" --out "$TMP/h"
+printf '1 2 3\n4 5 6\n7 8 9\n' >"$TMP/tiny.xyz"
+EXPECT_STATUS=1 expect_fail "too few points" "points" -- "$FROND" leaf "$TMP/tiny.xyz" --out "$TMP/h"
+: >"$TMP/file"
+EXPECT_STATUS=1 expect_fail "--out is a file" "not a directory" -- "$FROND" leaf "$SCAN" --out "$TMP/file"
+
+# real scans
+if [ -e "$FROND_DATA/leaves/soybean-20190508T043118-pot1_15.xyz" ]; then
+  expect_ok "real scan pot1_15" -- \
+    "$FROND" leaf "$FROND_DATA/leaves/soybean-20190508T043118-pot1_15.xyz" --out "$TMP/r"
+  check "pot1_15: scaled RMS within 1.10 of the noise floor" \
+    awk -v a="$(json "$TMP/r/report.json" scaled_rms)" -v b="$(json "$TMP/r/report.json" noise_floor)" 'BEGIN { exit !(a <= 1.10 * b) }'
+  expect_fail "curled sugar beet refused" "folds" -- \
+    "$FROND" leaf "$FROND_DATA/leaves/sugarbeet-20170829T010129-pot1_1.xyz" --out "$TMP/s"
+else
+  echo "# skipped the real scans: $FROND_DATA/leaves not found"
+fi
+finish

@@ -1,0 +1,615 @@
+/* Synthetic leaf scans: determinism, counts, the true surface (recovered
+ * frame-free from scans that differ in one shape option only), the noise
+ * level, the outliers, rigidity of the motion, option validation. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+typedef struct scan {
+  frond_index n;
+  double *xyz, *truth, sigma;
+} scan;
+
+static scan make(const frond_synth_leaf_options *o)
+{
+  scan s = {0, NULL, NULL, 0};
+  frond_error err;
+  frond_error_clear(&err);
+  frond_status st = frond_synth_leaf(o, &s.n, &s.xyz, &s.truth, &s.sigma, &err);
+  ck_assert_msg(st == FROND_OK, "synth: %s", err.message);
+  return s;
+}
+
+static void drop(scan *s)
+{
+  free(s->xyz);
+  free(s->truth);
+  s->xyz = s->truth = NULL;
+}
+
+/* A plain leaf: no noise, no outliers, nothing on the surface. */
+static void plain(frond_synth_leaf_options *o, uint64_t seed)
+{
+  frond_synth_leaf_defaults(o);
+  o->fold = o->curl = o->undulation = o->noise = 0;
+  o->outliers = 0;
+  o->seed = seed;
+}
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross3(const double *a, const double *b, double *c)
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double norm3(const double *a) { return sqrt(dot3(a, a)); }
+
+/* The unit normal along which the differences b - a point (the largest one
+ * fixes it); every difference must be parallel to it. */
+static void normal_of_differences(const scan *a, const scan *b, double n[3])
+{
+  double best = -1;
+  for (frond_index i = 0; i < a->n; i++) {
+    if (isnan(a->truth[3 * i])) continue;
+    double d[3] = {b->truth[3 * i] - a->truth[3 * i], b->truth[3 * i + 1] - a->truth[3 * i + 1],
+                   b->truth[3 * i + 2] - a->truth[3 * i + 2]};
+    double len = norm3(d);
+    if (len > best) {
+      best = len;
+      for (int k = 0; k < 3; k++) n[k] = d[k] / len;
+    }
+  }
+  ck_assert(best > 0);
+  for (frond_index i = 0; i < a->n; i++) {
+    if (isnan(a->truth[3 * i])) continue;
+    double d[3] = {b->truth[3 * i] - a->truth[3 * i], b->truth[3 * i + 1] - a->truth[3 * i + 1],
+                   b->truth[3 * i + 2] - a->truth[3 * i + 2]}, c[3];
+    cross3(d, n, c);
+    ck_assert_msg(norm3(c) < 1e-9, "difference %lld not along the normal: %g", (long long)i,
+                  norm3(c));
+  }
+}
+
+/* Small dense solve with partial pivoting (n <= 6). */
+static void solve(int n, double *A, double *b)
+{
+  for (int k = 0; k < n; k++) {
+    int p = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(A[i * n + k]) > fabs(A[p * n + k])) p = i;
+    for (int j = 0; j < n; j++) {
+      double t = A[k * n + j];
+      A[k * n + j] = A[p * n + j];
+      A[p * n + j] = t;
+    }
+    double t = b[k];
+    b[k] = b[p];
+    b[p] = t;
+    for (int i = k + 1; i < n; i++) {
+      double f = A[i * n + k] / A[k * n + k];
+      for (int j = k; j < n; j++) A[i * n + j] -= f * A[k * n + j];
+      b[i] -= f * b[k];
+    }
+  }
+  for (int k = n - 1; k >= 0; k--) {
+    for (int j = k + 1; j < n; j++) b[k] -= A[k * n + j] * b[j];
+    b[k] /= A[k * n + k];
+  }
+}
+
+/* The leaf frame, recovered from a plain scan and a curl-only scan of the
+ * same seed: both have the same sample positions in the leaf plane, so the
+ * curl scan's heights are z = curl/2 (x - L/2)^2 + curl/8 y^2 exactly.  A
+ * quadratic fit gives the centre (L/2, 0) and the midrib direction; the base
+ * is the end the centroid leans to (the blade is widest at 0.375 L). */
+typedef struct frame {
+  double n[3], o[3], ex[3], ey[3]; /* normal; centre of the blade (x = L/2, y = 0); axes */
+} frame;
+
+static frame recover_frame(uint64_t seed, double curl)
+{
+  frond_synth_leaf_options o;
+  plain(&o, seed);
+  scan a = make(&o);
+  o.curl = curl;
+  scan b = make(&o);
+  ck_assert_int_eq(a.n, b.n);
+  frame f;
+  normal_of_differences(&a, &b, f.n);
+  /* any in-plane basis */
+  double t[3] = {1, 0, 0}, e1[3], e2[3];
+  if (fabs(f.n[0]) > 0.9) t[0] = 0, t[1] = 1;
+  cross3(f.n, t, e1);
+  double l = norm3(e1);
+  for (int k = 0; k < 3; k++) e1[k] /= l;
+  cross3(f.n, e1, e2);
+  double c[3] = {0, 0, 0};
+  for (frond_index i = 0; i < a.n; i++)
+    for (int k = 0; k < 3; k++) c[k] += a.truth[3 * i + k] / (double)a.n;
+  /* z = A + B1 p + B2 q + H11 p^2/2 + H12 p q + H22 q^2/2, p and q scaled by L */
+  double L = o.length, M[36] = {0}, r[6] = {0};
+  for (frond_index i = 0; i < a.n; i++) {
+    double d[3] = {a.truth[3 * i] - c[0], a.truth[3 * i + 1] - c[1], a.truth[3 * i + 2] - c[2]};
+    double p = dot3(d, e1) / L, q = dot3(d, e2) / L;
+    double z = dot3(b.truth + 3 * i, f.n) - dot3(a.truth + 3 * i, f.n);
+    double phi[6] = {1, p, q, 0.5 * p * p, p * q, 0.5 * q * q};
+    for (int j = 0; j < 6; j++) {
+      r[j] += phi[j] * z;
+      for (int k = 0; k < 6; k++) M[6 * j + k] += phi[j] * phi[k];
+    }
+  }
+  solve(6, M, r);
+  double worst = 0;
+  for (frond_index i = 0; i < a.n; i++) {
+    double d[3] = {a.truth[3 * i] - c[0], a.truth[3 * i + 1] - c[1], a.truth[3 * i + 2] - c[2]};
+    double p = dot3(d, e1) / L, q = dot3(d, e2) / L;
+    double z = dot3(b.truth + 3 * i, f.n) - dot3(a.truth + 3 * i, f.n);
+    double fit = r[0] + r[1] * p + r[2] * q + 0.5 * r[3] * p * p + r[4] * p * q + 0.5 * r[5] * q * q;
+    worst = fmax(worst, fabs(fit - z));
+  }
+  ck_assert_msg(worst < 1e-9, "the curl is not a quadratic: residual %g", worst);
+  /* Hessian (per mm^2) and its eigenvalues: curl along the midrib, curl/4 across */
+  double h11 = r[3] / (L * L), h12 = r[4] / (L * L), h22 = r[5] / (L * L);
+  double mean = 0.5 * (h11 + h22), dev = hypot(0.5 * (h11 - h22), h12);
+  ck_assert_double_eq_tol(mean + dev, curl, 1e-9 * curl);
+  ck_assert_double_eq_tol(mean - dev, 0.25 * curl, 1e-9 * curl);
+  /* centre: H s = -B (s in mm) */
+  double b1 = r[1] / L, b2 = r[2] / L, det = h11 * h22 - h12 * h12;
+  double s1 = (-b1 * h22 + b2 * h12) / det, s2 = (-b2 * h11 + b1 * h12) / det;
+  ck_assert_double_eq_tol(r[0] + 0.5 * (b1 * s1 + b2 * s2), 0, 1e-9);
+  for (int k = 0; k < 3; k++) f.o[k] = c[k] + s1 * e1[k] + s2 * e2[k];
+  /* eigenvector of curl: (h12, curl - h11) or (curl - h22, h12) */
+  double v1 = mean + dev - h22, v2 = h12;
+  if (hypot(v1, v2) < 1e-3 * curl) v1 = h12, v2 = mean + dev - h11;
+  double vl = hypot(v1, v2);
+  v1 /= vl;
+  v2 /= vl;
+  for (int k = 0; k < 3; k++) f.ex[k] = v1 * e1[k] + v2 * e2[k];
+  double lean = 0;
+  for (frond_index i = 0; i < a.n; i++) {
+    double d[3] = {a.truth[3 * i] - f.o[0], a.truth[3 * i + 1] - f.o[1], a.truth[3 * i + 2] - f.o[2]};
+    lean += dot3(d, f.ex);
+  }
+  if (lean > 0)
+    for (int k = 0; k < 3; k++) f.ex[k] = -f.ex[k];
+  cross3(f.n, f.ex, f.ey);
+  drop(&a);
+  drop(&b);
+  return f;
+}
+
+/* Leaf-frame coordinates of a point that lies in the plain leaf's plane. */
+static void leaf_xy(const frame *f, double L, const double *p, double *x, double *y)
+{
+  double d[3] = {p[0] - f->o[0], p[1] - f->o[1], p[2] - f->o[2]};
+  *x = 0.5 * L + dot3(d, f->ex);
+  *y = dot3(d, f->ey);
+}
+
+START_TEST(determinism)
+{
+  frond_synth_leaf_options o;
+  frond_synth_leaf_defaults(&o);
+  o.petiole = 12;
+  scan a = make(&o), b = make(&o);
+  ck_assert_int_eq(a.n, b.n);
+  ck_assert_int_eq(memcmp(a.xyz, b.xyz, sizeof(double) * 3 * (size_t)a.n), 0);
+  ck_assert_int_eq(memcmp(a.truth, b.truth, sizeof(double) * 3 * (size_t)a.n), 0);
+  ck_assert(a.sigma == b.sigma);
+  o.seed = 2;
+  scan c = make(&o);
+  int differ = c.n != a.n;
+  for (frond_index i = 0; !differ && i < 3 * a.n; i++) differ = a.xyz[i] != c.xyz[i];
+  ck_assert_msg(differ, "seeds 1 and 2 gave the same scan");
+  ck_assert(isfinite(a.xyz[0]) && isfinite(a.sigma) && a.sigma > 0);
+  drop(&a);
+  drop(&b);
+  drop(&c);
+}
+END_TEST
+
+START_TEST(counts)
+{
+  frond_synth_leaf_options o;
+  frond_synth_leaf_defaults(&o);
+  for (int k = 0; k < 3; k++) {
+    o.points = k == 0 ? 100 : k == 1 ? 4000 : 25000;
+    o.outliers = k == 0 ? 0 : k == 1 ? 3 : 40;
+    o.seed = 7 + (uint64_t)k;
+    scan s = make(&o);
+    ck_assert_int_eq(s.n, o.points + o.outliers);
+    frond_index nans = 0;
+    for (frond_index i = 0; i < s.n; i++) nans += isnan(s.truth[3 * i]);
+    ck_assert_int_eq(nans, o.outliers);
+    drop(&s);
+  }
+  /* a petiole adds its own points: about its area (2 mm x petiole) times the
+   * blade's point density (points / ~0.6 L W) */
+  o.points = 4000;
+  o.outliers = 3;
+  o.petiole = 20;
+  scan s = make(&o);
+  frond_index extra = s.n - o.points - o.outliers;
+  double expect = 2 * o.petiole * o.points / (0.6 * o.length * o.width);
+  ck_assert_msg(extra > 0.5 * expect && extra < 2 * expect, "petiole points %lld, expected ~%g",
+                (long long)extra, expect);
+  drop(&s);
+}
+END_TEST
+
+START_TEST(plain_leaf_is_flat_and_tilted)
+{
+  frond_synth_leaf_options o;
+  plain(&o, 3);
+  o.tilt = 25;
+  scan a = make(&o);
+  o.fold = 0.1;
+  scan b = make(&o);
+  double n[3];
+  normal_of_differences(&a, &b, n);
+  /* the plain leaf lies in the plane through its centroid with normal n */
+  double c[3] = {0, 0, 0}, worst = 0;
+  for (frond_index i = 0; i < a.n; i++)
+    for (int k = 0; k < 3; k++) c[k] += a.truth[3 * i + k] / (double)a.n;
+  for (frond_index i = 0; i < a.n; i++) {
+    double d[3] = {a.truth[3 * i] - c[0], a.truth[3 * i + 1] - c[1], a.truth[3 * i + 2] - c[2]};
+    worst = fmax(worst, fabs(dot3(d, n)));
+  }
+  ck_assert_msg(worst < 1e-9, "plain leaf off its plane by %g", worst);
+  ck_assert_double_eq_tol(acos(fabs(n[2])) * 180 / 3.14159265358979323846, 25, 1e-9);
+  /* noise 0: the scan is the truth */
+  ck_assert_int_eq(memcmp(a.xyz, a.truth, sizeof(double) * 3 * (size_t)a.n), 0);
+  ck_assert(a.sigma == 0);
+  drop(&a);
+  drop(&b);
+}
+END_TEST
+
+START_TEST(truth_is_the_documented_surface)
+{
+  const uint64_t seed = 5;
+  frond_synth_leaf_options o;
+  plain(&o, seed);
+  const double L = o.length, W = o.width, d = 0.05 * W, curl = 0.004, fold = 0.12;
+  frame f = recover_frame(seed, curl);
+  scan a = make(&o);
+
+  /* outline: 0 <= x <= L, |y| <= W/2 K t^0.6 (1 - t) (1 + wave), and the blade
+   * fills it (widest near t = 0.375, reaching the tip and the base) */
+  double K = 1 / (pow(0.375, 0.6) * 0.625), xmin = INFINITY, xmax = -INFINITY, ymax = 0, xat = 0;
+  double *x = malloc(sizeof(double) * (size_t)a.n), *y = malloc(sizeof(double) * (size_t)a.n);
+  for (frond_index i = 0; i < a.n; i++) {
+    leaf_xy(&f, L, a.truth + 3 * i, &x[i], &y[i]);
+    double t = x[i] / L;
+    ck_assert_msg(t > -1e-9 && t < 1 + 1e-9, "point %lld at t = %g", (long long)i, t);
+    double hw = 0.5 * W * K * pow(fmax(t, 0), 0.6) * (1 - t) * (1 + o.wave);
+    ck_assert_msg(fabs(y[i]) <= hw + 1e-9, "point %lld outside the outline: |y| %g > %g",
+                  (long long)i, fabs(y[i]), hw);
+    xmin = fmin(xmin, x[i]);
+    xmax = fmax(xmax, x[i]);
+    if (fabs(y[i]) > ymax) ymax = fabs(y[i]), xat = x[i];
+  }
+  ck_assert_msg(xmin < 0.03 * L && xmax > 0.97 * L, "x range %g..%g", xmin, xmax);
+  ck_assert_msg(ymax > 0.45 * W * (1 - o.wave) && xat > 0.2 * L && xat < 0.55 * L,
+                "widest %g at x %g", ymax, xat);
+
+  /* the fold, exactly: z = fold (sqrt(y^2 + d^2) - d) */
+  o.fold = fold;
+  scan b = make(&o);
+  double worst = 0;
+  for (frond_index i = 0; i < a.n; i++) {
+    double z = dot3(b.truth + 3 * i, f.n) - dot3(a.truth + 3 * i, f.n);
+    worst = fmax(worst, fabs(z - fold * (sqrt(y[i] * y[i] + d * d) - d)));
+  }
+  ck_assert_msg(worst < 1e-9, "fold surface off by %g", worst);
+  drop(&b);
+
+  /* the undulation: bounded by its amplitude, and present */
+  o.fold = 0;
+  o.undulation = 0.6;
+  b = make(&o);
+  double zmax = 0;
+  for (frond_index i = 0; i < a.n; i++) {
+    double z = dot3(b.truth + 3 * i, f.n) - dot3(a.truth + 3 * i, f.n);
+    ck_assert(fabs(z) <= o.undulation * (1 + 1e-12));
+    zmax = fmax(zmax, fabs(z));
+  }
+  ck_assert_msg(zmax > 0.2 * o.undulation, "undulation only %g", zmax);
+  drop(&b);
+
+  /* everything together: fold + curl terms, plus an undulation within bounds */
+  o.fold = fold;
+  o.curl = curl;
+  b = make(&o);
+  for (frond_index i = 0; i < a.n; i++) {
+    double z = dot3(b.truth + 3 * i, f.n) - dot3(a.truth + 3 * i, f.n);
+    double xc = x[i] - 0.5 * L;
+    double known = fold * (sqrt(y[i] * y[i] + d * d) - d) + 0.5 * curl * xc * xc +
+                   0.125 * curl * y[i] * y[i];
+    ck_assert(fabs(z - known) <= o.undulation * (1 + 1e-9) + 1e-9);
+  }
+  drop(&b);
+  free(x);
+  free(y);
+  drop(&a);
+}
+END_TEST
+
+START_TEST(petiole_surface)
+{
+  /* The motion does not depend on the petiole, so the frame of the plain
+   * leaf is the frame of a leaf with a petiole too. */
+  const uint64_t seed = 9;
+  const double curl = 0.004;
+  frond_synth_leaf_options o;
+  plain(&o, seed);
+  frame f = recover_frame(seed, curl);
+  o.curl = curl;
+  o.petiole = 25;
+  scan s = make(&o);
+  const double L = o.length, P = o.petiole, r = fmin(1.0, 0.05 * o.width);
+  const double z0 = 0.5 * curl * 0.25 * L * L, zx0 = -0.5 * curl * L;
+  frond_index npet = 0;
+  double xlo = 0;
+  for (frond_index i = 0; i < s.n; i++) {
+    double x, y, z = dot3(s.truth + 3 * i, f.n) - dot3(f.o, f.n);
+    leaf_xy(&f, L, s.truth + 3 * i, &x, &y);
+    double expect;
+    if (x <= 1e-9) {
+      npet++;
+      xlo = fmin(xlo, x);
+      ck_assert_msg(x >= -P - 1e-9 && fabs(y) <= r + 1e-9, "petiole point at (%g, %g)", x, y);
+      double c = r * r - y * y;
+      expect = z0 + zx0 * x - x * x / (4 * P) + sqrt(c > 0 ? c : 0) - r;
+    } else {
+      double xc = x - 0.5 * L;
+      expect = 0.5 * curl * xc * xc + 0.125 * curl * y * y;
+    }
+    ck_assert_msg(fabs(z - expect) < 1e-9, "point %lld at (%g, %g): z %g, expected %g",
+                  (long long)i, x, y, z, expect);
+  }
+  ck_assert_int_eq(npet, s.n - o.points);
+  ck_assert_msg(xlo < -0.95 * P, "petiole reaches only %g", xlo);
+  drop(&s);
+}
+END_TEST
+
+START_TEST(noise_level)
+{
+  const uint64_t seed = 11;
+  frond_synth_leaf_options o;
+  frond_synth_leaf_defaults(&o);
+  o.seed = seed;
+  o.noise = 0.01;
+  o.points = 20000;
+  scan s = make(&o);
+  /* the leaf normal, from the same leaf without its fold */
+  frond_synth_leaf_options p = o;
+  p.fold = 0;
+  p.noise = 0;
+  scan q = make(&p);
+  double n[3];
+  normal_of_differences(&q, &s, n);
+  /* height range of the true blade, in the leaf frame: sigma / noise */
+  double zlo = INFINITY, zhi = -INFINITY;
+  frame f = recover_frame(seed, 0.004);
+  for (frond_index i = 0; i < s.n; i++) {
+    if (isnan(s.truth[3 * i])) continue;
+    double z = dot3(s.truth + 3 * i, f.n) - dot3(f.o, f.n);
+    zlo = fmin(zlo, z);
+    zhi = fmax(zhi, z);
+  }
+  ck_assert_double_eq_tol(s.sigma, o.noise * (zhi - zlo), 1e-9 * s.sigma);
+  /* residuals lie along the normal, mean 0, std sigma */
+  double sum = 0, sum2 = 0;
+  frond_index m = 0;
+  for (frond_index i = 0; i < s.n; i++) {
+    if (isnan(s.truth[3 * i])) continue;
+    double r[3] = {s.xyz[3 * i] - s.truth[3 * i], s.xyz[3 * i + 1] - s.truth[3 * i + 1],
+                   s.xyz[3 * i + 2] - s.truth[3 * i + 2]}, c[3];
+    cross3(r, n, c);
+    ck_assert(norm3(c) < 1e-9);
+    double e = dot3(r, n);
+    sum += e;
+    sum2 += e * e;
+    m++;
+  }
+  double mean = sum / (double)m, sd = sqrt(sum2 / (double)m - mean * mean);
+  ck_assert_msg(fabs(sd / s.sigma - 1) < 0.1, "noise std %g vs sigma %g", sd, s.sigma);
+  ck_assert_msg(fabs(mean) < 5 * s.sigma / sqrt((double)m), "noise mean %g", mean);
+  /* normal tails: about 4.6% beyond 2 sigma */
+  frond_index beyond = 0;
+  for (frond_index i = 0; i < s.n; i++)
+    if (!isnan(s.truth[3 * i])) {
+      double r[3] = {s.xyz[3 * i] - s.truth[3 * i], s.xyz[3 * i + 1] - s.truth[3 * i + 1],
+                     s.xyz[3 * i + 2] - s.truth[3 * i + 2]};
+      beyond += fabs(dot3(r, n)) > 2 * s.sigma;
+    }
+  ck_assert_msg(fabs((double)beyond / (double)m - 0.0455) < 0.01, "%lld beyond 2 sigma",
+                (long long)beyond);
+  drop(&s);
+  drop(&q);
+}
+END_TEST
+
+START_TEST(outliers_are_far)
+{
+  frond_synth_leaf_options o;
+  frond_synth_leaf_defaults(&o);
+  o.outliers = 50;
+  o.seed = 13;
+  scan s = make(&o);
+  double c[3] = {0, 0, 0};
+  frond_index m = 0, nans = 0, first = -1, last = -1;
+  for (frond_index i = 0; i < s.n; i++)
+    if (!isnan(s.truth[3 * i])) {
+      for (int k = 0; k < 3; k++) c[k] += s.truth[3 * i + k];
+      m++;
+    }
+  for (int k = 0; k < 3; k++) c[k] /= (double)m;
+  for (frond_index i = 0; i < s.n; i++) {
+    if (!isnan(s.truth[3 * i])) continue;
+    ck_assert(isnan(s.truth[3 * i + 1]) && isnan(s.truth[3 * i + 2]));
+    double d[3] = {s.xyz[3 * i] - c[0], s.xyz[3 * i + 1] - c[1], s.xyz[3 * i + 2] - c[2]};
+    double r = norm3(d) / o.length;
+    ck_assert_msg(r > 1.5 && r < 8.5, "outlier %lld at %g leaf lengths", (long long)i, r);
+    ck_assert(isfinite(s.xyz[3 * i]) && isfinite(s.xyz[3 * i + 1]) && isfinite(s.xyz[3 * i + 2]));
+    if (first < 0) first = i;
+    last = i;
+    nans++;
+  }
+  ck_assert_int_eq(nans, o.outliers);
+  /* scattered through the scan, not appended */
+  ck_assert(first < s.n / 4 && last > 3 * s.n / 4);
+  drop(&s);
+}
+END_TEST
+
+START_TEST(motion_is_rigid)
+{
+  /* the same leaf (same seed) under two tilts: both are rigid images of one
+   * set of leaf points, so pairwise distances agree, while the points moved */
+  frond_synth_leaf_options o;
+  frond_synth_leaf_defaults(&o);
+  o.seed = 17;
+  o.petiole = 10;
+  scan a = make(&o);
+  o.tilt = -60;
+  scan b = make(&o);
+  o.tilt = 0;
+  scan c = make(&o);
+  ck_assert_int_eq(a.n, b.n);
+  ck_assert_int_eq(a.n, c.n);
+  unsigned long long st = 99;
+  double moved = 0, worst = 0;
+  for (int k = 0; k < 20000; k++) {
+    frond_index i = (frond_index)(test_uniform(&st) * (double)a.n);
+    frond_index j = (frond_index)(test_uniform(&st) * (double)a.n);
+    if (isnan(a.truth[3 * i]) || isnan(a.truth[3 * j])) continue;
+    double da[3], db[3], dc[3];
+    for (int l = 0; l < 3; l++) {
+      da[l] = a.truth[3 * i + l] - a.truth[3 * j + l];
+      db[l] = b.truth[3 * i + l] - b.truth[3 * j + l];
+      dc[l] = c.truth[3 * i + l] - c.truth[3 * j + l];
+    }
+    worst = fmax(worst, fabs(norm3(da) - norm3(db)));
+    worst = fmax(worst, fabs(norm3(da) - norm3(dc)));
+    moved = fmax(moved, fabs(a.truth[3 * i + 2] - b.truth[3 * i + 2]));
+  }
+  ck_assert_msg(worst < 1e-9, "pairwise distances changed by %g", worst);
+  ck_assert(moved > 1);
+  /* sigma is a length: the same under every motion */
+  ck_assert_double_eq_tol(a.sigma, b.sigma, 1e-12 * a.sigma);
+  /* scanner coordinates: the leaf sits 100..300 mm out */
+  for (frond_index i = 0; i < a.n; i++)
+    if (!isnan(a.truth[3 * i]))
+      for (int l = 0; l < 3; l++) ck_assert(a.truth[3 * i + l] > 0 && a.truth[3 * i + l] < 400);
+  drop(&a);
+  drop(&b);
+  drop(&c);
+}
+END_TEST
+
+START_TEST(option_errors)
+{
+  frond_synth_leaf_options d, o;
+  frond_synth_leaf_defaults(&d);
+  ck_assert_int_eq(d.points, 4000);
+  ck_assert_double_eq(d.length, 80);
+  ck_assert_double_eq(d.width, 45);
+  ck_assert_int_eq(d.waves, 7);
+  ck_assert_int_eq(d.outliers, 3);
+  ck_assert(d.seed == 1);
+  frond_index n = 5;
+  double *xyz = (double *)&n, *truth = (double *)&n, sigma = 1;
+  frond_error err;
+
+#define BAD(field, value, word)                                                               \
+  do {                                                                                        \
+    o = d;                                                                                    \
+    o.field = value;                                                                          \
+    frond_error_clear(&err);                                                                  \
+    ck_assert_int_eq(frond_synth_leaf(&o, &n, &xyz, &truth, &sigma, &err), FROND_ERR_INVALID); \
+    ck_assert_ptr_null(xyz);                                                                  \
+    ck_assert_ptr_null(truth);                                                                \
+    ck_assert_int_eq(n, 0);                                                                   \
+    ck_assert_msg(strstr(err.message, word), "%s = %s: '%s'", #field, #value, err.message);   \
+  } while (0)
+
+  BAD(points, 99, "points");
+  BAD(points, 10000001, "points");
+  BAD(length, 0, "length");
+  BAD(length, -5, "length");
+  BAD(length, NAN, "length");
+  BAD(length, INFINITY, "length");
+  BAD(width, 0, "width");
+  BAD(width, NAN, "width");
+  BAD(fold, NAN, "fold");
+  BAD(curl, INFINITY, "curl");
+  BAD(wave, -0.01, "wave");
+  BAD(wave, 0.6, "wave");
+  BAD(waves, -1, "waves");
+  BAD(undulation, -1, "undulation");
+  BAD(noise, -0.001, "noise");
+  BAD(noise, 0.21, "noise");
+  BAD(noise, NAN, "noise");
+  BAD(outliers, -1, "outliers");
+  BAD(petiole, -1, "petiole");
+  BAD(tilt, 91, "tilt");
+  BAD(tilt, NAN, "tilt");
+  /* not a height field over the leaf plane */
+  BAD(fold, 2.5, "slope");
+  BAD(fold, -2.5, "slope");
+  BAD(curl, 0.06, "slope");
+  BAD(undulation, 100, "slope");
+#undef BAD
+
+  /* the edges of the ranges are fine */
+  o = d;
+  o.points = 100;
+  o.noise = 0.2;
+  o.wave = 0.5;
+  o.waves = 0;
+  o.outliers = 0;
+  o.tilt = -90;
+  o.fold = -0.3;
+  o.curl = -0.01;
+  ck_assert_int_eq(frond_synth_leaf(&o, &n, &xyz, &truth, &sigma, NULL), FROND_OK);
+  ck_assert_int_eq(n, 100);
+  free(xyz);
+  free(truth);
+
+  /* NULL arguments */
+  ck_assert_int_eq(frond_synth_leaf(NULL, &n, &xyz, &truth, &sigma, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_synth_leaf(&d, NULL, &xyz, &truth, &sigma, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_synth_leaf(&d, &n, NULL, &truth, &sigma, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_synth_leaf(&d, &n, &xyz, NULL, &sigma, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_synth_leaf(&d, &n, &xyz, &truth, NULL, &err), FROND_ERR_INVALID);
+  frond_synth_leaf_defaults(NULL);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+  Suite *s = suite_create("synth");
+  TCase *t = tcase_create("synth");
+  tcase_set_timeout(t, 120);
+  tcase_add_test(t, determinism);
+  tcase_add_test(t, counts);
+  tcase_add_test(t, plain_leaf_is_flat_and_tilted);
+  tcase_add_test(t, truth_is_the_documented_surface);
+  tcase_add_test(t, petiole_surface);
+  tcase_add_test(t, noise_level);
+  tcase_add_test(t, outliers_are_far);
+  tcase_add_test(t, motion_is_rigid);
+  tcase_add_test(t, option_errors);
+  suite_add_tcase(s, t);
+  return s;
+}
+
+int main(void) { return test_run_suite(suite()); }
