@@ -22,7 +22,7 @@ lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c lib/core/alloc.c \
 	lib/core/points_impl.h lib/core/points.c lib/core/reader.c \
 	lib/core/decimal.h lib/core/decimal.c lib/core/testfun.c lib/core/stats.c \
-	lib/core/scan.c lib/core/ply.c lib/core/surface_write.c \
+	lib/core/scan.c lib/core/ply.h lib/core/ply.c lib/core/surface_write.c \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
 	lib/kernel/phs.c lib/kernel/wendland.c \
@@ -74,7 +74,7 @@ if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
-	tests/test_droplet
+	tests/test_droplet tests/test_leaf
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -124,6 +124,9 @@ tests_test_synth_LDADD = $(TEST_COMMON_LDADD)
 tests_test_droplet_SOURCES = tests/test_droplet.c tests/testutil.h tests/testutil.c
 tests_test_droplet_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_droplet_LDADD = $(TEST_COMMON_LDADD)
+tests_test_leaf_SOURCES = tests/test_leaf.c tests/testutil.h tests/testutil.c
+tests_test_leaf_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_leaf_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
@@ -141,7 +144,13 @@ CLEANFILES = $(EXTRA_PROGRAMS)
 
 EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
 	bench/run_bench.sh bench/rbf_vs_scipy.py bench/ct_vs_scipy.py bench/toms792.py bench/leaves.py \
-	doc/manual.md doc/accuracy.md doc/benchmarks.md
+	doc/manual.md doc/accuracy.md doc/benchmarks.md doc/leaves.md \
+	doc/leaves/soybean-20190508T043118-pot1_1.png \
+	doc/leaves/soybean-20190508T043118-pot1_15.png \
+	doc/leaves/soybean-20190508T043118-pot1_17.png \
+	doc/leaves/soybean-20190508T043118-pot1_36.png \
+	doc/leaves/sugarbeet-20170830T140748-pot2_3.png \
+	doc/leaves/sugarbeet-20170904T033001-pot2_1.png
 dist_man_MANS = doc/frond.1
 
 clean-local:

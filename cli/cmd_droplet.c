@@ -199,7 +199,26 @@ int cli_cmd_droplet(int argc, char **argv)
   }
   /* the same fit as frond leaf's */
   if (frond_interp_create(&it, frond_scheme_by_name(scheme), &err) != FROND_OK) goto done;
-  frond_interp_set_option(it, "local.global_c_max", "150");
+  /* the options of frond leaf's fit, from report.json's fit_options */
+  const char *fo = strstr(report, "\"fit_options\": [");
+  if (fo) {
+    fo += strlen("\"fit_options\": [");
+    while (*fo && *fo != ']') {
+      const char *q0 = strchr(fo, '"');
+      if (!q0) break;
+      const char *q1 = strchr(q0 + 1, '"');
+      const char *eq = q1 ? memchr(q0 + 1, '=', (size_t)(q1 - q0 - 1)) : NULL;
+      if (!q1 || !eq) break;
+      char key[128], val[128];
+      snprintf(key, sizeof key, "%.*s", (int)(eq - q0 - 1), q0 + 1);
+      snprintf(val, sizeof val, "%.*s", (int)(q1 - eq - 1), eq + 1);
+      if (frond_interp_set_option(it, key, val) != FROND_OK) {
+        cli_error(SUB, "%s/report.json: fit option %s=%s: %s", dir, key, val, frond_interp_last_message(it));
+        goto done;
+      }
+      fo = q1 + 1;
+    }
+  }
   cli_blas_single_thread(1);
   if (frond_interp_fit_mesh(it, mesh, frond_points_values(nodes)) < 0) {
     cli_error(SUB, "refitting the surface: %s", frond_interp_last_message(it));

@@ -19,6 +19,7 @@
 
 #include "decimal.h"
 #include "internal.h"
+#include "ply.h"
 
 #define PLY_BLOCK (1 << 18)
 #define PLY_LINE_MAX (PLY_BLOCK / 2) /* header lines and ASCII body lines */
@@ -499,7 +500,6 @@ static frond_status ascii_element(ply_in *r, const ply_element *el, int is_verte
   return FROND_OK;
 }
 
-/* Declared where it is used, in scan.c (see there). */
 frond_status frond__ply_read(FILE *f, const char *name, frond_index *n, double **xyz,
                              frond_error *err)
 {

@@ -13,14 +13,8 @@
 #include "decimal.h"
 #include "frond/scan.h"
 #include "internal.h"
+#include "ply.h"
 
-/* The PLY reader, defined in ply.c.  No private header can join the build
- * for the one function scan.c and ply.c share, so its prototype lives here,
- * where it is called, and ply.c defines it with exactly this signature.  f is
- * positioned just after the "ply" line, which counts as header line 1; on
- * failure nothing is left allocated and *n, *xyz are untouched. */
-extern frond_status frond__ply_read(FILE *f, const char *name, frond_index *n, double **xyz,
-                                    frond_error *err);
 
 /* Extra columns are ignored, so lines may be long; a block holds the longest
  * accepted line plus its "\r\n". */

@@ -27,9 +27,11 @@ typedef enum frond_droplet_stop {
 typedef struct frond_droplet_options {
   double gravity[3];   /* in the plane frame; need not be unit (default 0, 0, -1) */
   double tol;          /* local error tolerance relative to the mesh size (default 1e-6) */
-  double max_length;   /* stop after this arc length (default: 20 x the mesh diameter) */
+  double max_length;   /* stop after this arc length; 0 (the default): 20 x the mesh size */
   frond_index max_steps; /* default 100000 */
-  double hollow;       /* stop when |g_t| / |g| falls below this (default 1e-4) */
+  double hollow;       /* stop when |g_t| / |g| falls below this, or when over the last 32
+                          steps the potential fell at a mean rate below hollow |g| (default
+                          1e-4) */
 } frond_droplet_options;
 
 void frond_droplet_defaults(frond_droplet_options *o);

@@ -18,10 +18,12 @@ extern "C" {
  * binary_big_endian 1.0; the vertex element's x, y, z properties of any
  * numeric type; other elements and properties are skipped) or text rows of
  * at least 3 numbers "x y z [...]" (extra columns, such as normals or colour,
- * are ignored; '#' comments and blank lines are skipped; separators spaces,
- * tabs or commas).  On success *xyz is a malloc'ed array of 3 * *n doubles
+ * are ignored unparsed; '#' comments and blank lines are skipped; separators
+ * spaces, tabs or commas; lines up to 65536 bytes).  A PLY file is read up to
+ * the end of its vertex element: a damaged element after it does not matter.  On success *xyz is a malloc'ed array of 3 * *n doubles
  * the caller frees.  Every error names the file and, for text, the line (for
- * PLY, the header line or the vertex number): unreadable file, truncated
+ * PLY, the header line or the vertex number, counted from 0 as PLY's face
+ * indices are): unreadable file, truncated
  * binary body, missing x/y/z, non-finite coordinates, fewer than 3 columns,
  * no points.  Errors: FROND_ERR_IO, FROND_ERR_PARSE, FROND_ERR_INVALID,
  * FROND_ERR_NOMEM; *xyz is NULL and *n is 0 then. */

@@ -7,8 +7,10 @@
  * lines with jitter along them), given normal noise along z, a few gross
  * outliers, an optional petiole, and finally moved by a rigid motion into
  * "scanner" coordinates.  Every random choice comes from the seed, so a seed
- * reproduces a scan exactly on every machine (a private xoshiro256** stream,
- * no global state). */
+ * reproduces a scan on every machine (private xoshiro256** streams, no
+ * global state; the coordinates go through libm, so another C library may
+ * change their last bit).  The formulas and constants are written out at the
+ * top of lib/leaf/synth.c. */
 #ifndef FROND_SYNTH_H
 #define FROND_SYNTH_H
 

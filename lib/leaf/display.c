@@ -59,7 +59,8 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
     frond_index tk = 0;
     for (int j = 0; j <= r; j++)
       for (int i = 0; i + j <= r; i++) {
-        frond_index g;
+        frond_index g, edge_a = -1, edge_b = -1;
+        int edge_s = 0;
         if (i == 0 && j == 0) g = v[0];
         else if (i == r) g = v[1];
         else if (j == r) g = v[2];
@@ -72,14 +73,25 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
             frond_index a = v[(k + 1) % 3], b = v[(k + 2) % 3];
             if (a > b) s = r - s; /* count from the lower-numbered vertex */
             g = ebase + eid[3 * t + k] * per_edge + (s - 1);
+            edge_a = a < b ? a : b, edge_b = a < b ? b : a, edge_s = s;
           } else {
             g = tbase + t * per_tri + tk++;
           }
         }
         lat[j * (r + 1) + i] = g;
-        double l1 = (double)i / r, l2 = (double)j / r;
-        q[2 * g] = A[0] + l1 * (B[0] - A[0]) + l2 * (C[0] - A[0]);
-        q[2 * g + 1] = A[1] + l1 * (B[1] - A[1]) + l2 * (C[1] - A[1]);
+        /* mesh vertices exactly, edge points from the edge's lower-numbered
+         * end, so that both triangles of an edge make the same point */
+        if (g < nn) {
+          q[2 * g] = xy[2 * g], q[2 * g + 1] = xy[2 * g + 1];
+        } else if (edge_a >= 0) {
+          const double *P = xy + 2 * edge_a, *Q = xy + 2 * edge_b;
+          double l = (double)edge_s / r;
+          q[2 * g] = P[0] + l * (Q[0] - P[0]), q[2 * g + 1] = P[1] + l * (Q[1] - P[1]);
+        } else {
+          double l1 = (double)i / r, l2 = (double)j / r;
+          q[2 * g] = A[0] + l1 * (B[0] - A[0]) + l2 * (C[0] - A[0]);
+          q[2 * g + 1] = A[1] + l1 * (B[1] - A[1]) + l2 * (C[1] - A[1]);
+        }
         inward[2 * g] = cx, inward[2 * g + 1] = cy;
       }
     for (int j = 0; j < r; j++)

@@ -639,7 +639,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   if ((st = frond_interp_create(&L->interp, L->scheme, &L->err)) != FROND_OK) goto done;
   /* a global Rippa run costs n^3 per trial c: beyond a few hundred nodes
    * the patches' median keeps the pipeline within seconds */
-  st = frond_interp_set_option(L->interp, "local.global_c_max", "150");
+  st = frond_interp_set_option(L->interp, "local.global_c_max", "150"); /* also in output.c */
   for (int i = 0; i < L->nfit_opts && st == FROND_OK; i++)
     st = frond_interp_set_option(L->interp, L->fit_opts[i].key, L->fit_opts[i].value);
   if (st == FROND_OK) st = frond_interp_fit_mesh(L->interp, L->mesh, L->node_values);

@@ -92,6 +92,11 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
   }
   fprintf(f, "  \"scheme\": \"%s\",\n", frond_scheme_name(L->scheme));
   fprintf(f, "  \"values\": \"%s\",\n", L->raw_values ? "raw" : "smooth");
+  /* what frond droplet needs to refit the same surface from nodes.txt */
+  fputs("  \"fit_options\": [\"local.global_c_max=150\"", f);
+  for (int i = 0; i < L->nfit_opts; i++)
+    fprintf(f, ", \"%s=%s\"", L->fit_opts[i].key, L->fit_opts[i].value);
+  fputs("],\n", f);
   fprintf(f, "  \"coordinates\": \"%s\",\n", scanner ? "scanner" : "plane");
 #undef NUM
 #undef INT

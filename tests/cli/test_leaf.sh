@@ -91,6 +91,17 @@ check "scanner-frame points are the scan's" bash -c "
        !/^#/ && \$7 == 1 { n++; if (!(sprintf(\"%.6f %.6f %.6f\", \$1, \$2, \$3) in s)) bad++ }
        END { exit !(n > 0 && bad == 0) }' '$SCAN' '$TMP/f/points.txt'"
 
+# droplet paths down the fitted surface
+expect_ok "droplet runs on leaf's output" -- "$FROND" droplet "$TMP/a" --starts 5
+check "droplet prints a line per path" test "$(count_lines "$OUT")" -eq 5
+check "droplets.txt holds the paths" test "$(grep -c '^# path [0-9]' "$TMP/a/droplets.txt")" -eq 5
+check "every path ends by leaving the leaf or in a hollow" bash -c "! grep -q max-steps '$OUT'"
+printf '%s\n' "$(awk '!/^#/ && $5 == 1 { print $1, $2; exit }' "$P")" >"$TMP/start.txt"
+expect_ok "droplet from a given start" -- "$FROND" droplet "$TMP/a" --start "$TMP/start.txt"
+EXPECT_STATUS=1 expect_fail "droplet without a leaf directory" "report.json" -- "$FROND" droplet "$TMP/nope"
+EXPECT_STATUS=1 expect_fail "droplet refuses scanner-frame outputs" "plane-frame" -- "$FROND" droplet "$TMP/f"
+EXPECT_STATUS=2 expect_fail "droplet with zero gravity" "gravity" -- "$FROND" droplet "$TMP/a" --gravity 0,0,0
+
 # a folded scan: a cylinder wrapped 300 degrees is not a height field over any plane
 awk 'BEGIN { for (i = 0; i < 3000; i++) { t = 5.2 * (i % 60) / 60; y = int(i / 60)
   printf "%.9g %.9g %.9g\n", 10 * cos(t) + 0.01 * (i % 7), y, 10 * sin(t) } }' >"$TMP/curl.xyz"
