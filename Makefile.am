@@ -56,7 +56,8 @@ cli_frond_LDFLAGS = $(AM_LDFLAGS) $(OPENMP_CFLAGS)
 AM_TESTS_ENVIRONMENT = \
 	FROND='$(abs_top_builddir)/cli/frond'; export FROND; \
 	FROND_SRCDIR='$(abs_top_srcdir)'; export FROND_SRCDIR; \
-	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA;
+	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA; \
+	OPENBLAS_NUM_THREADS="$${OPENBLAS_NUM_THREADS:-1}"; export OPENBLAS_NUM_THREADS;
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \

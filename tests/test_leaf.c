@@ -1135,12 +1135,11 @@ START_TEST(droplets_run_down_the_leaf)
 }
 END_TEST
 
-/* ---- known library bugs (run with FROND_TEST_KNOWN_BUGS=1) ------------------------------------ */
+/* ---- regressions -------------------------------------------------------------------------- */
 
-/* A noiseless scan has no outliers, but the spike test's robust scale is
- * then rounding (1e-15) and residuals of 1e-14 at the rim exceed 8 of it:
- * the paraboloid cap loses 28 rim points (clean.c:101-103: rs has no floor,
- * unlike the isolation test's MAD, e.g. 1e-9 of the height range). */
+/* A noiseless scan has no outliers: the spike test's robust scale must not
+ * fall to rounding level (it has a floor of 1e-6 of the height range), or
+ * residuals of 1e-14 at the rim would be "8 sigmas". */
 START_TEST(noiseless_scan_keeps_every_point)
 {
   frond_index n;
@@ -1152,15 +1151,9 @@ START_TEST(noiseless_scan_keeps_every_point)
 }
 END_TEST
 
-/* One far point above the leaf, among the 24 uv-candidates of its
- * neighbours: knn_mean_distance (clean.c:30-31) tests the 8th candidate
- * against best[7] before anything is stored there, an uninitialised read
- * (valgrind: "conditional jump depends on uninitialised value", clean.c:31)
- * that in practice holds the previous point's 8th distance; when later
- * candidates are all beyond that stale value the far point's distance stays
- * among the 8 "nearest", and 9 good neighbours are flagged as isolated.
- * Testing nb == OUTLIER_K && r >= best[OUTLIER_K - 1] before the increment
- * removes the far point alone. */
+/* One far point above the leaf goes alone: the isolation test's sorted list
+ * of the 8 nearest distances must be filled before it is compared with
+ * (it once read an unset slot, and 9 good neighbours went too). */
 START_TEST(a_far_point_goes_alone)
 {
   synth s = make_synth(3, 2500, 0, 0);
@@ -1179,13 +1172,10 @@ START_TEST(a_far_point_goes_alone)
 }
 END_TEST
 
-/* max_fraction is a hard cap, but with an explicit edge finer than the
- * budget allows it is not kept: leaf.c:604 resamples the outline at the
- * user's h once, and neither route can go below those boundary nodes (Gmsh's
- * coarsening loop, nodes.c:450-455, grows only the interior h, and reports
- * that h, 100+ mm here, as the edge; greedy_nodes, nodes.c:228, starts from
- * every boundary node whatever the budget).  Measured: 97 (gmsh) and 85
- * (greedy) nodes for a cap of 50. */
+/* max_fraction is a hard cap even when an explicit edge asks for more nodes:
+ * both routes coarsen the boundary too (the outline was once resampled at
+ * the asked edge only, and 97 (gmsh) or 85 (greedy) nodes came for a cap of
+ * 50). */
 START_TEST(explicit_edge_respects_the_cap)
 {
   synth s = make_synth(5, 2500, 3, 0);
@@ -1223,11 +1213,9 @@ static Suite *suite(void)
   tcase_add_test(t, writes_every_file);
   tcase_add_test(t, errors_and_states);
   tcase_add_test(t, droplets_run_down_the_leaf);
-  if (getenv("FROND_TEST_KNOWN_BUGS")) {
-    tcase_add_test(t, noiseless_scan_keeps_every_point);
-    tcase_add_test(t, a_far_point_goes_alone);
-    tcase_add_test(t, explicit_edge_respects_the_cap);
-  }
+  tcase_add_test(t, noiseless_scan_keeps_every_point);
+  tcase_add_test(t, a_far_point_goes_alone);
+  tcase_add_test(t, explicit_edge_respects_the_cap);
   suite_add_tcase(s, t);
   return s;
 }

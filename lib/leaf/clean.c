@@ -27,8 +27,8 @@ static double knn_mean_distance(const frond__knn *g, const double *uvw, frond_in
            dz = uvw[3 * idx[j] + 2] - uvw[3 * i + 2];
     double r = sqrt(dx * dx + dy * dy + dz * dz);
     /* insertion into the sorted list of the OUTLIER_K smallest */
+    if (nb == OUTLIER_K && r >= best[OUTLIER_K - 1]) continue;
     int p = nb < OUTLIER_K ? nb++ : OUTLIER_K - 1;
-    if (p == OUTLIER_K - 1 && nb == OUTLIER_K && r >= best[p]) continue;
     while (p > 0 && best[p - 1] > r) {
       best[p] = best[p - 1];
       p--;
@@ -98,7 +98,10 @@ frond_status frond__leaf_outliers(frond_index n, const double *uvw, double sigma
       if (isfinite(res[j])) t[nr++] = res[j];
     double rmed = frond__median(t, nr);
     for (frond_index j = 0; j < nr; j++) t[j] = fabs(t[j] - rmed);
-    double rs = 1.4826 * frond__median(t, nr);
+    /* a floor for noiseless scans, whose residuals are rounding */
+    double wlo = INFINITY, whi = -INFINITY;
+    for (frond_index j = 0; j < m; j++) wlo = fmin(wlo, sub[3 * j + 2]), whi = fmax(whi, sub[3 * j + 2]);
+    double rs = fmax(1.4826 * frond__median(t, nr), 1e-6 * (whi - wlo));
     for (frond_index j = 0; j < m; j++)
       if (rs > 0 && fabs(res[j] - rmed) > sigmas * rs) {
         keep[id[j]] = 0;

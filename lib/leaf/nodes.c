@@ -445,21 +445,55 @@ frond_status frond__leaf_nodes(frond_leaf *L, const double *uvw, const unsigned 
     poly[2 * i] = uvw[3 * outline[i]], poly[2 * i + 1] = uvw[3 * outline[i] + 1];
   int route = L->nodes;
   if (route == LEAF_NODES_AUTO) route = frond_qmesh_available() ? LEAF_NODES_GMSH : LEAF_NODES_GREEDY;
+  /* the boundary nodes, resampled from the outline at each edge length
+   * tried (a given boundary is kept as given) */
+  frond_index *bnd = frond__malloc_array(noutline > nb ? noutline : nb, sizeof *bnd);
+  if (!bnd) {
+    free(poly);
+    return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  }
+  int given = L->boundary == LEAF_BOUNDARY_GIVEN;
+  memcpy(bnd, boundary, (size_t)nb * sizeof *bnd);
   frond_status st;
   if (route == LEAF_NODES_GMSH) {
-    /* coarsen until the node count is within the cap */
+    /* coarsen until the node count is within the cap: max_fraction is a
+     * hard limit, whatever edge length was asked for */
     for (int attempt = 0;; attempt++) {
-      st = gmsh_nodes(L, uvw, inside, nb, boundary, h, outline, noutline, nnodes, nodes);
-      if (st != FROND_OK || *nnodes <= cap || attempt == 8) break;
+      st = gmsh_nodes(L, uvw, inside, nb, bnd, h, outline, noutline, nnodes, nodes);
+      if (st != FROND_OK || *nnodes <= cap || attempt == 12) break;
       h *= 1.02 * sqrt((double)*nnodes / (double)cap);
       free(*nodes);
       *nodes = NULL;
+      if (!given) {
+        memcpy(bnd, outline, (size_t)noutline * sizeof *bnd);
+        nb = frond__leaf_resample_loop(uvw, noutline, bnd, h);
+      }
     }
-    L->report.edge = h;
+    if (st == FROND_OK && *nnodes > cap)
+      st = frond__fail(&L->err, FROND_ERR_TOO_FEW,
+                       "nodes: the outline needs %lld nodes, more than max_fraction allows (%lld)",
+                       (long long)*nnodes, (long long)cap);
   } else {
-    st = greedy_nodes(L, uvw, inside, nb, boundary, cap, target, poly, noutline, nnodes, nodes);
-    L->report.edge = h;
+    /* the boundary may take at most a third of the budget */
+    if (!given && nb > cap / 3) {
+      double perim = 0;
+      for (frond_index i = 0; i < noutline; i++) {
+        const double *a = uvw + 3 * outline[i], *b = uvw + 3 * outline[(i + 1) % noutline];
+        perim += hypot(b[0] - a[0], b[1] - a[1]);
+      }
+      h = fmax(h, perim / (double)(cap / 3 > 3 ? cap / 3 : 3));
+      memcpy(bnd, outline, (size_t)noutline * sizeof *bnd);
+      nb = frond__leaf_resample_loop(uvw, noutline, bnd, h);
+    }
+    if (nb >= cap)
+      st = frond__fail(&L->err, FROND_ERR_TOO_FEW,
+                       "nodes: the given boundary has %lld points, more than max_fraction allows "
+                       "(%lld nodes)", (long long)nb, (long long)cap);
+    else
+      st = greedy_nodes(L, uvw, inside, nb, bnd, cap, target, poly, noutline, nnodes, nodes);
   }
+  L->report.edge = h;
+  free(bnd);
   if (st == FROND_OK)
     st = frond__leaf_triangulate(uvw, poly, noutline, nnodes, *nodes, ntri, tri, &L->err);
   if (st == FROND_OK) {
