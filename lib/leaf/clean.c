@@ -125,7 +125,12 @@ done:
  * opening (erosion then dilation by a disc of radius r) removes every part
  * narrower than 2r, the petiole among them.  Removed parts that stay close
  * to the opened blade (the tip, teeth of the margin) come back; a part that
- * reaches more than 4r from the blade is the petiole. */
+ * reaches more than 3.5 r from the blade is the petiole.  On the shared scans
+ * and synthetic leaves, tips and teeth reach at most 3.1 r and petioles,
+ * the short stub of soybean pot1_36 among them, at least 4.0 r: the
+ * threshold sits in the middle of that gap, so that the cell-level rounding
+ * of a moved scan does not flip the decision. */
+#define PETIOLE_REACH 3.5
 typedef struct grid {
   frond_index nx, ny;
   double x0, y0, cell;
@@ -286,7 +291,7 @@ frond_status frond__leaf_petiole(frond_index n, const double *uvw, double spacin
   for (frond_index c = 0; c < ncell; c++) open[c] = label[c] == big;
   if (distance_transform(&G, open, 0, dist) != FROND_OK) goto done;
   /* cells of the blade: within r of the eroded blade; the rest of the
-   * raster's leaf is cut off, and keeps the parts that stay within 4r */
+   * raster's leaf is cut off, and keeps the parts that stay within 3.5 r */
   unsigned char *cut = open; /* reuse: cut-off cells */
   for (frond_index c = 0; c < ncell; c++) cut[c] = occ[c] && dist[c] > (r + 1) * (r + 1);
   ncomp = components(&G, cut, label, stack);
@@ -298,7 +303,7 @@ frond_status frond__leaf_petiole(frond_index n, const double *uvw, double spacin
   for (frond_index i = 0; i < n; i++) {
     if (!keep[i]) continue;
     frond_index c = cell_of(&G, uvw[3 * i], uvw[3 * i + 1]);
-    cut_points += label[c] >= 0 && reach[label[c]] > 4 * r;
+    cut_points += label[c] >= 0 && reach[label[c]] > PETIOLE_REACH * r;
   }
   /* a petiole is a small part of a scan: a cut of over a quarter of the
    * points means the outline is not a blade with a stalk (two leaves, a
@@ -307,7 +312,7 @@ frond_status frond__leaf_petiole(frond_index n, const double *uvw, double spacin
     for (frond_index i = 0; i < n; i++) {
       if (!keep[i]) continue;
       frond_index c = cell_of(&G, uvw[3 * i], uvw[3 * i + 1]);
-      if (label[c] >= 0 && reach[label[c]] > 4 * r) {
+      if (label[c] >= 0 && reach[label[c]] > PETIOLE_REACH * r) {
         keep[i] = 0;
         (*removed)++;
       }
