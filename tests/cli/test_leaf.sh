@@ -128,6 +128,18 @@ if [ -e "$FROND_DATA/leaves/soybean-20190508T043118-pot1_15.xyz" ]; then
     "$FROND" leaf "$FROND_DATA/leaves/soybean-20190508T043118-pot1_15.xyz" --out "$TMP/r"
   check "pot1_15: scaled RMS within 1.10 of the noise floor" \
     awk -v a="$(json "$TMP/r/report.json" scaled_rms)" -v b="$(json "$TMP/r/report.json" noise_floor)" 'BEGIN { exit !(a <= 1.10 * b) }'
+  # a real scan with a petiole stub, moved and scaled by 1000: the same trim, nodes and tests
+  S36=$FROND_DATA/leaves/soybean-20190508T043118-pot1_36.xyz
+  awk '{ printf "%.17g %.17g %.17g\n", 1000 * (0.8 * $1 - 0.6 * $3) + 7, 1000 * $2 - 3, 1000 * (0.6 * $1 + 0.8 * $3) + 1e6 }' \
+    "$S36" >"$TMP/m36.xyz"
+  expect_ok "real scan pot1_36" -- "$FROND" leaf "$S36" --out "$TMP/r36"
+  expect_ok "pot1_36 moved and scaled by 1000" -- "$FROND" leaf "$TMP/m36.xyz" --out "$TMP/m36"
+  for key in petiole_removed outliers_removed triangulation_points points_tested; do
+    check "pot1_36: $key unchanged by motion and scale" \
+      test "$(json "$TMP/r36/report.json" $key)" -eq "$(json "$TMP/m36/report.json" $key)"
+  done
+  check "pot1_36: scaled RMS unchanged to 1e-3" \
+    same_rel "$(json "$TMP/r36/report.json" scaled_rms)" "$(json "$TMP/m36/report.json" scaled_rms)" 1e-3
   expect_fail "curled sugar beet refused" "folds" -- \
     "$FROND" leaf "$FROND_DATA/leaves/sugarbeet-20170829T010129-pot1_1.xyz" --out "$TMP/s"
 else
