@@ -162,7 +162,7 @@ frond_status frond__leaf_outline(frond_index n, const double *uvw, double alpha,
         onb[apex] = 1;
       } else {
         /* two boundary edges: the vertex between them leaves the leaf */
-        frond_index v = tri[3 * t + (inner[0] + 0) % 3]; /* opposite the inner edge */
+        frond_index v = tri[3 * t + inner[0]]; /* opposite the inner edge */
         onb[v] = 0;
       }
       alive[t] = 0;
