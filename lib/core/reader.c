@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "decimal.h"
+#include "lines.h"
 #include "points_impl.h"
 
 /* Reading in large blocks and splitting lines ourselves (rather than fgets)
@@ -22,20 +22,10 @@
 /* A line of FROND_READ_LINE_MAX bytes holds at most this many fields. */
 #define ROW_MAX (FROND_READ_LINE_MAX / 2 + 1)
 
-/* Longest token quoted in a message, so that a garbage line cannot crowd the
- * file name and line number out of the fixed-size message. */
-#define TOKEN_SHOW 40
-
 #define INITIAL_CAPACITY 1024
 
 typedef struct reader {
-  FILE *f;
-  const char *name;
-  frond_error *err;
-  char *buf; /* READ_BLOCK + 1: room for a NUL after an unterminated last line */
-  size_t start, end;
-  int eof;
-  long long line; /* number of the line being processed, 1-based */
+  frond__lines in; /* the file, its name and the line being processed */
 
   frond_read_mode mode;
   int ncols;            /* columns of the first data row; 0 before it */
@@ -60,119 +50,11 @@ typedef struct reader {
 
 static void reader_free(reader *r)
 {
-  free(r->buf);
+  free(r->in.buf);
   free(r->xy);
   free(r->vals);
   free(r->breaks);
   free(r);
-}
-
-static int is_sep(char c)
-{
-  return c == ' ' || c == ',' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
-}
-
-/* Control bytes mean the file is not text; \t \v \f \r are layout and allowed. */
-static int is_binary(unsigned char c) { return (c < 0x20 && (c < '\t' || c > '\r')) || c == 0x7f; }
-
-/* The first binary byte of s[0, n), or NULL.  Eight bytes at a time: a word
- * with no byte below 0x20 and none equal to 0x7f is plain text, which is
- * nearly every word of a data file; only the others (tabs, say) are looked at
- * bytewise. */
-static const unsigned char *find_binary(const unsigned char *s, size_t n)
-{
-  const uint64_t ones = UINT64_C(0x0101010101010101), highs = UINT64_C(0x8080808080808080);
-  size_t k = 0;
-  for (; k + 8 <= n; k += 8) {
-    uint64_t v, d;
-    memcpy(&v, s + k, sizeof v);
-    d = v ^ (0x7f * ones);
-    /* Exact tests for "some byte < 0x20" and "some byte == 0x7f" (Mycroft). */
-    if ((((v - 0x20 * ones) & ~v) | ((d - ones) & ~d)) & highs)
-      for (size_t j = k; j < k + 8; j++)
-        if (is_binary(s[j])) return s + j;
-  }
-  for (; k < n; k++)
-    if (is_binary(s[k])) return s + k;
-  return NULL;
-}
-
-/* Next line, without its '\n'.  Returns 1 with the line (which may be longer
- * than FROND_READ_LINE_MAX: then it is only the part seen so far), 0 at end of
- * input, or an error status. */
-static int next_line(reader *r, char **line, size_t *len)
-{
-  for (;;) {
-    char *s = r->buf + r->start;
-    size_t avail = r->end - r->start;
-    char *nl = avail ? memchr(s, '\n', avail) : NULL;
-    if (nl) {
-      *line = s;
-      *len = (size_t)(nl - s);
-      r->start += *len + 1;
-      r->line++;
-      return 1;
-    }
-    if (r->eof) {
-      if (avail == 0) return 0;
-      *line = s;
-      *len = avail;
-      r->start = r->end;
-      r->line++;
-      return 1;
-    }
-    if (avail >= FROND_READ_LINE_MAX + 2) {
-      /* Too long even if the next byte ends it: stop here instead of buffering the rest. */
-      *line = s;
-      *len = avail;
-      r->line++;
-      return 1;
-    }
-    memmove(r->buf, s, avail);
-    r->start = 0;
-    r->end = avail;
-    size_t want = READ_BLOCK - avail;
-    size_t got = fread(r->buf + avail, 1, want, r->f);
-    r->end += got;
-    if (got < want) {
-      if (ferror(r->f)) {
-        int e = errno;
-        return frond__fail(r->err, FROND_ERR_IO, "%s:%lld: read error: %s", r->name,
-                           r->line + 1, e ? strerror(e) : "unknown error");
-      }
-      r->eof = 1;
-    }
-  }
-}
-
-
-static void show_token(char *out, size_t size, const char *t, size_t tlen)
-{
-  if (tlen > TOKEN_SHOW) snprintf(out, size, "%.*s...", TOKEN_SHOW, t);
-  else snprintf(out, size, "%.*s", (int)tlen, t);
-}
-
-/* t is NUL-terminated at t[tlen]. */
-static frond_status parse_number(reader *r, const char *t, size_t tlen, double *v)
-{
-  char shown[TOKEN_SHOW + 4];
-  if (frond__parse_decimal(t, t + tlen, v)) return FROND_OK;
-  const char *q = t + (*t == '+' || *t == '-');
-  char *endp = NULL;
-  /* strtod accepts C99 hex floats; a data file holding one is more likely garbage. */
-  int hex = q[0] == '0' && (q[1] == 'x' || q[1] == 'X');
-  if (!hex) *v = strtod(t, &endp);
-  if (hex || endp != t + tlen) {
-    show_token(shown, sizeof shown, t, tlen);
-    return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: not a number: '%s'", r->name, r->line,
-                       shown);
-  }
-  if (!isfinite(*v)) {
-    show_token(shown, sizeof shown, t, tlen);
-    return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: non-finite value '%s'", r->name,
-                       r->line, shown);
-  }
-  return FROND_OK;
 }
 
 static frond_status grow(reader *r)
@@ -180,7 +62,7 @@ static frond_status grow(reader *r)
   frond_index cap = r->cap ? 2 * r->cap : INITIAL_CAPACITY;
   size_t per_point = sizeof(double) * (2 + (size_t)r->nvalues);
   if (r->cap > INT64_MAX / 4 || (size_t)cap > SIZE_MAX / per_point)
-    return frond__fail(r->err, FROND_ERR_RANGE, "%s:%lld: too many points", r->name, r->line);
+    return frond__fail(r->in.err, FROND_ERR_RANGE, "%s:%lld: too many points", r->in.name, r->in.line);
   /* Each realloc result is kept as soon as it succeeds, so a later failure
    * leaves every array valid for reader_free. */
   double *xy = realloc(r->xy, (size_t)cap * 2 * sizeof(double));
@@ -191,8 +73,8 @@ static frond_status grow(reader *r)
     if (v) r->vals = v;
   }
   if (!xy || (r->nvalues > 0 && !v))
-    return frond__fail(r->err, FROND_ERR_NOMEM, "%s:%lld: out of memory after %lld points",
-                       r->name, r->line, (long long)r->n);
+    return frond__fail(r->in.err, FROND_ERR_NOMEM, "%s:%lld: out of memory after %lld points",
+                       r->in.name, r->in.line, (long long)r->n);
   r->cap = cap;
   return FROND_OK;
 }
@@ -202,28 +84,28 @@ static frond_status check_columns(reader *r, int k)
   switch (r->mode) {
   case FROND_READ_XY:
     if (k != 2)
-      return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: expected 2 columns (x y), found %d",
-                         r->name, r->line, k);
+      return frond__fail(r->in.err, FROND_ERR_PARSE, "%s:%lld: expected 2 columns (x y), found %d",
+                         r->in.name, r->in.line, k);
     break;
   case FROND_READ_XYF:
     if (k != 3)
-      return frond__fail(r->err, FROND_ERR_PARSE,
-                         "%s:%lld: expected 3 columns (x y f), found %d", r->name, r->line, k);
+      return frond__fail(r->in.err, FROND_ERR_PARSE,
+                         "%s:%lld: expected 3 columns (x y f), found %d", r->in.name, r->in.line, k);
     break;
   case FROND_READ_XYF_ANY:
     if (r->ncols == 0 && k < 3)
-      return frond__fail(r->err, FROND_ERR_PARSE,
-                         "%s:%lld: expected at least 3 columns (x y f ...), found %d", r->name,
-                         r->line, k);
+      return frond__fail(r->in.err, FROND_ERR_PARSE,
+                         "%s:%lld: expected at least 3 columns (x y f ...), found %d", r->in.name,
+                         r->in.line, k);
     if (r->ncols != 0 && k != r->ncols)
-      return frond__fail(r->err, FROND_ERR_PARSE,
-                         "%s:%lld: ragged rows: %d columns here, %d on line %lld", r->name,
-                         r->line, k, r->ncols, r->ncols_line);
+      return frond__fail(r->in.err, FROND_ERR_PARSE,
+                         "%s:%lld: ragged rows: %d columns here, %d on line %lld", r->in.name,
+                         r->in.line, k, r->ncols, r->ncols_line);
     break;
   }
   if (r->ncols == 0) {
     r->ncols = k;
-    r->ncols_line = r->line;
+    r->ncols_line = r->in.line;
     r->nvalues = k - 2;
   }
   return FROND_OK;
@@ -235,31 +117,31 @@ static frond_status process_line(reader *r, char *line, size_t len)
   /* Scan no further than the limit so that a long line gives the same
    * verdict wherever the block boundaries fall. */
   size_t scan = len > FROND_READ_LINE_MAX ? FROND_READ_LINE_MAX + 1 : len;
-  const unsigned char *bad = find_binary((const unsigned char *)line, scan);
+  const unsigned char *bad = frond__find_binary((const unsigned char *)line, scan);
   if (bad)
-    return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: binary data (byte 0x%02x)", r->name,
-                       r->line, *bad);
+    return frond__fail(r->in.err, FROND_ERR_PARSE, "%s:%lld: binary data (byte 0x%02x)", r->in.name,
+                       r->in.line, *bad);
   if (len > FROND_READ_LINE_MAX)
-    return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: line longer than %d bytes", r->name,
-                       r->line, FROND_READ_LINE_MAX);
+    return frond__fail(r->in.err, FROND_ERR_PARSE, "%s:%lld: line longer than %d bytes", r->in.name,
+                       r->in.line, FROND_READ_LINE_MAX);
 
   char *p = line, *e = line + len;
   /* A UTF-8 byte-order mark from a Windows editor is not data. */
-  if (r->line == 1 && len >= 3 && memcmp(p, "\xef\xbb\xbf", 3) == 0) p += 3;
+  if (r->in.line == 1 && len >= 3 && memcmp(p, "\xef\xbb\xbf", 3) == 0) p += 3;
   char *hash = memchr(p, '#', (size_t)(e - p));
   if (hash) e = hash;
 
   int k = 0;
   for (;;) {
-    while (p < e && is_sep(*p)) p++;
+    while (p < e && frond__is_sep(*p)) p++;
     if (p == e) break;
     char *t = p;
-    while (p < e && !is_sep(*p)) p++;
+    while (p < e && !frond__is_sep(*p)) p++;
     /* Writable: *p is a separator, '#', '\r', '\n' or the spare byte after the block. */
     *p = '\0';
     if (k == ROW_MAX)
-      return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: too many columns", r->name, r->line);
-    frond_status st = parse_number(r, t, (size_t)(p - t), &r->row[k]);
+      return frond__fail(r->in.err, FROND_ERR_PARSE, "%s:%lld: too many columns", r->in.name, r->in.line);
+    frond_status st = frond__lines_number(&r->in, t, (size_t)(p - t), "value", &r->row[k]);
     if (st) return st;
     k++;
     if (p < e) p++;
@@ -274,18 +156,18 @@ static frond_status process_line(reader *r, char *line, size_t len)
   if (r->nvalues > 0)
     memcpy(r->vals + (size_t)r->n * (size_t)r->nvalues, r->row + 2,
            sizeof(double) * (size_t)r->nvalues);
-  if (r->track_lines && (r->nbreaks == 0 || r->breaks[r->nbreaks - 1].offset != r->line - r->n)) {
+  if (r->track_lines && (r->nbreaks == 0 || r->breaks[r->nbreaks - 1].offset != r->in.line - r->n)) {
     if (r->nbreaks == r->cap_breaks) {
       size_t cap = r->cap_breaks ? 2 * r->cap_breaks : 64;
       struct line_break *nb = cap < SIZE_MAX / sizeof *nb ? realloc(r->breaks, cap * sizeof *nb)
                                                           : NULL;
       if (!nb)
-        return frond__fail(r->err, FROND_ERR_NOMEM, "%s:%lld: out of memory", r->name, r->line);
+        return frond__fail(r->in.err, FROND_ERR_NOMEM, "%s:%lld: out of memory", r->in.name, r->in.line);
       r->breaks = nb;
       r->cap_breaks = cap;
     }
     r->breaks[r->nbreaks].point = r->n;
-    r->breaks[r->nbreaks].offset = r->line - r->n;
+    r->breaks[r->nbreaks].offset = r->in.line - r->n;
     r->nbreaks++;
   }
   r->n++;
@@ -299,7 +181,7 @@ static frond_status merge_duplicates(reader *r, frond_index *rep)
 {
   frond_index *count = frond__malloc_array(r->n, sizeof *count);
   if (!count)
-    return frond__fail(r->err, FROND_ERR_NOMEM, "%s: out of memory merging duplicates", r->name);
+    return frond__fail(r->in.err, FROND_ERR_NOMEM, "%s: out of memory merging duplicates", r->in.name);
   int nv = r->nvalues;
   frond_index k = 0;
   for (frond_index i = 0; i < r->n; i++) {
@@ -337,15 +219,15 @@ static long long line_of(const reader *r, frond_index i)
 
 static frond_status finish(reader *r, unsigned flags, frond_points **out)
 {
-  if (r->n == 0) return frond__fail(r->err, FROND_ERR_PARSE, "%s: no data points", r->name);
+  if (r->n == 0) return frond__fail(r->in.err, FROND_ERR_PARSE, "%s: no data points", r->in.name);
 
   if (r->mode != FROND_READ_XY) {
     frond_index *rep = frond__malloc_array(r->n, sizeof *rep);
     frond_index distinct = rep ? frond__points_coincident(r->xy, r->n, rep) : -1;
     if (distinct < 0) {
       free(rep);
-      return frond__fail(r->err, FROND_ERR_NOMEM, "%s: out of memory checking %lld sites",
-                         r->name, (long long)r->n);
+      return frond__fail(r->in.err, FROND_ERR_NOMEM, "%s: out of memory checking %lld sites",
+                         r->in.name, (long long)r->n);
     }
     if (distinct < r->n && !(flags & FROND_READ_MERGE_DUPLICATES)) {
       frond_index i = 0;
@@ -355,8 +237,8 @@ static frond_status finish(reader *r, unsigned flags, frond_points **out)
       char sx[32], sy[32];
       frond__format_double(sx, sizeof sx, r->xy[2 * i]);
       frond__format_double(sy, sizeof sy, r->xy[2 * i + 1]);
-      return frond__fail(r->err, FROND_ERR_DUPLICATE,
-                         "%s: duplicate sites at lines %lld and %lld: (%s, %s)", r->name,
+      return frond__fail(r->in.err, FROND_ERR_DUPLICATE,
+                         "%s: duplicate sites at lines %lld and %lld: (%s, %s)", r->in.name,
                          line_of(r, j), line_of(r, i), sx, sy);
     }
     if (distinct < r->n) {
@@ -383,7 +265,7 @@ static frond_status finish(reader *r, unsigned flags, frond_points **out)
     /* Rows were appended site by site; the public layout is one column per value set. */
     values = frond__malloc_array(n * nv, sizeof(double));
     if (!values)
-      return frond__fail(r->err, FROND_ERR_NOMEM, "%s: out of memory for %lld points", r->name,
+      return frond__fail(r->in.err, FROND_ERR_NOMEM, "%s: out of memory for %lld points", r->in.name,
                          (long long)n);
     for (frond_index i = 0; i < n; i++) {
       const double *row = r->vals + (size_t)i * (size_t)nv;
@@ -392,7 +274,7 @@ static frond_status finish(reader *r, unsigned flags, frond_points **out)
   }
   xy = r->xy;
   r->xy = NULL;
-  return frond__points_adopt(out, n, nv, xy, values, r->err);
+  return frond__points_adopt(out, n, nv, xy, values, r->in.err);
 }
 
 frond_status frond_points_read_stream(frond_points **out, FILE *f, const char *name,
@@ -411,14 +293,18 @@ frond_status frond_points_read_stream(frond_points **out, FILE *f, const char *n
                        flags);
 
   reader *r = calloc(1, sizeof *r);
-  if (r) r->buf = malloc(READ_BLOCK + 1);
-  if (!r || !r->buf) {
+  if (r) r->in.buf = malloc(READ_BLOCK + 1);
+  if (r) {
+    r->in.block = READ_BLOCK;
+    r->in.max_line = FROND_READ_LINE_MAX;
+  }
+  if (!r || !r->in.buf) {
     free(r);
     return frond__fail(err, FROND_ERR_NOMEM, "%s: out of memory", name);
   }
-  r->f = f;
-  r->name = name;
-  r->err = err;
+  r->in.f = f;
+  r->in.name = name;
+  r->in.err = err;
   r->mode = mode;
   r->track_lines = mode != FROND_READ_XY && !(flags & FROND_READ_MERGE_DUPLICATES);
 
@@ -426,7 +312,7 @@ frond_status frond_points_read_stream(frond_points **out, FILE *f, const char *n
   for (;;) {
     char *line = NULL;
     size_t len = 0;
-    int got = next_line(r, &line, &len);
+    int got = frond__lines_next(&r->in, &line, &len);
     if (got < 0) {
       st = (frond_status)got;
       break;

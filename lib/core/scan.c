@@ -10,117 +10,54 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "decimal.h"
 #include "frond/scan.h"
 #include "internal.h"
+#include "lines.h"
 #include "ply.h"
-
 
 /* Extra columns are ignored, so lines may be long; a block holds the longest
  * accepted line plus its "\r\n". */
 #define SCAN_LINE_MAX 65536
 #define SCAN_BLOCK (4 * SCAN_LINE_MAX)
-#define TOKEN_SHOW 40
 
 typedef struct text_in {
-  FILE *f;
-  const char *name;
-  frond_error *err;
-  char *buf; /* SCAN_BLOCK + 1: room for a NUL after an unterminated last line */
-  size_t start, end;
-  int eof;
-  long long line;
+  frond__lines in; /* buf: SCAN_BLOCK + 1 bytes */
   frond_index n, cap;
   double *xyz;
 } text_in;
 
-static int is_sep(char c) { return c == ' ' || c == ',' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-/* Control bytes mean the file is not text; \t \v \f \r are layout. */
-static int is_binary(unsigned char c) { return (c < 0x20 && (c < '\t' || c > '\r')) || c == 0x7f; }
-
-/* Next line without its '\n': 1 with the line (only its first part when it
- * exceeds SCAN_LINE_MAX), 0 at end of input, or an error status. */
-static int next_line(text_in *r, char **line, size_t *len)
-{
-  for (;;) {
-    char *s = r->buf + r->start;
-    size_t avail = r->end - r->start;
-    char *nl = avail ? memchr(s, '\n', avail) : NULL;
-    if (nl || r->eof || avail >= SCAN_LINE_MAX + 2) {
-      if (!nl && avail == 0) return 0;
-      *line = s;
-      *len = nl ? (size_t)(nl - s) : avail;
-      r->start += nl ? *len + 1 : avail;
-      r->line++;
-      return 1;
-    }
-    memmove(r->buf, s, avail);
-    r->start = 0;
-    r->end = avail;
-    size_t want = SCAN_BLOCK - avail, got = fread(r->buf + avail, 1, want, r->f);
-    r->end += got;
-    if (got < want) {
-      if (ferror(r->f)) {
-        int e = errno;
-        return frond__fail(r->err, FROND_ERR_IO, "%s:%lld: read error: %s", r->name, r->line + 1,
-                           e ? strerror(e) : "unknown error");
-      }
-      r->eof = 1;
-    }
-  }
-}
-
-static frond_status parse_coord(text_in *r, char *t, size_t tlen, double *v)
-{
-  if (frond__parse_decimal(t, t + tlen, v)) return FROND_OK;
-  const char *q = t + (*t == '+' || *t == '-');
-  char *endp = NULL;
-  int hex = q[0] == '0' && (q[1] == 'x' || q[1] == 'X'); /* strtod's hex floats are garbage here */
-  if (!hex) *v = strtod(t, &endp);
-  int shown = tlen > TOKEN_SHOW ? TOKEN_SHOW : (int)tlen;
-  const char *more = tlen > TOKEN_SHOW ? "..." : "";
-  if (hex || endp != t + tlen)
-    return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: not a number: '%.*s%s'", r->name,
-                       r->line, shown, t, more);
-  if (!isfinite(*v))
-    return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: non-finite coordinate '%.*s%s'",
-                       r->name, r->line, shown, t, more);
-  return FROND_OK;
-}
-
 static frond_status text_line(text_in *r, char *line, size_t len)
 {
   if (len > SCAN_LINE_MAX)
-    return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: line longer than %d bytes", r->name,
-                       r->line, SCAN_LINE_MAX);
+    return frond__fail(r->in.err, FROND_ERR_PARSE, "%s:%lld: line longer than %d bytes", r->in.name,
+                       r->in.line, SCAN_LINE_MAX);
   for (size_t i = 0; i < len; i++)
-    if (is_binary((unsigned char)line[i]))
-      return frond__fail(r->err, FROND_ERR_PARSE, "%s:%lld: binary data (byte 0x%02x)", r->name,
-                         r->line, (unsigned char)line[i]);
+    if (frond__is_binary((unsigned char)line[i]))
+      return frond__fail(r->in.err, FROND_ERR_PARSE, "%s:%lld: binary data (byte 0x%02x)", r->in.name,
+                         r->in.line, (unsigned char)line[i]);
   char *p = line, *e = line + len;
-  if (r->line == 1 && len >= 3 && memcmp(p, "\xef\xbb\xbf", 3) == 0) p += 3; /* UTF-8 BOM */
+  if (r->in.line == 1 && len >= 3 && memcmp(p, "\xef\xbb\xbf", 3) == 0) p += 3; /* UTF-8 BOM */
   char *hash = memchr(p, '#', (size_t)(e - p));
   if (hash) e = hash;
 
   double c[3];
   int k = 0;
   while (k < 3) { /* the rest of the row is ignored */
-    while (p < e && is_sep(*p)) p++;
+    while (p < e && frond__is_sep(*p)) p++;
     if (p == e) break;
     char *t = p;
-    while (p < e && !is_sep(*p)) p++;
+    while (p < e && !frond__is_sep(*p)) p++;
     /* Writable: *p is a separator, '#', '\n' or the spare byte after the block. */
     char saved = *p;
     *p = '\0';
-    frond_status st = parse_coord(r, t, (size_t)(p - t), &c[k++]);
+    frond_status st = frond__lines_number(&r->in, t, (size_t)(p - t), "coordinate", &c[k++]);
     *p = saved;
     if (st) return st;
   }
   if (k == 0) return FROND_OK;
   if (k < 3)
-    return frond__fail(r->err, FROND_ERR_PARSE,
-                       "%s:%lld: expected at least 3 columns (x y z), found %d", r->name, r->line,
+    return frond__fail(r->in.err, FROND_ERR_PARSE,
+                       "%s:%lld: expected at least 3 columns (x y z), found %d", r->in.name, r->in.line,
                        k);
   if (r->n == r->cap) {
     frond_index cap = r->cap ? 2 * r->cap : 4096;
@@ -128,8 +65,8 @@ static frond_status text_line(text_in *r, char *line, size_t len)
                     ? realloc(r->xyz, (size_t)cap * 3 * sizeof(double))
                     : NULL;
     if (!x)
-      return frond__fail(r->err, FROND_ERR_NOMEM, "%s:%lld: out of memory after %lld points",
-                         r->name, r->line, (long long)r->n);
+      return frond__fail(r->in.err, FROND_ERR_NOMEM, "%s:%lld: out of memory after %lld points",
+                         r->in.name, r->in.line, (long long)r->n);
     r->xyz = x;
     r->cap = cap;
   }
@@ -142,12 +79,13 @@ static frond_status text_line(text_in *r, char *line, size_t len)
 static frond_status read_text(FILE *f, const char *name, char *buf, size_t nhead, int eof,
                               frond_index *n, double **xyz, frond_error *err)
 {
-  text_in r = {.f = f, .name = name, .err = err, .buf = buf, .end = nhead, .eof = eof};
+  text_in r = {.in = {.f = f, .name = name, .err = err, .buf = buf, .block = SCAN_BLOCK,
+                      .max_line = SCAN_LINE_MAX, .end = nhead, .eof = eof}};
   frond_status st = FROND_OK;
   for (;;) {
     char *line = NULL;
     size_t len = 0;
-    int got = next_line(&r, &line, &len);
+    int got = frond__lines_next(&r.in, &line, &len);
     if (got <= 0) {
       st = (frond_status)got;
       break;
