@@ -105,6 +105,15 @@ int cli_check_shape_value(const char *sub, const char *text, int *is_number, dou
 int cli_read_points(const char *sub, frond_points **out, const char *path, frond_read_mode mode,
                     unsigned flags);
 
+/* Rows of at least ncols numbers, nan allowed, from one of frond's own output
+ * files (points.txt, triangles.txt, a synthetic truth): blanks, tabs or commas
+ * between them, '#' lines skipped.  When header_key is not NULL, the number
+ * after "KEY=" on a '#' line goes to *header_value.  Returns the malloc'ed
+ * rows (ncols each) and *nrows, or NULL after printing one line naming the
+ * file and line. */
+double *cli_read_rows(const char *sub, const char *path, int ncols, frond_index *nrows,
+                      const char *header_key, double *header_value);
+
 /* Fields on the first data row of stream f (0 when it has none), by the
  * reader's rules: blanks, tabs and commas separate, '#' starts a comment.
  * Consumes input: callers rewind or read from a spooled copy. */

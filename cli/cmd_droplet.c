@@ -80,46 +80,6 @@ static char *slurp(const char *path)
   return s;
 }
 
-/* Rows of at least ncols numbers (nan allowed: points.txt has them) from
- * one of frond leaf's own files; '#' lines skipped.  NULL on failure, with
- * the line named. */
-static double *read_rows(const char *path, int ncols, frond_index *nrows)
-{
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    cli_error(SUB, "%s: %s", path, strerror(errno));
-    return NULL;
-  }
-  frond_index cap = 1024, m = 0;
-  double *v = malloc((size_t)(cap * ncols) * sizeof *v);
-  char line[FROND_READ_LINE_MAX + 2];
-  long lineno = 0;
-  while (v && fgets(line, sizeof line, f)) {
-    lineno++;
-    if (line[0] == '#' || line[0] == '\n') continue;
-    if (m == cap) {
-      double *t = realloc(v, (size_t)(2 * cap * ncols) * sizeof *v);
-      if (!t) break;
-      v = t, cap *= 2;
-    }
-    char *p = line, *end;
-    for (int c = 0; c < ncols; c++, p = end) {
-      v[m * ncols + c] = strtod(p, &end);
-      if (end == p) {
-        cli_error(SUB, "%s:%ld: expected %d numbers", path, lineno, ncols);
-        free(v);
-        fclose(f);
-        return NULL;
-      }
-    }
-    m++;
-  }
-  fclose(f);
-  if (!v) cli_error(SUB, "out of memory");
-  *nrows = m;
-  return v;
-}
-
 static const char *stop_name(frond_droplet_stop s)
 {
   return s == FROND_DROPLET_LEFT_LEAF ? "left-leaf" : s == FROND_DROPLET_HOLLOW ? "hollow" : "max-steps";
@@ -184,7 +144,7 @@ int cli_cmd_droplet(int argc, char **argv)
   if (cli_read_points(SUB, &nodes, path, FROND_READ_XYF, 0) != CLI_EXIT_OK) goto done;
   snprintf(path, sizeof path, "%s/triangles.txt", dir);
   frond_index nn = frond_points_count(nodes), ntri = 0;
-  double *rows = read_rows(path, 3, &ntri);
+  double *rows = cli_read_rows(SUB, path, 3, &ntri, NULL, NULL);
   if (!rows) goto done;
   tri = malloc((size_t)(3 * ntri + 1) * sizeof *tri);
   if (!tri) {
@@ -296,7 +256,7 @@ int cli_cmd_droplet(int argc, char **argv)
     if (frond_surface_display(it, 6, &nv, &duvw, &dnrm, &nt, &dtri, &err) != FROND_OK) goto done;
     snprintf(path, sizeof path, "%s/points.txt", dir);
     frond_index ntest = 0, m = 0;
-    double *v = read_rows(path, 5, &m); /* u v w_data w_fit tested */
+    double *v = cli_read_rows(SUB, path, 5, &m, NULL, NULL); /* u v w_data w_fit tested */
     if (v) {
       tuv = malloc((size_t)(2 * m + 1) * sizeof *tuv);
       te = malloc((size_t)(m + 1) * sizeof *te);

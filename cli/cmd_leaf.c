@@ -120,66 +120,6 @@ static void progress(void *ctx, const char *step, int done, double seconds)
   if (done && (p->verbose || seconds > 1.0)) cli_note(SUB, "%-8s %.2f s", step, seconds);
 }
 
-/* A file of "x y z" rows where nan is allowed (the truth of a synthetic
- * scan: its outliers have none); the sigma=... of a '#' header line, if any. */
-static int read_truth(const char *path, frond_index *n, double **xyz, double *sigma)
-{
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    cli_error(SUB, "%s: %s", path, strerror(errno));
-    return CLI_EXIT_FAIL;
-  }
-  frond_index cap = 4096, m = 0;
-  double *p = malloc((size_t)cap * 3 * sizeof *p);
-  char line[FROND_READ_LINE_MAX + 2];
-  long lineno = 0;
-  *sigma = NAN;
-  int rc = CLI_EXIT_OK;
-  while (p && fgets(line, sizeof line, f)) {
-    lineno++;
-    char *s = line;
-    while (*s == ' ' || *s == '\t') s++;
-    if (*s == '#') {
-      char *q = strstr(s, "sigma=");
-      if (q) *sigma = strtod(q + 6, NULL);
-      continue;
-    }
-    if (*s == '\n' || *s == '\r' || !*s) continue;
-    double v[3];
-    char *end = s;
-    for (int k = 0; k < 3; k++) {
-      char *start = end;
-      while (*start == ' ' || *start == '\t' || *start == ',') start++;
-      v[k] = strtod(start, &end);
-      if (end == start) {
-        cli_error(SUB, "%s:%ld: expected 3 numbers (x y z, nan allowed)", path, lineno);
-        rc = CLI_EXIT_FAIL;
-        goto done;
-      }
-    }
-    if (m == cap) {
-      cap *= 2;
-      double *np = realloc(p, (size_t)cap * 3 * sizeof *p);
-      if (!np) break;
-      p = np;
-    }
-    memcpy(p + 3 * m++, v, sizeof v);
-  }
-  if (!p) {
-    cli_error(SUB, "out of memory");
-    rc = CLI_EXIT_FAIL;
-  }
-done:
-  fclose(f);
-  if (rc != CLI_EXIT_OK) {
-    free(p);
-    return rc;
-  }
-  *n = m;
-  *xyz = p;
-  return CLI_EXIT_OK;
-}
-
 static int make_dir(const char *dir)
 {
   struct stat sb;
@@ -377,7 +317,9 @@ int cli_cmd_leaf(int argc, char **argv)
   if (truth) {
     frond_index nt = 0;
     double *tp = NULL;
-    if ((rc = read_truth(truth, &nt, &tp, &sigma)) != CLI_EXIT_OK) {
+    /* the truth of a synthetic scan: nan for its outliers, sigma in its header */
+    if (!(tp = cli_read_rows(SUB, truth, 3, &nt, "sigma", &sigma))) {
+      rc = CLI_EXIT_FAIL;
       free(xyz);
       goto done;
     }

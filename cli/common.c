@@ -379,3 +379,55 @@ FILE *cli_spool(FILE *f)
   rewind(t);
   return t;
 }
+
+double *cli_read_rows(const char *sub, const char *path, int ncols, frond_index *nrows,
+                      const char *header_key, double *header_value)
+{
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    cli_error(sub, "%s: %s", path, strerror(errno));
+    return NULL;
+  }
+  frond_index cap = 1024, m = 0;
+  double *v = malloc((size_t)(cap * ncols) * sizeof *v);
+  char line[FROND_READ_LINE_MAX + 2];
+  long lineno = 0;
+  size_t klen = header_key ? strlen(header_key) : 0;
+  while (v && fgets(line, sizeof line, f)) {
+    lineno++;
+    char *p = line;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p == '#') {
+      char *q = klen ? strstr(p, header_key) : NULL;
+      if (q && q[klen] == '=' && header_value) *header_value = strtod(q + klen + 1, NULL);
+      continue;
+    }
+    if (*p == '\n' || *p == '\r' || !*p) continue;
+    if (m == cap) {
+      double *t = realloc(v, (size_t)(2 * cap * ncols) * sizeof *v);
+      if (!t) {
+        free(v);
+        v = NULL;
+        break;
+      }
+      v = t, cap *= 2;
+    }
+    for (int c = 0; c < ncols; c++) {
+      char *end;
+      while (*p == ' ' || *p == '\t' || *p == ',') p++;
+      v[m * ncols + c] = strtod(p, &end);
+      if (end == p) {
+        cli_error(sub, "%s:%ld: expected %d numbers (nan allowed)", path, lineno, ncols);
+        free(v);
+        fclose(f);
+        return NULL;
+      }
+      p = end;
+    }
+    m++;
+  }
+  fclose(f);
+  if (!v) cli_error(sub, "%s: out of memory", path);
+  *nrows = m;
+  return v;
+}

@@ -109,6 +109,15 @@ expect_fail "a curled scan is refused, saying how much folds" "folds over its le
   "$FROND" leaf "$TMP/curl.xyz" --out "$TMP/g"
 
 # bad input
+printf '1 2 3\n4 five 6\n' >"$TMP/badtruth.xyz"
+EXPECT_STATUS=1 expect_fail "a bad truth file names file and line" "badtruth.xyz:2" -- \
+  "$FROND" leaf "$SCAN" --truth "$TMP/badtruth.xyz" --out "$TMP/h"
+head -n 100 "$TRUTH" >"$TMP/shorttruth.xyz"
+EXPECT_STATUS=1 expect_fail "a truth of the wrong length" "truth has" -- \
+  "$FROND" leaf "$SCAN" --truth "$TMP/shorttruth.xyz" --out "$TMP/h"
+cp -r "$TMP/a" "$TMP/abad" && printf '0 1\n' >"$TMP/abad/triangles.txt"
+EXPECT_STATUS=1 expect_fail "droplet names a short triangles.txt row" "triangles.txt:1" -- \
+  "$FROND" droplet "$TMP/abad"
 EXPECT_STATUS=2 expect_fail "no --out" "no --out DIR" -- "$FROND" leaf "$SCAN"
 EXPECT_STATUS=2 expect_fail "unknown option" "unknown option" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --bogus
 EXPECT_STATUS=2 expect_fail "bad --values" "smooth or raw" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --values soft
