@@ -120,6 +120,36 @@ static void progress(void *ctx, const char *step, int done, double seconds)
   if (done && (p->verbose || seconds > 1.0)) cli_note(SUB, "%-8s %.2f s", step, seconds);
 }
 
+/* Given boundary points: 2 columns are plane coordinates (u v), 3 or more
+ * scanner coordinates (x y z, or a PLY file). */
+static int set_boundary(frond_leaf *L, const char *path)
+{
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    cli_error(SUB, "%s: %s", path, strerror(errno));
+    return CLI_EXIT_FAIL;
+  }
+  int plane = cli_count_columns(f) == 2;
+  fclose(f);
+  frond_points *bp = NULL;
+  frond_index n = 0;
+  double *b = NULL;
+  frond_error err;
+  frond_error_clear(&err);
+  if (plane) {
+    if (cli_read_points(SUB, &bp, path, FROND_READ_XY, 0) != CLI_EXIT_OK) return CLI_EXIT_FAIL;
+    n = frond_points_count(bp);
+  } else if (frond_scan_read(path, &n, &b, &err) != FROND_OK) {
+    cli_error(SUB, "%s", cli_message(&err, err.code));
+    return CLI_EXIT_FAIL;
+  }
+  frond_status st = frond_leaf_set_boundary(L, n, plane ? 2 : 3, plane ? frond_points_xy(bp) : b);
+  if (st != FROND_OK) cli_error(SUB, "%s: %s", path, frond_leaf_last_message(L));
+  frond_points_destroy(&bp);
+  free(b);
+  return st == FROND_OK ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+}
+
 static int make_dir(const char *dir)
 {
   struct stat sb;
@@ -268,28 +298,7 @@ int cli_cmd_leaf(int argc, char **argv)
     if (!strcmp(boundary, "concave") || !strcmp(boundary, "convex")) {
       frond_leaf_set_option(L, "boundary", boundary);
     } else {
-      frond_points *bp = NULL;
-      /* 2 columns: plane coordinates; 3: scanner coordinates */
-      frond_index n = 0;
-      double *b = NULL;
-      if (frond_scan_read(boundary, &n, &b, &err) == FROND_OK) {
-        if (frond_leaf_set_boundary(L, n, 3, b) != FROND_OK) {
-          cli_error(SUB, "%s: %s", boundary, frond_leaf_last_message(L));
-          free(b);
-          rc = CLI_EXIT_FAIL;
-          goto done;
-        }
-        free(b);
-      } else if ((rc = cli_read_points(SUB, &bp, boundary, FROND_READ_XY, 0)) == CLI_EXIT_OK) {
-        if (frond_leaf_set_boundary(L, frond_points_count(bp), 2, frond_points_xy(bp)) != FROND_OK) {
-          cli_error(SUB, "%s: %s", boundary, frond_leaf_last_message(L));
-          rc = CLI_EXIT_FAIL;
-        }
-        frond_points_destroy(&bp);
-        if (rc != CLI_EXIT_OK) goto done;
-      } else {
-        goto done;
-      }
+      if ((rc = set_boundary(L, boundary)) != CLI_EXIT_OK) goto done;
     }
   }
   double t0 = cli_seconds();

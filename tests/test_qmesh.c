@@ -32,12 +32,6 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-/* Check reports every passing assertion to its parent: inside loops, test
- * and only call into Check on failure. */
-#define REQUIRE(e)                                                                                 \
-  do {                                                                                             \
-    if (!(e)) ck_abort_msg("line %d: %s", __LINE__, #e);                                           \
-  } while (0)
 
 typedef struct qm {
   frond_index n, ntri;

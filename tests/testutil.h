@@ -6,6 +6,19 @@
 
 #include "frond.h"
 
+/* Check's assertions report every pass to the parent process (a write per
+ * call), which would dominate loops of millions of checks: inside loops,
+ * test and only call into Check on failure. */
+#define REQUIRE(e)                                                                                \
+  do {                                                                                            \
+    if (!(e)) ck_abort_msg("line %d: %s", __LINE__, #e);                                          \
+  } while (0)
+#define REQUIRE_EQ(a, b)                                                                          \
+  do {                                                                                            \
+    long long a_ = (a), b_ = (b);                                                                 \
+    if (a_ != b_) ck_abort_msg("line %d: %s == %s (%lld, %lld)", __LINE__, #a, #b, a_, b_);      \
+  } while (0)
+
 /* Exit status that automake reads as "skipped". */
 #define TEST_SKIP 77
 

@@ -416,6 +416,13 @@ static double edge_for_nodes(double area, double perim, double want)
   return 1.0 / x;
 }
 
+/* in frond_leaf_run: fail the run for an allocation that came back NULL */
+#define NOMEM()                                                                                   \
+  do {                                                                                            \
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");                                  \
+    goto done;                                                                                    \
+  } while (0)
+
 frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
 {
   if (!L) return FROND_ERR_INVALID;
@@ -465,10 +472,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   /* 2. frame, spacing, petiole (then the frame again without it), folds */
   clk = step_begin(L, "frame");
   L->uvw = frond__malloc_array(3 * L->n, sizeof *L->uvw);
-  if (!L->uvw) {
-    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-    goto done;
-  }
+  if (!L->uvw) NOMEM();
   if ((st = make_frame(L, L->n, pts, L->uvw)) != FROND_OK) goto done;
   if ((st = uv_knn(L->n, L->uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
   double spacing = frond__leaf_spacing(g, L->n, L->uvw);
@@ -484,10 +488,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   }
   if (L->petiole) {
     keep = malloc((size_t)L->n);
-    if (!keep) {
-      st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-      goto done;
-    }
+    if (!keep) NOMEM();
     memset(keep, 1, (size_t)L->n);
     st = frond__leaf_petiole(L->n, L->uvw, spacing, keep, &R->petiole_removed, &L->err);
     if (st != FROND_OK) goto done;
@@ -512,10 +513,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   /* 3. noise floor and smoothed heights */
   clk = step_begin(L, "noise");
   loo = frond__malloc_array(L->n, sizeof *loo);
-  if (!loo) {
-    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-    goto done;
-  }
+  if (!loo) NOMEM();
   if ((st = frond__leaf_loo_residuals(g, L->n, L->uvw, L->noise_k, loo, &L->err)) != FROND_OK)
     goto done;
   step_end(clk);
@@ -523,10 +521,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   /* 4. outline */
   clk = step_begin(L, "outline");
   inside = malloc((size_t)L->n);
-  if (!inside) {
-    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-    goto done;
-  }
+  if (!inside) NOMEM();
   if (L->boundary == LEAF_BOUNDARY_GIVEN) {
     if (!L->given) {
       st = frond__fail(&L->err, FROND_ERR_INVALID, "boundary given but no boundary points set");
@@ -534,10 +529,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
     }
     if ((st = given_loop(L, g, &nloop, &loop)) != FROND_OK) goto done;
     double *poly = frond__malloc_array(2 * nloop, sizeof *poly);
-    if (!poly) {
-      st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-      goto done;
-    }
+    if (!poly) NOMEM();
     for (frond_index i = 0; i < nloop; i++)
       poly[2 * i] = L->uvw[3 * loop[i]], poly[2 * i + 1] = L->uvw[3 * loop[i] + 1];
     for (frond_index i = 0; i < L->n; i++)
@@ -556,10 +548,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
     perim += hypot(b[0] - a[0], b[1] - a[1]);
   }
   L->outline = frond__malloc_array(2 * nloop, sizeof *L->outline);
-  if (!L->outline) {
-    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-    goto done;
-  }
+  if (!L->outline) NOMEM();
   for (frond_index i = 0; i < nloop; i++)
     L->outline[2 * i] = L->uvw[3 * loop[i]], L->outline[2 * i + 1] = L->uvw[3 * loop[i] + 1];
   L->noutline = nloop;
@@ -579,27 +568,18 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   }
   double h = L->edge > 0 ? L->edge : edge_for_nodes(area, perim, (double)want);
   target = frond__malloc_array(L->n, sizeof *target);
-  if (!target) {
-    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-    goto done;
-  }
+  if (!target) NOMEM();
   int greedy = L->nodes == LEAF_NODES_GREEDY || (L->nodes == LEAF_NODES_AUTO && !frond_qmesh_available());
   if (greedy) {
     frond_index *all = frond__malloc_array(L->n, sizeof *all);
-    if (!all) {
-      st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-      goto done;
-    }
+    if (!all) NOMEM();
     for (frond_index i = 0; i < L->n; i++) all[i] = i;
     st = frond__leaf_smooth(g, L->uvw, L->smooth_k, L->n, all, target, &L->err);
     free(all);
     if (st != FROND_OK) goto done;
   }
   frond_index *bnd = frond__malloc_array(nloop, sizeof *bnd);
-  if (!bnd) {
-    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-    goto done;
-  }
+  if (!bnd) NOMEM();
   memcpy(bnd, loop, (size_t)nloop * sizeof *bnd);
   frond_index nb = L->boundary == LEAF_BOUNDARY_GIVEN ? nloop : frond__leaf_resample_loop(L->uvw, nloop, bnd, h);
   st = frond__leaf_nodes(L, L->uvw, inside, loop, nloop, nb, bnd, h, greedy ? want : cap, target,
@@ -614,10 +594,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   nodes = NULL;
   L->node_values = frond__malloc_array(nnodes, sizeof *L->node_values);
   nodexy = frond__malloc_array(2 * nnodes, sizeof *nodexy);
-  if (!L->node_values || !nodexy) {
-    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-    goto done;
-  }
+  if (!L->node_values || !nodexy) NOMEM();
   if (L->raw_values) {
     for (frond_index i = 0; i < nnodes; i++) L->node_values[i] = L->uvw[3 * L->node_point[i] + 2];
   } else if (greedy) {
@@ -673,3 +650,4 @@ done:
   }
   return warn;
 }
+#undef NOMEM
