@@ -453,12 +453,12 @@ START_TEST(outline_of_an_l)
   ck_assert_msg(fabs(ox - 1287.5) < 0.01 * 1287.5, "convex outline area %g", ox);
   /* the mesh's boundary nodes are outline points about an edge length
    * apart: corners are cut by up to half an edge squared each, a few %.
-   * Over the hull's empty notch nodes snap to the notch's edges and the
-   * tail fix drops boundary nodes whose triangles hold no data: 3 to 6% of
-   * the hull goes (6.3% here, 3.3% for the same scan unmoved: Gmsh's mesh
-   * of the notch turns on rounding), so 10%.  The concave mesh: 0.3%. */
+   * Over the hull's empty notch nodes snap to the notch's edges, and the
+   * flat triangles they leave against the hull's chord are peeled as
+   * slivers: 13% of the hull goes (87.2% kept, measured), so 80%.  The
+   * concave mesh: 0.3%. */
   ck_assert_msg(fabs(c->projected_area - 975) < 0.03 * 975, "concave area %g", c->projected_area);
-  ck_assert_msg(x->projected_area > 0.9 * 1287.5 && x->projected_area <= ox * (1 + 1e-12),
+  ck_assert_msg(x->projected_area > 0.8 * 1287.5 && x->projected_area <= ox * (1 + 1e-12),
                 "convex area %g", x->projected_area);
   ck_assert_double_gt(x->projected_area, c->projected_area);
   ck_assert_msg(c->outside_points < n / 25, "outside %lld of %lld", (long long)c->outside_points, (long long)n);

@@ -15,6 +15,39 @@
 
 /* ---- a Delaunay triangulation restricted to the outline ------------------------ */
 
+/* Delaunay triangulations put flat slivers between nearly collinear
+ * boundary nodes and the chord across them; a Clough-Tocher element in one
+ * is badly shaped (its error dominates a fit).  Peel every boundary triangle
+ * whose angle opposite a boundary edge exceeds 150 degrees, until none is
+ * left.  ntri triples in tri are compacted in place. */
+static frond_status peel_slivers(frond_index n, const double *xy, frond_index *ntri, frond_index *tri,
+                                 frond_error *err)
+{
+  const double flat = -0.8660254; /* cos 150 degrees */
+  for (;;) {
+    frond_mesh *mm = NULL;
+    frond_status st = frond_mesh_from_triangles(&mm, n, xy, *ntri, tri, err);
+    if (st != FROND_OK) return st;
+    const frond_index *t3 = frond_mesh_triangles(mm), *nb = frond_mesh_neighbors(mm);
+    frond_index w = 0;
+    for (frond_index t = 0; t < *ntri; t++) {
+      int sliver = 0;
+      for (int k = 0; k < 3 && !sliver; k++) {
+        if (nb[3 * t + k] >= 0) continue;
+        const double *a = xy + 2 * t3[3 * t + k], *b = xy + 2 * t3[3 * t + (k + 1) % 3],
+                     *c = xy + 2 * t3[3 * t + (k + 2) % 3];
+        double ux = b[0] - a[0], uy = b[1] - a[1], vx = c[0] - a[0], vy = c[1] - a[1];
+        sliver = ux * vx + uy * vy < flat * hypot(ux, uy) * hypot(vx, vy);
+      }
+      if (!sliver) memcpy(tri + 3 * w++, t3 + 3 * t, 3 * sizeof *tri);
+    }
+    frond_mesh_destroy(&mm);
+    if (w == *ntri) return FROND_OK;
+    if (w == 0) return frond__fail(err, FROND_ERR_TOO_FEW, "nodes: only slivers inside the outline");
+    *ntri = w;
+  }
+}
+
 frond_status frond__leaf_triangulate(const double *uvw, const double *poly, frond_index npoly,
                                      frond_index *nnodes, frond_index *nodes, frond_index *ntri,
                                      frond_index **tri, frond_error *err)
@@ -55,6 +88,7 @@ frond_status frond__leaf_triangulate(const double *uvw, const double *poly, fron
     st = frond__fail(err, FROND_ERR_TOO_FEW, "nodes: no triangle inside the outline");
     goto done;
   }
+  if ((st = peel_slivers(m, xy, &k, keep, err)) != FROND_OK) goto done;
   /* drop nodes in no triangle, renumber */
   for (frond_index i = 0; i < m; i++) map[i] = -1;
   for (frond_index j = 0; j < 3 * k; j++) map[keep[j]] = 0;
@@ -80,8 +114,8 @@ done:
 /* ---- the Gmsh route ------------------------------------------------------------- */
 
 /* Snap each mesh node to a scan point: boundary nodes to the nearest outline
- * point, the rest to the nearest point inside; a point claimed twice is used
- * once.  Returns the count. */
+ * point (noutline 0: like the rest), the rest to the nearest point inside; a
+ * point claimed twice is used once.  Returns the count. */
 static frond_status snap_nodes(const double *uvw, frond_index n, const unsigned char *inside,
                                const frond_index *outline, frond_index noutline, frond_index m,
                                const double *xy, const unsigned char *onb, frond_index *nodes,
@@ -89,7 +123,8 @@ static frond_status snap_nodes(const double *uvw, frond_index n, const unsigned 
 {
   frond_index nin = 0;
   for (frond_index i = 0; i < n; i++) nin += inside[i] != 0;
-  double *pin = frond__malloc_array(2 * nin, sizeof *pin), *pout = frond__malloc_array(2 * noutline, sizeof *pout);
+  double *pin = frond__malloc_array(2 * nin, sizeof *pin);
+  double *pout = frond__malloc_array(2 * noutline + 2, sizeof *pout);
   frond_index *ids = frond__malloc_array(nin, sizeof *ids);
   unsigned char *used = calloc((size_t)n, 1);
   frond__knn *gin = NULL, *gout = NULL;
@@ -104,14 +139,14 @@ static frond_status snap_nodes(const double *uvw, frond_index n, const unsigned 
   for (frond_index i = 0; i < noutline; i++)
     pout[2 * i] = uvw[3 * outline[i]], pout[2 * i + 1] = uvw[3 * outline[i] + 1];
   if ((st = frond__knn_create(&gin, nin, pin, err)) != FROND_OK) goto done;
-  if ((st = frond__knn_create(&gout, noutline, pout, err)) != FROND_OK) goto done;
+  if (noutline > 0 && (st = frond__knn_create(&gout, noutline, pout, err)) != FROND_OK) goto done;
   frond_index c = 0;
   /* boundary nodes first, so that the outline keeps its points */
   for (int pass = 0; pass < 2; pass++)
     for (frond_index i = 0; i < m; i++) {
       if ((onb[i] != 0) != (pass == 0)) continue;
       frond_index q;
-      if (pass == 0) {
+      if (pass == 0 && gout) {
         frond__knn_query(gout, xy[2 * i], xy[2 * i + 1], 1, &q, NULL);
         q = outline[q];
       } else {
@@ -185,7 +220,11 @@ static frond_status gmsh_nodes(frond_leaf *L, const double *uvw, const unsigned 
   *nodes = frond__malloc_array(m, sizeof **nodes);
   if (!*nodes) st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
   else
-    st = snap_nodes(uvw, n, inside, outline, noutline, m, xy, onb, *nodes, nnodes, &L->err);
+    /* a traced outline is dense: boundary nodes go to its points; a given
+     * boundary is a few corners, and its edges' nodes go to the nearest scan
+     * points, as the seed's Step 3 does */
+    st = snap_nodes(uvw, n, inside, outline, L->boundary == LEAF_BOUNDARY_GIVEN ? 0 : noutline, m,
+                    xy, onb, *nodes, nnodes, &L->err);
   free(xy), free(onb);
   return st;
 }

@@ -71,6 +71,11 @@ expect_ok "convex boundary, raw values, ct-rbf-global, edge 6, guide v" -- \
   "$FROND" leaf "$SCAN" --boundary convex --values raw --scheme ct-rbf-global --edge 6 --guide v --out "$TMP/c"
 check "raw node values are scan heights" \
   bash -c "awk 'NR == FNR { if (!/^#/) h[\$1 \" \" \$2] = \$3; next } !/^#/ { if (!((\$1 \" \" \$2) in h) || h[\$1 \" \" \$2] != \$3) bad = 1 } END { exit bad }' '$TMP/c/points.txt' '$TMP/c/nodes.txt'"
+# the seed's hand-picked boundary: a few corners; the mesh boundary gets nodes
+# along their edges, not long slivers from corner to corner
+printf '%s\n' "-30 -10" "30 -12" "35 10" "-25 12" >"$TMP/corners.txt"
+expect_ok "given boundary points (plane frame)" -- "$FROND" leaf "$SCAN" --boundary "$TMP/corners.txt" --out "$TMP/gb"
+check "given boundary: nodes along its edges" test "$(json "$TMP/gb/report.json" boundary_points)" -gt 20
 expect_ok "greedy insertion" -- "$FROND" leaf "$SCAN" --nodes greedy --out "$TMP/d"
 check "greedy keeps within the node budget" \
   awk -v m="$(json "$TMP/d/report.json" triangulation_points)" -v n="$(json "$TMP/d/report.json" points)" 'BEGIN { exit !(m <= 0.10 * n) }'
