@@ -8,12 +8,19 @@ LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/fr
 	lib/leaf/output.c
 
 # ---- the library ------------------------------------------------------------
+SPARSE_SOURCES =
+if HAVE_CHOLMOD
+SPARSE_SOURCES += lib/solver/cholmod.c
+endif
+if HAVE_UMFPACK
+SPARSE_SOURCES += lib/solver/umfpack.c
+endif
 lib_LTLIBRARIES = lib/libfrond.la
 include_HEADERS = lib/frond.h
 frondincludedir = $(includedir)/frond
 frondinclude_HEADERS = \
 	lib/frond/core.h lib/frond/points.h lib/frond/kernel.h \
-	lib/frond/solver.h lib/frond/shape.h lib/frond/rbf.h lib/frond/mesh.h \
+	lib/frond/solver.h lib/frond/settings.h lib/frond/shape.h lib/frond/rbf.h lib/frond/mesh.h \
 	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h \
 	lib/frond/scan.h lib/frond/picture.h lib/frond/qmesh.h lib/frond/synth.h lib/frond/droplet.h \
 	lib/frond/leaf.h
@@ -26,20 +33,25 @@ lib_libfrond_la_SOURCES = \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
 	lib/kernel/phs.c lib/kernel/wendland.c \
-	lib/solver/lapack.h lib/solver/factor.c lib/solver/registry.c \
-	lib/solver/lu.c lib/solver/cholesky.c lib/solver/tsvd.c \
-	lib/shape/shape_impl.h lib/shape/registry.c lib/shape/franke.c lib/shape/hardy.c \
-	lib/shape/rippa.c lib/shape/fixed.c \
-	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/system.c lib/rbf/eval.c \
+	lib/core/blas.h lib/neighbor/grid.h lib/neighbor/grid.c \
+	lib/solver/solver_impl.h lib/solver/dense.h lib/solver/dense.c lib/solver/factor.c \
+	lib/solver/options.c lib/solver/registry.c lib/solver/rcond.c lib/solver/csc.c \
+	lib/solver/lu.c lib/solver/ldlt.c lib/solver/cholesky.c lib/solver/tsvd.c \
+	$(SPARSE_SOURCES) \
+	lib/basis/basis.h lib/basis/poly.c lib/basis/assemble.c lib/basis/sparse.c \
+	lib/shape/shape_impl.h lib/shape/registry.c lib/shape/settings.c lib/shape/franke.c \
+	lib/shape/hardy.c lib/shape/rippa.c lib/shape/density.c lib/shape/auto.c lib/shape/fixed.c \
+	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/eval.c \
 	lib/mesh/mesh_impl.h lib/mesh/mesh.c lib/mesh/predicates.h lib/mesh/predicates.c \
 	lib/mesh/hilbert.h lib/mesh/delaunay.c lib/mesh/qhull.c lib/mesh/locate.c \
-	lib/mesh/knn.h lib/mesh/knn.c lib/mesh/qmesh.c \
+	lib/mesh/qmesh.c \
 	lib/ct/ct_impl.h lib/ct/element.c lib/ct/surface.c lib/ct/gradient_impl.h \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
 	lib/scheme/interp.c \
 	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES)
 lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS)
-lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(LAPACK_LIBS) $(LIBS)
+lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(CHOLMOD_LIBS) $(UMFPACK_LIBS) \
+	$(LAPACK_LIBS) $(LIBS)
 lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
 
 pkgconfigdir = $(libdir)/pkgconfig

@@ -72,13 +72,17 @@ AS_IF([test "x$have_qhull" = xyes], [AC_DEFINE([FROND_HAVE_QHULL], [1], [qhull_r
 AM_CONDITIONAL([HAVE_QHULL], [test "x$have_qhull" = xyes])
 
 dnl ---- SuiteSparse: Debian 12 ships no .pc files ---------------------------
+dnl frond_index is 64-bit: the 64-bit entry points (cholmod_l_*, umfpack_dl_*) are what
+dnl the back ends call, so those are what is checked.
 have_cholmod=no; have_umfpack=no
 AC_CHECK_HEADER([suitesparse/cholmod.h], [
-  AC_CHECK_LIB([cholmod], [cholmod_start], [have_cholmod=yes; CHOLMOD_LIBS="-lcholmod"], [], [$LAPACK_LIBS])])
+  AC_CHECK_LIB([cholmod], [cholmod_l_start], [have_cholmod=yes; CHOLMOD_LIBS="-lcholmod -lsuitesparseconfig"], [], [$LAPACK_LIBS])])
 AC_CHECK_HEADER([suitesparse/umfpack.h], [
-  AC_CHECK_LIB([umfpack], [umfpack_di_symbolic], [have_umfpack=yes; UMFPACK_LIBS="-lumfpack"], [], [$LAPACK_LIBS])])
-AS_IF([test $have_cholmod = yes], [AC_DEFINE([FROND_HAVE_CHOLMOD], [1], [CHOLMOD available])])
-AS_IF([test $have_umfpack = yes], [AC_DEFINE([FROND_HAVE_UMFPACK], [1], [UMFPACK available])])
+  AC_CHECK_LIB([umfpack], [umfpack_dl_symbolic], [have_umfpack=yes; UMFPACK_LIBS="-lumfpack -lsuitesparseconfig"], [], [$LAPACK_LIBS])])
+AS_IF([test $have_cholmod = yes], [AC_DEFINE([FROND_HAVE_CHOLMOD], [1], [CHOLMOD available])
+  frond_cholmod_licence=" (links CHOLMOD's Supernodal module: GPL; libfrond is then GPL as a whole)"])
+AS_IF([test $have_umfpack = yes], [AC_DEFINE([FROND_HAVE_UMFPACK], [1], [UMFPACK available])
+  frond_umfpack_licence=" (GPL; libfrond is then GPL as a whole)"])
 AC_SUBST([CHOLMOD_LIBS])
 AC_SUBST([UMFPACK_LIBS])
 AM_CONDITIONAL([HAVE_CHOLMOD], [test $have_cholmod = yes])
@@ -133,8 +137,8 @@ frond $PACKAGE_VERSION configuration
   LAPACK/BLAS        $LAPACK_LIBS
   Check (tests)      $have_check
   Qhull (qhull_r)    $have_qhull
-  CHOLMOD            $have_cholmod
-  UMFPACK            $have_umfpack
+  CHOLMOD            $have_cholmod$frond_cholmod_licence
+  UMFPACK            $have_umfpack$frond_umfpack_licence
   PETSc              $have_petsc
   Gmsh               $have_gmsh
   PLplot             $have_plplot

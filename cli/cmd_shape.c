@@ -119,7 +119,7 @@ static int parse_args(int argc, char **argv, shape_args *a)
 typedef struct shape_setup {
   const frond_shape *strategy;
   frond_shape_problem problem;
-  frond_solver_options solver_opts;
+  frond_rbf_settings rbf; /* kernel, degree, solver and the strategies' options */
 } shape_setup;
 
 static int parse_positive(const char *opt, const char *text, double *out)
@@ -144,44 +144,47 @@ static int validate(const shape_args *a, shape_setup *s)
 
   frond_shape_problem *p = &s->problem;
   frond_shape_problem_init(p);
-  frond_solver_options_default(&s->solver_opts);
+  frond_rbf_settings *rbf = &s->rbf;
+  frond_rbf_settings_default(rbf);
+  p->rbf = rbf;
 
   /* Options of the value-reading strategies are checked even when another
    * strategy ignores them: a typo should not wait for the day it matters. */
   const frond_kernel *k;
   if ((rc = cli_find_kernel(SUB, a->kernel ? a->kernel : "mq", &k))) return rc;
-  p->kernel = k;
-  p->degree = FROND_DEGREE_DEFAULT;
+  rbf->kernel = k;
   if (a->degree) {
-    if (cli_parse_int(a->degree, &p->degree) != 0 || p->degree < -1 || p->degree > 3)
-      return cli_bad_value(SUB, "--degree must be an integer from -1 to 3, got '%s'", a->degree);
+    if (cli_parse_int(a->degree, &rbf->degree) != 0 || rbf->degree < -1 ||
+        rbf->degree > FROND_DEGREE_MAX)
+      return cli_bad_value(SUB, "--degree must be an integer from -1 to %d, got '%s'",
+                           FROND_DEGREE_MAX, a->degree);
   }
-  if (a->solver && (rc = cli_find_solver(SUB, a->solver, &p->solver))) return rc;
+  if (a->solver && (rc = cli_find_solver(SUB, a->solver, &rbf->solver))) return rc;
   if (a->tsvd_tol) {
     double t;
     if (cli_parse_double(a->tsvd_tol, &t) != 0 || t < 0 || t >= 1)
       return cli_bad_value(SUB, "--tsvd-tol must be a number in [0, 1), got '%s'", a->tsvd_tol);
-    s->solver_opts.tsvd_tol = t;
+    rbf->solver_opts.tsvd_tol = t;
   }
-  p->solver_opts = &s->solver_opts;
+  frond_shape_options *so = &rbf->shape_opts;
   if (a->norm) {
     if (strcmp(a->norm, "l1") == 0)
-      p->norm = 1;
+      so->norm = 1;
     else if (strcmp(a->norm, "l2") == 0)
-      p->norm = 2;
+      so->norm = 2;
     else
       return cli_bad_value(SUB, "--norm must be l1 or l2, got '%s'", a->norm);
   }
   if (!a->cmin != !a->cmax) return cli_usage_error(SUB, "--cmin and --cmax go together");
   if (a->cmin) {
-    if ((rc = parse_positive("--cmin", a->cmin, &p->c_min))) return rc;
-    if ((rc = parse_positive("--cmax", a->cmax, &p->c_max))) return rc;
-    if (!(p->c_min < p->c_max))
+    if ((rc = parse_positive("--cmin", a->cmin, &so->c_min))) return rc;
+    if ((rc = parse_positive("--cmax", a->cmax, &so->c_max))) return rc;
+    if (!(so->c_min < so->c_max))
       return cli_bad_value(SUB, "--cmin must be below --cmax, got %s and %s", a->cmin, a->cmax);
   }
   if (a->scan) {
-    if (cli_parse_int(a->scan, &p->scan_points) != 0 || p->scan_points < 3 ||
-        p->scan_points > 10000)
+    if (cli_parse_int(a->scan, &so->scan_points) != 0 || so->scan_points < 3 ||
+        so->scan_points > 10000)
       return cli_bad_value(SUB, "--scan must be an integer from 3 to 10000, got '%s'", a->scan);
   }
 
@@ -315,7 +318,7 @@ static int run(const shape_args *a)
              res.tsvd_trials, t1 - t0);
 
   if (s.strategy->needs_values) {
-    printf("%s %s cost ", s.strategy->name, p->kernel->name);
+    printf("%s %s cost ", s.strategy->name, s.rbf.kernel->name);
     cli_put_double(stdout, res.cost);
     fputs(" c ", stdout);
   } else {

@@ -239,14 +239,14 @@ int cli_find_solver(const char *sub, const char *name, const frond_solver **out)
 {
   *out = frond_solver_by_name(name);
   if (*out) return CLI_EXIT_OK;
-  if (frond_solver_known(name)) {
-    cli_error(sub, "solver '%s' is not built in this frond", name);
+  if (frond_solver_unavailable(name)) {
+    cli_error(sub, "%s", frond_solver_unavailable(name));
     return CLI_EXIT_FAIL;
   }
   char names[512] = "";
   for (int i = 0; frond_solver_at(i); i++)
     cli_list_append(names, sizeof names, frond_solver_at(i)->name);
-  return cli_bad_value(sub, "unknown solver '%s' (valid: %s)", name, names);
+  return cli_bad_value(sub, "unknown solver '%s' (built in: %s)", name, names);
 }
 
 /* Text that reads as an attempt at a number ("-1", ".5", "nan", "1e999"), so

@@ -7,6 +7,7 @@
 #include <frond/points.h>
 #include <frond/kernel.h>
 #include <frond/solver.h>
+#include <frond/settings.h>
 #include <frond/shape.h>
 #include <frond/rbf.h>
 #include <frond/mesh.h>

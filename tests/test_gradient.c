@@ -49,14 +49,12 @@ static void franke_grad(double x, double y, double g[2])
   g[1] = (franke(x, y + h) - franke(x, y - h)) / (2 * h);
 }
 
-/* A problem with every field at its default (the lead's init may not exist
- * yet, and these estimators read only mesh, f, neighbors, tol, max_iter). */
+/* A problem with every field at its default. */
 static void problem(frond_gradient_problem *p, const frond_mesh *m, const double *f)
 {
-  memset(p, 0, sizeof *p);
+  frond_gradient_problem_init(p);
   p->mesh = m;
   p->f = f;
-  p->c = NAN;
 }
 
 static frond_mesh *delaunay(frond_index n, const double *xy)

@@ -274,7 +274,8 @@ START_TEST(options_layer)
   ck_assert_int_eq(frond_rbf_set_option(r, "shape", "0.25"), FROND_OK);
   ck_assert_int_eq(frond_rbf_set_option(r, "shape", "-1"), FROND_ERR_INVALID);
   ck_assert_int_eq(frond_rbf_set_option(r, "shape", "zzz"), FROND_ERR_UNKNOWN_NAME);
-  ck_assert_int_eq(frond_rbf_set_option(r, "degree", "4"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "degree", "7"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "degree", "6"), FROND_OK);
   ck_assert_int_eq(frond_rbf_set_option(r, "degree", "x"), FROND_ERR_INVALID);
   ck_assert_int_eq(frond_rbf_set_option(r, "degree", "1"), FROND_OK);
   ck_assert_int_eq(frond_rbf_set_option(r, "solver", "lu"), FROND_OK);
@@ -284,6 +285,16 @@ START_TEST(options_layer)
   ck_assert_int_eq(frond_rbf_set_option(r, "rippa.norm", "l2"), FROND_OK);
   ck_assert_int_eq(frond_rbf_set_option(r, "rippa.norm", "l3"), FROND_ERR_INVALID);
   ck_assert_int_eq(frond_rbf_set_option(r, "rippa.scan", "2"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "density.sites", "40"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "density.sites", "0"), FROND_ERR_INVALID);
+  /* solver options pass through; one for another back end is refused at fit */
+  ck_assert_int_eq(frond_rbf_set_option(r, "ordering", "metis"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "ordering", "best"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(r, "petsc.rtol", "1e-9"), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_option(r, "petsc.prefix", "-x"), FROND_ERR_INVALID);
+  double xy[8] = {0, 0, 1, 0, 0, 1, 1, 1}, f[4] = {1, 2, 3, 4};
+  ck_assert_int_eq(frond_rbf_fit(r, 4, xy, 1, f), FROND_ERR_INVALID);
+  ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "ordering"));
   ck_assert_int_eq(frond_rbf_set_option(r, "no.such.key", "1"), FROND_ERR_UNKNOWN_NAME);
   ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "no.such.key"));
   frond_rbf_destroy(&r);

@@ -154,21 +154,25 @@ START_TEST(fixed_strategy)
   frond_shape_problem p = geometry(2, xy);
   frond_shape_result r;
   ck_assert_int_eq(frond_shape_choose(frond_shape_fixed, &p, &r, NULL), FROND_ERR_INVALID);
-  p.fixed_c = 0.5;
+  frond_rbf_settings set;
+  frond_rbf_settings_default(&set);
+  p.rbf = &set;
+  ck_assert_int_eq(frond_shape_choose(frond_shape_fixed, &p, &r, NULL), FROND_ERR_INVALID);
+  set.c = 0.5;
   ck_assert_int_eq(frond_shape_choose(frond_shape_fixed, &p, &r, NULL), FROND_OK);
   ck_assert_double_eq(r.c, 0.5);
-  p.fixed_c = -2;
+  set.c = -2;
   ck_assert_int_eq(frond_shape_choose(frond_shape_fixed, &p, &r, NULL), FROND_ERR_INVALID);
 }
 END_TEST
 
 START_TEST(registry)
 {
-  static const char *names[] = {"rippa", "franke", "hardy", "fixed"};
+  static const char *names[] = {"auto", "rippa", "franke", "hardy", "density", "fixed"};
   int count = 0;
   while (frond_shape_at(count)) count++;
-  ck_assert_int_eq(count, 4);
-  for (int i = 0; i < 4; i++) {
+  ck_assert_int_eq(count, 6);
+  for (int i = 0; i < 6; i++) {
     const frond_shape *s = frond_shape_by_name(names[i]);
     ck_assert_ptr_nonnull(s);
     ck_assert_str_eq(s->name, names[i]);
@@ -180,15 +184,18 @@ START_TEST(registry)
 }
 END_TEST
 
+/* A Rippa problem on MQ with solver lu; set must outlive the problem. */
 static frond_shape_problem rippa_problem(frond_index n, const double *xy, const double *f,
-                                         int degree)
+                                         int degree, frond_rbf_settings *set)
 {
   frond_shape_problem p = geometry(n, xy);
   p.nvalues = 1;
   p.values = f;
-  p.kernel = frond_kernel_mq;
-  p.degree = degree;
-  p.solver = frond_solver_lu;
+  frond_rbf_settings_default(set);
+  set->kernel = frond_kernel_mq;
+  set->degree = degree;
+  set->solver = frond_solver_lu;
+  p.rbf = set;
   return p;
 }
 
@@ -199,7 +206,8 @@ START_TEST(rippa_errors_match_refits)
   int n = 36;
   double *xy = test_random_sites(n, 3), f[36], E[36], cost;
   for (int i = 0; i < n; i++) f[i] = test_function(3, xy[2 * i], xy[2 * i + 1]);
-  frond_shape_problem p = rippa_problem(n, xy, f, degrees[_i]);
+  frond_rbf_settings set;
+  frond_shape_problem p = rippa_problem(n, xy, f, degrees[_i], &set);
   ck_assert_int_eq(frond_rippa_cost(&p, 0.2, &cost, E, NULL, NULL), FROND_OK);
   double l1 = 0;
   for (int k = 0; k < n; k++) {
@@ -230,8 +238,9 @@ START_TEST(rippa_near_grid_optimum)
   int n = 60;
   double *xy = test_random_sites(n, 9), f[60];
   for (int i = 0; i < n; i++) f[i] = test_function(1 + _i, xy[2 * i], xy[2 * i + 1]);
-  frond_shape_problem p = rippa_problem(n, xy, f, 0);
-  p.solver = frond_solver_tsvd;
+  frond_rbf_settings set;
+  frond_shape_problem p = rippa_problem(n, xy, f, 0, &set);
+  set.solver = frond_solver_tsvd;
   double cc[200], cf[200];
   p.curve_capacity = 200;
   p.curve_c = cc;
@@ -262,8 +271,9 @@ START_TEST(rippa_l2_and_fallback)
   int n = 50;
   double *xy = test_random_sites(n, 19), f[50];
   for (int i = 0; i < n; i++) f[i] = test_function(4, xy[2 * i], xy[2 * i + 1]);
-  frond_shape_problem p = rippa_problem(n, xy, f, 0);
-  p.norm = 2;
+  frond_rbf_settings set;
+  frond_shape_problem p = rippa_problem(n, xy, f, 0, &set);
+  set.shape_opts.norm = 2;
   frond_shape_result r;
   frond_status st = frond_shape_choose(frond_shape_rippa, &p, &r, NULL);
   ck_assert_int_ge(st, 0);
@@ -282,21 +292,101 @@ END_TEST
 START_TEST(rippa_argument_errors)
 {
   double xy[6] = {0, 0, 1, 0, 0, 1}, f[3] = {1, 2, 3}, cost;
-  frond_shape_problem p = rippa_problem(3, xy, f, 0);
+  frond_rbf_settings set, set2;
+  frond_shape_problem p = rippa_problem(3, xy, f, 0, &set);
   frond_shape_result r;
   ck_assert_int_eq(frond_rippa_cost(&p, -1, &cost, NULL, NULL, NULL), FROND_ERR_INVALID);
   p.values = NULL;
   ck_assert_int_eq(frond_shape_choose(frond_shape_rippa, &p, &r, NULL), FROND_ERR_INVALID);
   p.values = f;
-  p.norm = 3;
+  set.shape_opts.norm = 3;
   ck_assert_int_eq(frond_shape_choose(frond_shape_rippa, &p, &r, NULL), FROND_ERR_INVALID);
-  p.norm = 1;
-  p.c_min = 2;
-  p.c_max = 1;
+  set.shape_opts.norm = 1;
+  set.shape_opts.c_min = 2;
+  set.shape_opts.c_max = 1;
+  ck_assert_int_eq(frond_shape_choose(frond_shape_rippa, &p, &r, NULL), FROND_ERR_INVALID);
+  /* a kernel without a length scale has nothing to choose */
+  set.shape_opts.c_min = set.shape_opts.c_max = 0;
+  set.kernel = frond_kernel_tps;
   ck_assert_int_eq(frond_shape_choose(frond_shape_rippa, &p, &r, NULL), FROND_ERR_INVALID);
   double line[8] = {0, 0, 1, 1, 2, 2, 3, 3}, g[4] = {1, 2, 3, 4};
-  frond_shape_problem q = rippa_problem(4, line, g, 1);
+  frond_shape_problem q = rippa_problem(4, line, g, 1, &set2);
   ck_assert_int_eq(frond_shape_choose(frond_shape_rippa, &q, &r, NULL), FROND_ERR_NOT_UNISOLVENT);
+}
+END_TEST
+
+/* density: on a regular grid of spacing h, the 100th neighbour lies at a
+ * distance with about 100 grid points inside the disc: pi c^2 / h^2 ~ 101;
+ * brute force gives the same median. */
+START_TEST(density_matches_brute_force)
+{
+  int n = 1500; /* below the strategy's sample count: every site is measured */
+  double *xy = test_random_sites(n, 41);
+  frond_rbf_settings set;
+  frond_rbf_settings_default(&set);
+  set.shape_opts.density_sites = 50 + 25 * _i;
+  int k = set.shape_opts.density_sites;
+  frond_shape_problem p = geometry(n, xy);
+  p.rbf = &set;
+  frond_shape_result r;
+  ck_assert_int_eq(frond_shape_choose(frond_shape_density, &p, &r, NULL), FROND_OK);
+  /* brute force: the k-th nearest other site of every site, median */
+  double *dk = malloc(sizeof(double) * (size_t)n), *d = malloc(sizeof(double) * (size_t)n);
+  for (int i = 0; i < n; i++) {
+    for (int j = 0; j < n; j++) d[j] = hypot(xy[2 * i] - xy[2 * j], xy[2 * i + 1] - xy[2 * j + 1]);
+    /* selection by partial sort: small n */
+    for (int a = 0; a <= k; a++)
+      for (int b = a + 1; b < n; b++)
+        if (d[b] < d[a]) { double t = d[a]; d[a] = d[b]; d[b] = t; }
+    dk[i] = d[k]; /* d[0] = 0 is the site itself */
+  }
+  for (int a = 0; a < n; a++)
+    for (int b = a + 1; b < n; b++)
+      if (dk[b] < dk[a]) { double t = dk[a]; dk[a] = dk[b]; dk[b] = t; }
+  double med = 0.5 * (dk[n / 2 - 1] + dk[n / 2]);
+  ck_assert_double_eq_tol(r.c, med, 1e-12);
+  /* and the support holds about k sites on average away from the edges */
+  double expect = M_PI * r.c * r.c * n;
+  ck_assert_msg(fabs(expect - k) < 0.2 * k, "k %d: %g", k, expect);
+  free(d);
+  free(dk);
+  free(xy);
+}
+END_TEST
+
+START_TEST(auto_picks_by_solver)
+{
+  frond_rbf_settings set;
+  frond_rbf_settings_default(&set);
+  ck_assert_ptr_eq(set.shape, frond_shape_auto);
+  ck_assert_ptr_eq(frond_shape_resolve(frond_shape_auto, &set), frond_shape_rippa);
+  ck_assert_ptr_eq(frond_shape_resolve(frond_shape_auto, NULL), frond_shape_rippa);
+  set.kernel = frond_kernel_wendland_c2;
+  ck_assert_ptr_eq(frond_shape_resolve(frond_shape_auto, &set), frond_shape_rippa); /* tsvd */
+  const frond_solver *sparse = frond_solver_by_name("cholmod");
+  if (sparse) {
+    set.solver = sparse;
+    ck_assert_ptr_eq(frond_shape_resolve(frond_shape_auto, &set), frond_shape_density);
+    set.kernel = frond_kernel_mq; /* not compact: rippa (and the fit refuses the pair) */
+    ck_assert_ptr_eq(frond_shape_resolve(frond_shape_auto, &set), frond_shape_rippa);
+  }
+  ck_assert_ptr_eq(frond_shape_resolve(frond_shape_hardy, &set), frond_shape_hardy);
+  /* the result names the strategy that chose */
+  int n = 40;
+  double *xy = test_random_sites(n, 5), f[40];
+  for (int i = 0; i < n; i++) f[i] = test_function(2, xy[2 * i], xy[2 * i + 1]);
+  frond_rbf_settings_default(&set);
+  frond_shape_problem p = geometry(n, xy);
+  p.nvalues = 1;
+  p.values = f;
+  p.rbf = &set;
+  frond_shape_result r;
+  ck_assert_int_ge(frond_shape_choose(frond_shape_auto, &p, &r, NULL), 0);
+  ck_assert_ptr_eq(r.used, frond_shape_rippa);
+  frond_shape_result r2;
+  ck_assert_int_ge(frond_shape_choose(frond_shape_rippa, &p, &r2, NULL), 0);
+  ck_assert_double_eq(r.c, r2.c);
+  free(xy);
 }
 END_TEST
 
@@ -318,6 +408,8 @@ static Suite *suite(void)
   tcase_add_loop_test(t, rippa_near_grid_optimum, 0, 4);
   tcase_add_test(t, rippa_l2_and_fallback);
   tcase_add_test(t, rippa_argument_errors);
+  tcase_add_loop_test(t, density_matches_brute_force, 0, 3);
+  tcase_add_test(t, auto_picks_by_solver);
   suite_add_tcase(s, t);
   return s;
 }

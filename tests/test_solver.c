@@ -9,10 +9,11 @@
 
 #include "testutil.h"
 
-#define ALL_DENSE 3
+#define ALL_DENSE 4
 static const frond_solver *dense_solver(int i)
 {
-  const frond_solver *s[ALL_DENSE] = {frond_solver_lu, frond_solver_cholesky, frond_solver_tsvd};
+  const frond_solver *s[ALL_DENSE] = {frond_solver_lu, frond_solver_cholesky, frond_solver_tsvd,
+                                      frond_solver_ldlt};
   return s[i];
 }
 
@@ -218,8 +219,11 @@ static double *rank3_matrix(double m[9])
 
 START_TEST(test_options_default)
 {
-  frond_solver_options o = {-1, -1};
+  frond_solver_options o;
+  memset(&o, 0xff, sizeof o);
   frond_solver_options_default(&o);
+  ck_assert_str_eq(o.ordering, "");
+  ck_assert_int_eq(o.set_mask, 0);
   ck_assert_double_eq(o.tsvd_tol, 1e-14);
   ck_assert_double_eq(o.warn_rcond, 1e-13);
   frond_solver_options_default(NULL); /* must not crash */
@@ -663,22 +667,40 @@ START_TEST(test_registry)
   for (const frond_solver *s; (s = frond_solver_at(count)) != NULL; count++) {
     ck_assert_ptr_eq(frond_solver_by_name(s->name), s);
     ck_assert_ptr_nonnull(s->description);
-    ck_assert(s->factor != NULL);
+    ck_assert(s->analyze != NULL);
+    ck_assert(s->numeric != NULL);
     ck_assert(s->solve != NULL);
-    ck_assert(frond_solver_known(s->name));
+    ck_assert(s->info != NULL);
+    ck_assert_ptr_null(frond_solver_unavailable(s->name)); /* built: nothing missing */
+    /* a build lists only what it has: a distributed back end is the only one
+     * that may run across ranks, a sparse one takes CSC */
+    if (s->flags & FROND_SOLVER_NEEDS_SPD) ck_assert(s->flags & FROND_SOLVER_NEEDS_SYMMETRIC);
   }
-  ck_assert_int_ge(count, 3);
+  ck_assert_int_ge(count, 4);
   ck_assert_ptr_null(frond_solver_at(-1));
+  ck_assert_ptr_null(frond_solver_at(count));
 
-  const char *known[] = {"lu", "cholesky", "tsvd", "cholmod", "umfpack", "petsc"};
-  for (int i = 0; i < 6; i++) ck_assert_int_eq(frond_solver_known(known[i]), 1);
-  ck_assert_int_eq(frond_solver_known("nope"), 0);
-  ck_assert_int_eq(frond_solver_known(NULL), 0);
-  ck_assert_int_eq(frond_solver_known(""), 0);
+  /* the optional ones: either registered or said to be missing, never both */
+  const char *optional[] = {"cholmod", "umfpack", "petsc"};
+  for (int i = 0; i < 3; i++)
+    ck_assert_int_eq(frond_solver_by_name(optional[i]) != NULL,
+                     frond_solver_unavailable(optional[i]) == NULL);
+  ck_assert_ptr_null(frond_solver_unavailable("nope"));
+  ck_assert_ptr_null(frond_solver_unavailable(NULL));
 
-  ck_assert_uint_eq(frond_solver_tsvd->flags, FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING);
-  ck_assert_uint_eq(frond_solver_cholesky->flags, FROND_SOLVER_DENSE | FROND_SOLVER_NEEDS_SPD);
-  ck_assert_uint_eq(frond_solver_lu->flags, FROND_SOLVER_DENSE);
+  ck_assert(frond_solver_has(frond_solver_tsvd, FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING));
+  ck_assert(frond_solver_has(frond_solver_cholesky, FROND_SOLVER_DENSE | FROND_SOLVER_NEEDS_SPD));
+  ck_assert(frond_solver_has(frond_solver_ldlt, FROND_SOLVER_DENSE | FROND_SOLVER_NEEDS_SYMMETRIC));
+  ck_assert(!frond_solver_has(frond_solver_ldlt, FROND_SOLVER_NEEDS_SPD));
+  ck_assert(frond_solver_has(frond_solver_lu, FROND_SOLVER_DENSE));
+  ck_assert(!frond_solver_has(frond_solver_lu, FROND_SOLVER_NEEDS_SYMMETRIC));
+  ck_assert(!frond_solver_has(NULL, 0));
+  /* lookups by capability */
+  ck_assert_ptr_eq(frond_solver_find(FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING, 0),
+                   frond_solver_tsvd);
+  ck_assert_ptr_eq(frond_solver_find(FROND_SOLVER_DENSE, FROND_SOLVER_RANK_REVEALING),
+                   frond_solver_lu);
+  ck_assert_ptr_null(frond_solver_find(FROND_SOLVER_DENSE, FROND_SOLVER_DENSE));
 }
 END_TEST
 
@@ -835,22 +857,28 @@ START_TEST(test_backend_direct)
   const int n = 10;
   double *a = random_spd(n, 81), *b = random_vector(n, 82), *x = alloc_d(n);
   frond_matrix A = dense(n, a, n, 1);
+  frond_solver_options o;
+  frond_solver_options_default(&o); /* back ends receive resolved options */
   for (int s = 0; s < ALL_DENSE; s++) {
     const frond_solver *sol = dense_solver(s);
     void *state = NULL;
-    ck_assert_int_eq(sol->factor(&state, &A, NULL, NULL), FROND_OK);
+    ck_assert_int_eq(sol->analyze(&state, &A, &o, NULL), FROND_OK);
     ck_assert_ptr_nonnull(state);
+    ck_assert_int_eq(sol->numeric(state, &A, NULL), FROND_OK);
     memcpy(x, b, sizeof *x * n);
     ck_assert_int_eq(sol->solve(state, 1, x, n, NULL), FROND_OK);
     ck_assert_double_lt(rel_residual(n, a, n, x, b), 1e-14);
-    ck_assert_int_eq(sol->rank(state), n);
+    frond_factor_info info;
+    memset(&info, 0, sizeof info);
+    sol->info(state, &info);
+    ck_assert_int_eq(info.rank, n);
+    ck_assert_double_gt(info.rcond, 0);
     ck_assert_int_eq(sol->solve(state, 1, x, n - 1, NULL), FROND_ERR_INVALID);
-    sol->destroy(state);
+    /* a second numeric factorization of other values, same order */
     frond_matrix B = A;
     B.lda = 0;
-    state = (void *)&B;
-    ck_assert_int_eq(sol->factor(&state, &B, NULL, NULL), FROND_ERR_INVALID);
-    ck_assert_ptr_null(state);
+    ck_assert_int_eq(sol->numeric(state, &B, NULL), FROND_ERR_INVALID);
+    sol->destroy(state);
   }
   free(a);
   free(b);

@@ -30,8 +30,6 @@ void frond_gradient_problem_init(frond_gradient_problem *p)
 {
   if (!p) return;
   memset(p, 0, sizeof *p);
-  p->c = NAN;
-  p->degree = FROND_SHAPE_DEGREE_DEFAULT;
   p->global_c_max = 1000;
 }
 

@@ -21,8 +21,9 @@
 #include <string.h>
 
 #include "../core/internal.h"
-#include "../mesh/knn.h"
-#include "../rbf/rbf_impl.h"
+#include "../neighbor/grid.h"
+#include "../basis/basis.h"
+#include "frond/rbf.h"
 #include "gradient_impl.h"
 
 enum { RIPPA_PATCHES = 64, STENCIL_SEEDS = 4 };
@@ -31,17 +32,30 @@ enum { RIPPA_PATCHES = 64, STENCIL_SEEDS = 4 };
 
 static const frond_kernel *kernel_of(const frond_gradient_problem *p)
 {
-  return p->kernel ? p->kernel : frond_kernel_mq;
+  return frond_rbf_settings_kernel(p->rbf);
 }
 
-static const frond_solver *solver_of(const frond_gradient_problem *p)
+static int degree_of(const frond_gradient_problem *p) { return frond_rbf_settings_degree(p->rbf); }
+
+/* The patch systems are small and dense: the settings' solver when it takes
+ * them serially, else the dense rank-revealing one. */
+static const frond_solver *patch_solver(const frond_gradient_problem *p)
 {
-  return p->solver ? p->solver : frond_solver_tsvd;
+  const frond_solver *s = frond_rbf_settings_solver(p->rbf);
+  if ((s->flags & FROND_SOLVER_DENSE) && !(s->flags & FROND_SOLVER_DISTRIBUTED)) return s;
+  return frond_solver_find(FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING,
+                           FROND_SOLVER_DISTRIBUTED);
 }
 
-static int degree_of(const frond_gradient_problem *p)
+static const frond_solver_options *solver_opts_of(const frond_gradient_problem *p)
 {
-  return p->degree < -1 ? kernel_of(p)->min_degree : p->degree;
+  return p->rbf ? &p->rbf->solver_opts : NULL;
+}
+
+/* The shape strategy of the settings (NULL: c fixed). */
+static const frond_shape *shape_of(const frond_gradient_problem *p)
+{
+  return p->rbf ? p->rbf->shape : frond_shape_auto;
 }
 
 /* ---- rbf-global --------------------------------------------------------------------- */
@@ -74,13 +88,9 @@ static frond_status rbf_global_estimate(const frond_gradient_problem *p, double 
   const frond_mesh *m = p->mesh;
   frond_index n = frond_mesh_npoints(m), nt = frond_mesh_ntriangles(m);
   frond_rbf *r = NULL;
-  st = frond_rbf_create(&r, kernel_of(p), err);
+  st = frond_rbf_create(&r, NULL, err);
   if (st < 0) return st;
-  if (p->shape) st = frond_rbf_set_shape(r, p->shape);
-  else if (kernel_of(p)->uses_c) st = frond_rbf_set_c(r, p->c);
-  if (st >= 0) st = frond_rbf_set_degree(r, p->degree < -1 ? FROND_DEGREE_DEFAULT : p->degree);
-  if (st >= 0) st = frond_rbf_set_solver(r, solver_of(p));
-  if (st >= 0 && p->solver_opts) st = frond_rbf_set_solver_options(r, p->solver_opts);
+  if (p->rbf) st = frond_rbf_set_settings(r, p->rbf);
   frond_status warn = st >= 0 ? frond_rbf_fit(r, n, frond_mesh_xy(m), 1, p->f) : st;
   if (warn < 0) {
     frond__fail(err, warn, "rbf-global: %s", frond_rbf_last_message(r));
@@ -154,7 +164,7 @@ static int local_alloc(local_work *w, int cap)
 {
   memset(w, 0, sizeof *w);
   w->cap = cap;
-  int N = cap + 10;
+  int N = cap + FROND__POLY_MAX;
   w->idx = malloc(sizeof(frond_index) * (size_t)cap);
   w->sxy = malloc(sizeof(double) * 2 * (size_t)cap);
   w->sf = malloc(sizeof(double) * (size_t)cap);
@@ -168,7 +178,7 @@ static int local_alloc(local_work *w, int cap)
 /* Where stencils come from: the grid for the centroids, and each vertex's
  * nearest nodes found once (a vertex belongs to about six triangles). */
 typedef struct stencil_source {
-  const frond__knn *knn;
+  const frond__grid *knn;
   int k;
   frond_index *vnn; /* k per vertex, -1 past the end when n < k */
 } stencil_source;
@@ -179,7 +189,7 @@ static void source_free(stencil_source *src)
   src->vnn = NULL;
 }
 
-static frond_status source_init(stencil_source *src, const frond_mesh *m, const frond__knn *knn,
+static frond_status source_init(stencil_source *src, const frond_mesh *m, const frond__grid *knn,
                                 int k, frond_error *err)
 {
   frond_index n = frond_mesh_npoints(m);
@@ -191,7 +201,7 @@ static frond_status source_init(stencil_source *src, const frond_mesh *m, const 
 #pragma omp parallel for schedule(static) if (n > 4096)
   for (frond_index i = 0; i < n; i++) {
     frond_index *row = src->vnn + i * k;
-    int got = frond__knn_query(knn, xy[2 * i], xy[2 * i + 1], k, row, NULL);
+    int got = frond__grid_knn(knn, xy[2 * i], xy[2 * i + 1], k, row, NULL);
     for (int j = got; j < k; j++) row[j] = -1;
   }
   return FROND_OK;
@@ -221,7 +231,7 @@ static int local_stencil(const frond_gradient_problem *p, const stencil_source *
     cx += xy[2 * i] / 3;
     cy += xy[2 * i + 1] / 3;
   }
-  int got = frond__knn_query(src->knn, cx, cy, k, w->knn, NULL);
+  int got = frond__grid_knn(src->knn, cx, cy, k, w->knn, NULL);
   stencil_add(w, &len, w->knn, got);
   for (int j = 0; j < len; j++) {
     w->sxy[2 * j] = xy[2 * w->idx[j]];
@@ -305,13 +315,16 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, int m, 
   if (st < 0) return st;
   frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = N, .symmetric = 1, .a = w->M, .lda = N};
   if (small_lu_solve(w, (int)N, m, np) != 0) {
-    /* singular or ill-conditioned for LU: the configured solver, tsvd by default */
-    const frond_solver *s = solver_of(p);
+    /* singular or ill-conditioned for LU: the configured solver (tsvd by
+     * default), and the rank-revealing one when that fails or warns */
+    const frond_solver *s = patch_solver(p);
     frond_factor *f = NULL;
-    st = frond_factor_create(&f, s, &A, p->solver_opts, err);
-    if (st >= 0 && s != frond_solver_tsvd && st != FROND_OK) {
+    st = frond_factor_create(&f, s, &A, solver_opts_of(p), err);
+    if (!(s->flags & FROND_SOLVER_RANK_REVEALING) && st != FROND_OK) {
       frond_factor_destroy(&f);
-      st = frond_factor_create(&f, frond_solver_tsvd, &A, p->solver_opts, err);
+      st = frond_factor_create(&f, frond_solver_find(FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING,
+                                                     FROND_SOLVER_DISTRIBUTED),
+                               &A, solver_opts_of(p), err);
     }
     if (st < 0) return st;
     memcpy(w->B, w->sf, sizeof(double) * (size_t)m);
@@ -330,7 +343,7 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, int m, 
       gy += d * dy;
     }
     if (np > 0) {
-      double pu[10], pv[10];
+      double pu[FROND__POLY_MAX], pv[FROND__POLY_MAX];
       frond__poly_eval(degree, (x - fr.cx) / fr.scale, (y - fr.cy) / fr.scale, NULL, pu, pv, NULL);
       for (int a = 0; a < np; a++) {
         gx += w->B[m + a] * pu[a] / fr.scale;
@@ -352,18 +365,17 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
     *c = 0;
     return FROND_OK;
   }
-  if (!p->shape) {
-    if (!(p->c > 0) || !isfinite(p->c))
-      return frond__fail(err, FROND_ERR_INVALID, "rbf-local: c must be positive, got %g", p->c);
-    *c = p->c;
+  const frond_shape *shape = shape_of(p);
+  if (!shape) {
+    double cf = p->rbf->c;
+    if (!(cf > 0) || !isfinite(cf))
+      return frond__fail(err, FROND_ERR_INVALID, "rbf-local: c must be positive, got %g", cf);
+    *c = cf;
     return FROND_OK;
   }
   frond_shape_problem sp;
   frond_shape_problem_init(&sp);
-  sp.kernel = kern;
-  sp.degree = p->degree;
-  sp.solver = solver_of(p);
-  sp.solver_opts = p->solver_opts;
+  sp.rbf = p->rbf;
   sp.nvalues = 1;
   frond_index n = frond_mesh_npoints(p->mesh), nt = frond_mesh_ntriangles(p->mesh);
   if (n <= p->global_c_max) {
@@ -371,7 +383,7 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
     sp.n = n;
     sp.xy = frond_mesh_xy(p->mesh);
     sp.values = p->f;
-    frond_status st = frond_shape_choose(p->shape, &sp, &res, err);
+    frond_status st = frond_shape_choose(shape, &sp, &res, err);
     if (st < 0) return st;
     *c = res.c;
     return FROND_OK;
@@ -390,7 +402,7 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
       q.n = local_stencil(p, src, (frond_index)((double)i * (double)nt / RIPPA_PATCHES), &w);
       q.xy = w.sxy;
       q.values = w.sf;
-      if (frond_shape_choose(p->shape, &q, &res, NULL) >= 0 && res.c > 0) cs[i] = res.c;
+      if (frond_shape_choose(shape, &q, &res, NULL) >= 0 && res.c > 0) cs[i] = res.c;
     }
     local_free(&w);
   }
@@ -399,7 +411,7 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
     if (cs[i] > 0) cs[got++] = cs[i];
   if (got == 0)
     return frond__fail(err, FROND_ERR_INVALID, "rbf-local: the %s strategy failed on every patch",
-                       p->shape->name);
+                       shape->name);
   for (int i = 1; i < got; i++) /* insertion sort for the median */
     for (int j = i; j > 0 && cs[j - 1] > cs[j]; j--) {
       double tmp = cs[j];
@@ -421,8 +433,8 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
   const double *xy = frond_mesh_xy(m);
   int k = p->neighbors > 0 ? p->neighbors : 5;
   if (k > FROND__KNN_MAX) k = FROND__KNN_MAX;
-  frond__knn *knn = NULL;
-  st = frond__knn_create(&knn, n, xy, err);
+  frond__grid *knn = NULL;
+  st = frond__grid_create(&knn, n, xy, 0, err);
   if (st < 0) return st;
   stencil_source src = {knn, k, NULL};
   st = source_init(&src, m, knn, k, err);
@@ -458,13 +470,12 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
       double ct = c;
       frond_error e = {FROND_OK, ""};
       frond_status ts = FROND_OK;
-      if (p->per_patch_c && p->shape && kernel_of(p)->uses_c) {
+      if (p->per_patch_c && shape_of(p) && kernel_of(p)->uses_c) {
         frond_shape_problem sp;
         frond_shape_result res;
         frond_shape_problem_init(&sp);
-        sp.n = len, sp.xy = w.sxy, sp.nvalues = 1, sp.values = w.sf, sp.kernel = kernel_of(p);
-        sp.degree = p->degree, sp.solver = solver_of(p), sp.solver_opts = p->solver_opts;
-        ts = frond_shape_choose(p->shape, &sp, &res, &e);
+        sp.n = len, sp.xy = w.sxy, sp.nvalues = 1, sp.values = w.sf, sp.rbf = p->rbf;
+        ts = frond_shape_choose(shape_of(p), &sp, &res, &e);
         if (ts >= 0) ct = res.c;
       }
       if (ts >= 0) ts = local_fit(p, ct, len, &w, 6, pts, tg + 12 * t, &e);
@@ -523,7 +534,7 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
   }
   free(tg);
   source_free(&src);
-  frond__knn_destroy(&knn);
+  frond__grid_destroy(&knn);
   return st;
 }
 

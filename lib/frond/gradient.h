@@ -15,6 +15,7 @@
 #include "core.h"
 #include "kernel.h"
 #include "mesh.h"
+#include "settings.h"
 #include "shape.h"
 #include "solver.h"
 
@@ -25,13 +26,11 @@ extern "C" {
 typedef struct frond_gradient_problem {
   const frond_mesh *mesh;
   const double *f; /* one value per mesh vertex */
-  /* RBF estimators */
-  const frond_kernel *kernel;     /* NULL: mq */
-  const frond_shape *shape;       /* NULL: use c */
-  double c;                       /* fixed c when shape is NULL */
-  int degree;                     /* FROND_SHAPE_DEGREE_DEFAULT: the kernel's minimum */
-  const frond_solver *solver;     /* NULL: tsvd */
-  const frond_solver_options *solver_opts; /* may be NULL */
+  /* RBF estimators: kernel, how c is chosen, degree, solver (NULL: the
+   * defaults).  rbf-local solves its small patch systems with the
+   * settings' solver when it is dense and serial, else with the dense
+   * rank-revealing one. */
+  const frond_rbf_settings *rbf;
   /* local estimators */
   int neighbors;   /* stencil size per point (rbf-local: 5 per vertex/centroid, as the
                       seed; lsq: 0 means 12) */
@@ -49,7 +48,7 @@ typedef struct frond_gradient_problem {
   double *c_used;
 } frond_gradient_problem;
 
-/* Fill every field with its default (neighbors 0, per_patch_c 0, c NaN...). */
+/* Fill every field with its default (rbf NULL, neighbors 0, per_patch_c 0...). */
 void frond_gradient_problem_init(frond_gradient_problem *p);
 
 typedef struct frond_gradient_estimator {

@@ -25,6 +25,7 @@
 #include "kernel.h"
 #include "mesh.h"
 #include "points.h"
+#include "settings.h"
 #include "shape.h"
 #include "solver.h"
 
@@ -60,14 +61,17 @@ frond_status frond_interp_set_shape(frond_interp *it, const frond_shape *s);
 frond_status frond_interp_set_c(frond_interp *it, double c);
 frond_status frond_interp_set_degree(frond_interp *it, int degree);
 frond_status frond_interp_set_solver(frond_interp *it, const frond_solver *s);
+/* All of the RBF settings at once, and the settings in use. */
+frond_status frond_interp_set_settings(frond_interp *it, const frond_rbf_settings *s);
+const frond_rbf_settings *frond_interp_settings(const frond_interp *it);
 /* Gradients for ct-user: grad (2 per site) and optional mid (6 per triangle
  * of the triangulation the fit makes or is given); copied at fit time, so
  * they must stay valid until then. */
 frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, const double *mid);
 
-/* The string layer shared with the CLI.  Keys: those of frond_rbf_set_option
- * (kernel, shape, c, degree, solver, tsvd.tol, rippa.norm, rippa.cmin,
- * rippa.cmax, rippa.scan), plus extrapolate (0|1), local.neighbors (1..64),
+/* The string layer shared with the CLI.  Keys: those of frond_rbf_settings_set
+ * (kernel, shape, c, degree, solver, the solver options, rippa.norm,
+ * rippa.cmin, rippa.cmax, rippa.scan, density.sites), plus extrapolate (0|1), local.neighbors (1..64),
  * local.per_patch_c (0|1), local.global_c_max (nodes up to which rbf-local's c
  * comes from one global run of the shape strategy, default 1000; beyond, the
  * median over 64 patches), delaunay (incremental|qhull), element (full|reduced). */

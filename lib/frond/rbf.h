@@ -5,13 +5,19 @@
  * with p_k the monomials of total degree <= degree (in coordinates centred
  * on the sites and scaled to unit half-extent, for conditioning) and the side
  * conditions sum_j a_j p_k(x_j) = 0.  Several value sets share one
- * factorization.  Evaluation is blocked so that BLAS does the heavy work. */
+ * factorization.  The system is dense for kernels without compact support;
+ * for the compactly supported Wendland kernels on a sparse solver (cholmod,
+ * umfpack) it is assembled as compressed columns from a radius search, and
+ * a distributed solver (petsc) generates its own rows on each MPI rank.
+ * Evaluation is blocked so that BLAS does the heavy work (dense), or sums
+ * over each query's support (compact kernels). */
 #ifndef FROND_RBF_H
 #define FROND_RBF_H
 
 #include "core.h"
 #include "kernel.h"
 #include "points.h"
+#include "settings.h"
 #include "shape.h"
 #include "solver.h"
 
@@ -21,44 +27,55 @@ extern "C" {
 
 typedef struct frond_rbf frond_rbf;
 
-#define FROND_DEGREE_DEFAULT (-2) /* the kernel's minimum degree */
-
-/* Create an interpolant with kernel k (NULL: mq).  Defaults: shape rippa
- * (when the kernel uses c), the kernel's minimum degree, solver tsvd. */
+/* Create an interpolant with kernel k (NULL: mq) and otherwise the default
+ * settings (frond_rbf_settings_default). */
 frond_status frond_rbf_create(frond_rbf **out, const frond_kernel *k, frond_error *err);
 void frond_rbf_destroy(frond_rbf **r);
 
 /* Setters; each invalidates a previous fit.  FROND_ERR_INVALID on bad values. */
+frond_status frond_rbf_set_settings(frond_rbf *r, const frond_rbf_settings *s);
 frond_status frond_rbf_set_kernel(frond_rbf *r, const frond_kernel *k);
 frond_status frond_rbf_set_c(frond_rbf *r, double c); /* fixes c > 0 (shape "fixed") */
 frond_status frond_rbf_set_shape(frond_rbf *r, const frond_shape *s);
-frond_status frond_rbf_set_degree(frond_rbf *r, int degree); /* -1..3 or FROND_DEGREE_DEFAULT */
+frond_status frond_rbf_set_degree(frond_rbf *r, int degree); /* -1..6 or FROND_DEGREE_DEFAULT */
 frond_status frond_rbf_set_solver(frond_rbf *r, const frond_solver *s);
 frond_status frond_rbf_set_solver_options(frond_rbf *r, const frond_solver_options *o);
+/* The settings in use (never NULL for a valid r). */
+const frond_rbf_settings *frond_rbf_settings_of(const frond_rbf *r);
 
-/* The string layer shared with the CLI.  Keys: kernel, shape (a strategy
- * name or a number), c, degree, solver, tsvd.tol, rippa.norm (1|2|l1|l2),
- * rippa.cmin, rippa.cmax, rippa.scan.  FROND_ERR_UNKNOWN_NAME for an unknown
- * key or name, FROND_ERR_INVALID for a bad value. */
+/* The string layer shared with the CLI: the keys of frond_rbf_settings_set. */
 frond_status frond_rbf_set_option(frond_rbf *r, const char *key, const char *value);
 
 /* Fit n sites (xy interleaved) and nvalues value sets (column-major,
  * values[s*n + i]).  Chooses c by the shape strategy, assembles and factors
  * the system, solves for every value set.  Errors: FROND_ERR_TOO_FEW,
- * FROND_ERR_DUPLICATE, FROND_ERR_NOT_UNISOLVENT, solver errors; warnings
- * from the solver are passed on (the fit is usable). */
+ * FROND_ERR_DUPLICATE, FROND_ERR_NOT_UNISOLVENT, the settings' check
+ * (frond_rbf_settings_check), solver errors; warnings from the solver are
+ * passed on (the fit is usable).  With a distributed solver the fit is
+ * collective: every rank passes the same sites and values. */
 frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nvalues,
                            const double *values);
 frond_status frond_rbf_fit_points(frond_rbf *r, const frond_points *p);
+/* Fit new values at the sites of the last fit with the same c, reusing its
+ * factorization (several value sets, smoothing refits): no new analysis or
+ * factorization.  FROND_ERR_STATE before a fit. */
+frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *values);
 
 /* Evaluate at m points q (interleaved).  Any of val (m*nvalues), grad
  * (2*m*nvalues, (df/dx, df/dy) per point: grad[2*(s*m+i)+d]) and lap
- * (m*nvalues) may be NULL.  Thread-safe on a fitted interpolant. */
+ * (m*nvalues) may be NULL.  Thread-safe on a fitted interpolant; every rank
+ * of a distributed fit evaluates all m points itself. */
 frond_status frond_rbf_eval(const frond_rbf *r, frond_index m, const double *q, double *val,
                             double *grad, double *lap);
+/* The same, with the m points shared out between the MPI ranks of a
+ * distributed fit and the results gathered on every rank (collective:
+ * every rank passes the same q).  Equal to frond_rbf_eval when serial. */
+frond_status frond_rbf_eval_distributed(frond_rbf *r, frond_index m, const double *q,
+                                        double *val, double *grad, double *lap);
 
 /* Leave-one-out errors E_k = f_k - s^{(k)}(x_k) = a_k / (M^-1)_kk, n*nvalues,
- * where M is the full (augmented) system matrix.  Computed on first call. */
+ * where M is the full (augmented) system matrix.  Computed on first call;
+ * FROND_ERR_UNSUPPORTED for a solver that cannot give diag(M^-1). */
 frond_status frond_rbf_loo_errors(frond_rbf *r, double *E);
 
 double frond_rbf_c(const frond_rbf *r);          /* c used by the fit */
@@ -68,14 +85,16 @@ int frond_rbf_nvalues(const frond_rbf *r);
 frond_index frond_rbf_rank(const frond_rbf *r);  /* numerical rank of the system */
 double frond_rbf_rcond(const frond_rbf *r);      /* reciprocal condition estimate */
 const frond_kernel *frond_rbf_kernel(const frond_rbf *r);
+/* The factorization's report (nonzeros, fill, iterations, times...); zeros
+ * before a fit. */
+void frond_rbf_factor_info(const frond_rbf *r, frond_factor_info *info);
+/* MPI rank and rank count of the fit (0 and 1 when serial). */
+void frond_rbf_comm(const frond_rbf *r, int *rank, int *size);
 /* The result of the shape strategy of the last fit (NULL before a fit). */
 const frond_shape_result *frond_rbf_shape_result(const frond_rbf *r);
 /* RBF coefficients a (n per value set) then polynomial ones b (per set). */
 const double *frond_rbf_coefficients(const frond_rbf *r, frond_index *ncoef);
 const char *frond_rbf_last_message(const frond_rbf *r);
-
-/* Number of monomials of total degree <= degree in 2-D (0 for degree -1). */
-int frond_poly_count(int degree);
 
 #ifdef __cplusplus
 }

@@ -15,12 +15,12 @@ enum { OUTLIER_K = 8, OUTLIER_CANDIDATES = 24 };
  * the OUTLIER_CANDIDATES nearest in uv: a point far above or below the leaf
  * has near uv-neighbours but far 3-D ones, and a point far off in uv has
  * neither, so both stand out. */
-static double knn_mean_distance(const frond__knn *g, const double *uvw, frond_index i)
+static double knn_mean_distance(const frond__grid *g, const double *uvw, frond_index i)
 {
   frond_index idx[OUTLIER_CANDIDATES];
   double best[OUTLIER_K];
   int nb = 0;
-  int m = frond__knn_query(g, uvw[3 * i], uvw[3 * i + 1], OUTLIER_CANDIDATES, idx, NULL);
+  int m = frond__grid_knn(g, uvw[3 * i], uvw[3 * i + 1], OUTLIER_CANDIDATES, idx, NULL);
   for (int j = 0; j < m; j++) {
     if (idx[j] == i) continue;
     double dx = uvw[3 * idx[j]] - uvw[3 * i], dy = uvw[3 * idx[j] + 1] - uvw[3 * i + 1],
@@ -48,14 +48,14 @@ frond_status frond__leaf_outliers(frond_index n, const double *uvw, double sigma
   double *xy = frond__malloc_array(2 * n, sizeof *xy);
   double *d = frond__malloc_array(n, sizeof *d);
   double *t = frond__malloc_array(n, sizeof *t);
-  frond__knn *g = NULL;
+  frond__grid *g = NULL;
   frond_status st = FROND_ERR_NOMEM;
   if (!xy || !d || !t) goto done;
   for (frond_index i = 0; i < n; i++) {
     xy[2 * i] = uvw[3 * i];
     xy[2 * i + 1] = uvw[3 * i + 1];
   }
-  if ((st = frond__knn_create(&g, n, xy, err)) != FROND_OK) goto done;
+  if ((st = frond__grid_create(&g, n, xy, 0, err)) != FROND_OK) goto done;
   for (frond_index i = 0; i < n; i++) d[i] = knn_mean_distance(g, uvw, i);
   frond_index nfinite = 0;
   for (frond_index i = 0; i < n; i++)
@@ -76,7 +76,7 @@ frond_status frond__leaf_outliers(frond_index n, const double *uvw, double sigma
     }
   /* spikes: a height far off the local quadratic of the other points
    * (leave-one-out, 30 neighbours) in robust sigmas of those residuals */
-  frond__knn_destroy(&g);
+  frond__grid_destroy(&g);
   frond_index m = 0, *id = frond__malloc_array(n, sizeof *id);
   double *sub = frond__malloc_array(3 * n, sizeof *sub), *res = d;
   if (!id || !sub) {
@@ -90,7 +90,7 @@ frond_status frond__leaf_outliers(frond_index n, const double *uvw, double sigma
       xy[2 * m] = uvw[3 * i], xy[2 * m + 1] = uvw[3 * i + 1];
       id[m++] = i;
     }
-  st = m > 50 ? frond__knn_create(&g, m, xy, err) : FROND_ERR_TOO_FEW;
+  st = m > 50 ? frond__grid_create(&g, m, xy, 0, err) : FROND_ERR_TOO_FEW;
   if (st == FROND_OK) st = frond__leaf_loo_residuals(g, m, sub, 30, res, err);
   if (st == FROND_OK) {
     frond_index nr = 0;
@@ -112,7 +112,7 @@ frond_status frond__leaf_outliers(frond_index n, const double *uvw, double sigma
   free(id), free(sub);
 done:
   if (st == FROND_ERR_NOMEM) frond__fail(err, st, "out of memory in the outlier test");
-  frond__knn_destroy(&g);
+  frond__grid_destroy(&g);
   free(xy);
   free(d);
   free(t);

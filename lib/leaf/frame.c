@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../solver/lapack.h"
+#include "../core/blas.h"
 #include "leaf_impl.h"
 
 frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned char *keep,
@@ -86,13 +86,13 @@ void frond_leaf_to_scanner(const frond_leaf_report *r, frond_index n, const doub
 
 enum { SPACING_K = 8 };
 
-double frond__leaf_spacing(const frond__knn *g, frond_index n, const double *uvw)
+double frond__leaf_spacing(const frond__grid *g, frond_index n, const double *uvw)
 {
   double *d = frond__malloc_array(n, sizeof *d);
   if (!d) return NAN;
   frond_index idx[SPACING_K];
   for (frond_index i = 0; i < n; i++) {
-    int m = frond__knn_query(g, uvw[3 * i], uvw[3 * i + 1], SPACING_K, idx, NULL);
+    int m = frond__grid_knn(g, uvw[3 * i], uvw[3 * i + 1], SPACING_K, idx, NULL);
     double best = INFINITY;
     for (int j = 0; j < m; j++) {
       if (idx[j] == i) continue;
@@ -111,14 +111,14 @@ double frond__leaf_spacing(const frond__knn *g, frond_index n, const double *uvw
 enum { FOLD_K = 13 };
 #define FOLD_RATIO 8.0
 
-double frond__leaf_fold_fraction(const frond__knn *g, frond_index n, const double *uvw,
+double frond__leaf_fold_fraction(const frond__grid *g, frond_index n, const double *uvw,
                                  double spacing)
 {
   frond_index idx[FOLD_K];
   double d2[FOLD_K];
   frond_index folded = 0;
   for (frond_index i = 0; i < n; i++) {
-    int m = frond__knn_query(g, uvw[3 * i], uvw[3 * i + 1], FOLD_K, idx, d2);
+    int m = frond__grid_knn(g, uvw[3 * i], uvw[3 * i + 1], FOLD_K, idx, d2);
     for (int j = 0; j < m; j++) {
       double dw = fabs(uvw[3 * idx[j] + 2] - uvw[3 * i + 2]);
       if (dw > FOLD_RATIO * (sqrt(d2[j]) + spacing)) {

@@ -156,7 +156,7 @@ frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *v
     else if (!strcmp(value, "raw")) L->raw_values = 1;
     else return bad_value(L, key, value, "smooth or raw");
   } else if (!strcmp(key, "smooth.k") || !strcmp(key, "noise.k")) {
-    int lim = !strcmp(key, "smooth.k") ? FROND__KNN_MAX : FROND__KNN_MAX - 1;
+    int lim = !strcmp(key, "smooth.k") ? LEAF_KNN_MAX : LEAF_KNN_MAX - 1;
     if (!isnum || x != floor(x) || x < 6 || x > lim) {
       char want[48];
       snprintf(want, sizeof want, "an integer in 6..%d", lim);
@@ -360,18 +360,18 @@ static frond_status make_frame(frond_leaf *L, frond_index n, const double *xyz, 
   return st;
 }
 
-static frond_status uv_knn(frond_index n, const double *uvw, double **xy, frond__knn **g,
+static frond_status uv_knn(frond_index n, const double *uvw, double **xy, frond__grid **g,
                            frond_error *err)
 {
   *xy = frond__malloc_array(2 * n, sizeof **xy);
   if (!*xy) return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
   for (frond_index i = 0; i < n; i++) (*xy)[2 * i] = uvw[3 * i], (*xy)[2 * i + 1] = uvw[3 * i + 1];
-  return frond__knn_create(g, n, *xy, err);
+  return frond__grid_create(g, n, *xy, 0, err);
 }
 
 /* Given boundary points to a loop of kept points: moved into the plane
  * frame, snapped to the nearest scan point, repeats dropped, counter-clockwise. */
-static frond_status given_loop(frond_leaf *L, const frond__knn *g, frond_index *nloop,
+static frond_status given_loop(frond_leaf *L, const frond__grid *g, frond_index *nloop,
                                frond_index **loop)
 {
   frond_index *lp = frond__malloc_array(L->ngiven, sizeof *lp);
@@ -382,7 +382,7 @@ static frond_status given_loop(frond_leaf *L, const frond__knn *g, frond_index *
     if (L->given_dim == 3) frond_leaf_to_plane(&L->report, 1, L->given + 3 * i, p);
     else p[0] = L->given[2 * i], p[1] = L->given[2 * i + 1];
     frond_index q;
-    frond__knn_query(g, p[0], p[1], 1, &q, NULL);
+    frond__grid_knn(g, p[0], p[1], 1, &q, NULL);
     int seen = 0;
     for (frond_index j = 0; j < m && !seen; j++) seen = lp[j] == q;
     if (!seen) lp[m++] = q;
@@ -443,7 +443,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   double *pts = NULL, *xy = NULL, *target = NULL, *loo = NULL, *nodexy = NULL;
   unsigned char *keep = NULL, *inside = NULL;
   frond_index *loop = NULL, *nodes = NULL, *tri = NULL, nloop = 0, nnodes = 0, ntri = 0;
-  frond__knn *g = NULL;
+  frond__grid *g = NULL;
 
   /* 1. clean: outliers tested in a first plane frame */
   step_clock clk = step_begin(L, "clean");
@@ -500,7 +500,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
       pts = rest;
       L->n = m;
       if ((st = make_frame(L, L->n, pts, L->uvw)) != FROND_OK) goto done;
-      frond__knn_destroy(&g);
+      frond__grid_destroy(&g);
       free(xy);
       xy = NULL;
       if ((st = uv_knn(L->n, L->uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
@@ -641,7 +641,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   L->have_result = 1;
 
 done:
-  frond__knn_destroy(&g);
+  frond__grid_destroy(&g);
   free(pts), free(xy), free(target), free(loo), free(nodexy), free(keep), free(inside);
   free(loop), free(nodes), free(tri);
   if (st != FROND_OK) {

@@ -2,9 +2,13 @@
 #ifndef FROND_LEAF_IMPL_H
 #define FROND_LEAF_IMPL_H
 
+/* The largest neighbourhood of the smoothing and noise-floor fits: local
+ * quadratics need no more, and their stack scratch is sized by it. */
+#define LEAF_KNN_MAX 64
+
 #include "../core/internal.h"
 #include "frond/leaf.h"
-#include "../mesh/knn.h"
+#include "../neighbor/grid.h"
 
 enum { LEAF_BOUNDARY_CONCAVE, LEAF_BOUNDARY_CONVEX, LEAF_BOUNDARY_GIVEN };
 enum { LEAF_NODES_AUTO, LEAF_NODES_GMSH, LEAF_NODES_GREEDY };
@@ -69,11 +73,11 @@ frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned 
 /* Median distance from each point to its nearest neighbour in 3-D (found
  * among its nearest neighbours in uv, which is exact for a height field and
  * close for the rest): the scan's spacing, the unit of every threshold. */
-double frond__leaf_spacing(const frond__knn *g, frond_index n, const double *uvw);
+double frond__leaf_spacing(const frond__grid *g, frond_index n, const double *uvw);
 
 /* The share of points with a uv-neighbour on another part of the leaf: a
  * height difference over 8 times (uv distance + spacing). */
-double frond__leaf_fold_fraction(const frond__knn *g, frond_index n, const double *uvw,
+double frond__leaf_fold_fraction(const frond__grid *g, frond_index n, const double *uvw,
                                  double spacing);
 
 /* ---- clean.c --------------------------------------------------------------- */
@@ -147,12 +151,12 @@ int frond__local_poly(const double *uvw, const frond_index *idx, int m, const do
 /* Smoothed heights at the query points q (indices of points): a robust
  * (Tukey biweight) tricube-weighted local quadratic of the k nearest
  * points. */
-frond_status frond__leaf_smooth(const frond__knn *g, const double *uvw, int k, frond_index m,
+frond_status frond__leaf_smooth(const frond__grid *g, const double *uvw, int k, frond_index m,
                                 const frond_index *q, double *value, frond_error *err);
 
 /* Leave-one-out residuals of the unweighted local quadratic on the k
  * nearest other points, at every point: the scan's noise. */
-frond_status frond__leaf_loo_residuals(const frond__knn *g, frond_index n, const double *uvw,
+frond_status frond__leaf_loo_residuals(const frond__grid *g, frond_index n, const double *uvw,
                                        int k, double *res, frond_error *err);
 
 /* ---- score.c --------------------------------------------------------------- */

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../solver/lapack.h"
+#include "../core/blas.h"
 #include "frond/mesh.h"
 #include "frond/qmesh.h"
 #include "leaf_impl.h"
@@ -127,7 +127,7 @@ static frond_status snap_nodes(const double *uvw, frond_index n, const unsigned 
   double *pout = frond__malloc_array(2 * noutline + 2, sizeof *pout);
   frond_index *ids = frond__malloc_array(nin, sizeof *ids);
   unsigned char *used = calloc((size_t)n, 1);
-  frond__knn *gin = NULL, *gout = NULL;
+  frond__grid *gin = NULL, *gout = NULL;
   frond_status st = FROND_ERR_NOMEM;
   if (!pin || !pout || !ids || !used) goto done;
   frond_index j = 0;
@@ -138,8 +138,8 @@ static frond_status snap_nodes(const double *uvw, frond_index n, const unsigned 
     }
   for (frond_index i = 0; i < noutline; i++)
     pout[2 * i] = uvw[3 * outline[i]], pout[2 * i + 1] = uvw[3 * outline[i] + 1];
-  if ((st = frond__knn_create(&gin, nin, pin, err)) != FROND_OK) goto done;
-  if (noutline > 0 && (st = frond__knn_create(&gout, noutline, pout, err)) != FROND_OK) goto done;
+  if ((st = frond__grid_create(&gin, nin, pin, 0, err)) != FROND_OK) goto done;
+  if (noutline > 0 && (st = frond__grid_create(&gout, noutline, pout, 0, err)) != FROND_OK) goto done;
   frond_index c = 0;
   /* boundary nodes first, so that the outline keeps its points */
   for (int pass = 0; pass < 2; pass++)
@@ -147,10 +147,10 @@ static frond_status snap_nodes(const double *uvw, frond_index n, const unsigned 
       if ((onb[i] != 0) != (pass == 0)) continue;
       frond_index q;
       if (pass == 0 && gout) {
-        frond__knn_query(gout, xy[2 * i], xy[2 * i + 1], 1, &q, NULL);
+        frond__grid_knn(gout, xy[2 * i], xy[2 * i + 1], 1, &q, NULL);
         q = outline[q];
       } else {
-        frond__knn_query(gin, xy[2 * i], xy[2 * i + 1], 1, &q, NULL);
+        frond__grid_knn(gin, xy[2 * i], xy[2 * i + 1], 1, &q, NULL);
         q = ids[q];
       }
       if (used[q]) continue;
@@ -161,8 +161,8 @@ static frond_status snap_nodes(const double *uvw, frond_index n, const unsigned 
   st = FROND_OK;
 done:
   if (st == FROND_ERR_NOMEM) frond__fail(err, st, "out of memory snapping nodes");
-  frond__knn_destroy(&gin);
-  frond__knn_destroy(&gout);
+  frond__grid_destroy(&gin);
+  frond__grid_destroy(&gout);
   free(pin), free(pout), free(ids), free(used);
   return st;
 }
@@ -400,12 +400,12 @@ frond_status frond__leaf_fix_tails(const double *uvw, const double *poly, frond_
     double *xy = frond__malloc_array(2 * m, sizeof *xy), *angle = frond__calloc_array(m, sizeof *angle);
     unsigned char *onb = calloc((size_t)m, 1), *drop = calloc((size_t)m, 1);
     frond_mesh *mesh = NULL;
-    frond__knn *g = NULL;
+    frond__grid *g = NULL;
     st = FROND_ERR_NOMEM;
     if (!xy || !angle || !onb || !drop) goto round_done;
     for (frond_index i = 0; i < m; i++) xy[2 * i] = uvw[3 * nodes[i]], xy[2 * i + 1] = uvw[3 * nodes[i] + 1];
     if ((st = frond_mesh_from_triangles(&mesh, m, xy, nt, t3, err)) != FROND_OK) goto round_done;
-    if ((st = frond__knn_create(&g, m, xy, err)) != FROND_OK) goto round_done;
+    if ((st = frond__grid_create(&g, m, xy, 0, err)) != FROND_OK) goto round_done;
     const frond_index *tt = frond_mesh_triangles(mesh), *nbr = frond_mesh_neighbors(mesh);
     for (frond_index t = 0; t < nt; t++)
       for (int k = 0; k < 3; k++) {
@@ -426,7 +426,7 @@ frond_status frond__leaf_fix_tails(const double *uvw, const double *poly, frond_
       for (int k = 0; k < 3; k++) px[k] = xy[2 * v[k]], py[k] = xy[2 * v[k] + 1];
       px[3] = (px[0] + px[1] + px[2]) / 3, py[3] = (py[0] + py[1] + py[2]) / 3;
       for (int k = 0; k < 4; k++) {
-        int got = frond__knn_query(g, px[k], py[k], stencil_k, tmp, NULL);
+        int got = frond__grid_knn(g, px[k], py[k], stencil_k, tmp, NULL);
         for (int j = 0; j < got; j++) {
           int seen = 0;
           for (int r = 0; r < ns && !seen; r++) seen = idx[r] == tmp[j];
@@ -458,7 +458,7 @@ frond_status frond__leaf_fix_tails(const double *uvw, const double *poly, frond_
     }
   round_done:
     if (st == FROND_ERR_NOMEM) frond__fail(err, st, "out of memory in the tail check");
-    frond__knn_destroy(&g);
+    frond__grid_destroy(&g);
     frond_mesh_destroy(&mesh);
     free(xy), free(angle), free(onb), free(drop);
     if (st != FROND_OK || bad == 0) return st;

@@ -189,7 +189,7 @@ static frond_status nearest_errors(frond_leaf *L, frond_index nv, const double *
     return FROND_OK;
   }
   double *xy = frond__malloc_array(2 * nt, sizeof *xy), *e = frond__malloc_array(nt, sizeof *e);
-  frond__knn *g = NULL;
+  frond__grid *g = NULL;
   frond_status st = FROND_ERR_NOMEM;
   if (xy && e) {
     frond_index k = 0;
@@ -198,16 +198,16 @@ static frond_status nearest_errors(frond_leaf *L, frond_index nv, const double *
         xy[2 * k] = L->uvw[3 * i], xy[2 * k + 1] = L->uvw[3 * i + 1];
         e[k++] = L->fit[i] - L->uvw[3 * i + 2];
       }
-    st = frond__knn_create(&g, nt, xy, &L->err);
+    st = frond__grid_create(&g, nt, xy, 0, &L->err);
     if (st == FROND_OK)
       for (frond_index v = 0; v < nv; v++) {
         frond_index j;
-        frond__knn_query(g, uvw[3 * v], uvw[3 * v + 1], 1, &j, NULL);
+        frond__grid_knn(g, uvw[3 * v], uvw[3 * v + 1], 1, &j, NULL);
         err_out[v] = e[j];
       }
   }
   if (st == FROND_ERR_NOMEM) frond__fail(&L->err, st, "out of memory");
-  frond__knn_destroy(&g);
+  frond__grid_destroy(&g);
   free(xy), free(e);
   return st;
 }

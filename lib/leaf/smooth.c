@@ -96,19 +96,19 @@ int frond__local_poly(const double *uvw, const frond_index *idx, int m, const do
 
 enum { ROBUST_PASSES = 2 };
 
-frond_status frond__leaf_smooth(const frond__knn *g, const double *uvw, int k, frond_index m,
+frond_status frond__leaf_smooth(const frond__grid *g, const double *uvw, int k, frond_index m,
                                 const frond_index *q, double *value, frond_error *err)
 {
-  if (k > FROND__KNN_MAX) k = FROND__KNN_MAX;
+  if (k > LEAF_KNN_MAX) k = LEAF_KNN_MAX;
   if (k < 6) return frond__fail(err, FROND_ERR_INVALID, "smooth.k must be at least 6");
 #pragma omp parallel for schedule(dynamic, 64) if (m > 2000)
   for (frond_index i = 0; i < m; i++) {
-    frond_index idx[FROND__KNN_MAX];
-    double d2[FROND__KNN_MAX], wt[FROND__KNN_MAX], res[FROND__KNN_MAX];
+    frond_index idx[LEAF_KNN_MAX];
+    double d2[LEAF_KNN_MAX], wt[LEAF_KNN_MAX], res[LEAF_KNN_MAX];
     double x0 = uvw[3 * q[i]], y0 = uvw[3 * q[i] + 1];
-    int nb = frond__knn_query(g, x0, y0, k, idx, d2);
+    int nb = frond__grid_knn(g, x0, y0, k, idx, d2);
     double h2 = 1.21 * d2[nb - 1];
-    double base[FROND__KNN_MAX];
+    double base[LEAF_KNN_MAX];
     for (int j = 0; j < nb; j++) {
       double t = h2 > 0 ? sqrt(d2[j] / h2) : 0;
       double c = 1 - t * t * t;
@@ -119,7 +119,7 @@ frond_status frond__leaf_smooth(const frond__knn *g, const double *uvw, int k, f
     /* Tukey's biweight on the fit's residuals (scale 6 MADs): a stray point
      * that the outlier test let through cannot pull a node */
     for (int pass = 0; pass < ROBUST_PASSES && isfinite(coef[0]); pass++) {
-      double tmp[FROND__KNN_MAX];
+      double tmp[LEAF_KNN_MAX];
       for (int j = 0; j < nb; j++) {
         double x = (uvw[3 * idx[j]] - x0) * hs, y = (uvw[3 * idx[j] + 1] - y0) * hs;
         double p = coef[0] + coef[1] * x + coef[2] * y + coef[3] * x * x + coef[4] * x * y +
@@ -140,16 +140,16 @@ frond_status frond__leaf_smooth(const frond__knn *g, const double *uvw, int k, f
   return FROND_OK;
 }
 
-frond_status frond__leaf_loo_residuals(const frond__knn *g, frond_index n, const double *uvw,
+frond_status frond__leaf_loo_residuals(const frond__grid *g, frond_index n, const double *uvw,
                                        int k, double *res, frond_error *err)
 {
-  if (k + 1 > FROND__KNN_MAX) return frond__fail(err, FROND_ERR_INVALID, "noise.k too large");
+  if (k + 1 > LEAF_KNN_MAX) return frond__fail(err, FROND_ERR_INVALID, "noise.k too large");
   if (k < 6) return frond__fail(err, FROND_ERR_INVALID, "noise.k must be at least 6");
 #pragma omp parallel for schedule(static) if (n > 4000)
   for (frond_index i = 0; i < n; i++) {
-    frond_index idx[FROND__KNN_MAX + 1];
+    frond_index idx[LEAF_KNN_MAX + 1];
     double x0 = uvw[3 * i], y0 = uvw[3 * i + 1];
-    int nb = frond__knn_query(g, x0, y0, k + 1, idx, NULL);
+    int nb = frond__grid_knn(g, x0, y0, k + 1, idx, NULL);
     /* leave the point itself out (it is normally first; a coincident twin
      * may come before it) */
     int w = 0;

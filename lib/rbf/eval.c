@@ -14,7 +14,7 @@
 #include <string.h>
 
 #include "../core/internal.h"
-#include "../solver/lapack.h"
+#include "../core/blas.h"
 #include "rbf_impl.h"
 
 enum {
@@ -71,7 +71,7 @@ static void eval_chunk(const frond_rbf *r, frond_index i0, frond_index qb, const
 {
   const frond_index n = r->n, N = n + r->npoly;
   const int nv = r->nvalues;
-  const frond_kernel *k = r->kernel;
+  const frond_kernel *k = frond_rbf_settings_kernel(&r->set);
   double *av = acc, *ag = acc + EVAL_QB * nv, *al = acc + 4 * EVAL_QB * nv;
   memset(acc, 0, sizeof(double) * EVAL_QB * 5 * (size_t)nv);
   const double *qc = q + 2 * i0;
@@ -94,7 +94,7 @@ static void eval_chunk(const frond_rbf *r, frond_index i0, frond_index qb, const
   const double sc = r->frame.scale;
   for (frond_index i = 0; i < qb; i++) {
     double qx = qc[2 * i] - r->frame.cx, qy = qc[2 * i + 1] - r->frame.cy;
-    double p[10], pu[10], pv[10], pl[10];
+    double p[FROND__POLY_MAX], pu[FROND__POLY_MAX], pv[FROND__POLY_MAX], pl[FROND__POLY_MAX];
     if (r->npoly > 0) frond__poly_eval(r->degree, qx / sc, qy / sc, p, pu, pv, pl);
     for (int s = 0; s < nv; s++) {
       const double *b = r->coef + s * N + n;
@@ -118,6 +118,92 @@ static void eval_chunk(const frond_rbf *r, frond_index i0, frond_index qb, const
   }
 }
 
+/* Compact kernels: each query sums over the sites of its support only,
+ * found by the radius grid; polynomial part as in the dense path.  The
+ * scratch (*idx, *d2, room *cap) grows when a support is larger than any
+ * seen; returns 0, or -1 when it cannot. */
+static int eval_compact(const frond_rbf *r, frond_index i0, frond_index i1, const double *q,
+                        frond_index m, double *val, double *grad, double *lap, frond_index **idx,
+                        double **d2, frond_index *cap)
+{
+  const frond_index n = r->n, N = n + r->npoly;
+  const int nv = r->nvalues;
+  const frond_kernel *k = frond_rbf_settings_kernel(&r->set);
+  const double sc = r->frame.scale, c = r->c;
+  for (frond_index i = i0; i < i1; i++) {
+    double x = q[2 * i], y = q[2 * i + 1];
+    frond_index got = frond__grid_radius(r->grid, x, y, c, *cap, *idx, *d2);
+    if (got > *cap) {
+      frond_index room = got + got / 2;
+      frond_index *ni = realloc(*idx, sizeof(frond_index) * (size_t)room);
+      if (ni) *idx = ni;
+      double *nd = ni ? realloc(*d2, sizeof(double) * (size_t)room) : NULL;
+      if (nd) *d2 = nd;
+      if (!ni || !nd) return -1;
+      *cap = room;
+      got = frond__grid_radius(r->grid, x, y, c, *cap, *idx, *d2);
+    }
+    const frond_index *id = *idx;
+    const double *dd = *d2;
+    double p[FROND__POLY_MAX], pu[FROND__POLY_MAX], pv[FROND__POLY_MAX], pl[FROND__POLY_MAX];
+    if (r->npoly > 0)
+      frond__poly_eval(r->degree, (x - r->frame.cx) / sc, (y - r->frame.cy) / sc, p, pu, pv, pl);
+    for (int s = 0; s < nv; s++) {
+      const double *a = r->coef + s * N, *b = a + n;
+      double f = 0, gx = 0, gy = 0, fl = 0;
+      for (frond_index t = 0; t < got; t++) {
+        frond_index j = id[t];
+        double rr = sqrt(dd[t]);
+        if (val) f += a[j] * k->phi(rr, c);
+        if (grad) {
+          double w = a[j] * k->dphi_over_r(rr, c);
+          gx += w * (x - r->xy[2 * j]);
+          gy += w * (y - r->xy[2 * j + 1]);
+        }
+        if (lap) fl += a[j] * k->lap(rr, c);
+      }
+      for (int e = 0; e < r->npoly; e++) {
+        f += b[e] * p[e];
+        gx += b[e] * pu[e] / sc;
+        gy += b[e] * pv[e] / sc;
+        fl += b[e] * pl[e] / (sc * sc);
+      }
+      frond_index o = s * m + i;
+      if (val) val[o] = f;
+      if (grad) {
+        grad[2 * o] = gx;
+        grad[2 * o + 1] = gy;
+      }
+      if (lap) lap[o] = fl;
+    }
+  }
+  return 0;
+}
+
+static frond_status rbf_eval_compact(const frond_rbf *r, frond_index m, const double *q,
+                                     double *val, double *grad, double *lap)
+{
+  enum { BLOCK = 256 };
+  const frond_index blocks = (m + BLOCK - 1) / BLOCK;
+  int nomem = 0;
+#pragma omp parallel reduction(| : nomem) if (m > 1024)
+  {
+    frond_index cap = 256;
+    frond_index *idx = frond__malloc_array(cap, sizeof(frond_index));
+    double *d2 = frond__malloc_array(cap, sizeof(double));
+    if (!idx || !d2) nomem = 1;
+#pragma omp for schedule(dynamic, 4)
+    for (frond_index bk = 0; bk < blocks; bk++) {
+      if (nomem) continue;
+      frond_index i0 = bk * BLOCK, i1 = i0 + BLOCK < m ? i0 + BLOCK : m;
+      if (eval_compact(r, i0, i1, q, m, val, grad, lap, &idx, &d2, &cap) != 0) nomem = 1;
+    }
+    free(idx);
+    free(d2);
+  }
+  return nomem ? FROND_ERR_NOMEM : FROND_OK;
+}
+
 frond_status frond_rbf_eval(const frond_rbf *r, frond_index m, const double *q, double *val,
                             double *grad, double *lap)
 {
@@ -125,6 +211,7 @@ frond_status frond_rbf_eval(const frond_rbf *r, frond_index m, const double *q, 
   if (!r->fitted) return FROND_ERR_STATE;
   if (m < 0 || (m > 0 && !q)) return FROND_ERR_INVALID;
   if (m == 0 || (!val && !grad && !lap)) return FROND_OK;
+  if (frond__rbf_compact_eval(r)) return rbf_eval_compact(r, m, q, val, grad, lap);
   const frond_index chunks = (m + EVAL_QB - 1) / EVAL_QB;
   const int nv = r->nvalues;
   int nomem = 0;
@@ -144,4 +231,44 @@ frond_status frond_rbf_eval(const frond_rbf *r, frond_index m, const double *q, 
     free(acc);
   }
   return nomem ? FROND_ERR_NOMEM : FROND_OK;
+}
+
+frond_status frond_rbf_eval_distributed(frond_rbf *r, frond_index m, const double *q,
+                                        double *val, double *grad, double *lap)
+{
+  if (!r) return FROND_ERR_INVALID;
+  if (!r->fitted) return FROND_ERR_STATE;
+  int rank = 0, size = 1;
+  frond_factor_comm(r->factor, &rank, &size);
+  if (size <= 1 || m < 0) return frond_rbf_eval(r, m, q, val, grad, lap);
+  /* this rank's share, in rank order, so that the gathers concatenate */
+  frond_index i0 = (frond_index)((double)m * rank / size);
+  frond_index i1 = (frond_index)((double)m * (rank + 1) / size);
+  if (rank == size - 1) i1 = m;
+  frond_index ml = i1 - i0;
+  const int nv = r->nvalues;
+  double *lv = val ? frond__malloc_array(ml * nv, sizeof(double)) : NULL;
+  double *lg = grad ? frond__malloc_array(2 * ml * nv, sizeof(double)) : NULL;
+  double *ll = lap ? frond__malloc_array(ml * nv, sizeof(double)) : NULL;
+  frond_status st = FROND_OK;
+  if ((val && !lv) || (grad && !lg) || (lap && !ll)) st = FROND_ERR_NOMEM;
+  /* every rank must reach the gathers, even after a local failure */
+  frond_status local = st >= 0 ? frond_rbf_eval(r, ml, q + 2 * i0, lv, lg, ll) : st;
+  double flag = local < 0 ? 1.0 : 0.0, *flags = frond__malloc_array(size, sizeof(double));
+  if (!flags) return FROND_ERR_NOMEM;
+  st = frond_factor_allgather(r->factor, &flag, 1, flags, &r->err);
+  int failed = st < 0;
+  for (int k = 0; k < size && !failed; k++) failed = flags[k] != 0;
+  free(flags);
+  for (int s = 0; s < nv && !failed && st >= 0; s++) {
+    if (val) st = frond_factor_allgather(r->factor, lv + s * ml, ml, val + s * m, &r->err);
+    if (grad && st >= 0)
+      st = frond_factor_allgather(r->factor, lg + 2 * s * ml, 2 * ml, grad + 2 * s * m, &r->err);
+    if (lap && st >= 0) st = frond_factor_allgather(r->factor, ll + s * ml, ml, lap + s * m, &r->err);
+  }
+  free(lv);
+  free(lg);
+  free(ll);
+  if (failed && st >= 0) st = local < 0 ? local : FROND_ERR_NOMEM;
+  return st;
 }

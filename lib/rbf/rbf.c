@@ -1,12 +1,16 @@
-/* The global RBF interpolant: configuration, fit and leave-one-out errors. */
-#include <errno.h>
+/* The global RBF interpolant: configuration, fit (dense, sparse or
+ * generated rows, by what the solver takes), refits and leave-one-out
+ * errors. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "../core/internal.h"
 #include "rbf_impl.h"
+
+/* Dense systems above this order would need more than 80 GB. */
+#define RBF_DENSE_MAX 100000
 
 static void rbf_clear_fit(frond_rbf *r)
 {
@@ -15,6 +19,7 @@ static void rbf_clear_fit(frond_rbf *r)
   free(r->wgrad);
   free(r->loo);
   r->xy = r->coef = r->wgrad = r->loo = NULL;
+  frond__grid_destroy(&r->grid);
   frond_factor_destroy(&r->factor);
   r->fitted = 0;
   r->has_shape_result = 0;
@@ -26,13 +31,8 @@ frond_status frond_rbf_create(frond_rbf **out, const frond_kernel *k, frond_erro
   *out = NULL;
   frond_rbf *r = calloc(1, sizeof *r);
   if (!r) return frond__fail(err, FROND_ERR_NOMEM, "out of memory creating an RBF");
-  r->kernel = k ? k : frond_kernel_mq;
-  r->shape = frond_shape_rippa;
-  r->c_fixed = NAN;
-  r->degree_req = FROND_DEGREE_DEFAULT;
-  r->solver = frond_solver_tsvd;
-  frond_solver_options_default(&r->sopts);
-  frond_shape_problem_init(&r->rippa);
+  frond_rbf_settings_default(&r->set);
+  if (k) r->set.kernel = k;
   *out = r;
   return FROND_OK;
 }
@@ -50,12 +50,23 @@ void frond_rbf_destroy(frond_rbf **r)
     if (!(r)) return FROND_ERR_INVALID;                                                       \
   } while (0)
 
+frond_status frond_rbf_set_settings(frond_rbf *r, const frond_rbf_settings *s)
+{
+  RBF_CHECK(r);
+  if (!s) return frond__fail(&r->err, FROND_ERR_INVALID, "settings are NULL");
+  rbf_clear_fit(r);
+  r->set = *s;
+  return FROND_OK;
+}
+
+const frond_rbf_settings *frond_rbf_settings_of(const frond_rbf *r) { return r ? &r->set : NULL; }
+
 frond_status frond_rbf_set_kernel(frond_rbf *r, const frond_kernel *k)
 {
   RBF_CHECK(r);
   if (!k) return frond__fail(&r->err, FROND_ERR_INVALID, "kernel is NULL");
   rbf_clear_fit(r);
-  r->kernel = k;
+  r->set.kernel = k;
   return FROND_OK;
 }
 
@@ -65,8 +76,8 @@ frond_status frond_rbf_set_c(frond_rbf *r, double c)
   if (!(c > 0) || !isfinite(c))
     return frond__fail(&r->err, FROND_ERR_INVALID, "c must be a positive number, got %g", c);
   rbf_clear_fit(r);
-  r->c_fixed = c;
-  r->shape = NULL;
+  r->set.c = c;
+  r->set.shape = NULL;
   return FROND_OK;
 }
 
@@ -74,21 +85,22 @@ frond_status frond_rbf_set_shape(frond_rbf *r, const frond_shape *s)
 {
   RBF_CHECK(r);
   if (!s) return frond__fail(&r->err, FROND_ERR_INVALID, "shape strategy is NULL");
-  if (s == frond_shape_fixed && !(r->c_fixed > 0))
+  if (s == frond_shape_fixed && !(r->set.c > 0))
     return frond__fail(&r->err, FROND_ERR_INVALID,
                        "shape 'fixed' needs a value: use frond_rbf_set_c");
   rbf_clear_fit(r);
-  r->shape = s == frond_shape_fixed ? NULL : s;
+  r->set.shape = s == frond_shape_fixed ? NULL : s;
   return FROND_OK;
 }
 
 frond_status frond_rbf_set_degree(frond_rbf *r, int degree)
 {
   RBF_CHECK(r);
-  if (degree != FROND_DEGREE_DEFAULT && (degree < -1 || degree > 3))
-    return frond__fail(&r->err, FROND_ERR_INVALID, "degree must be -1..3, got %d", degree);
+  if (degree != FROND_DEGREE_DEFAULT && (degree < -1 || degree > FROND_DEGREE_MAX))
+    return frond__fail(&r->err, FROND_ERR_INVALID, "degree must be -1..%d, got %d",
+                       FROND_DEGREE_MAX, degree);
   rbf_clear_fit(r);
-  r->degree_req = degree;
+  r->set.degree = degree;
   return FROND_OK;
 }
 
@@ -96,12 +108,8 @@ frond_status frond_rbf_set_solver(frond_rbf *r, const frond_solver *s)
 {
   RBF_CHECK(r);
   if (!s) return frond__fail(&r->err, FROND_ERR_INVALID, "solver is NULL");
-  if (!(s->flags & FROND_SOLVER_DENSE))
-    return frond__fail(&r->err, FROND_ERR_UNSUPPORTED,
-                       "solver '%s' takes sparse matrices; the global RBF system is dense",
-                       s->name);
   rbf_clear_fit(r);
-  r->solver = s;
+  r->set.solver = s;
   return FROND_OK;
 }
 
@@ -110,171 +118,140 @@ frond_status frond_rbf_set_solver_options(frond_rbf *r, const frond_solver_optio
   RBF_CHECK(r);
   if (!o) return frond__fail(&r->err, FROND_ERR_INVALID, "solver options are NULL");
   rbf_clear_fit(r);
-  r->sopts = *o;
+  r->set.solver_opts = *o;
   return FROND_OK;
 }
-
-/* Strict number parsing for the string layer. */
-static int parse_double(const char *s, double *v)
-{
-  char *end;
-  errno = 0;
-  *v = strtod(s, &end);
-  return s[0] != '\0' && *end == '\0' && errno == 0 && isfinite(*v);
-}
-
-static int parse_int(const char *s, int *v)
-{
-  char *end;
-  errno = 0;
-  long l = strtol(s, &end, 10);
-  if (s[0] == '\0' || *end != '\0' || errno != 0 || l < -1000000 || l > 1000000) return 0;
-  *v = (int)l;
-  return 1;
-}
-
-typedef frond_status (*rbf_option_fn)(frond_rbf *r, const char *value);
-
-static frond_status opt_kernel(frond_rbf *r, const char *v)
-{
-  const frond_kernel *k = frond_kernel_by_name(v);
-  if (!k) return frond__fail(&r->err, FROND_ERR_UNKNOWN_NAME, "unknown kernel '%s'", v);
-  return frond_rbf_set_kernel(r, k);
-}
-
-static frond_status opt_shape(frond_rbf *r, const char *v)
-{
-  double c;
-  if (parse_double(v, &c)) return frond_rbf_set_c(r, c);
-  const frond_shape *s = frond_shape_by_name(v);
-  if (!s) return frond__fail(&r->err, FROND_ERR_UNKNOWN_NAME, "unknown shape strategy '%s'", v);
-  return frond_rbf_set_shape(r, s);
-}
-
-static frond_status opt_c(frond_rbf *r, const char *v)
-{
-  double c;
-  if (!parse_double(v, &c))
-    return frond__fail(&r->err, FROND_ERR_INVALID, "c: not a number: '%s'", v);
-  return frond_rbf_set_c(r, c);
-}
-
-static frond_status opt_degree(frond_rbf *r, const char *v)
-{
-  int d;
-  if (!parse_int(v, &d))
-    return frond__fail(&r->err, FROND_ERR_INVALID, "degree: not an integer: '%s'", v);
-  return frond_rbf_set_degree(r, d);
-}
-
-static frond_status opt_solver(frond_rbf *r, const char *v)
-{
-  const frond_solver *s = frond_solver_by_name(v);
-  if (!s && frond_solver_known(v))
-    return frond__fail(&r->err, FROND_ERR_UNSUPPORTED, "solver '%s' is not built in this frond",
-                       v);
-  if (!s) return frond__fail(&r->err, FROND_ERR_UNKNOWN_NAME, "unknown solver '%s'", v);
-  return frond_rbf_set_solver(r, s);
-}
-
-static frond_status opt_tsvd_tol(frond_rbf *r, const char *v)
-{
-  double t;
-  if (!parse_double(v, &t) || !(t > 0) || t >= 1)
-    return frond__fail(&r->err, FROND_ERR_INVALID, "tsvd.tol must be in (0, 1), got '%s'", v);
-  rbf_clear_fit(r);
-  r->sopts.tsvd_tol = t;
-  return FROND_OK;
-}
-
-static frond_status opt_norm(frond_rbf *r, const char *v)
-{
-  int norm = 0;
-  if (!strcasecmp(v, "1") || !strcasecmp(v, "l1")) norm = 1;
-  if (!strcasecmp(v, "2") || !strcasecmp(v, "l2")) norm = 2;
-  if (!norm) return frond__fail(&r->err, FROND_ERR_INVALID, "rippa.norm must be l1 or l2, got '%s'", v);
-  rbf_clear_fit(r);
-  r->rippa.norm = norm;
-  return FROND_OK;
-}
-
-static frond_status opt_positive(frond_rbf *r, const char *v, double *dst, const char *key)
-{
-  double x;
-  if (!parse_double(v, &x) || !(x > 0))
-    return frond__fail(&r->err, FROND_ERR_INVALID, "%s must be a positive number, got '%s'", key,
-                       v);
-  rbf_clear_fit(r);
-  *dst = x;
-  return FROND_OK;
-}
-
-static frond_status opt_cmin(frond_rbf *r, const char *v)
-{
-  return opt_positive(r, v, &r->rippa.c_min, "rippa.cmin");
-}
-
-static frond_status opt_cmax(frond_rbf *r, const char *v)
-{
-  return opt_positive(r, v, &r->rippa.c_max, "rippa.cmax");
-}
-
-static frond_status opt_scan(frond_rbf *r, const char *v)
-{
-  int k;
-  if (!parse_int(v, &k) || k < 3 || k > 10000)
-    return frond__fail(&r->err, FROND_ERR_INVALID, "rippa.scan must be 3..10000, got '%s'", v);
-  rbf_clear_fit(r);
-  r->rippa.scan_points = k;
-  return FROND_OK;
-}
-
-static const struct {
-  const char *key;
-  rbf_option_fn set;
-} rbf_options[] = {
-    {"kernel", opt_kernel},       {"shape", opt_shape},       {"c", opt_c},
-    {"degree", opt_degree},       {"solver", opt_solver},     {"tsvd.tol", opt_tsvd_tol},
-    {"rippa.norm", opt_norm},     {"rippa.cmin", opt_cmin},   {"rippa.cmax", opt_cmax},
-    {"rippa.scan", opt_scan},
-};
 
 frond_status frond_rbf_set_option(frond_rbf *r, const char *key, const char *value)
 {
   RBF_CHECK(r);
-  if (!key || !value) return frond__fail(&r->err, FROND_ERR_INVALID, "option key or value is NULL");
-  for (size_t i = 0; i < sizeof rbf_options / sizeof rbf_options[0]; i++)
-    if (!strcmp(key, rbf_options[i].key)) return rbf_options[i].set(r, value);
-  return frond__fail(&r->err, FROND_ERR_UNKNOWN_NAME, "unknown rbf option '%s'", key);
+  frond_rbf_settings s = r->set;
+  frond_status st = frond_rbf_settings_set(&s, key, value, &r->err);
+  if (st < 0) return st;
+  rbf_clear_fit(r);
+  r->set = s;
+  return FROND_OK;
 }
 
 /* Choose c by the configured strategy (or the fixed value). */
 static frond_status rbf_choose_c(frond_rbf *r, const double *values)
 {
-  if (!r->kernel->uses_c) {
+  const frond_kernel *k = frond_rbf_settings_kernel(&r->set);
+  if (!k->uses_c) {
     r->c = 0.0; /* the kernel has no length scale */
     return FROND_OK;
   }
-  if (!r->shape) {
-    if (!(r->c_fixed > 0))
-      return frond__fail(&r->err, FROND_ERR_INVALID, "no shape strategy and no fixed c");
-    r->c = r->c_fixed;
+  if (!r->set.shape) {
+    r->c = r->set.c;
     return FROND_OK;
   }
-  frond_shape_problem p = r->rippa;
+  frond_shape_problem p;
+  frond_shape_problem_init(&p);
   p.n = r->n;
   p.xy = r->xy;
   p.nvalues = r->nvalues;
   p.values = values;
-  p.kernel = r->kernel;
-  p.degree = r->degree;
-  p.solver = r->solver;
-  p.solver_opts = &r->sopts;
-  frond_status st = frond_shape_choose(r->shape, &p, &r->shape_result, &r->err);
+  p.rbf = &r->set;
+  frond_status st = frond_shape_choose(r->set.shape, &p, &r->shape_result, &r->err);
   if (st < 0) return st;
   r->has_shape_result = 1;
   r->c = r->shape_result.c;
   return st;
+}
+
+/* The solution weights for dense gradients: grad s(q) = q' (G a) - G (a x')
+ * per axis, with coordinates x' relative to the frame centre (which keeps
+ * the difference free of cancellation for sites far from the origin). */
+static frond_status make_wgrad(frond_rbf *r)
+{
+  free(r->wgrad);
+  r->wgrad = NULL;
+  if (frond__rbf_compact_eval(r)) return FROND_OK;
+  const frond_index n = r->n, N = n + r->npoly;
+  r->wgrad = frond__malloc_array(n * 3 * r->nvalues, sizeof(double));
+  if (!r->wgrad) return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+  for (int s = 0; s < r->nvalues; s++) {
+    const double *a = r->coef + s * N;
+    double *w = r->wgrad + 3 * s * n;
+    for (frond_index i = 0; i < n; i++) {
+      w[i] = a[i];
+      w[n + i] = a[i] * (r->xy[2 * i] - r->frame.cx);
+      w[2 * n + i] = a[i] * (r->xy[2 * i + 1] - r->frame.cy);
+    }
+  }
+  return FROND_OK;
+}
+
+/* Assemble in the form the solver takes and factor. */
+static frond_status rbf_factor(frond_rbf *r, const frond_kernel *k, const frond_solver *s)
+{
+  const frond_index n = r->n, N = n + r->npoly;
+  frond__system sys = {k, r->c, n, r->xy, r->degree, r->npoly, r->frame, r->grid};
+  frond_matrix A;
+  memset(&A, 0, sizeof A);
+  A.n = N;
+  A.symmetric = 1;
+  frond_status st;
+  if (s->flags & FROND_SOLVER_ROWS) {
+    frond_matrix_rows rows;
+    frond__system_rows(&sys, &rows);
+    A.format = FROND_MATRIX_ROWS;
+    A.rows = &rows;
+    return frond_factor_create(&r->factor, s, &A, &r->set.solver_opts, &r->err);
+  }
+  if (k->compact && (s->flags & FROND_SOLVER_SPARSE)) {
+    frond_index *cp, *ri;
+    double *v;
+    A.triangle = s->flags & FROND_SOLVER_LOWER_ONLY ? FROND_TRIANGLE_LOWER : FROND_TRIANGLE_BOTH;
+    st = frond__assemble_csc(&sys, A.triangle, &cp, &ri, &v, &r->err);
+    if (st < 0) return st;
+    A.format = FROND_MATRIX_CSC;
+    A.colptr = cp;
+    A.rowind = ri;
+    A.values = v;
+    st = frond_factor_create(&r->factor, s, &A, &r->set.solver_opts, &r->err);
+    free(cp);
+    free(ri);
+    free(v);
+    return st;
+  }
+  if (!(s->flags & FROND_SOLVER_DENSE))
+    return frond__fail(&r->err, FROND_ERR_UNSUPPORTED, "solver %s takes no dense matrix",
+                       s->name);
+  if (!frond__fits_int(N) || N > RBF_DENSE_MAX)
+    return frond__fail(&r->err, FROND_ERR_RANGE,
+                       "%lld sites is too many for a dense global RBF (use a compactly "
+                       "supported kernel with a sparse solver, or a local scheme)",
+                       (long long)n);
+  double *M = frond__malloc_array(N * N, sizeof(double));
+  if (!M)
+    return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory for a %lld x %lld system",
+                       (long long)N, (long long)N);
+  st = frond__assemble(k, r->c, n, r->xy, r->degree, &r->frame, M, N, &r->err);
+  if (st < 0) {
+    free(M);
+    return st;
+  }
+  /* the matrix is not needed again: the factorization may take it */
+  A.format = FROND_MATRIX_DENSE;
+  A.a = M;
+  A.lda = N;
+  A.owned = M;
+  return frond_factor_create(&r->factor, s, &A, &r->set.solver_opts, &r->err);
+}
+
+/* Compact kernels are evaluated over each query's support when a support
+ * covers under a quarter of the sites' bounding box. */
+static frond_status maybe_grid(frond_rbf *r, const frond_kernel *k, const frond_solver *s)
+{
+  if (!k->compact) return FROND_OK;
+  double b[4];
+  frond__bbox(r->n, r->xy, b);
+  double area = (b[1] - b[0]) * (b[3] - b[2]);
+  int sparse_system = (s->flags & (FROND_SOLVER_SPARSE | FROND_SOLVER_ROWS)) != 0;
+  int small = area > 0 && M_PI * r->c * r->c < 0.25 * area;
+  if (!small && !sparse_system) return FROND_OK;
+  return frond__grid_create(&r->grid, r->n, r->xy, 0.5 * r->c, &r->err);
 }
 
 frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nvalues,
@@ -289,31 +266,28 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
   for (frond_index i = 0; i < n * nvalues; i++)
     if (!isfinite(values[i]))
       return frond__fail(&r->err, FROND_ERR_INVALID, "value %lld is not finite", (long long)i);
-  frond_status st = frond__check_distinct(n, xy, &r->err);
+  frond_status st = frond_rbf_settings_check(&r->set, &r->err);
+  if (st < 0) return st;
+  st = frond__check_distinct(n, xy, &r->err);
   if (st < 0) return st;
 
+  const frond_kernel *k = frond_rbf_settings_kernel(&r->set);
+  const frond_solver *s = frond_rbf_settings_solver(&r->set);
   r->n = n;
   r->nvalues = nvalues;
-  r->degree = r->degree_req == FROND_DEGREE_DEFAULT ? r->kernel->min_degree : r->degree_req;
+  r->degree = frond_rbf_settings_degree(&r->set);
   r->npoly = frond_poly_count(r->degree);
   frond_index N = n + r->npoly;
-  if (!frond__fits_int(N) || N > 100000)
-    return frond__fail(&r->err, FROND_ERR_RANGE,
-                       "%lld sites is too many for a dense global RBF (use a local scheme)",
-                       (long long)n);
   r->xy = frond__malloc_array(2 * n, sizeof(double));
-  if (!r->xy) return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+  r->coef = frond__malloc_array(N * nvalues, sizeof(double));
+  if (!r->xy || !r->coef) {
+    st = frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+    goto fail;
+  }
   memcpy(r->xy, xy, sizeof(double) * 2 * (size_t)n);
   frond__frame_of(n, xy, &r->frame);
   st = frond__check_unisolvent(n, xy, r->degree, &r->frame, &r->err);
   if (st < 0) goto fail;
-  if (r->solver->flags & FROND_SOLVER_NEEDS_SPD && (r->npoly > 0 || !r->kernel->positive_definite)) {
-    st = frond__fail(&r->err, FROND_ERR_NOT_POSDEF,
-                     "solver '%s' needs a positive definite system: kernel %s with degree %d "
-                     "is not (use a positive definite kernel with --degree -1, or lu/tsvd)",
-                     r->solver->name, r->kernel->name, r->degree);
-    goto fail;
-  }
 
   frond_status warn = rbf_choose_c(r, values);
   if (warn < 0) {
@@ -324,44 +298,17 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
   char shape_note[FROND_MESSAGE_MAX] = "";
   if (warn > 0) snprintf(shape_note, sizeof shape_note, "%s", r->err.message);
 
-  double *M = frond__malloc_array(N * N, sizeof(double));
-  r->coef = frond__malloc_array(N * nvalues, sizeof(double));
-  if (!M || !r->coef) {
-    free(M);
-    st = frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory for a %lld x %lld system",
-                     (long long)N, (long long)N);
-    goto fail;
-  }
-  st = frond__assemble(r->kernel, r->c, n, xy, r->degree, &r->frame, M, N, &r->err);
-  if (st >= 0) {
-    frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = N, .symmetric = 1, .a = M, .lda = N};
-    st = frond_factor_create(&r->factor, r->solver, &A, &r->sopts, &r->err);
-  }
-  free(M);
+  if ((st = maybe_grid(r, k, s)) < 0) goto fail;
+  st = rbf_factor(r, k, s);
   if (st < 0) goto fail;
   warn = frond__worse(warn, st);
   frond__rhs(n, r->npoly, nvalues, values, r->coef);
   st = frond_factor_solve(r->factor, nvalues, r->coef, N, &r->err);
   if (st < 0) goto fail;
-
-  /* Gradient weights: grad s(q) = q' * (G a) - G (a * x') per axis, with
-   * coordinates x' relative to the frame centre (which keeps the difference
-   * free of cancellation for sites far from the origin); the products are
-   * formed once here. */
-  r->wgrad = frond__malloc_array(n * 3 * nvalues, sizeof(double));
-  if (!r->wgrad) {
-    st = frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
-    goto fail;
-  }
-  for (int s = 0; s < nvalues; s++) {
-    const double *a = r->coef + s * N;
-    double *w = r->wgrad + 3 * s * n;
-    for (frond_index i = 0; i < n; i++) {
-      w[i] = a[i];
-      w[n + i] = a[i] * (xy[2 * i] - r->frame.cx);
-      w[2 * n + i] = a[i] * (xy[2 * i + 1] - r->frame.cy);
-    }
-  }
+  char solve_note[FROND_MESSAGE_MAX] = "";
+  if (st > 0) snprintf(solve_note, sizeof solve_note, "%s", r->err.message);
+  warn = frond__worse(warn, st);
+  if ((st = make_wgrad(r)) < 0) goto fail;
   r->fitted = 1;
   if (warn == FROND_WARN_ILL_CONDITIONED || warn == FROND_WARN_RANK_DEFICIENT)
     frond__fail(&r->err, warn, "c = %.6g: %s (rcond %.2e, rank %lld of %lld)%s%s", r->c,
@@ -369,7 +316,8 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
                 (long long)frond_factor_rank(r->factor), (long long)N,
                 shape_note[0] ? "; " : "", shape_note);
   else if (warn > 0)
-    frond__fail(&r->err, warn, "%s", shape_note);
+    frond__fail(&r->err, warn, "%s%s%s", solve_note, solve_note[0] && shape_note[0] ? "; " : "",
+                shape_note);
   return warn;
 
 fail:
@@ -389,6 +337,40 @@ frond_status frond_rbf_fit_points(frond_rbf *r, const frond_points *p)
     return frond__fail(&r->err, FROND_ERR_INVALID, "points carry no values to fit");
   return frond_rbf_fit(r, frond_points_count(p), frond_points_xy(p), frond_points_nvalues(p),
                        frond_points_values(p));
+}
+
+frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *values)
+{
+  RBF_CHECK(r);
+  frond_error_clear(&r->err);
+  if (!r->fitted) return frond__fail(&r->err, FROND_ERR_STATE, "refit before a fit");
+  if (nvalues < 1 || !values)
+    return frond__fail(&r->err, FROND_ERR_INVALID, "refit needs at least one value set");
+  const frond_index n = r->n, N = n + r->npoly;
+  for (frond_index i = 0; i < n * nvalues; i++)
+    if (!isfinite(values[i]))
+      return frond__fail(&r->err, FROND_ERR_INVALID, "value %lld is not finite", (long long)i);
+  double *coef = frond__malloc_array(N * nvalues, sizeof(double));
+  if (!coef) return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+  frond__rhs(n, r->npoly, nvalues, values, coef);
+  frond_status st = frond_factor_solve(r->factor, nvalues, coef, N, &r->err);
+  if (st < 0) {
+    free(coef);
+    return st;
+  }
+  free(r->coef);
+  free(r->loo);
+  r->loo = NULL;
+  r->coef = coef;
+  r->nvalues = nvalues;
+  frond_status g = make_wgrad(r);
+  if (g < 0) {
+    frond_error keep = r->err;
+    rbf_clear_fit(r);
+    r->err = keep;
+    return g;
+  }
+  return st;
 }
 
 frond_status frond_rbf_loo_errors(frond_rbf *r, double *E)
@@ -434,7 +416,18 @@ double frond_rbf_rcond(const frond_rbf *r)
 {
   return r && r->fitted ? frond_factor_rcond(r->factor) : NAN;
 }
-const frond_kernel *frond_rbf_kernel(const frond_rbf *r) { return r ? r->kernel : NULL; }
+const frond_kernel *frond_rbf_kernel(const frond_rbf *r)
+{
+  return r ? frond_rbf_settings_kernel(&r->set) : NULL;
+}
+void frond_rbf_factor_info(const frond_rbf *r, frond_factor_info *info)
+{
+  frond_factor_get_info(r && r->fitted ? r->factor : NULL, info);
+}
+void frond_rbf_comm(const frond_rbf *r, int *rank, int *size)
+{
+  frond_factor_comm(r && r->fitted ? r->factor : NULL, rank, size);
+}
 const frond_shape_result *frond_rbf_shape_result(const frond_rbf *r)
 {
   return r && r->fitted && r->has_shape_result ? &r->shape_result : NULL;

@@ -6,9 +6,9 @@
 #include <string.h>
 
 #include "../core/internal.h"
-#include "../rbf/rbf_impl.h"
 #include "frond/ct.h"
 #include "frond/interp.h"
+#include "frond/rbf.h"
 
 typedef struct scheme_family scheme_family;
 
@@ -21,7 +21,8 @@ struct frond_scheme {
 
 struct frond_interp {
   const frond_scheme *scheme;
-  frond_rbf *cfg; /* configuration (kernel, shape, c, solver...) and the rbf scheme's model */
+  frond_rbf_settings set; /* kernel, shape, c, degree, solver: passed on to the fit */
+  frond_rbf *model;       /* rbf: the fitted RBF; ct-rbf-global: its global RBF outside */
   int extrapolate, neighbors, per_patch_c, reduced;
   frond_index global_c_max;
   frond_delaunay_method delaunay;
@@ -33,7 +34,7 @@ struct frond_interp {
   frond_locator *loc;
   frond_ct *ct;
   double *f;              /* values at the mesh vertices (linear, extrapolation) */
-  int global_outside;     /* ct-rbf-global: cfg holds the fitted global RBF */
+  int global_outside;     /* ct-rbf-global: model holds the fitted global RBF */
   double c;
   frond_error err;
 };
@@ -46,18 +47,27 @@ struct scheme_family {
 
 /* ---- the families ------------------------------------------------------------ */
 
+/* The global RBF of the settings through the sites, in it->model. */
+static frond_status model_fit(frond_interp *it, frond_index n, const double *xy, int nvalues,
+                              const double *f)
+{
+  frond_status st = it->model ? FROND_OK : frond_rbf_create(&it->model, NULL, &it->err);
+  if (st >= 0) st = frond_rbf_set_settings(it->model, &it->set);
+  if (st >= 0) st = frond_rbf_fit(it->model, n, xy, nvalues, f);
+  if (st != FROND_OK && it->model) frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->model));
+  if (st >= 0) it->c = frond_rbf_c(it->model);
+  return st;
+}
+
 static frond_status rbf_fit(frond_interp *it, const frond_mesh *mesh, const double *f)
 {
-  frond_status st = frond_rbf_fit(it->cfg, frond_mesh_npoints(mesh), frond_mesh_xy(mesh), 1, f);
-  if (st != FROND_OK) frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->cfg));
-  it->c = frond_rbf_c(it->cfg);
-  return st;
+  return model_fit(it, frond_mesh_npoints(mesh), frond_mesh_xy(mesh), 1, f);
 }
 
 static frond_status rbf_eval(const frond_interp *it, frond_index m, const double *q, double *val,
                              double *grad)
 {
-  return frond_rbf_eval(it->cfg, m, q, val, grad, NULL);
+  return frond_rbf_eval(it->model, m, q, val, grad, NULL);
 }
 
 /* Outside the triangulation: a local RBF on the nearest sites of each point. */
@@ -93,9 +103,10 @@ static frond_status extrapolate_point(const frond_interp *it, const double *q, d
     sf[j] = it->f[idx[j]];
   }
   frond_rbf *r = NULL;
-  frond_status st = frond_rbf_create(&r, it->cfg->kernel, NULL);
+  const frond_kernel *kern = frond_rbf_settings_kernel(&it->set);
+  frond_status st = frond_rbf_create(&r, kern, NULL);
   if (st < 0) return st;
-  if (it->cfg->kernel->uses_c) {
+  if (kern->uses_c) {
     if (it->c > 0) st = frond_rbf_set_c(r, it->c);
     else st = frond_rbf_set_shape(r, frond_shape_franke);
   }
@@ -112,7 +123,7 @@ static frond_status extrapolate_outside(const frond_interp *it, frond_index m, c
     if (!isnan(val[i])) continue;
     double g[2];
     frond_status st = it->global_outside
-                          ? frond_rbf_eval(it->cfg, 1, q + 2 * i, &val[i], grad ? g : NULL, NULL)
+                          ? frond_rbf_eval(it->model, 1, q + 2 * i, &val[i], grad ? g : NULL, NULL)
                           : extrapolate_point(it, q + 2 * i, &val[i], grad ? g : NULL);
     if (st < 0) return st;
     if (grad) {
@@ -139,17 +150,18 @@ static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const doubl
   const frond_gradient_estimator *est = frond_gradient_by_name(it->scheme->estimator);
   if (!est) return frond__fail(&it->err, FROND_ERR_UNKNOWN_NAME, "no estimator '%s'",
                                it->scheme->estimator);
-  const frond_rbf *cfg = it->cfg;
+  const frond_solver *sv = frond_rbf_settings_solver(&it->set);
+  if (est == frond_gradient_rbf_local &&
+      (!(sv->flags & FROND_SOLVER_DENSE) || (sv->flags & FROND_SOLVER_DISTRIBUTED)))
+    return frond__fail(&it->err, FROND_ERR_UNSUPPORTED,
+                       "scheme %s solves small dense patch systems, which solver %s does not "
+                       "take: use --scheme rbf or ct-rbf-global with it",
+                       it->scheme->name, sv->name);
   frond_gradient_problem p;
   frond_gradient_problem_init(&p);
   p.mesh = mesh;
   p.f = f;
-  p.kernel = cfg->kernel;
-  p.shape = cfg->shape;
-  p.c = cfg->c_fixed;
-  p.degree = cfg->degree_req;
-  p.solver = cfg->solver;
-  p.solver_opts = &cfg->sopts;
+  p.rbf = &it->set;
   p.neighbors = it->neighbors;
   p.per_patch_c = it->per_patch_c;
   p.global_c_max = it->global_c_max;
@@ -177,10 +189,9 @@ static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const doubl
   it->c = c_used;
   if (it->extrapolate && est == frond_gradient_rbf_global) {
     /* outside the hull, ct-rbf-global evaluates its own global RBF */
-    st = frond_rbf_fit(it->cfg, frond_mesh_npoints(mesh), frond_mesh_xy(mesh), 1, f);
-    if (st < 0) return frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->cfg));
+    st = model_fit(it, frond_mesh_npoints(mesh), frond_mesh_xy(mesh), 1, f);
+    if (st < 0) return st;
     it->global_outside = 1;
-    it->c = frond_rbf_c(it->cfg);
   }
   if (warn > 0) frond__fail(&it->err, warn, "%s", note);
   return warn;
@@ -294,11 +305,7 @@ frond_status frond_interp_create(frond_interp **out, const frond_scheme *s, fron
   *out = NULL;
   frond_interp *it = calloc(1, sizeof *it);
   if (!it) return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
-  frond_status st = frond_rbf_create(&it->cfg, frond_kernel_mq, err);
-  if (st < 0) {
-    free(it);
-    return st;
-  }
+  frond_rbf_settings_default(&it->set);
   it->scheme = s ? s : frond_scheme_ct_rbf_local;
   it->delaunay = FROND_DELAUNAY_INCREMENTAL;
   it->global_c_max = 1000;
@@ -311,38 +318,71 @@ void frond_interp_destroy(frond_interp **it)
 {
   if (!it || !*it) return;
   clear_fit(*it);
-  frond_rbf_destroy(&(*it)->cfg);
+  frond_rbf_destroy(&(*it)->model);
   free(*it);
   *it = NULL;
 }
 
-/* Forward a setter to the configuration and keep its message. */
-static frond_status forwarded(frond_interp *it, frond_status st)
+/* The typed setters go through a scratch RBF, whose setters own the
+ * validation, so that both objects accept exactly the same values. */
+static frond_status through_rbf(frond_interp *it, frond_status (*set)(frond_rbf *, const void *),
+                                const void *arg)
 {
-  if (st < 0) frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->cfg));
-  else clear_fit(it);
+  frond_rbf *r = NULL;
+  frond_status st = frond_rbf_create(&r, NULL, &it->err);
+  if (st >= 0) st = frond_rbf_set_settings(r, &it->set);
+  if (st >= 0) st = set(r, arg);
+  if (st < 0 && r) frond__fail(&it->err, st, "%s", frond_rbf_last_message(r));
+  if (st >= 0) {
+    clear_fit(it);
+    it->set = *frond_rbf_settings_of(r);
+  }
+  frond_rbf_destroy(&r);
   return st;
 }
 
+static frond_status set_kernel(frond_rbf *r, const void *a) { return frond_rbf_set_kernel(r, a); }
+static frond_status set_shape(frond_rbf *r, const void *a) { return frond_rbf_set_shape(r, a); }
+static frond_status set_c(frond_rbf *r, const void *a) { return frond_rbf_set_c(r, *(const double *)a); }
+static frond_status set_degree(frond_rbf *r, const void *a)
+{
+  return frond_rbf_set_degree(r, *(const int *)a);
+}
+static frond_status set_solver(frond_rbf *r, const void *a) { return frond_rbf_set_solver(r, a); }
+
 frond_status frond_interp_set_kernel(frond_interp *it, const frond_kernel *k)
 {
-  return it ? forwarded(it, frond_rbf_set_kernel(it->cfg, k)) : FROND_ERR_INVALID;
+  return it ? through_rbf(it, set_kernel, k) : FROND_ERR_INVALID;
 }
 frond_status frond_interp_set_shape(frond_interp *it, const frond_shape *s)
 {
-  return it ? forwarded(it, frond_rbf_set_shape(it->cfg, s)) : FROND_ERR_INVALID;
+  return it ? through_rbf(it, set_shape, s) : FROND_ERR_INVALID;
 }
 frond_status frond_interp_set_c(frond_interp *it, double c)
 {
-  return it ? forwarded(it, frond_rbf_set_c(it->cfg, c)) : FROND_ERR_INVALID;
+  return it ? through_rbf(it, set_c, &c) : FROND_ERR_INVALID;
 }
 frond_status frond_interp_set_degree(frond_interp *it, int degree)
 {
-  return it ? forwarded(it, frond_rbf_set_degree(it->cfg, degree)) : FROND_ERR_INVALID;
+  return it ? through_rbf(it, set_degree, &degree) : FROND_ERR_INVALID;
 }
 frond_status frond_interp_set_solver(frond_interp *it, const frond_solver *s)
 {
-  return it ? forwarded(it, frond_rbf_set_solver(it->cfg, s)) : FROND_ERR_INVALID;
+  return it ? through_rbf(it, set_solver, s) : FROND_ERR_INVALID;
+}
+
+frond_status frond_interp_set_settings(frond_interp *it, const frond_rbf_settings *s)
+{
+  if (!it) return FROND_ERR_INVALID;
+  if (!s) return frond__fail(&it->err, FROND_ERR_INVALID, "settings are NULL");
+  clear_fit(it);
+  it->set = *s;
+  return FROND_OK;
+}
+
+const frond_rbf_settings *frond_interp_settings(const frond_interp *it)
+{
+  return it ? &it->set : NULL;
 }
 
 frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, const double *mid)
@@ -409,10 +449,12 @@ frond_status frond_interp_set_option(frond_interp *it, const char *key, const ch
     it->reduced = value[0] == 'r';
     return FROND_OK;
   }
-  frond_status st = frond_rbf_set_option(it->cfg, key, value);
-  if (st == FROND_ERR_UNKNOWN_NAME && strstr(frond_rbf_last_message(it->cfg), "option"))
-    return frond__fail(&it->err, st, "unknown option '%s'", key);
-  return forwarded(it, st);
+  frond_rbf_settings set = it->set;
+  frond_status st = frond_rbf_settings_set(&set, key, value, &it->err);
+  if (st < 0) return st;
+  clear_fit(it);
+  it->set = set;
+  return FROND_OK;
 }
 
 static frond_status fit_common(frond_interp *it, const frond_mesh *mesh, const double *f)
@@ -437,12 +479,9 @@ frond_status frond_interp_fit(frond_interp *it, const frond_points *p)
   if (!p || frond_points_nvalues(p) < 1)
     return frond__fail(&it->err, FROND_ERR_INVALID, "fit needs points with values");
   if (it->scheme->family == &family_rbf) {
-    frond_status st = frond_rbf_fit_points(it->cfg, p);
-    if (st != FROND_OK) frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->cfg));
-    if (st >= 0) {
-      it->fitted = 1;
-      it->c = frond_rbf_c(it->cfg);
-    }
+    frond_status st = model_fit(it, frond_points_count(p), frond_points_xy(p), 1,
+                                frond_points_values(p));
+    if (st >= 0) it->fitted = 1;
     return st;
   }
   frond_status st = frond_mesh_delaunay(&it->mesh, frond_points_count(p), frond_points_xy(p),

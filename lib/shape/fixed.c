@@ -7,10 +7,10 @@
 static frond_status fixed_choose(const frond_shape_problem *p, frond_shape_result *res,
                                  frond_error *err)
 {
-  if (!(p->fixed_c > 0) || !isfinite(p->fixed_c))
-    return frond__fail(err, FROND_ERR_INVALID, "fixed: c must be a positive number, got %g",
-                       p->fixed_c);
-  res->c = p->fixed_c;
+  double c = p->rbf ? p->rbf->c : NAN;
+  if (!(c > 0) || !isfinite(c))
+    return frond__fail(err, FROND_ERR_INVALID, "fixed: c must be a positive number, got %g", c);
+  res->c = c;
   return FROND_OK;
 }
 

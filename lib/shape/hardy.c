@@ -4,7 +4,7 @@
 #include <math.h>
 
 #include "../core/internal.h"
-#include "../mesh/knn.h"
+#include "../neighbor/grid.h"
 #include "shape_impl.h"
 
 frond_status frond_mean_nearest_distance(frond_index n, const double *xy, double *mean,
@@ -12,8 +12,8 @@ frond_status frond_mean_nearest_distance(frond_index n, const double *xy, double
 {
   if (!xy || !mean) return frond__fail(err, FROND_ERR_INVALID, "mean_nearest_distance: NULL");
   if (n < 2) return frond__fail(err, FROND_ERR_TOO_FEW, "nearest neighbours need 2 sites");
-  frond__knn *g = NULL;
-  frond_status st = frond__knn_create(&g, n, xy, err);
+  frond__grid *g = NULL;
+  frond_status st = frond__grid_create(&g, n, xy, 0, err);
   if (st < 0) return st;
   double sum = 0;
   frond_index zero = -1;
@@ -22,12 +22,12 @@ frond_status frond_mean_nearest_distance(frond_index n, const double *xy, double
      * when the two coincide, whichever of them comes first) */
     frond_index idx[2];
     double d2[2];
-    frond__knn_query(g, xy[2 * i], xy[2 * i + 1], 2, idx, d2);
+    frond__grid_knn(g, xy[2 * i], xy[2 * i + 1], 2, idx, d2);
     double d = sqrt(d2[1]);
     if (d == 0 && zero < 0) zero = i;
     sum += d;
   }
-  frond__knn_destroy(&g);
+  frond__grid_destroy(&g);
   if (zero >= 0)
     return frond__fail(err, FROND_ERR_DUPLICATE, "site %lld at (%g, %g) is duplicated",
                        (long long)zero, xy[2 * zero], xy[2 * zero + 1]);

@@ -6,10 +6,8 @@
 #include "shape_impl.h"
 
 static const frond_shape *const shape_registry[] = {
-    &frond__shape_rippa_desc,
-    &frond__shape_franke_desc,
-    &frond__shape_hardy_desc,
-    &frond__shape_fixed_desc,
+    &frond__shape_auto_desc,   &frond__shape_rippa_desc,   &frond__shape_franke_desc,
+    &frond__shape_hardy_desc,  &frond__shape_density_desc, &frond__shape_fixed_desc,
 };
 enum { SHAPE_COUNT = sizeof shape_registry / sizeof shape_registry[0] };
 
@@ -30,9 +28,14 @@ void frond_shape_problem_init(frond_shape_problem *p)
 {
   if (!p) return;
   memset(p, 0, sizeof *p);
-  p->degree = FROND_SHAPE_DEGREE_DEFAULT;
-  p->fixed_c = NAN;
-  p->norm = 1;
+}
+
+const frond_rbf_settings *frond__shape_settings(const frond_shape_problem *p,
+                                                frond_rbf_settings *scratch)
+{
+  if (p->rbf) return p->rbf;
+  frond_rbf_settings_default(scratch);
+  return scratch;
 }
 
 frond_status frond_shape_choose(const frond_shape *s, const frond_shape_problem *p,
@@ -50,8 +53,9 @@ frond_status frond_shape_choose(const frond_shape *s, const frond_shape_problem 
     if (!isfinite(p->xy[i]))
       return frond__fail(err, FROND_ERR_INVALID, "%s: site %lld is not finite", s->name,
                          (long long)(i / 2));
-  if (s->needs_values && (!p->values || p->nvalues < 1 || !p->kernel))
-    return frond__fail(err, FROND_ERR_INVALID, "%s: needs values and a kernel", s->name);
+  if (s->needs_values && (!p->values || p->nvalues < 1))
+    return frond__fail(err, FROND_ERR_INVALID, "%s: needs values", s->name);
+  res->used = s;
   return s->choose(p, res, err);
 }
 
@@ -59,3 +63,5 @@ const frond_shape *const frond_shape_franke = &frond__shape_franke_desc;
 const frond_shape *const frond_shape_hardy = &frond__shape_hardy_desc;
 const frond_shape *const frond_shape_rippa = &frond__shape_rippa_desc;
 const frond_shape *const frond_shape_fixed = &frond__shape_fixed_desc;
+const frond_shape *const frond_shape_density = &frond__shape_density_desc;
+const frond_shape *const frond_shape_auto = &frond__shape_auto_desc;

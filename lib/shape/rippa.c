@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "../core/internal.h"
-#include "../rbf/rbf_impl.h"
+#include "../basis/basis.h"
 #include "shape_impl.h"
 
 /* Local minima of the coarse scan that Brent's method refines. */
@@ -17,6 +17,11 @@
 /* Buffers reused across trial values of c. */
 typedef struct rippa_work {
   const frond_shape_problem *p;
+  const frond_rbf_settings *rbf;
+  const frond_kernel *kernel;
+  const frond_solver *trial, *fallback; /* dense; the fallback rank-revealing */
+  frond_factor *f_trial, *f_fallback;   /* analysed once, refactored per trial c */
+  int norm;
   int degree, npoly;
   frond_index N;
   frond__frame frame;
@@ -29,6 +34,8 @@ typedef struct rippa_work {
 
 static void work_free(rippa_work *w)
 {
+  frond_factor_destroy(&w->f_trial);
+  frond_factor_destroy(&w->f_fallback);
   free(w->M);
   free(w->B);
   free(w->d);
@@ -36,13 +43,38 @@ static void work_free(rippa_work *w)
   free(w->curve_f);
 }
 
-static frond_status work_init(rippa_work *w, const frond_shape_problem *p, frond_error *err)
+/* Trials run with the settings' solver when it is dense, serial and gives
+ * diag(A^-1); else with the first such registered solver (lu).  Either way
+ * a trial that fails or warns falls back to the dense rank-revealing one. */
+static const frond_solver *trial_solver(const frond_solver *s)
+{
+  if ((s->flags & FROND_SOLVER_DENSE) && !(s->flags & FROND_SOLVER_DISTRIBUTED) && s->inverse_diag)
+    return s;
+  return frond_solver_find(FROND_SOLVER_DENSE,
+                           FROND_SOLVER_DISTRIBUTED | FROND_SOLVER_NEEDS_SPD |
+                               FROND_SOLVER_RANK_REVEALING);
+}
+
+static frond_status work_init(rippa_work *w, const frond_shape_problem *p,
+                              const frond_rbf_settings *rbf, frond_error *err)
 {
   memset(w, 0, sizeof *w);
   w->p = p;
-  w->degree = p->degree < -1 ? p->kernel->min_degree : p->degree;
-  if (w->degree > 3)
-    return frond__fail(err, FROND_ERR_INVALID, "rippa: degree must be -1..3, got %d", w->degree);
+  w->rbf = rbf;
+  w->kernel = frond_rbf_settings_kernel(rbf);
+  w->norm = rbf->shape_opts.norm == 2 ? 2 : 1;
+  w->fallback = frond_solver_find(FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING,
+                                  FROND_SOLVER_DISTRIBUTED);
+  w->trial = trial_solver(frond_rbf_settings_solver(rbf));
+  if (!w->trial || !w->fallback)
+    return frond__fail(err, FROND_ERR_UNSUPPORTED, "rippa: no dense solver for the trials");
+  if (w->trial->flags & FROND_SOLVER_NEEDS_SPD &&
+      (frond_poly_count(frond_rbf_settings_degree(rbf)) > 0 || !w->kernel->positive_definite))
+    w->trial = w->fallback;
+  w->degree = frond_rbf_settings_degree(rbf);
+  if (w->degree > FROND_DEGREE_MAX)
+    return frond__fail(err, FROND_ERR_INVALID, "rippa: degree must be -1..%d, got %d",
+                       FROND_DEGREE_MAX, w->degree);
   w->npoly = frond_poly_count(w->degree);
   w->N = p->n + w->npoly;
   if (!frond__fits_int(w->N) || w->N > 100000)
@@ -58,12 +90,18 @@ static frond_status work_init(rippa_work *w, const frond_shape_problem *p, frond
   return FROND_OK;
 }
 
-static frond_status factor_with(const frond_solver *s, rippa_work *w, frond_factor **f,
+/* Factor the trial matrix with s: the analysis is made once per solver and
+ * kept across trials, the numeric factorization is redone. */
+static frond_status factor_with(const frond_solver *s, frond_factor **f, rippa_work *w,
                                 frond_error *err)
 {
   frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = w->N, .symmetric = 1, .a = w->M,
                     .lda = w->N};
-  return frond_factor_create(f, s, &A, w->p->solver_opts, err);
+  if (!*f) {
+    frond_status st = frond_factor_analyze(f, s, &A, &w->rbf->solver_opts, err);
+    if (st < 0) return st;
+  }
+  return frond_factor_numeric(*f, &A, err);
 }
 
 /* The cost at one c; E (n * nvalues) written when not NULL. */
@@ -72,19 +110,19 @@ static frond_status work_cost(rippa_work *w, double c, double *cost, double *E, 
 {
   const frond_shape_problem *p = w->p;
   const frond_index n = p->n, N = w->N;
-  const frond_solver *s = p->solver ? p->solver : frond_solver_tsvd;
-  frond_status st = frond__assemble(p->kernel, c, n, p->xy, w->degree, &w->frame, w->M, N, err);
+  frond_status st = frond__assemble(w->kernel, c, n, p->xy, w->degree, &w->frame, w->M, N, err);
   if (st < 0) return st;
   frond_factor *f = NULL;
-  st = factor_with(s, w, &f, err);
-  int tsvd = s == frond_solver_tsvd;
+  int tsvd = w->trial == w->fallback;
+  st = factor_with(w->trial, tsvd ? &w->f_fallback : &w->f_trial, w, err);
+  f = tsvd ? w->f_fallback : w->f_trial;
   /* The small-c end is ill-conditioned: a solver that fails or warns there is
    * replaced by the truncated decomposition rather than stopping the search. */
   if (!tsvd && (st < 0 || st == FROND_WARN_ILL_CONDITIONED)) {
-    frond_factor_destroy(&f);
-    /* factorizations may overwrite their input copy only: M is intact */
+    /* factorizations read a copy of M, which stays intact */
     frond_error_clear(err);
-    st = factor_with(frond_solver_tsvd, w, &f, err);
+    st = factor_with(w->fallback, &w->f_fallback, w, err);
+    f = w->f_fallback;
     tsvd = 1;
   }
   if (st < 0) return st;
@@ -94,7 +132,6 @@ static frond_status work_cost(rippa_work *w, double c, double *cost, double *E, 
   st = frond_factor_solve(f, p->nvalues, w->B, N, err);
   if (st >= 0) st = frond_factor_inverse_diag(f, w->d, err);
   int truncated = frond_factor_rank(f) < N;
-  frond_factor_destroy(&f);
   if (st < 0) return st;
   double total = 0;
   for (int v = 0; v < p->nvalues; v++) {
@@ -112,11 +149,11 @@ static frond_status work_cost(rippa_work *w, double c, double *cost, double *E, 
         for (frond_index j = 0; j < N; j++) s_k += w->M[k + j * N] * a[j];
         e = fabs(e) + fabs(p->values[v * n + k] - s_k);
       }
-      acc += p->norm == 2 ? e * e : fabs(e);
+      acc += w->norm == 2 ? e * e : fabs(e);
     }
     total += acc;
   }
-  if (p->norm == 2) total = sqrt(total);
+  if (w->norm == 2) total = sqrt(total);
   *cost = isfinite(total) ? total : INFINITY;
   w->evaluations++;
   return FROND_OK;
@@ -125,12 +162,13 @@ static frond_status work_cost(rippa_work *w, double c, double *cost, double *E, 
 frond_status frond_rippa_cost(const frond_shape_problem *p, double c, double *cost, double *E,
                               int *used_tsvd, frond_error *err)
 {
-  if (!p || !cost || !p->kernel || !p->xy || !p->values || p->nvalues < 1 || p->n < 2)
+  if (!p || !cost || !p->xy || !p->values || p->nvalues < 1 || p->n < 2)
     return frond__fail(err, FROND_ERR_INVALID, "rippa_cost: incomplete problem");
   if (!(c > 0) || !isfinite(c))
     return frond__fail(err, FROND_ERR_INVALID, "rippa_cost: c must be positive, got %g", c);
+  frond_rbf_settings scratch;
   rippa_work w;
-  frond_status st = work_init(&w, p, err);
+  frond_status st = work_init(&w, p, frond__shape_settings(p, &scratch), err);
   if (st >= 0) st = work_cost(&w, c, cost, E, used_tsvd, err);
   work_free(&w);
   return st;
@@ -229,22 +267,27 @@ static void sort_curve(rippa_work *w)
 static frond_status rippa_choose(const frond_shape_problem *p, frond_shape_result *res,
                                  frond_error *err)
 {
-  if (p->norm != 0 && p->norm != 1 && p->norm != 2)
-    return frond__fail(err, FROND_ERR_INVALID, "rippa: norm must be 1 or 2, got %d", p->norm);
+  frond_rbf_settings scratch;
+  const frond_rbf_settings *rbf = frond__shape_settings(p, &scratch);
+  const frond_shape_options *so = &rbf->shape_opts;
+  if (so->norm != 0 && so->norm != 1 && so->norm != 2)
+    return frond__fail(err, FROND_ERR_INVALID, "rippa: norm must be 1 or 2, got %d", so->norm);
+  if (!frond_rbf_settings_kernel(rbf)->uses_c)
+    return frond__fail(err, FROND_ERR_INVALID, "rippa: kernel %s has no shape parameter",
+                       frond_rbf_settings_kernel(rbf)->name);
   frond_shape_problem q = *p;
-  if (q.norm == 0) q.norm = 1;
   rippa_work w;
-  frond_status st = work_init(&w, &q, err);
+  frond_status st = work_init(&w, &q, rbf, err);
   if (st < 0) {
     work_free(&w);
     return st;
   }
   double c0;
   st = frond__franke_c(q.n, q.xy, &c0, err);
-  double lo = q.c_min > 0 ? q.c_min : c0 * 1e-2, hi = q.c_max > 0 ? q.c_max : c0 * 1e2;
+  double lo = so->c_min > 0 ? so->c_min : c0 * 1e-2, hi = so->c_max > 0 ? so->c_max : c0 * 1e2;
   if (st >= 0 && !(lo < hi))
     st = frond__fail(err, FROND_ERR_INVALID, "rippa: empty interval [%g, %g]", lo, hi);
-  int K = q.scan_points > 0 ? q.scan_points : 48;
+  int K = so->scan_points > 0 ? so->scan_points : 48;
   if (K < 3) K = 3;
   double tlo = log(lo), thi = log(hi), dt = (thi - tlo) / (K - 1);
   double *fs = frond__malloc_array(K, sizeof(double));
@@ -264,7 +307,7 @@ static frond_status rippa_choose(const frond_shape_problem *p, frond_shape_resul
                      "rippa: the leave-one-out cost is not finite anywhere in [%g, %g]", lo, hi);
   /* The curve has several local minima (and, where truncation changes the
    * rank, narrow ones): refine the deepest few of the scan, not just one. */
-  const double tol = q.rel_tol > 0 ? q.rel_tol : 1e-4;
+  const double tol = so->rel_tol > 0 ? so->rel_tol : 1e-4;
   for (int round = 0; round < RIPPA_REFINE && st >= 0; round++) {
     int kmin = -1;
     for (int k = 0; k < K; k++) {

@@ -1,11 +1,12 @@
 /* Dense Cholesky A = L L^T (LAPACK dpotrf, lower triangle): half the work
  * of LU for the symmetric positive definite systems of positive definite
  * kernels (Gaussian, IMQ, Wendland).  Reads only the lower triangle. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/internal.h"
-#include "solver/lapack.h"
+#include "../core/internal.h"
+#include "dense.h"
 
 typedef struct chol_state {
   int n;
@@ -21,60 +22,50 @@ static void chol_destroy(void *state)
   free(s);
 }
 
-static frond_status chol_factor(void **state, const frond_matrix *A,
-                                const frond_solver_options *opts, frond_error *err)
+static frond_status chol_analyze(void **state, const frond_matrix *A,
+                                 const frond_solver_options *opts, frond_error *err)
 {
   (void)opts;
-  if (!state) return frond__fail(err, FROND_ERR_INVALID, "cholesky: state is NULL");
-  *state = NULL;
-  if (A && !A->symmetric)
-    return frond__fail(err, FROND_ERR_UNSUPPORTED,
-                       "cholesky: needs a symmetric positive definite matrix; this one is not "
-                       "flagged symmetric");
-
-  int n, info = 0;
-  double *a = NULL;
-  frond_status st = frond__dense_copy(A, "cholesky", &a, &n, err);
+  int n;
+  frond_status st = frond__dense_order(A, "cholesky", &n, err);
   if (st < 0) return st;
-
   chol_state *s = calloc(1, sizeof *s);
+  if (!s) return frond__fail(err, FROND_ERR_NOMEM, "cholesky: out of memory");
+  s->n = n;
+  *state = s;
+  return FROND_OK;
+}
+
+static frond_status chol_numeric(void *state, const frond_matrix *A, frond_error *err)
+{
+  chol_state *s = state;
+  int n = s->n, info = 0;
+  frond_status st = frond__dense_values(A, "cholesky", &n, &s->l, err);
+  if (st < 0) return st;
   int *iwork = frond__malloc_array(n, sizeof *iwork);
   double *work = frond__malloc_array(3 * (frond_index)n, sizeof *work);
-  if (!s || !iwork || !work) {
+  if (!iwork || !work) {
     st = frond__fail(err, FROND_ERR_NOMEM, "cholesky: cannot allocate workspace for n = %d", n);
-    goto fail;
+    goto done;
   }
-  s->n = n;
-  s->l = a;
-  a = NULL;
-
   /* The 1-norm of the symmetric matrix from the triangle dpotrf reads, before it is overwritten. */
   double anorm = dlansy_("1", "L", &n, s->l, &n, work, 1, 1);
   dpotrf_("L", &n, s->l, &n, &info, 1);
   if (info < 0) {
     st = frond__fail(err, FROND_ERR_LAPACK, "cholesky: dpotrf: argument %d is invalid", -info);
-    goto fail;
+    goto done;
   }
   if (info > 0) {
     st = frond__fail(err, FROND_ERR_NOT_POSDEF, "cholesky: not positive definite: leading minor %d",
                      info);
-    goto fail;
+    goto done;
   }
   dpocon_("L", &n, s->l, &n, &anorm, &s->rcond, work, iwork, &info, 1);
-  if (info < 0) {
+  if (info < 0)
     st = frond__fail(err, FROND_ERR_LAPACK, "cholesky: dpocon: argument %d is invalid", -info);
-    goto fail;
-  }
+done:
   free(work);
   free(iwork);
-  *state = s;
-  return FROND_OK;
-
-fail:
-  free(a);
-  free(work);
-  free(iwork);
-  chol_destroy(s);
   return st;
 }
 
@@ -83,7 +74,6 @@ static frond_status chol_solve(void *state, frond_index nrhs, double *B, frond_i
 {
   chol_state *s = state;
   int nr, lb, info = 0;
-  if (!s) return frond__fail(err, FROND_ERR_INVALID, "cholesky: state is NULL");
   frond_status st = frond__dense_rhs(s->n, nrhs, B, ldb, "cholesky", &nr, &lb, err);
   if (st < 0 || nr == 0) return st;
   dpotrs_("L", &s->n, &nr, s->l, &s->n, B, &lb, &info, 1);
@@ -98,7 +88,6 @@ static frond_status chol_solve(void *state, frond_index nrhs, double *B, frond_i
 static frond_status chol_inverse_diag(void *state, double *d, frond_error *err)
 {
   chol_state *s = state;
-  if (!s || !d) return frond__fail(err, FROND_ERR_INVALID, "cholesky: state or d is NULL");
   int n = s->n, info = 0;
   frond_index nn = n;
   double *li = frond__malloc_array(nn * nn, sizeof *li);
@@ -125,27 +114,27 @@ static frond_status chol_inverse_diag(void *state, double *d, frond_error *err)
   return st;
 }
 
-static frond_index chol_rank(const void *state)
+static void chol_info(const void *state, frond_factor_info *info)
 {
   const chol_state *s = state;
-  return s ? s->n : 0;
-}
-
-static double chol_rcond(const void *state)
-{
-  const chol_state *s = state;
-  return s ? s->rcond : 0.0;
+  double n = s->n;
+  info->rank = s->n;
+  info->rcond = s->rcond;
+  info->nnz_factor = (frond_index)s->n * (s->n + 1) / 2;
+  info->flops = n * n * n / 3.0;
+  snprintf(info->method, sizeof info->method, "LAPACK dpotrf");
 }
 
 static const frond_solver chol_solver = {
   .name = "cholesky",
   .description = "dense Cholesky (LAPACK dpotrf); symmetric positive definite matrices",
-  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_NEEDS_SPD,
-  .factor = chol_factor,
+  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_NEEDS_SYMMETRIC | FROND_SOLVER_NEEDS_SPD |
+           FROND_SOLVER_TAKES_BUFFER,
+  .analyze = chol_analyze,
+  .numeric = chol_numeric,
   .solve = chol_solve,
   .inverse_diag = chol_inverse_diag,
-  .rank = chol_rank,
-  .rcond = chol_rcond,
+  .info = chol_info,
   .destroy = chol_destroy,
 };
 

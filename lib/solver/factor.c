@@ -1,130 +1,42 @@
 /* The solver-independent face of a factorization: argument checks, option
- * defaults, and the conditioning warnings, so that every back end reports
- * them the same way. */
+ * defaults, timing, and the conditioning warnings, so that every back end
+ * reports them the same way. */
+#define _POSIX_C_SOURCE 200809L
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
+#include <time.h>
 
-#include "core/internal.h"
-#include "solver/lapack.h"
-
-#define FROND_TSVD_TOL_DEFAULT 1e-14
-#define FROND_WARN_RCOND_DEFAULT 1e-13
+#include "../core/internal.h"
+#include "solver_impl.h"
 
 struct frond_factor {
   const frond_solver *solver;
   void *state;
   frond_index n;
+  frond_matrix_format format;
+  frond_index nnz;  /* pattern size at analysis: what numeric() must match */
+  int numeric_done; /* a usable factorization is in place */
+  int numeric_calls;
   frond_index rank;
   double rcond;
+  double seconds_analyze, seconds_numeric;
   frond_solver_options opts; /* resolved: no unset fields */
 };
 
-void frond_solver_options_default(frond_solver_options *opts)
+double frond__seconds(void)
 {
-  if (!opts) return;
-  opts->tsvd_tol = FROND_TSVD_TOL_DEFAULT;
-  opts->warn_rcond = FROND_WARN_RCOND_DEFAULT;
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-void frond__solver_options_resolve(const frond_solver_options *in, frond_solver_options *out)
-{
-  frond_solver_options_default(out);
-  if (!in) return;
-  /* !(x > 0) also catches NaN, which would otherwise silently disable truncation. */
-  if (in->tsvd_tol > 0) out->tsvd_tol = in->tsvd_tol;
-  if (in->warn_rcond > 0) out->warn_rcond = in->warn_rcond;
-}
-
-frond_status frond__dense_copy(const frond_matrix *A, const char *who, double **copy, int *n,
-                               frond_error *err)
-{
-  *copy = NULL;
-  *n = 0;
-  if (!A) return frond__fail(err, FROND_ERR_INVALID, "%s: matrix is NULL", who);
-  if (A->format != FROND_MATRIX_DENSE)
-    return frond__fail(err, FROND_ERR_UNSUPPORTED, "%s: takes a dense matrix only", who);
-  if (A->n < 1)
-    return frond__fail(err, FROND_ERR_INVALID, "%s: matrix order n = %lld, must be at least 1",
-                       who, (long long)A->n);
-  if (!A->a) return frond__fail(err, FROND_ERR_INVALID, "%s: matrix entries are NULL", who);
-  if (A->lda < A->n)
-    return frond__fail(err, FROND_ERR_INVALID, "%s: lda = %lld is less than n = %lld", who,
-                       (long long)A->lda, (long long)A->n);
-  if (!frond__fits_int(A->n))
-    return frond__fail(err, FROND_ERR_RANGE, "%s: n = %lld exceeds LAPACK's int range", who,
-                       (long long)A->n);
-
-  frond_index nn = A->n;
-  double *c = frond__malloc_array(nn * nn, sizeof *c);
-  if (!c)
-    return frond__fail(err, FROND_ERR_NOMEM, "%s: cannot allocate a %lld x %lld copy", who,
-                       (long long)nn, (long long)nn);
-  for (frond_index j = 0; j < nn; j++) {
-    const double *src = A->a + j * A->lda;
-    double *dst = c + j * nn;
-    for (frond_index i = 0; i < nn; i++) {
-      if (!isfinite(src[i])) {
-        free(c);
-        return frond__fail(err, FROND_ERR_INVALID,
-                           "%s: matrix entry A(%lld,%lld) = %g is not finite", who,
-                           (long long)i + 1, (long long)j + 1, src[i]);
-      }
-      dst[i] = src[i];
-    }
-  }
-  *copy = c;
-  *n = (int)nn;
-  return FROND_OK;
-}
-
-frond_status frond__dense_rhs(int n, frond_index nrhs, const double *B, frond_index ldb,
-                              const char *who, int *nrhs_out, int *ldb_out, frond_error *err)
-{
-  *nrhs_out = 0;
-  *ldb_out = 1;
-  if (nrhs < 0)
-    return frond__fail(err, FROND_ERR_INVALID, "%s: nrhs = %lld is negative", who,
-                       (long long)nrhs);
-  if (nrhs == 0) return FROND_OK;
-  if (!B) return frond__fail(err, FROND_ERR_INVALID, "%s: right-hand sides are NULL", who);
-  if (ldb < n)
-    return frond__fail(err, FROND_ERR_INVALID, "%s: ldb = %lld is less than n = %d", who,
-                       (long long)ldb, n);
-  if (!frond__fits_int(nrhs) || !frond__fits_int(ldb))
-    return frond__fail(err, FROND_ERR_RANGE, "%s: nrhs = %lld or ldb = %lld exceeds LAPACK's int",
-                       who, (long long)nrhs, (long long)ldb);
-  *nrhs_out = (int)nrhs;
-  *ldb_out = (int)ldb;
-  return FROND_OK;
-}
-
-/* Structural checks of a CSC matrix, so that sparse back ends can trust the
- * index arrays; numerical checks are theirs. */
-static frond_status check_csc(const frond_matrix *A, const char *who, frond_error *err)
-{
-  if (!A->colptr || !A->rowind || !A->values)
-    return frond__fail(err, FROND_ERR_INVALID, "%s: CSC arrays colptr/rowind/values are NULL",
-                       who);
-  if (A->colptr[0] != 0)
-    return frond__fail(err, FROND_ERR_INVALID, "%s: CSC colptr[0] = %lld, must be 0", who,
-                       (long long)A->colptr[0]);
-  for (frond_index j = 0; j < A->n; j++) {
-    if (A->colptr[j + 1] < A->colptr[j])
-      return frond__fail(err, FROND_ERR_INVALID, "%s: CSC colptr decreases at column %lld", who,
-                         (long long)j);
-    for (frond_index p = A->colptr[j]; p < A->colptr[j + 1]; p++)
-      if (A->rowind[p] < 0 || A->rowind[p] >= A->n)
-        return frond__fail(err, FROND_ERR_INVALID,
-                           "%s: CSC row index %lld out of range in column %lld", who,
-                           (long long)A->rowind[p], (long long)j);
-  }
-  return FROND_OK;
-}
+static const char *name_of(const frond_solver *s) { return s && s->name ? s->name : "solver"; }
 
 static frond_status check_matrix(const frond_solver *s, const frond_matrix *A, frond_error *err)
 {
-  const char *who = s->name ? s->name : "solver";
+  const char *who = name_of(s);
   if (!A) return frond__fail(err, FROND_ERR_INVALID, "%s: matrix is NULL", who);
   if (A->n < 1)
     return frond__fail(err, FROND_ERR_INVALID, "%s: matrix order n = %lld, must be at least 1",
@@ -132,95 +44,177 @@ static frond_status check_matrix(const frond_solver *s, const frond_matrix *A, f
   switch (A->format) {
   case FROND_MATRIX_DENSE:
     if (!(s->flags & FROND_SOLVER_DENSE))
-      return frond__fail(err, FROND_ERR_UNSUPPORTED,
-                         "%s: takes compressed sparse columns, not a dense matrix", who);
+      return frond__fail(err, FROND_ERR_UNSUPPORTED, "%s: takes %s, not a dense matrix", who,
+                         s->flags & FROND_SOLVER_SPARSE ? "compressed sparse columns"
+                                                        : "generated rows");
     if (!A->a) return frond__fail(err, FROND_ERR_INVALID, "%s: matrix entries are NULL", who);
     if (A->lda < A->n)
       return frond__fail(err, FROND_ERR_INVALID, "%s: lda = %lld is less than n = %lld", who,
                          (long long)A->lda, (long long)A->n);
-    if (!frond__fits_int(A->n))
-      return frond__fail(err, FROND_ERR_RANGE, "%s: n = %lld exceeds LAPACK's int range", who,
-                         (long long)A->n);
     break;
   case FROND_MATRIX_CSC:
     if (!(s->flags & FROND_SOLVER_SPARSE))
       return frond__fail(err, FROND_ERR_UNSUPPORTED,
                          "%s: takes a dense matrix, not compressed sparse columns", who);
-    {
-      frond_status st = check_csc(A, who, err);
-      if (st < 0) return st;
-    }
+    if (A->triangle != FROND_TRIANGLE_BOTH && !A->symmetric)
+      return frond__fail(err, FROND_ERR_INVALID,
+                         "%s: only a symmetric matrix may store one triangle", who);
+    if (A->triangle != FROND_TRIANGLE_BOTH && !(s->flags & FROND_SOLVER_LOWER_ONLY))
+      return frond__fail(err, FROND_ERR_UNSUPPORTED,
+                         "%s: needs both triangles of a symmetric sparse matrix", who);
+    break;
+  case FROND_MATRIX_ROWS:
+    if (!(s->flags & FROND_SOLVER_ROWS))
+      return frond__fail(err, FROND_ERR_UNSUPPORTED, "%s: does not take generated rows", who);
+    if (!A->rows || (!A->rows->dense && (!A->rows->sparse_count || !A->rows->sparse_fill)))
+      return frond__fail(err, FROND_ERR_INVALID, "%s: generated rows without callbacks", who);
     break;
   default:
     return frond__fail(err, FROND_ERR_INVALID, "%s: unknown matrix format %d", who,
                        (int)A->format);
   }
-  if ((s->flags & FROND_SOLVER_NEEDS_SPD) && !A->symmetric)
+  if ((s->flags & (FROND_SOLVER_NEEDS_SYMMETRIC | FROND_SOLVER_NEEDS_SPD)) && !A->symmetric)
     return frond__fail(err, FROND_ERR_UNSUPPORTED,
-                       "%s: needs a symmetric positive definite matrix; this one is not flagged "
-                       "symmetric",
-                       who);
+                       "%s: needs a symmetric%s matrix; this one is not flagged symmetric", who,
+                       s->flags & FROND_SOLVER_NEEDS_SPD ? " positive definite" : "");
   return FROND_OK;
 }
 
-frond_status frond_factor_create(frond_factor **out, const frond_solver *s, const frond_matrix *A,
-                                 const frond_solver_options *opts, frond_error *err)
+static frond_index pattern_size(const frond_matrix *A)
+{
+  if (A->format == FROND_MATRIX_CSC && A->colptr) return A->colptr[A->n];
+  if (A->format == FROND_MATRIX_DENSE) return A->n * A->n;
+  return 0;
+}
+
+frond_status frond_factor_analyze(frond_factor **out, const frond_solver *s,
+                                  const frond_matrix *A, const frond_solver_options *opts,
+                                  frond_error *err)
 {
   frond_error_clear(err);
-  if (!out) return frond__fail(err, FROND_ERR_INVALID, "frond_factor_create: out is NULL");
+  if (!out) return frond__fail(err, FROND_ERR_INVALID, "frond_factor_analyze: out is NULL");
   *out = NULL;
-  if (!s) return frond__fail(err, FROND_ERR_INVALID, "frond_factor_create: solver is NULL");
-  if (!s->factor || !s->solve)
-    return frond__fail(err, FROND_ERR_INVALID, "%s: solver table has no factor or solve",
-                       s->name ? s->name : "solver");
+  if (!s) return frond__fail(err, FROND_ERR_INVALID, "frond_factor_analyze: solver is NULL");
+  if (!s->analyze || !s->numeric || !s->solve)
+    return frond__fail(err, FROND_ERR_INVALID, "%s: solver table lacks analyze, numeric or solve",
+                       name_of(s));
   frond_status st = check_matrix(s, A, err);
   if (st < 0) return st;
+  if (A->format == FROND_MATRIX_CSC && (st = frond__check_csc(A, name_of(s), err)) < 0) return st;
 
   frond_factor *f = calloc(1, sizeof *f);
-  if (!f) return frond__fail(err, FROND_ERR_NOMEM, "%s: cannot allocate a factor", s->name);
+  if (!f) return frond__fail(err, FROND_ERR_NOMEM, "%s: cannot allocate a factor", name_of(s));
   f->solver = s;
   f->n = A->n;
+  f->format = A->format;
+  f->nnz = pattern_size(A);
+  f->rcond = NAN;
   frond__solver_options_resolve(opts, &f->opts);
-
-  st = s->factor(&f->state, A, &f->opts, err);
+  double t0 = frond__seconds();
+  st = s->analyze(&f->state, A, &f->opts, err);
+  f->seconds_analyze = frond__seconds() - t0;
   if (st < 0) {
     /* A back end that failed owns nothing, but be safe if it left state behind. */
     if (f->state && s->destroy) s->destroy(f->state);
     free(f);
     return st;
   }
-  f->rank = s->rank ? s->rank(f->state) : f->n;
-  f->rcond = s->rcond ? s->rcond(f->state) : NAN;
+  *out = f;
+  return st;
+}
 
+/* The conditioning verdict after a numeric factorization. */
+static frond_status verdict(frond_factor *f, frond_error *err)
+{
+  const frond_solver *s = f->solver;
+  frond_factor_info info;
+  memset(&info, 0, sizeof info);
+  info.rank = f->n;
+  info.rcond = NAN;
+  if (s->info) s->info(f->state, &info);
+  f->rank = info.rank;
+  f->rcond = info.rcond;
   /* As LAPACK's expert drivers do, a matrix whose reciprocal condition is
-   * below the machine epsilon is singular to working precision: a solver
-   * that cannot truncate would return digits that mean nothing. */
-  if (!(s->flags & FROND_SOLVER_RANK_REVEALING) && f->rcond < DBL_EPSILON) {
-    frond__fail(err, FROND_ERR_SINGULAR,
-                "%s: singular to working precision (rcond = %.3g): use the tsvd solver",
-                s->name, f->rcond);
-    if (s->destroy) s->destroy(f->state);
-    free(f);
-    return FROND_ERR_SINGULAR;
+   * below the machine epsilon is singular to working precision: a direct
+   * solver that cannot truncate would return digits that mean nothing. */
+  if (!(s->flags & (FROND_SOLVER_RANK_REVEALING | FROND_SOLVER_ITERATIVE)) &&
+      f->rcond < DBL_EPSILON) {
+    const frond_solver *rr = frond_solver_find(FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING, 0);
+    return frond__fail(err, FROND_ERR_SINGULAR,
+                       "%s: singular to working precision (rcond = %.3g)%s%s%s", s->name, f->rcond,
+                       rr ? ": use the " : "", rr ? rr->name : "", rr ? " solver" : "");
   }
   /* NaN rcond (a back end without an estimate) must not warn: test with <. */
   int deficient = f->rank < f->n;
   int ill = f->rcond < f->opts.warn_rcond;
-  if (deficient && ill) {
-    st = frond__worse(st, frond__fail(err, FROND_WARN_RANK_DEFICIENT,
-                                      "%s: rank-deficient: kept %lld of %lld (tol %.3g); "
-                                      "ill-conditioned, rcond = %.3g",
-                                      s->name, (long long)f->rank, (long long)f->n,
-                                      f->opts.tsvd_tol, f->rcond));
-  } else if (deficient) {
-    st = frond__worse(st, frond__fail(err, FROND_WARN_RANK_DEFICIENT,
-                                      "%s: rank-deficient: kept %lld of %lld (tol %.3g)", s->name,
-                                      (long long)f->rank, (long long)f->n, f->opts.tsvd_tol));
-  } else if (ill) {
-    st = frond__worse(st, frond__fail(err, FROND_WARN_ILL_CONDITIONED,
-                                      "%s: ill-conditioned, rcond = %.3g", s->name, f->rcond));
+  if (deficient && ill)
+    return frond__fail(err, FROND_WARN_RANK_DEFICIENT,
+                       "%s: rank-deficient: kept %lld of %lld (tol %.3g); ill-conditioned, "
+                       "rcond = %.3g",
+                       s->name, (long long)f->rank, (long long)f->n, f->opts.tsvd_tol, f->rcond);
+  if (deficient)
+    return frond__fail(err, FROND_WARN_RANK_DEFICIENT,
+                       "%s: rank-deficient: kept %lld of %lld (tol %.3g)", s->name,
+                       (long long)f->rank, (long long)f->n, f->opts.tsvd_tol);
+  if (ill)
+    return frond__fail(err, FROND_WARN_ILL_CONDITIONED, "%s: ill-conditioned, rcond = %.3g",
+                       s->name, f->rcond);
+  return FROND_OK;
+}
+
+frond_status frond_factor_numeric(frond_factor *f, const frond_matrix *A, frond_error *err)
+{
+  frond_error_clear(err);
+  double *owned = A ? A->owned : NULL;
+  frond_status st = FROND_OK;
+  if (!f) {
+    st = frond__fail(err, FROND_ERR_INVALID, "frond_factor_numeric: factor is NULL");
+    goto fail;
   }
-  *out = f;
+  const frond_solver *s = f->solver;
+  if ((st = check_matrix(s, A, err)) < 0) goto fail;
+  if (A->format != f->format || A->n != f->n || pattern_size(A) != f->nnz) {
+    st = frond__fail(err, FROND_ERR_INVALID,
+                     "%s: the matrix differs in format, order or pattern from the analysed one",
+                     s->name);
+    goto fail;
+  }
+  if (A->format == FROND_MATRIX_CSC && (st = frond__check_csc(A, s->name, err)) < 0) goto fail;
+  f->numeric_done = 0;
+  double t0 = frond__seconds();
+  if (owned && !(s->flags & FROND_SOLVER_TAKES_BUFFER)) {
+    /* the back end copies: hand it the buffer as plain values, free it after */
+    frond_matrix plain = *A;
+    plain.owned = NULL;
+    st = s->numeric(f->state, &plain, err);
+    free(owned);
+  } else {
+    st = s->numeric(f->state, A, err); /* the back end keeps or frees owned */
+  }
+  owned = NULL;
+  f->seconds_numeric = frond__seconds() - t0;
+  f->numeric_calls++;
+  if (st < 0) return st;
+  frond_status v = verdict(f, err);
+  if (v < 0) return v;
+  f->numeric_done = 1;
+  return frond__worse(st, v);
+
+fail:
+  free(owned);
+  return st;
+}
+
+frond_status frond_factor_create(frond_factor **out, const frond_solver *s, const frond_matrix *A,
+                                 const frond_solver_options *opts, frond_error *err)
+{
+  frond_status st = frond_factor_analyze(out, s, A, opts, err);
+  if (st < 0) {
+    if (A) free(A->owned);
+    return st;
+  }
+  st = frond_factor_numeric(*out, A, err);
+  if (st < 0) frond_factor_destroy(out);
   return st;
 }
 
@@ -229,6 +223,9 @@ frond_status frond_factor_solve(frond_factor *f, frond_index nrhs, double *B, fr
 {
   frond_error_clear(err);
   if (!f) return frond__fail(err, FROND_ERR_INVALID, "frond_factor_solve: factor is NULL");
+  if (!f->numeric_done)
+    return frond__fail(err, FROND_ERR_STATE, "%s: solve before a numeric factorization",
+                       f->solver->name);
   if (nrhs < 0)
     return frond__fail(err, FROND_ERR_INVALID, "%s: nrhs = %lld is negative", f->solver->name,
                        (long long)nrhs);
@@ -245,6 +242,9 @@ frond_status frond_factor_inverse_diag(frond_factor *f, double *d, frond_error *
 {
   frond_error_clear(err);
   if (!f) return frond__fail(err, FROND_ERR_INVALID, "frond_factor_inverse_diag: factor is NULL");
+  if (!f->numeric_done)
+    return frond__fail(err, FROND_ERR_STATE, "%s: inverse_diag before a numeric factorization",
+                       f->solver->name);
   if (!d)
     return frond__fail(err, FROND_ERR_INVALID, "%s: output array d is NULL", f->solver->name);
   if (!f->solver->inverse_diag)
@@ -253,13 +253,50 @@ frond_status frond_factor_inverse_diag(frond_factor *f, double *d, frond_error *
   return f->solver->inverse_diag(f->state, d, err);
 }
 
+frond_status frond_factor_allgather(frond_factor *f, const double *local, frond_index count,
+                                    double *all, frond_error *err)
+{
+  if (!f || count < 0 || (count > 0 && (!local || !all)))
+    return frond__fail(err, FROND_ERR_INVALID, "frond_factor_allgather: bad arguments");
+  if (f->solver->allgather) return f->solver->allgather(f->state, local, count, all, err);
+  if (count > 0 && all != local) memmove(all, local, sizeof(double) * (size_t)count);
+  return FROND_OK;
+}
+
 frond_index frond_factor_n(const frond_factor *f) { return f ? f->n : 0; }
 
-frond_index frond_factor_rank(const frond_factor *f) { return f ? f->rank : 0; }
+frond_index frond_factor_rank(const frond_factor *f) { return f && f->numeric_done ? f->rank : 0; }
 
-double frond_factor_rcond(const frond_factor *f) { return f ? f->rcond : NAN; }
+double frond_factor_rcond(const frond_factor *f) { return f && f->numeric_done ? f->rcond : NAN; }
 
 const frond_solver *frond_factor_solver(const frond_factor *f) { return f ? f->solver : NULL; }
+
+void frond_factor_get_info(const frond_factor *f, frond_factor_info *info)
+{
+  if (!info) return;
+  memset(info, 0, sizeof *info);
+  info->rcond = info->fill = info->flops = info->residual = NAN;
+  info->ranks = 1;
+  if (!f) return;
+  info->n = f->n;
+  info->rank = f->n;
+  info->nnz = f->nnz;
+  if (f->solver->info) f->solver->info(f->state, info);
+  if (!f->numeric_done) info->rank = 0;
+  if (info->nnz > 0 && info->nnz_factor > 0 && isnan(info->fill))
+    info->fill = (double)info->nnz_factor / (double)info->nnz;
+  info->refactorizations = f->numeric_calls > 1 ? f->numeric_calls - 1 : 0;
+  info->seconds_analyze = f->seconds_analyze;
+  info->seconds_numeric = f->seconds_numeric;
+}
+
+void frond_factor_comm(const frond_factor *f, int *rank, int *size)
+{
+  if (rank) *rank = 0;
+  if (size) *size = 1;
+  if (!f || !(f->solver->flags & FROND_SOLVER_DISTRIBUTED)) return;
+  frond_solver_comm(f->solver, &f->opts, rank, size, NULL);
+}
 
 void frond_factor_destroy(frond_factor **f)
 {

@@ -1,15 +1,17 @@
 /* Dense LU with partial pivoting (LAPACK dgetrf), the general-purpose back
- * end: any nonsingular matrix, symmetric or not. */
+ * end: any nonsingular matrix, symmetric or not.  It factors in the caller's
+ * buffer when given one, so that a fit's peak is one n x n array. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/internal.h"
-#include "solver/lapack.h"
+#include "../core/internal.h"
+#include "dense.h"
 
 typedef struct lu_state {
   int n;
-  double *lu;  /* n x n, L and U from dgetrf */
-  int *ipiv;   /* n */
+  double *lu; /* n x n, L and U from dgetrf */
+  int *ipiv;  /* n */
   double rcond;
 } lu_state;
 
@@ -22,56 +24,53 @@ static void lu_destroy(void *state)
   free(s);
 }
 
-static frond_status lu_factor(void **state, const frond_matrix *A, const frond_solver_options *opts,
-                              frond_error *err)
+static frond_status lu_analyze(void **state, const frond_matrix *A,
+                               const frond_solver_options *opts, frond_error *err)
 {
-  (void)opts; /* lu has no tunables; the warning threshold is applied by frond_factor_create */
-  if (!state) return frond__fail(err, FROND_ERR_INVALID, "lu: state is NULL");
-  *state = NULL;
-
-  int n, info = 0;
-  double *a = NULL;
-  frond_status st = frond__dense_copy(A, "lu", &a, &n, err);
+  (void)opts; /* lu has no tunables; the warning threshold is applied by frond_factor_numeric */
+  int n;
+  frond_status st = frond__dense_order(A, "lu", &n, err);
   if (st < 0) return st;
-
   lu_state *s = calloc(1, sizeof *s);
-  int *iwork = frond__malloc_array(n, sizeof *iwork);
-  double *work = frond__malloc_array(4 * (frond_index)n, sizeof *work);
   if (s) s->ipiv = frond__malloc_array(n, sizeof *s->ipiv);
-  if (!s || !s->ipiv || !iwork || !work) {
-    st = frond__fail(err, FROND_ERR_NOMEM, "lu: cannot allocate workspace for n = %d", n);
-    goto fail;
+  if (!s || !s->ipiv) {
+    lu_destroy(s);
+    return frond__fail(err, FROND_ERR_NOMEM, "lu: cannot allocate pivots for n = %d", n);
   }
   s->n = n;
-  s->lu = a;
-  a = NULL;
+  *state = s;
+  return FROND_OK;
+}
 
+static frond_status lu_numeric(void *state, const frond_matrix *A, frond_error *err)
+{
+  lu_state *s = state;
+  int n = s->n, info = 0;
+  frond_status st = frond__dense_values(A, "lu", &n, &s->lu, err);
+  if (st < 0) return st;
+  int *iwork = frond__malloc_array(n, sizeof *iwork);
+  double *work = frond__malloc_array(4 * (frond_index)n, sizeof *work);
+  if (!iwork || !work) {
+    st = frond__fail(err, FROND_ERR_NOMEM, "lu: cannot allocate workspace for n = %d", n);
+    goto done;
+  }
   /* dgecon needs the norm of the original matrix, so take it before dgetrf overwrites it. */
   double anorm = dlange_("1", &n, &n, s->lu, &n, work, 1);
   dgetrf_(&n, &n, s->lu, &n, s->ipiv, &info);
   if (info < 0) {
     st = frond__fail(err, FROND_ERR_LAPACK, "lu: dgetrf: argument %d is invalid", -info);
-    goto fail;
+    goto done;
   }
   if (info > 0) {
     st = frond__fail(err, FROND_ERR_SINGULAR, "lu: matrix is singular: U(%d,%d) = 0", info, info);
-    goto fail;
+    goto done;
   }
   dgecon_("1", &n, s->lu, &n, &anorm, &s->rcond, work, iwork, &info, 1);
-  if (info < 0) {
+  if (info < 0)
     st = frond__fail(err, FROND_ERR_LAPACK, "lu: dgecon: argument %d is invalid", -info);
-    goto fail;
-  }
+done:
   free(work);
   free(iwork);
-  *state = s;
-  return FROND_OK;
-
-fail:
-  free(a);
-  free(work);
-  free(iwork);
-  lu_destroy(s);
   return st;
 }
 
@@ -80,7 +79,6 @@ static frond_status lu_solve(void *state, frond_index nrhs, double *B, frond_ind
 {
   lu_state *s = state;
   int nr, lb, info = 0;
-  if (!s) return frond__fail(err, FROND_ERR_INVALID, "lu: state is NULL");
   frond_status st = frond__dense_rhs(s->n, nrhs, B, ldb, "lu", &nr, &lb, err);
   if (st < 0 || nr == 0) return st;
   dgetrs_("N", &s->n, &nr, s->lu, &s->n, s->ipiv, B, &lb, &info, 1);
@@ -94,7 +92,6 @@ static frond_status lu_solve(void *state, frond_index nrhs, double *B, frond_ind
 static frond_status lu_inverse_diag(void *state, double *d, frond_error *err)
 {
   lu_state *s = state;
-  if (!s || !d) return frond__fail(err, FROND_ERR_INVALID, "lu: state or d is NULL");
   int n = s->n, lwork = -1, info = 0;
   double query = 0;
   dgetri_(&n, s->lu, &n, s->ipiv, &query, &lwork, &info);
@@ -125,27 +122,26 @@ static frond_status lu_inverse_diag(void *state, double *d, frond_error *err)
   return st;
 }
 
-static frond_index lu_rank(const void *state)
+static void lu_info(const void *state, frond_factor_info *info)
 {
   const lu_state *s = state;
-  return s ? s->n : 0;
-}
-
-static double lu_rcond(const void *state)
-{
-  const lu_state *s = state;
-  return s ? s->rcond : 0.0;
+  double n = s->n;
+  info->rank = s->n;
+  info->rcond = s->rcond;
+  info->nnz_factor = (frond_index)s->n * s->n;
+  info->flops = 2.0 / 3.0 * n * n * n;
+  snprintf(info->method, sizeof info->method, "LAPACK dgetrf");
 }
 
 static const frond_solver lu_solver = {
   .name = "lu",
   .description = "dense LU with partial pivoting (LAPACK dgetrf); any nonsingular matrix",
-  .flags = FROND_SOLVER_DENSE,
-  .factor = lu_factor,
+  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_TAKES_BUFFER,
+  .analyze = lu_analyze,
+  .numeric = lu_numeric,
   .solve = lu_solve,
   .inverse_diag = lu_inverse_diag,
-  .rank = lu_rank,
-  .rcond = lu_rcond,
+  .info = lu_info,
   .destroy = lu_destroy,
 };
 

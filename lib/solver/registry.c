@@ -1,31 +1,41 @@
-/* The table of linear solvers built into this libfrond, and the names of
- * every solver frond knows of, so that the CLI can tell "not built in" from
- * "no such solver". */
-#ifdef HAVE_CONFIG_H
-#include "config.h"
-#endif
-
+/* The table of linear solvers built into this libfrond, lookups by name
+ * and by capability, and the names of the optional back ends a build may
+ * lack, so that the CLI can tell "not built in" from "no such solver". */
 #include <string.h>
 
-#include "frond/solver.h"
+#include "../core/internal.h"
+#include "solver_impl.h"
 
 /* Addresses of the exported descriptor pointers: those are address constants,
- * which a static initializer may use, while the pointers' values are not. */
+ * which a static initializer may use, while the pointers' values are not.
+ * The order is the order of preference of frond_solver_find. */
 static const frond_solver *const *const builtin[] = {
   &frond_solver_lu,
+  &frond_solver_ldlt,
   &frond_solver_cholesky,
   &frond_solver_tsvd,
-  /* Optional back ends add one line each here, e.g.
-   *   #ifdef FROND_HAVE_CHOLMOD
-   *     &frond_solver_cholmod,
-   *   #endif
-   * with the extern declared in frond/solver.h; likewise FROND_HAVE_UMFPACK
-   * (umfpack) and FROND_HAVE_PETSC (petsc). */
+#ifdef FROND_HAVE_CHOLMOD
+  &frond__solver_cholmod,
+#endif
+#ifdef FROND_HAVE_UMFPACK
+  &frond__solver_umfpack,
+#endif
+#ifdef FROND_PETSC_BACKEND
+  &frond__solver_petsc,
+#endif
 };
 
-/* Every solver name frond knows, built in or not.  The optional ones are
- * listed unconditionally so that a build without them can say so. */
-static const char *const known_names[] = {"lu", "cholesky", "tsvd", "cholmod", "umfpack", "petsc"};
+/* Optional back ends and what a build without them lacks. */
+static const struct {
+  const char *name, *why;
+} optional[] = {
+  {"cholmod", "solver 'cholmod' is not built into this frond: configure found no SuiteSparse "
+              "CHOLMOD (Debian: libsuitesparse-dev)"},
+  {"umfpack", "solver 'umfpack' is not built into this frond: configure found no SuiteSparse "
+              "UMFPACK (Debian: libsuitesparse-dev)"},
+  {"petsc", "solver 'petsc' is not built into this frond: configure found no PETSc "
+            "(Debian: petsc-dev)"},
+};
 
 #define COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
@@ -43,11 +53,39 @@ const frond_solver *frond_solver_by_name(const char *name)
   return NULL;
 }
 
-int frond_solver_known(const char *name)
+const char *frond_solver_unavailable(const char *name)
 {
-  if (!name) return 0;
-  if (frond_solver_by_name(name)) return 1;
-  for (int i = 0; i < COUNT(known_names); i++)
-    if (strcmp(known_names[i], name) == 0) return 1;
-  return 0;
+  if (!name || frond_solver_by_name(name)) return NULL;
+  for (int i = 0; i < COUNT(optional); i++)
+    if (strcmp(optional[i].name, name) == 0) return optional[i].why;
+  return NULL;
+}
+
+int frond_solver_has(const frond_solver *s, unsigned flags)
+{
+  return s && (s->flags & flags) == flags;
+}
+
+const frond_solver *frond_solver_find(unsigned need, unsigned avoid)
+{
+  for (int i = 0; i < COUNT(builtin); i++) {
+    const frond_solver *s = *builtin[i];
+    if ((s->flags & need) == need && !(s->flags & avoid)) return s;
+  }
+  return NULL;
+}
+
+frond_status frond_solver_comm(const frond_solver *s, const frond_solver_options *opts,
+                               int *rank, int *size, frond_error *err)
+{
+  if (rank) *rank = 0;
+  if (size) *size = 1;
+  if (!s) return frond__fail(err, FROND_ERR_INVALID, "frond_solver_comm: solver is NULL");
+  if (!s->comm) return FROND_OK;
+  int r = 0, z = 1;
+  frond_status st = s->comm(opts, &r, &z, err);
+  if (st < 0) return st;
+  if (rank) *rank = r;
+  if (size) *size = z;
+  return st;
 }

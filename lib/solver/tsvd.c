@@ -8,11 +8,12 @@
  * dgesdd and x = V_k diag(1/s_k) U_k^T b.  Either way x is the least-norm
  * least-squares solution of the truncated system. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/internal.h"
-#include "solver/lapack.h"
+#include "../core/internal.h"
+#include "dense.h"
 
 /* Right-hand sides are solved in blocks of this many columns so that the
  * scratch of a solve stays k x TSVD_BLOCK however many columns come in. */
@@ -26,6 +27,7 @@ typedef struct tsvd_state {
   double *vt;     /* n x n, V^T from dgesdd: the first k rows are kept; NULL if symmetric */
   double *inv;    /* k reciprocals 1/lam_j or 1/s_j */
   double rcond;   /* min|lam| / max|lam| over all n values, before truncation */
+  double tol;     /* the relative truncation threshold */
 } tsvd_state;
 
 static void tsvd_destroy(void *state)
@@ -117,6 +119,16 @@ static frond_status factor_symmetric(tsvd_state *s, double *a, double tol, frond
   return FROND_OK;
 }
 
+/* The arrays of a previous factorization, before a new one. */
+static void tsvd_clear(tsvd_state *s)
+{
+  free(s->u);
+  free(s->vt);
+  free(s->inv);
+  s->u = s->vt = s->inv = NULL;
+  s->k = 0;
+}
+
 static frond_status factor_general(tsvd_state *s, double *a, double tol, frond_error *err)
 {
   int n = s->n, info = 0, lwork = -1;
@@ -186,38 +198,38 @@ done:
   return st;
 }
 
-static frond_status tsvd_factor(void **state, const frond_matrix *A,
-                                const frond_solver_options *opts, frond_error *err)
+static frond_status tsvd_analyze(void **state, const frond_matrix *A,
+                                 const frond_solver_options *opts, frond_error *err)
 {
-  if (!state) return frond__fail(err, FROND_ERR_INVALID, "tsvd: state is NULL");
-  *state = NULL;
-  frond_solver_options o;
-  frond__solver_options_resolve(opts, &o);
-
   int n;
-  double *a = NULL;
-  frond_status st = frond__dense_copy(A, "tsvd", &a, &n, err);
+  frond_status st = frond__dense_order(A, "tsvd", &n, err);
   if (st < 0) return st;
   tsvd_state *s = calloc(1, sizeof *s);
-  if (!s) {
-    free(a);
-    return frond__fail(err, FROND_ERR_NOMEM, "tsvd: cannot allocate state");
-  }
+  if (!s) return frond__fail(err, FROND_ERR_NOMEM, "tsvd: cannot allocate state");
   s->n = n;
   s->symmetric = A->symmetric != 0;
-  if (s->symmetric) {
-    st = factor_symmetric(s, a, o.tsvd_tol, err); /* on success a becomes s->u */
-    if (st < 0) free(a);
-  } else {
-    st = factor_general(s, a, o.tsvd_tol, err);
-    free(a);
-  }
-  if (st < 0) {
-    tsvd_destroy(s);
-    return st;
-  }
+  s->tol = opts && opts->tsvd_tol > 0 ? opts->tsvd_tol : 1e-14;
   *state = s;
   return FROND_OK;
+}
+
+static frond_status tsvd_numeric(void *state, const frond_matrix *A, frond_error *err)
+{
+  tsvd_state *s = state;
+  int n = s->n;
+  double *a = NULL;
+  tsvd_clear(s);
+  /* the matrix is overwritten: the owned buffer, or a fresh copy */
+  frond_status st = frond__dense_values(A, "tsvd", &n, &a, err);
+  if (st < 0) return st;
+  if (s->symmetric) {
+    st = factor_symmetric(s, a, s->tol, err); /* on success a becomes s->u */
+    if (st < 0) free(a);
+  } else {
+    st = factor_general(s, a, s->tol, err);
+    free(a);
+  }
+  return st;
 }
 
 /* The state is read-only here, so concurrent solves on one factor are safe;
@@ -287,28 +299,26 @@ static frond_status tsvd_inverse_diag(void *state, double *d, frond_error *err)
   return FROND_OK;
 }
 
-static frond_index tsvd_rank(const void *state)
+static void tsvd_info(const void *state, frond_factor_info *info)
 {
   const tsvd_state *s = state;
-  return s ? s->k : 0;
-}
-
-static double tsvd_rcond(const void *state)
-{
-  const tsvd_state *s = state;
-  return s ? s->rcond : 0.0;
+  info->rank = s->k;
+  info->rcond = s->rcond;
+  info->nnz_factor = (frond_index)s->n * s->n * (s->symmetric ? 1 : 2);
+  snprintf(info->method, sizeof info->method, "LAPACK %s, rank %d of %d, tol %.3g",
+           s->symmetric ? "dsyevd" : "dgesdd", s->k, s->n, s->tol);
 }
 
 static const frond_solver tsvd_solver = {
   .name = "tsvd",
   .description = "truncated eigen/singular value decomposition (LAPACK dsyevd / dgesdd); "
                  "least-norm solution, never fails on singular input",
-  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING,
-  .factor = tsvd_factor,
+  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING | FROND_SOLVER_TAKES_BUFFER,
+  .analyze = tsvd_analyze,
+  .numeric = tsvd_numeric,
   .solve = tsvd_solve,
   .inverse_diag = tsvd_inverse_diag,
-  .rank = tsvd_rank,
-  .rcond = tsvd_rcond,
+  .info = tsvd_info,
   .destroy = tsvd_destroy,
 };
 

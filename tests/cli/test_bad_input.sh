@@ -101,13 +101,15 @@ expect_fail "a directory as DATA" "$D" -- "$FROND" interp "$D" "$D/q.txt"
 
 expect_fail "a scheme that is not available yet" "scheme 'pu-rbf' is not available yet" -- \
   "$FROND" interp --scheme pu-rbf "$D/good.txt" "$D/q.txt"
-run "$FROND" interp --solver cholmod "$D/good.txt" "$D/q.txt"
-if [ "$STATUS" -ne 0 ]; then
-  expect_fail "a solver not built in" "solver 'cholmod' is not built" -- \
-    "$FROND" interp --solver cholmod "$D/good.txt" "$D/q.txt"
-else
-  pass "cholmod is built in and runs"
-fi
+# The optional back ends: listed by --help when built, else refused by name.
+for s in cholmod umfpack petsc; do
+  if "$FROND" interp --help | grep -q -- "--solver.*[ :]$s\b"; then
+    pass "$s is built in"
+  else
+    expect_fail "solver $s not built in" "solver '$s' is not built" -- \
+      "$FROND" interp --scheme rbf --solver "$s" "$D/good.txt" "$D/q.txt"
+  fi
+done
 
 # Wrong command lines: status 2.
 export EXPECT_STATUS=2

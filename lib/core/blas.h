@@ -1,5 +1,5 @@
-/* Private prototypes of the Fortran BLAS and LAPACK routines libfrond calls,
- * and helpers shared by the dense solver back ends.  Not installed.
+/* Prototypes of the Fortran BLAS and LAPACK routines libfrond calls: the shim
+ * any module may include.  Not installed.
  *
  * ABI: 32-bit Fortran INTEGER (LP64 OpenBLAS / reference LAPACK, which is
  * what Debian ships), every argument by reference, and one hidden string
@@ -10,12 +10,10 @@
  * <lapack.h>/<cblas.h> because Debian's OpenBLAS does not ship lapack.h and
  * the reference LAPACKE headers differ between releases; do not include
  * either of those in the same translation unit as this file. */
-#ifndef FROND_SOLVER_LAPACK_H
-#define FROND_SOLVER_LAPACK_H
+#ifndef FROND_CORE_BLAS_H
+#define FROND_CORE_BLAS_H
 
 #include <stddef.h>
-
-#include "frond/solver.h"
 
 /* ---- BLAS level 1 --------------------------------------------------------------------------- */
 double ddot_(const int *n, const double *x, const int *incx, const double *y, const int *incy);
@@ -63,6 +61,20 @@ void dgecon_(const char *norm, const int *n, const double *a, const int *lda, co
 void dgetri_(const int *n, double *a, const int *lda, const int *ipiv, double *work,
              const int *lwork, int *info);
 
+/* ---- LAPACK: symmetric indefinite (Bunch-Kaufman) -------------------------------------------- */
+void dsytrf_(const char *uplo, const int *n, double *a, const int *lda, int *ipiv, double *work,
+             const int *lwork, int *info, size_t uplo_len);
+void dsytrs_(const char *uplo, const int *n, const int *nrhs, const double *a, const int *lda,
+             const int *ipiv, double *b, const int *ldb, int *info, size_t uplo_len);
+void dsycon_(const char *uplo, const int *n, const double *a, const int *lda, const int *ipiv,
+             const double *anorm, double *rcond, double *work, int *iwork, int *info,
+             size_t uplo_len);
+void dsytri2_(const char *uplo, const int *n, double *a, const int *lda, const int *ipiv,
+              double *work, const int *lwork, int *info, size_t uplo_len);
+
+/* ---- LAPACK: the 1-norm estimator (reverse communication) ---------------------------------- */
+void dlacn2_(const int *n, double *v, double *x, int *isgn, double *est, int *kase, int *isave);
+
 /* ---- LAPACK: Cholesky ----------------------------------------------------------------------- */
 void dpotrf_(const char *uplo, const int *n, double *a, const int *lda, int *info,
              size_t uplo_len);
@@ -87,24 +99,5 @@ void dsyevr_(const char *jobz, const char *range, const char *uplo, const int *n
 void dgesdd_(const char *jobz, const int *m, const int *n, double *a, const int *lda, double *s,
              double *u, const int *ldu, double *vt, const int *ldvt, double *work,
              const int *lwork, int *iwork, int *info, size_t jobz_len);
-
-/* ---- helpers shared by the dense back ends (defined in factor.c) ---------------------------- */
-
-/* Copy with the defaults substituted for unset (<= 0 or NaN) fields; in may be NULL. */
-void frond__solver_options_resolve(const frond_solver_options *in, frond_solver_options *out);
-
-/* Check that A is a usable dense matrix for back end `who` and return a packed
- * n x n column-major copy (lda = n) in *copy, the caller's to free, and n as a
- * LAPACK int.  Non-finite entries are rejected here because LAPACK's
- * eigen/SVD drivers may loop or return garbage on them.  Errors:
- * FROND_ERR_INVALID, FROND_ERR_UNSUPPORTED (not dense), FROND_ERR_RANGE (n
- * too large for int), FROND_ERR_NOMEM. */
-frond_status frond__dense_copy(const frond_matrix *A, const char *who, double **copy, int *n,
-                               frond_error *err);
-
-/* Check the right-hand-side block of a dense solve and narrow nrhs and ldb
- * to int.  nrhs = 0 is valid (nothing to do); B may then be NULL. */
-frond_status frond__dense_rhs(int n, frond_index nrhs, const double *B, frond_index ldb,
-                              const char *who, int *nrhs_out, int *ldb_out, frond_error *err);
 
 #endif
