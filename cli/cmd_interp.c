@@ -289,6 +289,20 @@ static void report_fit(const frond_rbf *r, double seconds)
   cli_note(SUB, "kernel %s%s%s, degree %d, rank %lld of %lld, rcond %.3g, fit %.3f s",
            k ? k->name : "?", cpart, rippa, degree, (long long)frond_rbf_rank(r),
            (long long)size, frond_rbf_rcond(r), seconds);
+  frond_factor_info fi;
+  frond_rbf_factor_info(r, &fi);
+  char iter[96] = "";
+  if (fi.iterations > 0)
+    snprintf(iter, sizeof iter, ", %d iterations to relative residual %.2e", fi.iterations,
+             fi.residual);
+  char fill[96] = "";
+  if (fi.nnz_factor > 0)
+    snprintf(fill, sizeof fill, ", factor %lld entries (fill %.2f)", (long long)fi.nnz_factor,
+             fi.fill);
+  cli_note(SUB, "solver %s: %s; matrix %lld entries%s%s; analysis %.3f s, factorization %.3f s%s",
+           frond_rbf_settings_solver(frond_rbf_settings_of(r))->name, fi.method,
+           (long long)fi.nnz, fill, fi.flops == fi.flops ? "" : "", fi.seconds_analyze,
+           fi.seconds_numeric, iter);
 }
 
 /* Queries per evaluation call: large enough for BLAS to pay off, small

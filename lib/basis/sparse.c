@@ -20,7 +20,7 @@ static frond_index support_column(const frond__system *s, frond_index j, frond_t
   frond_index k = 0;
   for (frond_index t = 0; t < got; t++) {
     frond_index i = rows[t];
-    if ((tri == FROND_TRIANGLE_LOWER && i > j) || (tri == FROND_TRIANGLE_UPPER && i < j)) continue;
+    if ((tri == FROND_TRIANGLE_LOWER && i < j) || (tri == FROND_TRIANGLE_UPPER && i > j)) continue;
     rows[k] = i;
     if (vals) vals[k] = d2[t];
     k++;

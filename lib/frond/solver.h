@@ -68,6 +68,7 @@ typedef struct frond_matrix {
   frond_matrix_format format;
   frond_index n;  /* square, n x n */
   int symmetric;  /* 1: symmetric, which lets back ends use symmetric algorithms */
+  int positive_definite; /* 1 when known to be SPD (iterative back ends may pick CG) */
   /* dense: both triangles stored */
   const double *a;
   frond_index lda;
@@ -84,6 +85,14 @@ typedef struct frond_matrix {
   frond_triangle triangle;   /* symmetric CSC: the stored triangle */
   /* rows */
   const frond_matrix_rows *rows;
+  /* optional, any format: positions (xy interleaved) of the first
+   * npositioned unknowns, and the distance below which two of them may
+   * couple (a kernel's support radius; 0: unknown).  Sparse direct back
+   * ends then order by geometric nested dissection, distributed ones
+   * partition by region.  Unknowns past npositioned have no position. */
+  frond_index npositioned;
+  const double *xy;
+  double coupling_radius;
 } frond_matrix;
 
 /* Options every back end reads what it needs from; one value, copied with
@@ -98,7 +107,9 @@ typedef struct frond_solver_options {
   double warn_rcond; /* warn FROND_WARN_ILL_CONDITIONED below this reciprocal condition
                         estimate; <= 0: 1e-13 */
   /* sparse direct back ends (cholmod, umfpack) */
-  char ordering[16]; /* "" (the back end's choice), amd, metis, nesdis, colamd, natural */
+  char ordering[16]; /* "": geometric when the matrix gives positions and a coupling radius,
+                        else the back end's choice; geometric, amd, metis, nesdis, colamd,
+                        natural */
   int supernodal;    /* cholmod: 0 as CHOLMOD chooses, 1 supernodal, -1 simplicial */
   /* iterative and distributed back end (petsc) */
   char ksp_type[32]; /* "": gmres for dense systems, cg for SPD sparse ones, else gmres */

@@ -191,6 +191,12 @@ static frond_status rbf_factor(frond_rbf *r, const frond_kernel *k, const frond_
   memset(&A, 0, sizeof A);
   A.n = N;
   A.symmetric = 1;
+  A.positive_definite = k->positive_definite && r->npoly == 0;
+  if (k->compact) { /* where the unknowns are: geometric orderings and partitions */
+    A.npositioned = n;
+    A.xy = r->xy;
+    A.coupling_radius = r->c;
+  }
   frond_status st;
   if (s->flags & FROND_SOLVER_ROWS) {
     frond_matrix_rows rows;

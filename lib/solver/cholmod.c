@@ -98,7 +98,37 @@ static frond_status chol_analyze(void **state, const frond_matrix *A,
   } orderings[] = {{"amd", CHOLMOD_AMD},       {"metis", CHOLMOD_METIS},
                    {"nesdis", CHOLMOD_NESDIS}, {"colamd", CHOLMOD_COLAMD},
                    {"natural", CHOLMOD_NATURAL}};
-  if (opts->ordering[0]) {
+  /* geometric nested dissection when the matrix says where its unknowns are */
+  int geometric = !strcmp(opts->ordering, "geometric") ||
+                  (!opts->ordering[0] && A->xy && A->npositioned > 0 && A->coupling_radius > 0);
+  SuiteSparse_long *perm = NULL;
+  if (geometric) {
+    if (!A->xy || A->npositioned < 1 || !(A->coupling_radius > 0)) {
+      chol_destroy(s);
+      return frond__fail(err, FROND_ERR_INVALID,
+                         "cholmod: ordering geometric needs the unknowns' positions");
+    }
+    perm = frond__malloc_array(A->n, sizeof *perm);
+    SuiteSparse_long *block = frond__malloc_array(A->n, sizeof *block);
+    frond_status st = perm && block ? frond__geometric_nd(A->npositioned, A->xy, A->coupling_radius,
+                                                          (frond_index *)perm, (frond_index *)block, err)
+                                    : frond__fail(err, FROND_ERR_NOMEM, "cholmod: out of memory");
+    SuiteSparse_long nb = 0;
+    for (frond_index i = 0; st >= 0 && i < A->npositioned; i++) nb = block[i] + 1 > nb ? block[i] + 1 : nb;
+    for (frond_index i = A->npositioned; st >= 0 && i < A->n; i++) {
+      perm[i] = (SuiteSparse_long)i;
+      block[i] = nb;
+    }
+    free(block);
+    if (st < 0) {
+      free(perm);
+      chol_destroy(s);
+      return st;
+    }
+    s->c.nmethods = 1;
+    s->c.method[0].ordering = CHOLMOD_GIVEN;
+    s->c.postorder = 1;
+  } else if (opts->ordering[0]) {
     int found = 0;
     for (size_t i = 0; i < sizeof orderings / sizeof orderings[0]; i++)
       if (!strcmp(opts->ordering, orderings[i].name)) {
@@ -113,14 +143,15 @@ static frond_status chol_analyze(void **state, const frond_matrix *A,
     }
   }
   cholmod_sparse S = view(A);
-  s->L = cholmod_l_analyze(&S, &s->c);
+  s->L = perm ? cholmod_l_analyze_p(&S, perm, NULL, 0, &s->c) : cholmod_l_analyze(&S, &s->c);
+  free(perm);
   if (!s->L) {
     frond_status st = chol_fail(s, "the analysis", err);
     chol_destroy(s);
     return st;
   }
   snprintf(s->ordering, sizeof s->ordering, "%s",
-           ordering_name(s->c.method[s->c.selected].ordering));
+           geometric ? "geometric" : ordering_name(s->c.method[s->c.selected].ordering));
   *state = s;
   return FROND_OK;
 }
@@ -152,11 +183,20 @@ static frond_status chol_numeric(void *state, const frond_matrix *A, frond_error
   cholmod_sparse S = view(A);
   int ok = cholmod_l_factorize(&S, s->L, &s->c);
   if (!ok) return chol_fail(s, "the factorization", err);
-  if (s->c.status == CHOLMOD_NOT_POSDEF || s->L->minor < s->L->n)
+  frond_index minor = s->c.status == CHOLMOD_NOT_POSDEF ? (frond_index)s->L->minor : s->n;
+  if (!s->L->is_super && !s->L->is_ll) {
+    /* a simplicial LDL^T of an indefinite matrix succeeds with D < 0:
+     * positive definiteness is D > 0 throughout */
+    const SuiteSparse_long *lp = s->L->p;
+    const double *lx = s->L->x;
+    for (frond_index j = 0; j < minor; j++)
+      if (!(lx[lp[j]] > 0)) minor = j;
+  }
+  if (minor < s->n)
     return frond__fail(err, FROND_ERR_NOT_POSDEF,
                        "cholmod: the matrix is not positive definite (pivot %lld of %lld): use "
                        "umfpack for indefinite or polynomial-augmented systems",
-                       (long long)s->L->minor + 1, (long long)s->n);
+                       (long long)minor + 1, (long long)s->n);
   double *work = frond__malloc_array(A->n, sizeof(double));
   if (!work) return frond__fail(err, FROND_ERR_NOMEM, "cholmod: out of memory");
   s->anorm = frond__csc_norm1(A, work);

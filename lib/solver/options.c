@@ -98,14 +98,16 @@ static frond_status opt_rcond_warn(frond_solver_options *o, const char *key, con
 static frond_status opt_ordering(frond_solver_options *o, const char *key, const char *v,
                                  frond_error *err)
 {
-  static const char *const names[] = {"auto", "amd", "metis", "nesdis", "colamd", "natural"};
+  static const char *const names[] = {"auto",   "geometric", "amd",    "metis",
+                                      "nesdis", "colamd",    "natural"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
     if (!strcmp(v, names[i])) {
       snprintf(o->ordering, sizeof o->ordering, "%s", i == 0 ? "" : v);
       return FROND_OK;
     }
   return frond__fail(err, FROND_ERR_INVALID,
-                     "%s must be auto, amd, metis, nesdis, colamd or natural, got '%s'", key, v);
+                     "%s must be auto, geometric, amd, metis, nesdis, colamd or natural, got '%s'",
+                     key, v);
 }
 
 static frond_status opt_supernodal(frond_solver_options *o, const char *key, const char *v,

@@ -29,10 +29,23 @@ frond_status frond__check_csc(const frond_matrix *A, const char *who, frond_erro
  * symmetric one stored as one triangle (work: n doubles). */
 double frond__csc_norm1(const frond_matrix *A, double *work);
 
+/* A fill-reducing order of n positioned unknowns that couple within radius:
+ * perm[k] is the k-th unknown to eliminate (geometric nested dissection,
+ * O(n log n)); when block is not NULL, block[i] numbers the dissection's
+ * parts (leaves and separators) in elimination order, for a constrained
+ * minimum-degree pass within each.  See nd.c. */
+frond_status frond__geometric_nd(frond_index n, const double *xy, double radius, frond_index *perm,
+                                 frond_index *block, frond_error *err);
+
 /* The registered descriptors of the optional back ends (defined in their
  * own files when built). */
 extern const frond_solver *const frond__solver_cholmod;
 extern const frond_solver *const frond__solver_umfpack;
 extern const frond_solver *const frond__solver_petsc;
+
+/* The PETSc back end's own table, from the module (lib/solver/petsc.c), which
+ * the registered frond__solver_petsc forwards to.  Its flags are those of
+ * frond__solver_petsc; its inverse_diag is NULL. */
+const frond_solver *frond__petsc_backend(void);
 
 #endif

@@ -76,7 +76,27 @@ static frond_status umf_analyze(void **state, const frond_matrix *A,
   } orderings[] = {{"amd", UMFPACK_ORDERING_AMD}, /* AMD, or COLAMD for the unsymmetric strategy */
                    {"metis", UMFPACK_ORDERING_METIS},
                    {"natural", UMFPACK_ORDERING_NONE}};
-  if (opts->ordering[0]) {
+  int geometric = !strcmp(opts->ordering, "geometric") ||
+                  (!opts->ordering[0] && A->xy && A->npositioned > 0 && A->coupling_radius > 0);
+  SuiteSparse_long *qinit = NULL;
+  if (geometric) {
+    if (!A->xy || A->npositioned < 1 || !(A->coupling_radius > 0)) {
+      umf_destroy(s);
+      return frond__fail(err, FROND_ERR_INVALID,
+                         "umfpack: ordering geometric needs the unknowns' positions");
+    }
+    qinit = frond__malloc_array(n, sizeof *qinit);
+    frond_status st = qinit ? frond__geometric_nd(A->npositioned, A->xy, A->coupling_radius,
+                                                  (frond_index *)qinit, NULL, err)
+                            : frond__fail(err, FROND_ERR_NOMEM, "umfpack: out of memory");
+    if (st < 0) {
+      free(qinit);
+      umf_destroy(s);
+      return st;
+    }
+    for (frond_index i = A->npositioned; i < n; i++) qinit[i] = (SuiteSparse_long)i;
+    s->control[UMFPACK_ORDERING] = UMFPACK_ORDERING_GIVEN;
+  } else if (opts->ordering[0]) {
     int found = 0;
     for (size_t i = 0; i < sizeof orderings / sizeof orderings[0]; i++)
       if (!strcmp(opts->ordering, orderings[i].name)) {
@@ -86,12 +106,15 @@ static frond_status umf_analyze(void **state, const frond_matrix *A,
     if (!found) {
       umf_destroy(s);
       return frond__fail(err, FROND_ERR_INVALID,
-                         "umfpack: ordering must be auto, amd, metis or natural, got '%s'",
+                         "umfpack: ordering must be auto, geometric, amd, metis or natural, got '%s'",
                          opts->ordering);
     }
   }
   SuiteSparse_long st =
-      umfpack_dl_symbolic(n, n, s->ap, s->ai, NULL, &s->symbolic, s->control, s->info);
+      qinit ? umfpack_dl_qsymbolic(n, n, s->ap, s->ai, NULL, qinit, &s->symbolic, s->control,
+                                   s->info)
+            : umfpack_dl_symbolic(n, n, s->ap, s->ai, NULL, &s->symbolic, s->control, s->info);
+  free(qinit);
   if (st != UMFPACK_OK) {
     umf_destroy(s);
     return umf_fail(st, "the symbolic analysis", err);
@@ -154,6 +177,7 @@ static void umf_info(const void *state, frond_factor_info *info)
   const char *oname = ord == UMFPACK_ORDERING_AMD     ? "amd/colamd"
                       : ord == UMFPACK_ORDERING_METIS ? "metis"
                       : ord == UMFPACK_ORDERING_NONE  ? "natural"
+                      : ord == UMFPACK_ORDERING_GIVEN ? "geometric"
                                                       : "cholmod";
   snprintf(info->method, sizeof info->method, "UMFPACK, %s strategy, ordering %s",
            s->info[UMFPACK_STRATEGY_USED] == UMFPACK_STRATEGY_SYMMETRIC ? "symmetric"
