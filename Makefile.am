@@ -9,6 +9,22 @@ LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/fr
 
 # ---- the library ------------------------------------------------------------
 SPARSE_SOURCES =
+PETSC_LINKED_LIBS =
+if HAVE_PETSC
+SPARSE_SOURCES += lib/solver/petsc_loader.c
+if PETSC_MODULE
+# the back end as a module, loaded by petsc_loader.c on first use
+pkglib_LTLIBRARIES = lib/frond-petsc.la
+lib_frond_petsc_la_SOURCES = lib/solver/petsc.c
+lib_frond_petsc_la_CFLAGS = $(AM_CFLAGS) $(PETSC_CFLAGS)
+lib_frond_petsc_la_LIBADD = lib/libfrond.la $(PETSC_LIBS)
+lib_frond_petsc_la_LDFLAGS = $(AM_LDFLAGS) -module -avoid-version -shared
+else
+# static-only builds (the sanitizer build): linked into libfrond
+SPARSE_SOURCES += lib/solver/petsc.c
+PETSC_LINKED_LIBS += $(PETSC_LIBS)
+endif
+endif
 if HAVE_CHOLMOD
 SPARSE_SOURCES += lib/solver/cholmod.c
 endif
@@ -24,6 +40,10 @@ frondinclude_HEADERS = \
 	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h \
 	lib/frond/scan.h lib/frond/picture.h lib/frond/qmesh.h lib/frond/synth.h lib/frond/droplet.h \
 	lib/frond/leaf.h
+if HAVE_PETSC
+# installed only with PETSc: it includes <mpi.h>
+frondinclude_HEADERS += lib/frond/mpi.h
+endif
 
 lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c lib/core/alloc.c \
@@ -35,7 +55,7 @@ lib_libfrond_la_SOURCES = \
 	lib/kernel/phs.c lib/kernel/wendland.c \
 	lib/core/blas.h lib/neighbor/grid.h lib/neighbor/grid.c \
 	lib/solver/solver_impl.h lib/solver/dense.h lib/solver/dense.c lib/solver/factor.c \
-	lib/solver/options.c lib/solver/registry.c lib/solver/rcond.c lib/solver/csc.c \
+	lib/solver/options.c lib/solver/registry.c lib/solver/rcond.c lib/solver/csc.c lib/solver/nd.c \
 	lib/solver/lu.c lib/solver/ldlt.c lib/solver/cholesky.c lib/solver/tsvd.c \
 	$(SPARSE_SOURCES) \
 	lib/basis/basis.h lib/basis/poly.c lib/basis/assemble.c lib/basis/sparse.c \
@@ -49,9 +69,9 @@ lib_libfrond_la_SOURCES = \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
 	lib/scheme/interp.c \
 	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES)
-lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS)
+lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS) $(PETSC_CFLAGS)
 lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(CHOLMOD_LIBS) $(UMFPACK_LIBS) \
-	$(LAPACK_LIBS) $(LIBS)
+	$(PETSC_LINKED_LIBS) $(LAPACK_LIBS) $(LIBS)
 lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
 
 pkgconfigdir = $(libdir)/pkgconfig
@@ -69,11 +89,12 @@ AM_TESTS_ENVIRONMENT = \
 	FROND='$(abs_top_builddir)/cli/frond'; export FROND; \
 	FROND_SRCDIR='$(abs_top_srcdir)'; export FROND_SRCDIR; \
 	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA; \
-	OPENBLAS_NUM_THREADS="$${OPENBLAS_NUM_THREADS:-1}"; export OPENBLAS_NUM_THREADS;
+	OPENBLAS_NUM_THREADS="$${OPENBLAS_NUM_THREADS:-1}"; export OPENBLAS_NUM_THREADS; \
+	MPIEXEC='$(MPIEXEC)'; export MPIEXEC;
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \
-	tests/cli/test_leaf.sh
+	tests/cli/test_leaf.sh tests/cli/test_sparse.sh
 # the README's library example is built and run with the tests
 check_PROGRAMS = examples/rbf_basic examples/droplet examples/leaf
 examples_leaf_SOURCES = examples/leaf.c
@@ -87,7 +108,7 @@ if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
-	tests/test_droplet tests/test_leaf
+	tests/test_droplet tests/test_leaf tests/test_sparse
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -137,12 +158,26 @@ tests_test_synth_LDADD = $(TEST_COMMON_LDADD)
 tests_test_droplet_SOURCES = tests/test_droplet.c tests/testutil.h tests/testutil.c
 tests_test_droplet_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_droplet_LDADD = $(TEST_COMMON_LDADD)
+tests_test_sparse_SOURCES = tests/test_sparse.c tests/testutil.h tests/testutil.c
+tests_test_sparse_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_sparse_LDADD = $(TEST_COMMON_LDADD)
 tests_test_leaf_SOURCES = tests/test_leaf.c tests/testutil.h tests/testutil.c
 tests_test_leaf_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_leaf_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
+endif
+
+# the PETSc back end under MPI: tests/mpi/run.sh runs the suite serially and on two ranks
+if HAVE_PETSC
+if HAVE_CHECK
+check_PROGRAMS += tests/test_petsc
+tests_test_petsc_SOURCES = tests/test_petsc.c tests/testutil.h tests/testutil.c
+tests_test_petsc_CFLAGS = $(TEST_COMMON_CFLAGS) $(PETSC_CFLAGS)
+tests_test_petsc_LDADD = $(TEST_COMMON_LDADD) $(PETSC_LIBS)
+TESTS += tests/mpi/run.sh
+endif
 endif
 
 # ---- benchmarks (not tests) ----------------------------------------------------------
@@ -164,6 +199,7 @@ EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/com
 	doc/leaves/soybean-20190508T043118-pot1_36.png \
 	doc/leaves/sugarbeet-20170830T140748-pot2_3.png \
 	doc/leaves/sugarbeet-20170904T033001-pot2_1.png
+EXTRA_DIST += tests/mpi/run.sh
 dist_man_MANS = doc/frond.1
 
 clean-local:

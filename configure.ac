@@ -89,16 +89,27 @@ AM_CONDITIONAL([HAVE_CHOLMOD], [test $have_cholmod = yes])
 AM_CONDITIONAL([HAVE_UMFPACK], [test $have_umfpack = yes])
 
 dnl ---- PETSc: --with-petsc=auto|yes|no ---------------------------------------
+dnl The back end is a module (frond-petsc.so) that libfrond loads on first use:
+dnl linking PETSc and MPI into libfrond itself would cost every frond process
+dnl about a hundred libraries at start-up.  Static-only builds link it in.
 AC_ARG_WITH([petsc],
   [AS_HELP_STRING([--with-petsc=auto|yes|no], [build the PETSc back end (default auto)])],
   [], [with_petsc=auto])
 have_petsc=no
 AS_IF([test "x$with_petsc" != xno], [
-  PKG_CHECK_MODULES([PETSC], [PETSc], [have_petsc=yes],
-    [AS_IF([test "x$with_petsc" = xyes], [AC_MSG_ERROR([--with-petsc=yes but PETSc not found by pkg-config])])])
+  PKG_CHECK_MODULES([PETSC], [PETSc mpi-c], [have_petsc=yes],
+    [AS_IF([test "x$with_petsc" = xyes], [AC_MSG_ERROR([--with-petsc=yes but PETSc or MPI not found by pkg-config])])])
 ])
-AS_IF([test $have_petsc = yes], [AC_DEFINE([FROND_HAVE_PETSC], [1], [PETSc available])])
+AS_IF([test $have_petsc = yes], [
+  AC_DEFINE([FROND_HAVE_PETSC], [1], [PETSc available])
+  AC_PATH_PROGS([MPIEXEC], [mpiexec mpirun], [no])
+  AS_IF([test "x$enable_shared" != xyes],
+    [AC_DEFINE([FROND_PETSC_LINKED], [1], [the PETSc back end is linked into libfrond])],
+    [AC_SEARCH_LIBS([dlopen], [dl])])
+])
+AC_SUBST([MPIEXEC])
 AM_CONDITIONAL([HAVE_PETSC], [test $have_petsc = yes])
+AM_CONDITIONAL([PETSC_MODULE], [test $have_petsc = yes && test "x$enable_shared" = xyes])
 
 dnl ---- Gmsh (C API) ----------------------------------------------------------
 have_gmsh=no

@@ -66,6 +66,9 @@ void cli_error(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
 void cli_note(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
 /* "frond SUB: warning: message". */
 void cli_warning(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
+/* Under MPI: notes and warnings from rank 0 only, errors tagged with the rank. */
+void cli_set_rank(int rank, int size);
+int cli_rank(void);
 /* cli_error with " (try frond SUB --help)" appended, for a malformed command
  * line; returns CLI_EXIT_USAGE. */
 int cli_usage_error(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);

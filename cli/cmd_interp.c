@@ -73,13 +73,16 @@ static void help(FILE *f)
     fprintf(f, "                        %-14s %s\n", k->name, k->formula ? k->formula : "");
   }
   fprintf(f,
-          "  --shape S           c for kernels with a length scale: rippa (default), franke,\n"
-          "                      hardy, or a positive number\n"
-          "  --solver NAME       linear solver (default tsvd):");
-  for (int i = 0; frond_solver_at(i); i++) fprintf(f, " %s", frond_solver_at(i)->name);
+          "  --shape S           c for kernels with a length scale: auto (default: rippa;\n"
+          "                      density for a compact kernel on a sparse solver), rippa,\n"
+          "                      franke, hardy, density, or a positive number (Wendland:\n"
+          "                      the support radius)\n"
+          "  --solver NAME       linear solver (default tsvd), those built in:\n");
+  for (int i = 0; frond_solver_at(i); i++)
+    fprintf(f, "                        %-14s %s\n", frond_solver_at(i)->name,
+            frond_solver_at(i)->description);
   fprintf(f,
-          "\n"
-          "  --degree D          polynomial augmentation degree, -1..3 (default: the\n"
+          "  --degree D          polynomial augmentation degree, -1..6 (default: the\n"
           "                      kernel's minimum)\n"
           "  --gradient          also print df/dx df/dy\n"
           "  --laplacian         also print the Laplacian (last column; scheme rbf)\n"
@@ -90,11 +93,20 @@ static void help(FILE *f)
           "  --norm l1|l2        rippa: norm of the leave-one-out errors (default l1)\n"
           "  --merge-duplicates  average the values of coincident sites instead of failing\n"
           "  --option KEY=VALUE  set a library option (repeatable): kernel, shape, c, degree,\n"
-          "                      solver, tsvd.tol, rippa.norm, rippa.cmin, rippa.cmax, rippa.scan;\n"
+          "                      solver, tsvd.tol, rcond.warn, rippa.norm, rippa.cmin,\n"
+          "                      rippa.cmax, rippa.scan, density.sites; sparse solvers\n"
+          "                      ordering (auto|geometric|amd|metis|nesdis|colamd|natural),\n"
+          "                      cholmod.supernodal (auto|yes|no); petsc: petsc.ksp_type,\n"
+          "                      petsc.pc_type, petsc.rtol, petsc.atol, petsc.max_it,\n"
+          "                      petsc.restart, petsc.overlap, petsc.block, petsc.prefix;\n"
           "                      triangulation schemes also local.neighbors, local.per_patch_c,\n"
           "                      delaunay (incremental|qhull), element (full|reduced)\n"
-          "  -v, --verbose       report c, degree, rank and condition on stderr\n"
+          "  -v, --verbose       report c, degree, rank, condition and the solver's costs\n"
           "  -h, --help          print this help\n"
+          "  -- ARGS             PETSc options for --solver petsc, prefixed -frond_ (e.g.\n"
+          "                      -- -frond_ksp_type cg -frond_ksp_monitor); PETSC_OPTIONS is\n"
+          "                      read too.  Run over MPI as mpirun -n P frond interp ...\n"
+          "                      --solver petsc: rank 0 prints, in query order\n"
           "\n"
           "Exit status: 0 success (warnings go to stderr), 1 bad input or failed fit,\n"
           "2 wrong command line.\n");
@@ -113,6 +125,8 @@ typedef struct interp_args {
   int nkeyvals;
   const char *positional[2];
   int npositional;
+  char **petsc_args; /* everything after "--": options for the petsc solver */
+  int npetsc;
 } interp_args;
 
 /* Parse argv into a; returns -1 to go on, else an exit status. */
@@ -121,6 +135,14 @@ static int parse_args(int argc, char **argv, interp_args *a)
   cli_parser p;
   const char *v;
   int id;
+  /* what follows "--" belongs to PETSc, not to frond */
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--") == 0) {
+      a->petsc_args = argv + i + 1;
+      a->npetsc = argc - i - 1;
+      argc = i;
+      break;
+    }
   cli_parser_init(&p, SUB, argc, argv);
   while ((id = cli_next(&p, options, &v)) != CLI_END) {
     switch (id) {
@@ -199,8 +221,9 @@ static int validate(const interp_args *a, const frond_kernel **kernel, const fro
 
   if (a->degree) {
     int d;
-    if (cli_parse_int(a->degree, &d) != 0 || d < -1 || d > 3)
-      return cli_bad_value(SUB, "--degree must be an integer from -1 to 3, got '%s'", a->degree);
+    if (cli_parse_int(a->degree, &d) != 0 || d < -1 || d > FROND_DEGREE_MAX)
+      return cli_bad_value(SUB, "--degree must be an integer from -1 to %d, got '%s'",
+                           FROND_DEGREE_MAX, a->degree);
   }
 
   if (a->tsvd_tol) {
@@ -270,6 +293,8 @@ static int configure(const option_target *t, const interp_args *a)
     key[len] = '\0';
     if ((rc = set_option(t, "--option", key, eq + 1))) return rc;
   }
+  for (int i = 0; i < a->npetsc; i++)
+    if ((rc = set_option(t, "--", "petsc.options", a->petsc_args[i]))) return rc;
   return CLI_EXIT_OK;
 }
 
@@ -315,7 +340,8 @@ typedef frond_status (*eval_fn)(const void *obj, frond_index m, const double *q,
 static frond_status rbf_eval(const void *o, frond_index m, const double *q, double *val,
                              double *grad, double *lap)
 {
-  return frond_rbf_eval(o, m, q, val, grad, lap);
+  /* every rank passes the same chunk; the ranks share it (serial: plain) */
+  return frond_rbf_eval_distributed((frond_rbf *)o, m, q, val, grad, lap);
 }
 
 static frond_status interp_eval(const void *o, frond_index m, const double *q, double *val,
@@ -341,6 +367,7 @@ static int evaluate(const void *obj, eval_fn eval, const frond_points *query, in
       cli_error(SUB, "evaluation failed: %s", frond_strerror(st));
       return CLI_EXIT_FAIL;
     }
+    if (cli_rank() != 0) continue; /* rank 0 writes, in query order */
     /* One fprintf per line: the formatting, not the RBF, dominates the
      * time for cheap kernels and many queries. */
     for (frond_index i = 0; i < len; i++) {
@@ -438,6 +465,38 @@ static int run_interp(const interp_args *a, const frond_scheme *scheme, const fr
   return rc;
 }
 
+/* The solver the command line names (--solver or --option solver=), or NULL. */
+static const frond_solver *named_solver(const interp_args *a)
+{
+  const char *name = a->solver;
+  for (int i = 0; i < a->nkeyvals; i++)
+    if (!strncmp(a->keyvals[i], "solver=", 7)) name = a->keyvals[i] + 7;
+  return name ? frond_solver_by_name(name) : NULL;
+}
+
+/* A distributed solver: start its runtime now, so that only rank 0 speaks
+ * and standard input (which only rank 0 can read) is refused up front. */
+static int distributed_setup(const interp_args *a)
+{
+  const frond_solver *s = named_solver(a);
+  int distributed = s && (s->flags & FROND_SOLVER_DISTRIBUTED);
+  if (a->npetsc > 0 && !(s && frond_solver_by_name("petsc") == s))
+    return cli_usage_error(SUB, "options after -- are PETSc's: they need --solver petsc");
+  if (!distributed) return CLI_EXIT_OK;
+  int rank = 0, size = 1;
+  frond_error err;
+  frond_error_clear(&err);
+  frond_status st = frond_solver_comm(s, NULL, &rank, &size, &err);
+  if (st < 0) {
+    cli_error(SUB, "%s", cli_message(&err, st));
+    return CLI_EXIT_FAIL;
+  }
+  cli_set_rank(rank, size);
+  if (size > 1 && (!strcmp(a->positional[0], "-") || !strcmp(a->positional[1], "-")))
+    return cli_usage_error(SUB, "under MPI every rank reads DATA and QUERY: give files, not -");
+  return CLI_EXIT_OK;
+}
+
 static int run(const interp_args *a)
 {
   const frond_kernel *kernel = NULL;
@@ -445,6 +504,7 @@ static int run(const interp_args *a)
   frond_points *data = NULL, *query = NULL;
   int rc = validate(a, &kernel, &scheme);
   if (rc != CLI_EXIT_OK) return rc;
+  if ((rc = distributed_setup(a)) != CLI_EXIT_OK) return rc;
   const char *data_path = a->positional[0], *query_path = a->positional[1];
   unsigned flags = a->merge ? FROND_READ_MERGE_DUPLICATES : 0;
   if (!(rc = cli_read_points(SUB, &data, data_path, FROND_READ_XYF, flags)) &&

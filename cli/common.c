@@ -129,16 +129,32 @@ static void emit_line(const char *sub, const char *tag, const char *suffix, cons
   emit_text(sub, tag, suffix, buf);
 }
 
+/* Under MPI every rank runs the command: notes and warnings come from rank
+ * 0 only, errors from any rank, tagged with it.  Program state of the CLI,
+ * not of the library. */
+static int mpi_rank = 0, mpi_size = 1;
+
+void cli_set_rank(int rank, int size)
+{
+  mpi_rank = rank;
+  mpi_size = size;
+}
+
+int cli_rank(void) { return mpi_rank; }
+
 void cli_error(const char *sub, const char *fmt, ...)
 {
+  char tag[32] = "";
+  if (mpi_size > 1) snprintf(tag, sizeof tag, "rank %d: ", mpi_rank);
   va_list ap;
   va_start(ap, fmt);
-  emit_line(sub, "", NULL, fmt, ap);
+  emit_line(sub, tag, NULL, fmt, ap);
   va_end(ap);
 }
 
 void cli_note(const char *sub, const char *fmt, ...)
 {
+  if (mpi_rank != 0) return;
   va_list ap;
   va_start(ap, fmt);
   emit_line(sub, "", NULL, fmt, ap);
@@ -147,6 +163,7 @@ void cli_note(const char *sub, const char *fmt, ...)
 
 void cli_warning(const char *sub, const char *fmt, ...)
 {
+  if (mpi_rank != 0) return;
   char buf[CLI_LINE_MAX];
   va_list ap;
   va_start(ap, fmt);

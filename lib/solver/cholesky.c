@@ -127,7 +127,7 @@ static void chol_info(const void *state, frond_factor_info *info)
 
 static const frond_solver chol_solver = {
   .name = "cholesky",
-  .description = "dense Cholesky (LAPACK dpotrf); symmetric positive definite matrices",
+  .description = "dense Cholesky (LAPACK dpotrf), SPD systems",
   .flags = FROND_SOLVER_DENSE | FROND_SOLVER_NEEDS_SYMMETRIC | FROND_SOLVER_NEEDS_SPD |
            FROND_SOLVER_TAKES_BUFFER,
   .analyze = chol_analyze,

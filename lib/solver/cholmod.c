@@ -239,8 +239,7 @@ static void chol_info(const void *state, frond_factor_info *info)
 
 static const frond_solver cholmod_solver = {
   .name = "cholmod",
-  .description = "sparse supernodal Cholesky (SuiteSparse CHOLMOD) with a fill-reducing "
-                 "ordering; SPD systems: compact kernels with degree -1",
+  .description = "sparse supernodal Cholesky (CHOLMOD), SPD compact-kernel systems",
   .flags = FROND_SOLVER_SPARSE | FROND_SOLVER_NEEDS_SYMMETRIC | FROND_SOLVER_NEEDS_SPD |
            FROND_SOLVER_REFACTOR | FROND_SOLVER_LOWER_ONLY,
   .analyze = chol_analyze,

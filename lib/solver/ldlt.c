@@ -142,8 +142,7 @@ static void ldlt_info(const void *state, frond_factor_info *info)
 
 static const frond_solver ldlt_solver = {
   .name = "ldlt",
-  .description = "dense symmetric-indefinite LDL^T (LAPACK dsytrf); symmetric matrices, half "
-                 "the work of lu",
+  .description = "dense symmetric-indefinite LDL^T (LAPACK dsytrf), half lu's work",
   .flags = FROND_SOLVER_DENSE | FROND_SOLVER_NEEDS_SYMMETRIC | FROND_SOLVER_TAKES_BUFFER,
   .analyze = ldlt_analyze,
   .numeric = ldlt_numeric,

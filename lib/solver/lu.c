@@ -135,7 +135,7 @@ static void lu_info(const void *state, frond_factor_info *info)
 
 static const frond_solver lu_solver = {
   .name = "lu",
-  .description = "dense LU with partial pivoting (LAPACK dgetrf); any nonsingular matrix",
+  .description = "dense LU with partial pivoting (LAPACK dgetrf), nonsingular systems",
   .flags = FROND_SOLVER_DENSE | FROND_SOLVER_TAKES_BUFFER,
   .analyze = lu_analyze,
   .numeric = lu_numeric,

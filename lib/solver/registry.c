@@ -20,7 +20,7 @@ static const frond_solver *const *const builtin[] = {
 #ifdef FROND_HAVE_UMFPACK
   &frond__solver_umfpack,
 #endif
-#ifdef FROND_PETSC_BACKEND
+#ifdef FROND_HAVE_PETSC
   &frond__solver_petsc,
 #endif
 };

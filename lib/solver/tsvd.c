@@ -311,8 +311,7 @@ static void tsvd_info(const void *state, frond_factor_info *info)
 
 static const frond_solver tsvd_solver = {
   .name = "tsvd",
-  .description = "truncated eigen/singular value decomposition (LAPACK dsyevd / dgesdd); "
-                 "least-norm solution, never fails on singular input",
+  .description = "truncated eigen/singular value decomposition, rank-revealing",
   .flags = FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING | FROND_SOLVER_TAKES_BUFFER,
   .analyze = tsvd_analyze,
   .numeric = tsvd_numeric,

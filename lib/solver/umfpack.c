@@ -187,8 +187,7 @@ static void umf_info(const void *state, frond_factor_info *info)
 
 static const frond_solver umfpack_solver = {
   .name = "umfpack",
-  .description = "sparse LU (SuiteSparse UMFPACK) with iterative refinement; unsymmetric or "
-                 "indefinite sparse systems",
+  .description = "sparse LU (UMFPACK), unsymmetric or indefinite sparse systems",
   .flags = FROND_SOLVER_SPARSE | FROND_SOLVER_REFACTOR,
   .analyze = umf_analyze,
   .numeric = umf_numeric,

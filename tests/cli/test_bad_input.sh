@@ -103,7 +103,7 @@ expect_fail "a scheme that is not available yet" "scheme 'pu-rbf' is not availab
   "$FROND" interp --scheme pu-rbf "$D/good.txt" "$D/q.txt"
 # The optional back ends: listed by --help when built, else refused by name.
 for s in cholmod umfpack petsc; do
-  if "$FROND" interp --help | grep -q -- "--solver.*[ :]$s\b"; then
+  if "$FROND" interp --help | grep -q "^ *$s  "; then
     pass "$s is built in"
   else
     expect_fail "solver $s not built in" "solver '$s' is not built" -- \
@@ -132,7 +132,9 @@ expect_fail "an unknown solver" "unknown solver 'nosuch'" -- \
 expect_fail "an unknown scheme" "unknown scheme 'nosuch'" -- \
   "$FROND" interp --scheme nosuch "$D/good.txt" "$D/q.txt"
 expect_fail "--degree out of range" "--degree" -- \
-  "$FROND" interp --degree 4 "$D/good.txt" "$D/q.txt"
+  "$FROND" interp --degree 7 "$D/good.txt" "$D/q.txt"
+expect_fail "PETSc options without the petsc solver" "need --solver petsc" -- \
+  "$FROND" interp --scheme rbf "$D/good.txt" "$D/q.txt" -- -frond_ksp_type cg
 expect_fail "--degree not an integer" "--degree" -- \
   "$FROND" interp --degree 1.5 "$D/good.txt" "$D/q.txt"
 expect_fail "--norm l3" "--norm" -- "$FROND" interp --norm l3 "$D/good.txt" "$D/q.txt"

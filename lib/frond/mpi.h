@@ -1,0 +1,42 @@
+/* frond and MPI: the communicator of the distributed solver (petsc).
+ *
+ * frond's other headers do not include <mpi.h> (most programs never use
+ * MPI), so frond_solver_options carries the communicator as a Fortran
+ * handle, an int that every MPI converts to and from its C handle.  This
+ * header, installed only when frond is built with PETSc, converts for
+ * programs that use MPI themselves:
+ *
+ *   frond_solver_options o;
+ *   frond_solver_options_default(&o);
+ *   frond_solver_options_set_comm(&o, MPI_COMM_SELF);  // one fit per rank
+ *
+ * Without it the petsc solver works on PETSC_COMM_WORLD (MPI_COMM_WORLD
+ * unless the host set it otherwise before PetscInitialize). */
+#ifndef FROND_MPI_H
+#define FROND_MPI_H
+
+#include <mpi.h>
+
+#include "solver.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Make the petsc back end work on comm: every rank of comm, and no other,
+ * then takes part in the collective calls (fit, factor, solve, gather,
+ * destroy).  Factorizations duplicate comm, but frond_factor_comm and
+ * frond_rbf_eval_distributed read its rank and size again: keep comm
+ * valid while fits made with o are used.  NULL-safe.  See also
+ * frond_solver_comm. */
+static inline void frond_solver_options_set_comm(frond_solver_options *o, MPI_Comm comm)
+{
+  if (!o) return;
+  o->comm_f = (int)MPI_Comm_c2f(comm);
+  o->comm_set = 1;
+}
+
+#ifdef __cplusplus
+}
+#endif
+#endif
