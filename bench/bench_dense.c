@@ -1,5 +1,6 @@
-/* bench_dense: frond's dense global MQ fit against LAPACK's dgetrf alone, and
- * the throughput of frond_rbf_eval.
+/* bench_dense: frond's dense global MQ fit against LAPACK's dgetrf alone, the
+ * LDL^T and truncated-eigen fits beside it, and the throughput of
+ * frond_rbf_eval.
  *
  *   bench/bench_dense [-m QUERIES] [-r REPEATS] [N ...]     (default N: 1000 2000 4000)
  *
@@ -22,12 +23,15 @@
  * Every time is wall clock (CLOCK_MONOTONIC), the minimum of the repeats
  * (default 3).  Output is Markdown tables.  Machines are shared and noisy:
  * read the ratios, not the seconds; nothing here is an assertion. */
-#define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* wait4 */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <frond.h>
 
@@ -97,8 +101,49 @@ static void assemble_mq(int n, const double *xy, double c, double *M)
 typedef struct result {
   int n;
   double c, t_fit, t_getrf, t_asm, coef_diff;
+  double t_ldlt, t_tsvd;            /* the other dense fits */
+  double mb_lu, mb_ldlt, mb_tsvd;   /* peak resident MB of a process that only fits */
   double t_val, t_grad, t_ref;
 } result;
+
+/* Fit once with solver s and return the best of `repeats` times. */
+static double time_fit(frond_rbf *r, const frond_solver *s, int n, const double *xy,
+                       const double *f, int repeats)
+{
+  frond_status st = frond_rbf_set_solver(r, s);
+  if (st < 0) die("rbf_set_solver", st, r);
+  double best = INFINITY;
+  for (int k = 0; k < repeats; k++) {
+    double t0 = now();
+    st = frond_rbf_fit(r, n, xy, 1, f);
+    double t = now() - t0;
+    if (st < 0) die("rbf_fit", st, r);
+    if (t < best) best = t;
+  }
+  return best;
+}
+
+/* The peak resident memory (MB) of a child process that makes one fit
+ * with solver s: the figure beside each time, so that copies show. */
+static double peak_mb(const frond_solver *s, double c, int n, const double *xy, const double *f)
+{
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid < 0) return NAN;
+  if (pid == 0) {
+    frond_rbf *r = NULL;
+    if (frond_rbf_create(&r, frond_kernel_mq, NULL) < 0 || frond_rbf_set_c(r, c) < 0 ||
+        frond_rbf_set_degree(r, 0) < 0 || frond_rbf_set_solver(r, s) < 0 ||
+        frond_rbf_fit(r, n, xy, 1, f) < 0)
+      _exit(1);
+    _exit(0);
+  }
+  int status = 0;
+  struct rusage ru;
+  if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return NAN;
+  return (double)ru.ru_maxrss / 1024.0;
+}
 
 static void bench_one(int n, frond_index m, int repeats, result *res)
 {
@@ -122,17 +167,14 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
   frond_rbf *r = NULL;
   st = frond_rbf_create(&r, frond_kernel_mq, &err);
   if (st < 0) die("rbf_create", st, NULL);
-  if ((st = frond_rbf_set_c(r, c)) < 0 || (st = frond_rbf_set_degree(r, 0)) < 0 ||
-      (st = frond_rbf_set_solver(r, frond_solver_lu)) < 0)
+  if ((st = frond_rbf_set_c(r, c)) < 0 || (st = frond_rbf_set_degree(r, 0)) < 0)
     die("rbf setters", st, r);
-  res->t_fit = INFINITY;
-  for (int k = 0; k < repeats; k++) {
-    double t0 = now();
-    st = frond_rbf_fit(r, n, xy, 1, f);
-    double t = now() - t0;
-    if (st < 0) die("rbf_fit", st, r);
-    if (t < res->t_fit) res->t_fit = t;
-  }
+  res->t_ldlt = time_fit(r, frond_solver_ldlt, n, xy, f, repeats);
+  res->t_tsvd = n <= 4000 ? time_fit(r, frond_solver_tsvd, n, xy, f, repeats) : NAN;
+  res->t_fit = time_fit(r, frond_solver_lu, n, xy, f, repeats); /* the model kept below */
+  res->mb_lu = peak_mb(frond_solver_lu, c, n, xy, f);
+  res->mb_ldlt = peak_mb(frond_solver_ldlt, c, n, xy, f);
+  res->mb_tsvd = n <= 4000 ? peak_mb(frond_solver_tsvd, c, n, xy, f) : NAN;
 
   /* dgetrf alone on the same matrix; assembly and copies are not timed with it */
   const int N = n + 1;
@@ -281,6 +323,17 @@ int main(int argc, char **argv)
   for (int k = 0; k < ns; k++)
     printf("| %d | %.4g | %.3f | %.3f | %.2f | %.3f | %.1e |\n", res[k].n, res[k].c, res[k].t_fit,
            res[k].t_getrf, res[k].t_fit / res[k].t_getrf, res[k].t_asm, res[k].coef_diff);
+  printf("\n### The dense solvers: whole fits (mq, fixed c, degree 0) and peak memory\n\n");
+  printf("| n | lu fit s | ldlt fit s | ldlt / lu | tsvd fit s | tsvd / lu "
+         "| lu peak MB | ldlt peak MB | tsvd peak MB | one n^2 array MB |\n");
+  printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int k = 0; k < ns; k++) {
+    double N = res[k].n + 1.0;
+    printf("| %d | %.3f | %.3f | %.2f | %.3f | %.2f | %.0f | %.0f | %.0f | %.0f |\n", res[k].n,
+           res[k].t_fit, res[k].t_ldlt, res[k].t_ldlt / res[k].t_fit, res[k].t_tsvd,
+           res[k].t_tsvd / res[k].t_fit, res[k].mb_lu, res[k].mb_ldlt, res[k].mb_tsvd,
+           8.0 * N * N / (1024.0 * 1024.0));
+  }
   printf("\n### Evaluation: frond_rbf_eval of %lld points\n\n", (long long)m);
   printf("| n | values s | values Mevals/s | values+grad s | values+grad Mevals/s "
          "| fused loop s (1 thread) | fused loop Mevals/s |\n");
@@ -293,7 +346,10 @@ int main(int argc, char **argv)
 
   /* what these show, from the numbers above only */
   double rlo = INFINITY, rhi = 0, dmax = 0, vlo = INFINITY, vhi = 0, glo = INFINITY, ghi = 0;
+  double llo = INFINITY, lhi = 0;
   for (int k = 0; k < ns; k++) {
+    llo = fmin(llo, res[k].t_ldlt / res[k].t_fit);
+    lhi = fmax(lhi, res[k].t_ldlt / res[k].t_fit);
     double r = res[k].t_fit / res[k].t_getrf;
     rlo = fmin(rlo, r);
     rhi = fmax(rhi, r);
@@ -308,8 +364,9 @@ int main(int argc, char **argv)
          "own dgetrs solution by at most %.1e (relative).  frond_rbf_eval ran %.2f to %.2f "
          "times as fast (on its OpenMP threads) as the plain single-threaded loop over the "
          "same coefficients, and "
-         "values with gradients took %.2f to %.2f times as long as values alone.\n",
-         res[0].n, res[ns - 1].n, rlo, rhi, dmax, vlo, vhi, glo, ghi);
+         "values with gradients took %.2f to %.2f times as long as values alone.  The LDL^T "
+         "fit took %.2f to %.2f times the LU fit.\n",
+         res[0].n, res[ns - 1].n, rlo, rhi, dmax, vlo, vhi, glo, ghi, llo, lhi);
   free(res);
   return 0;
 }

@@ -18,6 +18,7 @@ enum {
   OPT_CMIN,
   OPT_CMAX,
   OPT_SCAN,
+  OPT_SITES,
   OPT_TSVD_TOL,
   OPT_CURVE,
   OPT_MERGE,
@@ -34,6 +35,7 @@ static const cli_option options[] = {
   {"cmin", 0, 1, OPT_CMIN},
   {"cmax", 0, 1, OPT_CMAX},
   {"scan", 0, 1, OPT_SCAN},
+  {"sites", 0, 1, OPT_SITES},
   {"tsvd-tol", 0, 1, OPT_TSVD_TOL},
   {"curve", 0, 1, OPT_CURVE},
   {"merge-duplicates", 0, 0, OPT_MERGE},
@@ -61,15 +63,19 @@ static void help(FILE *f)
     fprintf(f, "  %-10s %s\n", s->name, s->description ? s->description : "");
   }
   fprintf(f, "\n"
-             "rippa options (ignored by the other strategies):\n"
+             "rippa options (ignored by the other strategies; kernel and solver also decide\n"
+             "what auto picks):\n"
              "  --kernel NAME    kernel whose c is chosen (default mq)\n"
-             "  --degree D       polynomial degree, -1..3 (default: the kernel's minimum)\n"
-             "  --solver NAME    solver for each trial c (default tsvd)\n"
+             "  --degree D       polynomial degree, -1..6 (default: the kernel's minimum)\n"
+             "  --solver NAME    solver of the fit (default tsvd); rippa's trials use it when\n"
+             "                   it is dense, else lu\n"
              "  --tsvd-tol X     tsvd truncation, relative to the largest singular value\n"
              "  --norm l1|l2     norm of the leave-one-out errors (default l1)\n"
              "  --cmin X --cmax X  search interval (default 10^-2..10^2 around Franke's c)\n"
-             "  --scan N         points of the coarse scan (default 32)\n"
+             "  --scan N         points of the coarse scan (default 48)\n"
              "  --curve FILE     write every sampled \"c cost\" pair, in order of c\n"
+             "density options:\n"
+             "  --sites K        sites a support should hold (default 100)\n"
              "other options:\n"
              "  --merge-duplicates  average the values of coincident sites instead of failing\n"
              "  -v, --verbose    report evaluations and search details on stderr\n"
@@ -77,7 +83,8 @@ static void help(FILE *f)
 }
 
 typedef struct shape_args {
-  const char *strategy, *kernel, *degree, *solver, *norm, *cmin, *cmax, *scan, *tsvd_tol, *curve;
+  const char *strategy, *kernel, *degree, *solver, *norm, *cmin, *cmax, *scan, *tsvd_tol, *curve,
+      *sites;
   int merge, verbose;
   const char *data;
 } shape_args;
@@ -103,6 +110,7 @@ static int parse_args(int argc, char **argv, shape_args *a)
     case OPT_CMIN: a->cmin = v; break;
     case OPT_CMAX: a->cmax = v; break;
     case OPT_SCAN: a->scan = v; break;
+    case OPT_SITES: a->sites = v; break;
     case OPT_TSVD_TOL: a->tsvd_tol = v; break;
     case OPT_CURVE: a->curve = v; break;
     case OPT_MERGE: a->merge = 1; break;
@@ -181,6 +189,11 @@ static int validate(const shape_args *a, shape_setup *s)
     if ((rc = parse_positive("--cmax", a->cmax, &so->c_max))) return rc;
     if (!(so->c_min < so->c_max))
       return cli_bad_value(SUB, "--cmin must be below --cmax, got %s and %s", a->cmin, a->cmax);
+  }
+  if (a->sites) {
+    if (cli_parse_int(a->sites, &so->density_sites) != 0 || so->density_sites < 1 ||
+        so->density_sites > 255)
+      return cli_bad_value(SUB, "--sites must be an integer from 1 to 255, got '%s'", a->sites);
   }
   if (a->scan) {
     if (cli_parse_int(a->scan, &so->scan_points) != 0 || so->scan_points < 3 ||
@@ -310,14 +323,17 @@ static int run(const shape_args *a)
     goto done;
   }
   if (st > 0) cli_warning(SUB, "%s: %s", name, cli_message(&err, st));
+  /* auto names the strategy it ran: print as that one */
+  const frond_shape *used = res.used ? res.used : s.strategy;
   /* Say it once: when the library warned, it has said so already. */
-  if (st == FROND_OK && s.strategy->needs_values && res.at_bound)
+  if (st == FROND_OK && used->needs_values && res.at_bound)
     cli_warning(SUB, "the minimum lies at an end of the search interval; widen --cmin/--cmax");
-  if (a->verbose && s.strategy->needs_values)
+  if (a->verbose && used->needs_values)
     cli_note(SUB, "%d cost evaluations (%d solved with tsvd), %.3f s", res.evaluations,
              res.tsvd_trials, t1 - t0);
+  if (a->verbose && used != s.strategy) cli_note(SUB, "auto chose %s", used->name);
 
-  if (s.strategy->needs_values) {
+  if (used->needs_values) {
     printf("%s %s cost ", s.strategy->name, s.rbf.kernel->name);
     cli_put_double(stdout, res.cost);
     fputs(" c ", stdout);

@@ -886,6 +886,228 @@ START_TEST(test_backend_direct)
 }
 END_TEST
 
+/* ---- LDL^T, owned buffers, refactorization, options ----------------------------------------- */
+
+/* A symmetric indefinite saddle-point matrix [A P; P^T 0] of MQ on random
+ * sites with linear polynomials, n sites + 3. */
+static double *saddle(int n, unsigned long long seed, int *order)
+{
+  int N = n + 3;
+  double *xy = random_vector(2 * n, seed), *a = alloc_d((frond_index)N * N);
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < n; i++) {
+      double dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1];
+      a[i + j * N] = sqrt(0.25 + dx * dx + dy * dy);
+    }
+    double p[3] = {1, xy[2 * j], xy[2 * j + 1]};
+    for (int k = 0; k < 3; k++) a[j + (n + k) * N] = a[(n + k) + j * N] = p[k];
+  }
+  free(xy);
+  *order = N;
+  return a;
+}
+
+START_TEST(test_ldlt_matches_lu_on_saddle)
+{
+  int N;
+  double *a = saddle(60, 91, &N), *b = random_vector(N, 92), *x = alloc_d(N), *y = alloc_d(N);
+  frond_matrix A = dense(N, a, N, 1);
+  frond_factor *fl = NULL, *fu = NULL;
+  ck_assert_int_ge(factor_solve(frond_solver_ldlt, &A, NULL, b, x, &fl), 0);
+  ck_assert_int_ge(factor_solve(frond_solver_lu, &A, NULL, b, y, &fu), 0);
+  ck_assert_double_lt(rel_residual(N, a, N, x, b), 1e-14);
+  /* both backward stable: the solutions agree to what the conditioning allows */
+  double ymax = 0, tol = 100 * 2.2e-16 / frond_factor_rcond(fu);
+  for (int i = 0; i < N; i++) ymax = fmax(ymax, fabs(y[i]));
+  for (int i = 0; i < N; i++) REQUIRE(fabs(x[i] - y[i]) <= tol * ymax);
+  /* the same condition estimate to a factor of ten; the same inverse diagonal */
+  double rl = frond_factor_rcond(fl), ru = frond_factor_rcond(fu);
+  ck_assert_msg(rl > 0.1 * ru && rl < 10 * ru, "ldlt %g lu %g", rl, ru);
+  double *dl = alloc_d(N), *du = alloc_d(N);
+  ck_assert_int_eq(frond_factor_inverse_diag(fl, dl, NULL), FROND_OK);
+  ck_assert_int_eq(frond_factor_inverse_diag(fu, du, NULL), FROND_OK);
+  double dmax = 0;
+  for (int i = 0; i < N; i++) dmax = fmax(dmax, fabs(du[i]));
+  for (int i = 0; i < N; i++) REQUIRE(fabs(dl[i] - du[i]) <= tol * dmax);
+  frond_factor_info info;
+  frond_factor_get_info(fl, &info);
+  ck_assert_ptr_nonnull(strstr(info.method, "dsytrf"));
+  ck_assert_double_eq_tol(info.flops, (double)N * N * N / 3, 1);
+  /* a saddle point has 2x2 pivots or negative ones: not SPD, Cholesky refuses */
+  frond_factor *fc = NULL;
+  ck_assert_int_eq(frond_factor_create(&fc, frond_solver_cholesky, &A, NULL, NULL),
+                   FROND_ERR_NOT_POSDEF);
+  /* ldlt needs the symmetric flag */
+  frond_matrix U = dense(N, a, N, 0);
+  ck_assert_int_eq(frond_factor_create(&fc, frond_solver_ldlt, &U, NULL, NULL),
+                   FROND_ERR_UNSUPPORTED);
+  /* exactly singular: two equal rows and columns */
+  double z[16] = {1, 2, 1, 3, 2, 5, 2, 1, 1, 2, 1, 3, 3, 1, 3, 4};
+  frond_matrix Z = dense(4, z, 4, 1);
+  ck_assert_int_eq(frond_factor_create(&fc, frond_solver_ldlt, &Z, NULL, NULL), FROND_ERR_SINGULAR);
+  frond_factor_destroy(&fl);
+  frond_factor_destroy(&fu);
+  free(a);
+  free(b);
+  free(x);
+  free(y);
+  free(dl);
+  free(du);
+}
+END_TEST
+
+/* A buffer given away (owned) gives the same factorization as a copy, for
+ * every dense solver; the buffer is the back end's afterwards (ASan checks
+ * that it is freed exactly once). */
+START_TEST(test_owned_buffer)
+{
+  const int n = 40;
+  double *a = random_spd(n, 93), *b = random_vector(n, 94), *x = alloc_d(n), *y = alloc_d(n);
+  frond_matrix A = dense(n, a, n, 1);
+  for (int s = 0; s < ALL_DENSE; s++) {
+    const frond_solver *sol = dense_solver(s);
+    ck_assert_int_eq(factor_solve(sol, &A, NULL, b, x, NULL), FROND_OK);
+    double *own = malloc(sizeof(double) * (size_t)(n * n));
+    memcpy(own, a, sizeof(double) * (size_t)(n * n));
+    frond_matrix O = dense(n, own, n, 1);
+    O.owned = own;
+    frond_factor *f = NULL;
+    ck_assert_int_eq(frond_factor_create(&f, sol, &O, NULL, NULL), FROND_OK);
+    memcpy(y, b, sizeof(double) * (size_t)n);
+    ck_assert_int_eq(frond_factor_solve(f, 1, y, n, NULL), FROND_OK);
+    for (int i = 0; i < n; i++) REQUIRE(x[i] == y[i]);
+    frond_factor_destroy(&f);
+    /* given away to a failing call: freed all the same */
+    double *bad = malloc(sizeof(double) * (size_t)(n * n));
+    memcpy(bad, a, sizeof(double) * (size_t)(n * n));
+    bad[5] = NAN;
+    frond_matrix B = dense(n, bad, n, 1);
+    B.owned = bad;
+    ck_assert_int_eq(frond_factor_create(&f, sol, &B, NULL, NULL), FROND_ERR_INVALID);
+    ck_assert_ptr_null(f);
+  }
+  free(a);
+  free(b);
+  free(x);
+  free(y);
+}
+END_TEST
+
+/* Analyse once, factor new values of the same order again. */
+START_TEST(test_dense_refactor)
+{
+  const int n = 30;
+  double *a = random_spd(n, 95), *b = random_vector(n, 96), *x = alloc_d(n);
+  frond_matrix A = dense(n, a, n, 1);
+  for (int s = 0; s < ALL_DENSE; s++) {
+    frond_factor *f = NULL;
+    ck_assert_int_eq(frond_factor_analyze(&f, dense_solver(s), &A, NULL, NULL), FROND_OK);
+    ck_assert_int_eq(frond_factor_solve(f, 1, x, n, NULL), FROND_ERR_STATE);
+    ck_assert_int_eq(frond_factor_rank(f), 0);
+    for (int round = 1; round <= 3; round++) {
+      for (int i = 0; i < n * n; i++) a[i] *= 2; /* A -> 2A: x halves */
+      ck_assert_int_eq(frond_factor_numeric(f, &A, NULL), FROND_OK);
+      memcpy(x, b, sizeof(double) * (size_t)n);
+      ck_assert_int_eq(frond_factor_solve(f, 1, x, n, NULL), FROND_OK);
+      ck_assert_double_lt(rel_residual(n, a, n, x, b), 1e-14);
+    }
+    frond_factor_info info;
+    frond_factor_get_info(f, &info);
+    ck_assert_int_eq(info.refactorizations, 2);
+    ck_assert_int_eq(info.rank, n);
+    /* another order is refused */
+    frond_matrix B = dense(n - 1, a, n, 1);
+    ck_assert_int_eq(frond_factor_numeric(f, &B, NULL), FROND_ERR_INVALID);
+    for (int i = 0; i < n * n; i++) a[i] /= 8;
+    frond_factor_destroy(&f);
+  }
+  free(a);
+  free(b);
+  free(x);
+}
+END_TEST
+
+START_TEST(test_options_layer)
+{
+  frond_solver_options o;
+  frond_solver_options_default(&o);
+  frond_error err;
+  ck_assert_int_eq(frond_solver_options_set(&o, "tsvd.tol", "1e-10", &err), FROND_OK);
+  ck_assert_double_eq(o.tsvd_tol, 1e-10);
+  ck_assert_int_eq(frond_solver_options_set(&o, "tsvd.tol", "0", &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_solver_options_set(&o, "rcond.warn", "1e-8", &err), FROND_OK);
+  ck_assert_int_eq(frond_solver_options_set(&o, "nope", "1", &err), FROND_ERR_UNKNOWN_NAME);
+  ck_assert_ptr_nonnull(strstr(err.message, "nope"));
+  /* general options leave no owner: any solver accepts them */
+  ck_assert_int_eq(frond_solver_options_check(&o, frond_solver_lu, &err), FROND_OK);
+  ck_assert_int_eq(frond_solver_options_set(&o, "petsc.ksp_type", "cg", &err), FROND_OK);
+  ck_assert_str_eq(o.ksp_type, "cg");
+  ck_assert_int_eq(frond_solver_options_set(&o, "petsc.ksp_type", "c g", &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_solver_options_check(&o, frond_solver_lu, &err), FROND_ERR_INVALID);
+  ck_assert_ptr_nonnull(strstr(err.message, "petsc.ksp_type"));
+  ck_assert_int_eq(frond_solver_options_set(&o, "petsc.max_it", "0", &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_solver_options_set(&o, "petsc.overlap", "0", &err), FROND_OK);
+  ck_assert_int_eq(o.overlap, -1); /* 0 asked: none */
+  ck_assert_int_eq(frond_solver_options_set(&o, "petsc.prefix", "my_", &err), FROND_OK);
+  ck_assert_int_eq(frond_solver_options_set(&o, "petsc.prefix", "my", &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_solver_options_set(&o, "petsc.options", "-frond_ksp_monitor", &err),
+                   FROND_OK);
+  ck_assert_int_eq(frond_solver_options_set(&o, "petsc.options", "-frond_pc_type jacobi", &err),
+                   FROND_OK);
+  ck_assert_str_eq(o.petsc_args, "-frond_ksp_monitor -frond_pc_type jacobi");
+  ck_assert_int_eq(frond_solver_options_has_key("ordering"), 1);
+  ck_assert_int_eq(frond_solver_options_has_key("kernel"), 0);
+  frond_solver_options p;
+  frond_solver_options_default(&p);
+  ck_assert_int_eq(frond_solver_options_set(&p, "ordering", "amd", &err), FROND_OK);
+  const frond_solver *cm = frond_solver_by_name("cholmod"), *um = frond_solver_by_name("umfpack");
+  if (cm) ck_assert_int_eq(frond_solver_options_check(&p, cm, &err), FROND_OK);
+  if (um) ck_assert_int_eq(frond_solver_options_check(&p, um, &err), FROND_OK);
+  ck_assert_int_eq(frond_solver_options_check(&p, frond_solver_tsvd, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_solver_options_set(&p, "ordering", "best", &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_solver_options_set(NULL, "ordering", "amd", &err), FROND_ERR_INVALID);
+}
+END_TEST
+
+/* The Hager-Higham estimate through the generic estimator equals LAPACK's
+ * dense estimates closely (the back end's own rcond, dgecon: same method). */
+START_TEST(test_sparse_rcond_estimate)
+{
+  const frond_solver *um = frond_solver_by_name("umfpack");
+  if (!um) return;
+  /* a dense, unsymmetric, moderately ill-conditioned matrix as CSC */
+  const int n = 25;
+  double *a = random_general(n, 97);
+  for (int i = 0; i < n; i++) a[i + i * n] -= n - 0.5; /* weaker diagonal */
+  frond_index *cp = malloc(sizeof(frond_index) * (n + 1)), *ri = malloc(sizeof(frond_index) * n * n);
+  double *v = alloc_d((frond_index)n * n);
+  for (int j = 0, p = 0; j <= n; j++) {
+    cp[j] = p;
+    if (j == n) break;
+    for (int i = 0; i < n; i++) ri[p] = i, v[p++] = a[i + j * n];
+  }
+  frond_matrix S;
+  memset(&S, 0, sizeof S);
+  S.format = FROND_MATRIX_CSC;
+  S.n = n;
+  S.colptr = cp;
+  S.rowind = ri;
+  S.values = v;
+  frond_matrix D = dense(n, a, n, 0);
+  frond_factor *fs = NULL, *fd = NULL;
+  ck_assert_int_ge(frond_factor_create(&fs, um, &S, NULL, NULL), 0);
+  ck_assert_int_ge(frond_factor_create(&fd, frond_solver_lu, &D, NULL, NULL), 0);
+  double rs = frond_factor_rcond(fs), rd = frond_factor_rcond(fd);
+  ck_assert_msg(rs > 0.3 * rd && rs < 3 * rd, "umfpack %g, lu %g", rs, rd);
+  frond_factor_destroy(&fs);
+  frond_factor_destroy(&fd);
+  free(cp);
+  free(ri);
+  free(v);
+  free(a);
+}
+END_TEST
+
 static Suite *solver_suite(void)
 {
   Suite *s = suite_create("solver");
@@ -912,6 +1134,11 @@ static Suite *solver_suite(void)
   tcase_add_test(tc, test_inverse_diag_unsupported);
   tcase_add_test(tc, test_destroy_null_safe);
   tcase_add_test(tc, test_backend_direct);
+  tcase_add_test(tc, test_ldlt_matches_lu_on_saddle);
+  tcase_add_test(tc, test_owned_buffer);
+  tcase_add_test(tc, test_dense_refactor);
+  tcase_add_test(tc, test_options_layer);
+  tcase_add_test(tc, test_sparse_rcond_estimate);
   suite_add_tcase(s, tc);
   return s;
 }
