@@ -12,16 +12,18 @@ SPARSE_SOURCES =
 PETSC_LINKED_LIBS =
 if HAVE_PETSC
 SPARSE_SOURCES += lib/solver/petsc_loader.c
+PETSC_BACKEND_SOURCES = lib/solver/petsc_impl.h lib/solver/petsc_runtime.c \
+	lib/solver/petsc_layout.c lib/solver/petsc.c
 if PETSC_MODULE
 # the back end as a module, loaded by petsc_loader.c on first use
 pkglib_LTLIBRARIES = lib/frond-petsc.la
-lib_frond_petsc_la_SOURCES = lib/solver/petsc.c
+lib_frond_petsc_la_SOURCES = $(PETSC_BACKEND_SOURCES)
 lib_frond_petsc_la_CFLAGS = $(AM_CFLAGS) $(PETSC_CFLAGS)
 lib_frond_petsc_la_LIBADD = lib/libfrond.la $(PETSC_LIBS)
 lib_frond_petsc_la_LDFLAGS = $(AM_LDFLAGS) -module -avoid-version -shared
 else
 # static-only builds (the sanitizer build): linked into libfrond
-SPARSE_SOURCES += lib/solver/petsc.c
+SPARSE_SOURCES += $(PETSC_BACKEND_SOURCES)
 PETSC_LINKED_LIBS += $(PETSC_LIBS)
 endif
 endif
@@ -169,7 +171,8 @@ check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
 endif
 
-# the PETSc back end under MPI: tests/mpi/run.sh runs the suite serially and on two ranks
+# the PETSc back end under MPI: tests/mpi/run.sh runs the suite serially and on two ranks,
+# tests/mpi/cli.sh the CLI, examples/mpi_rbf.sh the MPI example on two ranks
 if HAVE_PETSC
 if HAVE_CHECK
 check_PROGRAMS += tests/test_petsc
@@ -178,6 +181,12 @@ tests_test_petsc_CFLAGS = $(TEST_COMMON_CFLAGS) $(PETSC_CFLAGS)
 tests_test_petsc_LDADD = $(TEST_COMMON_LDADD) $(PETSC_LIBS)
 TESTS += tests/mpi/run.sh
 endif
+TESTS += tests/mpi/cli.sh
+check_PROGRAMS += examples/mpi_rbf
+examples_mpi_rbf_SOURCES = examples/mpi_rbf.c
+examples_mpi_rbf_CFLAGS = $(AM_CFLAGS) $(PETSC_CFLAGS)
+examples_mpi_rbf_LDADD = lib/libfrond.la $(PETSC_LIBS) -lm
+TESTS += examples/mpi_rbf.sh
 endif
 
 # ---- benchmarks (not tests) ----------------------------------------------------------
@@ -199,7 +208,7 @@ EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/com
 	doc/leaves/soybean-20190508T043118-pot1_36.png \
 	doc/leaves/sugarbeet-20170830T140748-pot2_3.png \
 	doc/leaves/sugarbeet-20170904T033001-pot2_1.png
-EXTRA_DIST += tests/mpi/run.sh
+EXTRA_DIST += tests/mpi/run.sh tests/mpi/cli.sh examples/mpi_rbf.sh
 dist_man_MANS = doc/frond.1
 
 clean-local:

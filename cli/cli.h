@@ -66,7 +66,7 @@ void cli_error(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
 void cli_note(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
 /* "frond SUB: warning: message". */
 void cli_warning(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
-/* Under MPI: notes and warnings from rank 0 only, errors tagged with the rank. */
+/* Under MPI: rank 0 writes every message (the library agrees on errors across ranks). */
 void cli_set_rank(int rank, int size);
 int cli_rank(void);
 /* cli_error with " (try frond SUB --help)" appended, for a malformed command

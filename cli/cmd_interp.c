@@ -311,9 +311,12 @@ static void report_fit(const frond_rbf *r, double seconds)
   if (k && k->uses_c && sr && sr->cost == sr->cost)
     snprintf(rippa, sizeof rippa, ", loo cost %.6g after %d evaluations%s", sr->cost,
              sr->evaluations, sr->at_bound ? " (at the search bound)" : "");
-  cli_note(SUB, "kernel %s%s%s, degree %d, rank %lld of %lld, rcond %.3g, fit %.3f s",
+  char rcond[48] = "rcond not estimated (iterative solver)";
+  if (frond_rbf_rcond(r) == frond_rbf_rcond(r))
+    snprintf(rcond, sizeof rcond, "rcond %.3g", frond_rbf_rcond(r));
+  cli_note(SUB, "kernel %s%s%s, degree %d, rank %lld of %lld, %s, fit %.3f s",
            k ? k->name : "?", cpart, rippa, degree, (long long)frond_rbf_rank(r),
-           (long long)size, frond_rbf_rcond(r), seconds);
+           (long long)size, rcond, seconds);
   frond_factor_info fi;
   frond_rbf_factor_info(r, &fi);
   char iter[96] = "";
@@ -324,9 +327,9 @@ static void report_fit(const frond_rbf *r, double seconds)
   if (fi.nnz_factor > 0)
     snprintf(fill, sizeof fill, ", factor %lld entries (fill %.2f)", (long long)fi.nnz_factor,
              fi.fill);
-  cli_note(SUB, "solver %s: %s; matrix %lld entries%s%s; analysis %.3f s, factorization %.3f s%s",
+  cli_note(SUB, "solver %s: %s; matrix %lld entries%s; analysis %.3f s, factorization %.3f s%s",
            frond_rbf_settings_solver(frond_rbf_settings_of(r))->name, fi.method,
-           (long long)fi.nnz, fill, fi.flops == fi.flops ? "" : "", fi.seconds_analyze,
+           (long long)fi.nnz, fill, fi.seconds_analyze,
            fi.seconds_numeric, iter);
 }
 
@@ -336,6 +339,7 @@ static void report_fit(const frond_rbf *r, double seconds)
 
 typedef frond_status (*eval_fn)(const void *obj, frond_index m, const double *q, double *val,
                                 double *grad, double *lap);
+typedef const char *(*message_fn)(const void *obj);
 
 static frond_status rbf_eval(const void *o, frond_index m, const double *q, double *val,
                              double *grad, double *lap)
@@ -351,8 +355,8 @@ static frond_status interp_eval(const void *o, frond_index m, const double *q, d
   return frond_interp_eval(o, m, q, val, grad);
 }
 
-static int evaluate(const void *obj, eval_fn eval, const frond_points *query, int gradient,
-                    int laplacian)
+static int evaluate(const void *obj, eval_fn eval, message_fn message, const frond_points *query,
+                    int gradient, int laplacian)
 {
   /* Static rather than 128 KiB of stack; the command is single-threaded. */
   static double val[CHUNK], grad[2 * CHUNK], lap[CHUNK];
@@ -364,7 +368,8 @@ static int evaluate(const void *obj, eval_fn eval, const frond_points *query, in
     const double *qc = q + 2 * start;
     frond_status st = eval(obj, len, qc, val, gradient ? grad : NULL, laplacian ? lap : NULL);
     if (st < 0) {
-      cli_error(SUB, "evaluation failed: %s", frond_strerror(st));
+      const char *msg = message(obj);
+      cli_error(SUB, "evaluation failed: %s", msg && *msg ? msg : frond_strerror(st));
       return CLI_EXIT_FAIL;
     }
     if (cli_rank() != 0) continue; /* rank 0 writes, in query order */
@@ -427,7 +432,7 @@ static int run_rbf(const interp_args *a, const frond_kernel *kernel, const frond
   double t1 = cli_seconds();
   if (!rc) rc = report_status(st, frond_rbf_last_message(r), data_name);
   if (!rc && a->verbose) report_fit(r, t1 - t0);
-  if (!rc) rc = evaluate(r, rbf_eval, query, a->gradient, a->laplacian);
+  if (!rc) rc = evaluate(r, rbf_eval, rbf_msg, query, a->gradient, a->laplacian);
   frond_rbf_destroy(&r);
   return rc;
 }
@@ -460,7 +465,7 @@ static int run_interp(const interp_args *a, const frond_scheme *scheme, const fr
              (long long)frond_mesh_npoints(m), (long long)frond_mesh_ntriangles(m),
              cli_seconds() - t0);
   }
-  if (!rc) rc = evaluate(it, interp_eval, query, a->gradient, 0);
+  if (!rc) rc = evaluate(it, interp_eval, interp_msg, query, a->gradient, 0);
   frond_interp_destroy(&it);
   return rc;
 }

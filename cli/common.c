@@ -129,9 +129,10 @@ static void emit_line(const char *sub, const char *tag, const char *suffix, cons
   emit_text(sub, tag, suffix, buf);
 }
 
-/* Under MPI every rank runs the command: notes and warnings come from rank
- * 0 only, errors from any rank, tagged with it.  Program state of the CLI,
- * not of the library. */
+/* Under MPI every rank runs the command on the same input and the library
+ * agrees on every error across ranks: rank 0 speaks for all of them (a
+ * message that only one rank failed ends in "[rank N]").  Program state of
+ * the CLI, not of the library. */
 static int mpi_rank = 0, mpi_size = 1;
 
 void cli_set_rank(int rank, int size)
@@ -144,11 +145,10 @@ int cli_rank(void) { return mpi_rank; }
 
 void cli_error(const char *sub, const char *fmt, ...)
 {
-  char tag[32] = "";
-  if (mpi_size > 1) snprintf(tag, sizeof tag, "rank %d: ", mpi_rank);
+  if (mpi_rank != 0) return;
   va_list ap;
   va_start(ap, fmt);
-  emit_line(sub, tag, NULL, fmt, ap);
+  emit_line(sub, "", NULL, fmt, ap);
   va_end(ap);
 }
 

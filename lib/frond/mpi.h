@@ -10,8 +10,10 @@
  *   frond_solver_options_default(&o);
  *   frond_solver_options_set_comm(&o, MPI_COMM_SELF);  // one fit per rank
  *
- * Without it the petsc solver works on PETSC_COMM_WORLD (MPI_COMM_WORLD
- * unless the host set it otherwise before PetscInitialize). */
+ * Without it the petsc solver works on MPI_COMM_WORLD, or on the host's
+ * PETSC_COMM_WORLD when the host initialized PETSc.  When frond starts
+ * PETSc itself it makes PETSc's own world this one process, so that a fit
+ * on a sub-communicator involves only that communicator's ranks. */
 #ifndef FROND_MPI_H
 #define FROND_MPI_H
 

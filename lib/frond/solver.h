@@ -119,7 +119,7 @@ typedef struct frond_solver_options {
   double atol;       /* absolute residual tolerance; <= 0: 1e-50 */
   int max_it;        /* iteration limit; <= 0: 10000 */
   int restart;       /* gmres restart; <= 0: 200 */
-  int overlap;       /* asm: nearest sites added around each subdomain; 0: 64, < 0: none */
+  int overlap;       /* asm: nearest sites added around each subdomain; 0: 256, < 0: none */
   int block;         /* asm: sites per subdomain for dense systems; <= 0: 1000 */
   char prefix[32];   /* PETSc options prefix; "": "frond_" */
   char petsc_args[1024]; /* PETSc options ("-frond_ksp_monitor ..."), read after

@@ -250,16 +250,24 @@ frond_status frond_rbf_eval_distributed(frond_rbf *r, frond_index m, const doubl
   double *lv = val ? frond__malloc_array(ml * nv, sizeof(double)) : NULL;
   double *lg = grad ? frond__malloc_array(2 * ml * nv, sizeof(double)) : NULL;
   double *ll = lap ? frond__malloc_array(ml * nv, sizeof(double)) : NULL;
+  /* every rank must reach the gathers, even after a local failure: the
+   * flags of up to 64 ranks live on the stack (beyond, a process that
+   * cannot allocate 8 bytes a rank has failed already) */
+  double fixed[64], *flags = size <= 64 ? fixed : frond__malloc_array(size, sizeof(double));
+  if (!flags) {
+    free(lv);
+    free(lg);
+    free(ll);
+    return FROND_ERR_NOMEM;
+  }
   frond_status st = FROND_OK;
   if ((val && !lv) || (grad && !lg) || (lap && !ll)) st = FROND_ERR_NOMEM;
-  /* every rank must reach the gathers, even after a local failure */
   frond_status local = st >= 0 ? frond_rbf_eval(r, ml, q + 2 * i0, lv, lg, ll) : st;
-  double flag = local < 0 ? 1.0 : 0.0, *flags = frond__malloc_array(size, sizeof(double));
-  if (!flags) return FROND_ERR_NOMEM;
+  double flag = local < 0 ? 1.0 : 0.0;
   st = frond_factor_allgather(r->factor, &flag, 1, flags, &r->err);
   int failed = st < 0;
   for (int k = 0; k < size && !failed; k++) failed = flags[k] != 0;
-  free(flags);
+  if (flags != fixed) free(flags);
   for (int s = 0; s < nv && !failed && st >= 0; s++) {
     if (val) st = frond_factor_allgather(r->factor, lv + s * ml, ml, val + s * m, &r->err);
     if (grad && st >= 0)

@@ -307,6 +307,7 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
   if ((st = maybe_grid(r, k, s)) < 0) goto fail;
   st = rbf_factor(r, k, s);
   if (st < 0) goto fail;
+  frond_status factor_warn = st;
   warn = frond__worse(warn, st);
   frond__rhs(n, r->npoly, nvalues, values, r->coef);
   st = frond_factor_solve(r->factor, nvalues, r->coef, N, &r->err);
@@ -316,14 +317,22 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
   warn = frond__worse(warn, st);
   if ((st = make_wgrad(r)) < 0) goto fail;
   r->fitted = 1;
-  if (warn == FROND_WARN_ILL_CONDITIONED || warn == FROND_WARN_RANK_DEFICIENT)
-    frond__fail(&r->err, warn, "c = %.6g: %s (rcond %.2e, rank %lld of %lld)%s%s", r->c,
-                frond_strerror(warn), frond_factor_rcond(r->factor),
-                (long long)frond_factor_rank(r->factor), (long long)N,
-                shape_note[0] ? "; " : "", shape_note);
-  else if (warn > 0)
-    frond__fail(&r->err, warn, "%s%s%s", solve_note, solve_note[0] && shape_note[0] ? "; " : "",
-                shape_note);
+  if (warn > 0) {
+    /* the factorization's verdict (rank, condition), the solve's, the
+     * shape strategy's: each that has something to say */
+    char fnote[FROND_MESSAGE_MAX] = "";
+    if (factor_warn == FROND_WARN_ILL_CONDITIONED || factor_warn == FROND_WARN_RANK_DEFICIENT)
+      snprintf(fnote, sizeof fnote, "c = %.6g: %s (rcond %.2e, rank %lld of %lld)", r->c,
+               frond_strerror(factor_warn), frond_factor_rcond(r->factor),
+               (long long)frond_factor_rank(r->factor), (long long)N);
+    const char *parts[3] = {fnote, solve_note, shape_note};
+    char msg[FROND_MESSAGE_MAX] = "";
+    size_t len = 0;
+    for (int i = 0; i < 3; i++)
+      if (parts[i][0] && len < sizeof msg)
+        len += (size_t)snprintf(msg + len, sizeof msg - len, "%s%s", len ? "; " : "", parts[i]);
+    frond__fail(&r->err, warn, "%s", msg);
+  }
   return warn;
 
 fail:
