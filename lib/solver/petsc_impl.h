@@ -92,6 +92,10 @@ PT_HIDDEN frond_status frond__petsc_agree(MPI_Comm comm, frond_status st, frond_
 
 /* ---- petsc_layout.c ------------------------------------------------------------------ */
 
+/* The positions of A's unknowns (generated rows' own, else the matrix's),
+ * and how many are positioned; NULL when none. */
+PT_HIDDEN const double *frond__petsc_positions(const frond_matrix *A, frond_index *npositioned);
+
 /* Collective: s->npos, s->perm and s->iperm from the positions A gives (none:
  * the identity), agreed on by every rank. */
 PT_HIDDEN frond_status frond__petsc_renumber(petsc_state *s, const frond_matrix *A,

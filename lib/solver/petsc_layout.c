@@ -95,17 +95,31 @@ static void rcb(const double *xy, PetscInt *v, PetscInt n)
   }
 }
 
+/* The positions of the unknowns: the generated rows' own, else the
+ * matrix's (any format). */
+const double *frond__petsc_positions(const frond_matrix *A, frond_index *npositioned)
+{
+  const frond_matrix_rows *R = A->format == FROND_MATRIX_ROWS ? A->rows : NULL;
+  if (R && R->xy && R->npositioned > 1) {
+    *npositioned = R->npositioned;
+    return R->xy;
+  }
+  *npositioned = A->xy ? A->npositioned : 0;
+  return A->xy && A->npositioned > 1 ? A->xy : NULL;
+}
+
 frond_status frond__petsc_renumber(petsc_state *s, const frond_matrix *A, frond_error *e)
 {
   frond_status st = FROND_OK;
-  const frond_matrix_rows *R = A->format == FROND_MATRIX_ROWS ? A->rows : NULL;
-  if (R && R->xy && R->npositioned > 1) {
-    s->npos = R->npositioned > s->N ? s->N : (PetscInt)R->npositioned;
+  frond_index np = 0;
+  const double *pxy = frond__petsc_positions(A, &np);
+  if (pxy) {
+    s->npos = np > s->N ? s->N : (PetscInt)np;
     s->perm = frond__malloc_array(s->N, sizeof(PetscInt));
     s->iperm = frond__malloc_array(s->N, sizeof(PetscInt));
     if (s->perm && s->iperm) {
       for (PetscInt i = 0; i < s->N; i++) s->perm[i] = i;
-      rcb(R->xy, s->perm, s->npos);
+      rcb(pxy, s->perm, s->npos);
       for (PetscInt i = 0; i < s->N; i++) s->iperm[s->perm[i]] = i;
     } else {
       st = frond__fail(e, FROND_ERR_NOMEM, "petsc: out of memory for the renumbering");
@@ -266,7 +280,8 @@ frond_status frond__petsc_subdomains(petsc_state *s, const frond_matrix *A,
   const int ov = o->overlap == 0 ? PT_OVERLAP : o->overlap < 0 ? 0 : o->overlap;
   const PetscInt N = s->N, npos = s->npos;
   const int positioned = npos > 0;
-  const double *xy = positioned ? A->rows->xy : NULL;
+  frond_index np_unused = 0;
+  const double *xy = positioned ? frond__petsc_positions(A, &np_unused) : NULL;
   PetscInt pend = positioned ? (s->rend < npos ? s->rend : npos) : s->rend;
   PetscInt ploc = pend > s->rstart ? pend - s->rstart : 0;
   /* the unpositioned rows this rank owns: [u0, rend) */
