@@ -59,13 +59,20 @@ count_lines() { awk 'END { print NR }' "$1"; }
 
 # expect_fail DESC SUBSTRING -- CMD...
 # A failure done right: a non-zero status that is not a signal (< 128), an
-# empty stdout, and exactly one stderr line that contains SUBSTRING.  With
-# EXPECT_STATUS=N in the environment the status must be exactly N.
+# empty stdout, and exactly one stderr line that contains SUBSTRING, beside
+# the progress lines of steps that took over a second ("frond SUB: STEP
+# 1.23 s", which a slow machine or a sanitizer build prints before the
+# failing step).  With EXPECT_STATUS=N in the environment the status must be
+# exactly N.
 expect_fail() {
   local desc=$1 substr=$2
   shift 2
   [ "${1-}" = "--" ] && shift
   run "$@"
+  if grep -Eq '^frond [a-z-]*: [a-z]+ +[0-9.]+ s$' "$ERR"; then
+    grep -Ev '^frond [a-z-]*: [a-z]+ +[0-9.]+ s$' "$ERR" >"$ERR.kept" || true
+    mv "$ERR.kept" "$ERR"
+  fi
   if [ "$STATUS" -eq 0 ]; then
     fail "$desc" "expected failure, got exit status 0"
   elif [ "$STATUS" -ge 128 ]; then
