@@ -284,19 +284,26 @@ START_TEST(dense_mq_many_blocks)
 }
 END_TEST
 
+/* A kernel matrix defaults to MUMPS's direct factorization (Cholesky for
+ * SPD, LU with polynomials); the iterative methods stay one option away. */
 START_TEST(sparse_wendland_spd)
 {
   rbf_agreement("wendland-c2 c=0.08 degree -1", frond_kernel_by_name("wendland-c2"), 0.08, -1, NULL,
-                1e-8, "ksp cg, pc gamg");
+                1e-8, "ksp preonly, pc cholesky (mumps)");
+  static const char *const gamg[] = {"petsc.ksp_type", "cg", "petsc.pc_type", "gamg", NULL};
+  rbf_agreement("wendland-c2 c=0.08 degree -1, cg + gamg", frond_kernel_by_name("wendland-c2"),
+                0.08, -1, gamg, 1e-8, "ksp cg, pc gamg");
 }
 END_TEST
 
 START_TEST(sparse_wendland_degree1)
 {
-  static const char *const opts[] = {"petsc.block", "200", NULL};
-  rbf_agreement("wendland-c2 c=0.08 degree 1", frond_kernel_by_name("wendland-c2"), 0.08, 1, opts,
-                1e-8,
-                "ksp gmres, pc asm");
+  rbf_agreement("wendland-c2 c=0.08 degree 1", frond_kernel_by_name("wendland-c2"), 0.08, 1, NULL,
+                1e-8, "ksp preonly, pc lu (mumps)");
+  static const char *const opts[] = {"petsc.block", "200", "petsc.ksp_type", "gmres",
+                                     "petsc.pc_type", "asm", NULL};
+  rbf_agreement("wendland-c2 c=0.08 degree 1, gmres + asm", frond_kernel_by_name("wendland-c2"),
+                0.08, 1, opts, 1e-8, "ksp gmres, pc asm");
 }
 END_TEST
 

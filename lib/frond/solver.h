@@ -69,6 +69,9 @@ typedef struct frond_matrix {
   frond_index n;  /* square, n x n */
   int symmetric;  /* 1: symmetric, which lets back ends use symmetric algorithms */
   int positive_definite; /* 1 when known to be SPD (iterative back ends may pick CG) */
+  int kernel_matrix;     /* 1 for a kernel's interpolation matrix: positive off-diagonal
+                            entries and a spectrum that algebraic multigrid does not
+                            resolve, so iterative back ends default to a direct method */
   /* dense: both triangles stored */
   const double *a;
   frond_index lda;
@@ -112,9 +115,11 @@ typedef struct frond_solver_options {
                         natural */
   int supernodal;    /* cholmod: 0 as CHOLMOD chooses, 1 supernodal, -1 simplicial */
   /* iterative and distributed back end (petsc) */
-  char ksp_type[32]; /* "": gmres for dense systems, cg for SPD sparse ones, else gmres */
-  char pc_type[32];  /* "": asm (restricted additive Schwarz, LU blocks) for dense systems,
-                        gamg for sparse ones */
+  char ksp_type[32]; /* "": gmres for dense systems, cg for SPD sparse ones, else gmres;
+                        preonly with a direct pc_type */
+  char pc_type[32];  /* "": asm (restricted additive Schwarz, LU blocks) for dense systems;
+                        for sparse ones gamg, or MUMPS's parallel Cholesky/LU for a
+                        kernel matrix (bjacobi with per-rank factors without MUMPS) */
   double rtol;       /* relative residual tolerance; <= 0: 1e-10 */
   double atol;       /* absolute residual tolerance; <= 0: 1e-50 */
   int max_it;        /* iteration limit; <= 0: 10000 */

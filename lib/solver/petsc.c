@@ -211,8 +211,30 @@ static PetscErrorCode create_ksp(petsc_state *s, const frond_solver_options *o)
   PetscCall(KSPCreate(s->comm, &s->ksp));
   PetscCall(PetscObjectSetOptions((PetscObject)s->ksp, s->options));
   PetscCall(KSPSetOptionsPrefix(s->ksp, s->prefix));
-  const char *ksp_type = o->ksp_type[0] ? o->ksp_type : !s->dense && s->spd ? KSPCG : KSPGMRES;
-  const char *pc_type = o->pc_type[0] ? o->pc_type : !s->dense && s->spd ? PCGAMG : PCASM;
+  /* The defaults.  Dense: GMRES with restricted additive Schwarz, as PetRBF.
+   * Sparse: CG with GAMG for SPD systems (the operators of PDEs), GMRES with
+   * Schwarz otherwise (a polynomial block's zero diagonal defeats GAMG).  But
+   * a compact kernel's interpolation matrix has positive off-diagonal
+   * entries and a condition number near 1e8 at 100 sites per support, which
+   * no multigrid resolves: on 20,000 Wendland sites GAMG took 4,025 CG
+   * iterations (35 s on 2 ranks), restricted Schwarz did not converge in
+   * 10,000, while MUMPS's parallel Cholesky took 1.6 s.  Those get the
+   * direct solve, or block Jacobi with one exact factor per rank where this
+   * PETSc has no MUMPS. */
+  const char *ksp_type = !s->dense && s->spd ? KSPCG : KSPGMRES;
+  const char *pc_type = !s->dense && s->spd ? PCGAMG : PCASM;
+  const char *factor_package = NULL;
+  if (!s->dense && s->kernel) {
+#ifdef PETSC_HAVE_MUMPS
+    ksp_type = KSPPREONLY;
+    pc_type = s->spd ? PCCHOLESKY : PCLU;
+    factor_package = MATSOLVERMUMPS;
+#else
+    pc_type = PCBJACOBI;
+#endif
+  }
+  if (o->ksp_type[0]) ksp_type = o->ksp_type;
+  if (o->pc_type[0]) pc_type = o->pc_type;
   PetscCall(KSPSetType(s->ksp, ksp_type));
   PetscCall(KSPGMRESSetRestart(s->ksp, o->restart > 0 ? o->restart : PT_RESTART));
   PetscCall(KSPSetTolerances(s->ksp, o->rtol > 0 ? o->rtol : PT_RTOL,
@@ -221,6 +243,8 @@ static PetscErrorCode create_ksp(petsc_state *s, const frond_solver_options *o)
   PetscCall(KSPGetPC(s->ksp, &pc));
   PetscCall(PCSetType(pc, pc_type));
   PetscCall(PCASMSetType(pc, PC_ASM_RESTRICT));
+  if (factor_package && !strcmp(pc_type, s->spd ? PCCHOLESKY : PCLU))
+    PetscCall(PCFactorSetMatSolverType(pc, factor_package));
   PetscCall(KSPSetFromOptions(s->ksp));
   PetscReal rtol;
   PetscCall(KSPGetTolerances(s->ksp, &rtol, NULL, NULL, NULL));
@@ -331,6 +355,7 @@ static frond_status analyze_body(petsc_state *s, const frond_matrix *A,
   s->N = (PetscInt)A->n;
   s->dense = A->format == FROND_MATRIX_DENSE || (A->format == FROND_MATRIX_ROWS && A->rows->dense);
   s->spd = A->positive_definite && A->symmetric;
+  s->kernel = A->kernel_matrix != 0;
 
   /* the spatial renumbering, and this rank's rows of it */
   if ((st = frond__petsc_renumber(s, A, e)) < 0) return st;
@@ -493,6 +518,13 @@ static void describe(petsc_state *s)
                s->overlap);
     else
       snprintf(extra, sizeof extra, " (%d block%s)", all, all == 1 ? "" : "s");
+  }
+  PetscBool is_factor = PETSC_FALSE;
+  PetscObjectTypeCompareAny((PetscObject)pc, &is_factor, PCLU, PCCHOLESKY, "");
+  if (is_factor) {
+    MatSolverType package = NULL;
+    PCFactorGetMatSolverType(pc, &package);
+    if (package) snprintf(extra, sizeof extra, " (%s)", package);
   }
   snprintf(s->method, sizeof s->method, "PETSc ksp %s, pc %s%s, %d rank%s", kt ? kt : "?",
            pt ? pt : "?", extra, s->size, s->size == 1 ? "" : "s");

@@ -46,6 +46,7 @@ typedef struct petsc_state {
   PetscInt npos;          /* positioned unknowns (the first npos of the new numbering) */
   PetscInt *perm, *iperm; /* new -> old and old -> new; NULL: the identity */
   int dense, spd;
+  int kernel;             /* a kernel's interpolation matrix (frond_matrix.kernel_matrix) */
   frond_index *ptr;       /* sparse: the analysed local row pattern (nloc + 1 offsets) */
   frond_index nnz;        /* global stored entries */
   PetscOptions options;
