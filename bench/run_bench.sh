@@ -8,6 +8,10 @@
 #   bench/run_bench.sh --ct-only  rerun only the Clough-Tocher benchmarks and keep
 #                                 the RBF sections of the current page verbatim
 #
+# The solver sections (bench/sparse_vs_scipy.py and bench/solvers.py, hours
+# of running: they write their own sections of the page between markers)
+# are kept verbatim from the current page.
+#
 # Environment: BUILD (default: ../_build beside this script), OUT (default
 # doc/benchmarks.md), PAGE (the page --ct-only takes the RBF sections from;
 # default doc/benchmarks.md), PYTHON (default /usr/bin/python3: Debian's numpy
@@ -215,6 +219,15 @@ cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n
   echo
   cat "$TMP/bench_ct.md"
 } > "$TMP/benchmarks.md"
+# the solver sections of the current page, kept verbatim (see the top)
+if [ -s "$PAGE" ]; then
+  awk '/^<!-- (sparse_vs_scipy|solvers) begin -->/ { keep = 1 }
+       keep { print }
+       /^<!-- (sparse_vs_scipy|solvers) end -->/ { keep = 0; print "" }' "$PAGE" > "$TMP/solvers.md"
+  if [ -s "$TMP/solvers.md" ]; then
+    { echo; cat "$TMP/solvers.md"; } >> "$TMP/benchmarks.md"
+  fi
+fi
 if [ -n "${failed:-}" ]; then
   # frond and scipy disagree, or a check failed: that is no benchmark, and
   # the last good page stays as it is.
