@@ -516,6 +516,38 @@ START_TEST(raw_csc_spd)
 }
 END_TEST
 
+/* Positions given with a dense or CSC matrix renumber it (each rank a
+ * region): the solution still comes back in the caller's numbering. */
+START_TEST(raw_positioned)
+{
+  const int k = 10;
+  const frond_index n = (frond_index)k * k;
+  double *a = laplacian(k, 0.3), *xy = malloc(sizeof(double) * 2 * (size_t)n);
+  /* unknown i sits at the grid point of its Laplacian row; the positions
+   * make the back end renumber by coordinate bisection */
+  for (frond_index i = 0; i < n; i++) {
+    xy[2 * i] = (double)(i % k);
+    xy[2 * i + 1] = (double)(i / k);
+  }
+  frond_matrix D = dense_of(n, a, n, 1);
+  D.npositioned = n;
+  D.xy = xy;
+  D.coupling_radius = 1.5;
+  double d = petsc_vs_lu(&D, a, n, NULL, 2, n, NULL);
+  ck_assert_msg(d < 1e-8, "dense, positioned: %g", d);
+  csc c = to_csc(n, a, n);
+  frond_matrix C = csc_matrix(n, &c, 1, 1);
+  C.npositioned = n;
+  C.xy = xy;
+  C.coupling_radius = 1.5;
+  d = petsc_vs_lu(&C, a, n, NULL, 2, n, NULL);
+  ck_assert_msg(d < 1e-8, "csc, positioned: %g", d);
+  csc_free(&c);
+  free(a);
+  free(xy);
+}
+END_TEST
+
 START_TEST(raw_csc_unsymmetric)
 {
   const frond_index n = 50, nrhs = 2, ldb = n + 1;
@@ -888,6 +920,7 @@ static Suite *petsc_suite(void)
   tcase_add_test(tc, raw_dense);
   tcase_add_test(tc, raw_csc_spd);
   tcase_add_test(tc, raw_csc_unsymmetric);
+  tcase_add_test(tc, raw_positioned);
   tcase_add_test(tc, options_ksp_type);
   tcase_add_test(tc, options_prefix);
   tcase_add_test(tc, options_environment);

@@ -50,6 +50,11 @@ void frond__bbox(frond_index n, const double *xy, double box[4]);
 double frond__nth(double *a, frond_index n, frond_index k);
 double frond__median(double *a, frond_index n);
 
+/* Strict parsing for the string layers: the whole text is one finite
+ * number (an integer within +-1e9 for frond__parse_int); 0 otherwise. */
+int frond__parse_double(const char *s, double *v);
+int frond__parse_int(const char *s, int *v);
+
 /* 1 when v fits in a LAPACK int. */
 static inline int frond__fits_int(frond_index v) { return v >= 0 && v <= INT_MAX; }
 

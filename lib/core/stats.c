@@ -3,6 +3,10 @@
 #include "config.h"
 #endif
 
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+
 #include "internal.h"
 
 /* Hoare's selection: expected linear time, partial reordering of a. */
@@ -40,4 +44,23 @@ double frond__median(double *a, frond_index n)
   for (frond_index i = 1; i < n / 2; i++)
     if (a[i] > lo) lo = a[i];
   return 0.5 * (lo + hi);
+}
+
+int frond__parse_double(const char *s, double *v)
+{
+  char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  return s[0] != '\0' && *end == '\0' && errno == 0 && isfinite(*v);
+}
+
+int frond__parse_int(const char *s, int *v)
+{
+  char *end;
+  errno = 0;
+  long l = strtol(s, &end, 10);
+  if (s[0] == '\0' || *end != '\0' || errno != 0 || l < -1000000000L || l > 1000000000L)
+    return 0;
+  *v = (int)l;
+  return 1;
 }

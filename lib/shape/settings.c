@@ -42,23 +42,6 @@ int frond_rbf_settings_degree(const frond_rbf_settings *s)
   return d < -1 ? frond_rbf_settings_kernel(s)->min_degree : d;
 }
 
-static int parse_double(const char *s, double *v)
-{
-  char *end;
-  errno = 0;
-  *v = strtod(s, &end);
-  return s[0] != '\0' && *end == '\0' && errno == 0 && isfinite(*v);
-}
-
-static int parse_int(const char *s, int *v)
-{
-  char *end;
-  errno = 0;
-  long l = strtol(s, &end, 10);
-  if (s[0] == '\0' || *end != '\0' || errno != 0 || l < -1000000 || l > 1000000) return 0;
-  *v = (int)l;
-  return 1;
-}
 
 typedef frond_status (*set_fn)(frond_rbf_settings *s, const char *key, const char *v,
                                frond_error *err);
@@ -76,7 +59,7 @@ static frond_status set_c(frond_rbf_settings *s, const char *key, const char *v,
                           frond_error *err)
 {
   double c;
-  if (!parse_double(v, &c) || !(c > 0))
+  if (!frond__parse_double(v, &c) || !(c > 0))
     return frond__fail(err, FROND_ERR_INVALID, "%s must be a positive number, got '%s'", key, v);
   s->c = c;
   s->shape = NULL;
@@ -87,7 +70,7 @@ static frond_status set_shape(frond_rbf_settings *s, const char *key, const char
                               frond_error *err)
 {
   double c;
-  if (parse_double(v, &c)) return set_c(s, key, v, err);
+  if (frond__parse_double(v, &c)) return set_c(s, key, v, err);
   const frond_shape *sh = frond_shape_by_name(v);
   if (!sh) return frond__fail(err, FROND_ERR_UNKNOWN_NAME, "unknown shape strategy '%s'", v);
   if (sh == frond_shape_fixed)
@@ -100,7 +83,7 @@ static frond_status set_degree(frond_rbf_settings *s, const char *key, const cha
                                frond_error *err)
 {
   int d;
-  if (!parse_int(v, &d) || d < -1 || d > FROND_DEGREE_MAX)
+  if (!frond__parse_int(v, &d) || d < -1 || d > FROND_DEGREE_MAX)
     return frond__fail(err, FROND_ERR_INVALID, "degree must be an integer from -1 to %d, got '%s'",
                        FROND_DEGREE_MAX, v);
   s->degree = d;
@@ -140,7 +123,7 @@ static frond_status set_norm(frond_rbf_settings *s, const char *key, const char 
 static frond_status set_positive(double *dst, const char *key, const char *v, frond_error *err)
 {
   double x;
-  if (!parse_double(v, &x) || !(x > 0))
+  if (!frond__parse_double(v, &x) || !(x > 0))
     return frond__fail(err, FROND_ERR_INVALID, "%s must be a positive number, got '%s'", key, v);
   *dst = x;
   return FROND_OK;
@@ -162,7 +145,7 @@ static frond_status set_scan(frond_rbf_settings *s, const char *key, const char 
                              frond_error *err)
 {
   int k;
-  if (!parse_int(v, &k) || k < 3 || k > 10000)
+  if (!frond__parse_int(v, &k) || k < 3 || k > 10000)
     return frond__fail(err, FROND_ERR_INVALID, "%s must be 3..10000, got '%s'", key, v);
   s->shape_opts.scan_points = k;
   return FROND_OK;
@@ -172,7 +155,7 @@ static frond_status set_density(frond_rbf_settings *s, const char *key, const ch
                                 frond_error *err)
 {
   int k;
-  if (!parse_int(v, &k) || k < 1 || k >= 256)
+  if (!frond__parse_int(v, &k) || k < 1 || k >= 256)
     return frond__fail(err, FROND_ERR_INVALID, "%s must be 1..255, got '%s'", key, v);
   s->shape_opts.density_sites = k;
   return FROND_OK;

@@ -28,31 +28,6 @@ typedef struct nd_work {
   frond_index *tmp;
 } nd_work;
 
-/* The k-th smallest of a[0..m) (quickselect; a is reordered). */
-static double select_kth(double *a, frond_index m, frond_index k)
-{
-  frond_index lo = 0, hi = m - 1;
-  while (lo < hi) {
-    double pivot = a[lo + (hi - lo) / 2];
-    frond_index i = lo, j = hi;
-    while (i <= j) {
-      while (a[i] < pivot) i++;
-      while (a[j] > pivot) j--;
-      if (i <= j) {
-        double t = a[i];
-        a[i] = a[j];
-        a[j] = t;
-        i++;
-        j--;
-      }
-    }
-    if (k <= j) hi = j;
-    else if (k >= i) lo = i;
-    else break;
-  }
-  return a[k];
-}
-
 static void emit(nd_work *w, const frond_index *idx, frond_index m)
 {
   for (frond_index t = 0; t < m; t++) {
@@ -77,7 +52,7 @@ static void dissect(nd_work *w, frond_index *idx, frond_index m, int depth)
   }
   int axis = (xmax - xmin) >= (ymax - ymin) ? 0 : 1;
   for (frond_index t = 0; t < m; t++) w->key[t] = w->xy[2 * idx[t] + axis];
-  double cut = select_kth(w->key, m, m / 2);
+  double cut = frond__nth(w->key, m, m / 2);
   /* three-way partition into left | right | separator, via scratch */
   frond_index nl = 0, nr = 0, ns = 0;
   for (frond_index t = 0; t < m; t++) {

@@ -41,24 +41,6 @@ void frond__solver_options_resolve(const frond_solver_options *in, frond_solver_
 typedef frond_status (*opt_fn)(frond_solver_options *o, const char *key, const char *v,
                                frond_error *err);
 
-static int parse_double(const char *s, double *v)
-{
-  char *end;
-  errno = 0;
-  *v = strtod(s, &end);
-  return s[0] != '\0' && *end == '\0' && errno == 0 && isfinite(*v);
-}
-
-static int parse_int(const char *s, int *v)
-{
-  char *end;
-  errno = 0;
-  long l = strtol(s, &end, 10);
-  if (s[0] == '\0' || *end != '\0' || errno != 0 || l < -1000000000L || l > 1000000000L)
-    return 0;
-  *v = (int)l;
-  return 1;
-}
 
 static frond_status set_string(char *dst, size_t cap, const char *key, const char *v,
                                frond_error *err)
@@ -79,7 +61,7 @@ static frond_status opt_tsvd_tol(frond_solver_options *o, const char *key, const
                                  frond_error *err)
 {
   double t;
-  if (!parse_double(v, &t) || !(t > 0) || t >= 1)
+  if (!frond__parse_double(v, &t) || !(t > 0) || t >= 1)
     return frond__fail(err, FROND_ERR_INVALID, "%s must be in (0, 1), got '%s'", key, v);
   o->tsvd_tol = t;
   return FROND_OK;
@@ -89,7 +71,7 @@ static frond_status opt_rcond_warn(frond_solver_options *o, const char *key, con
                                    frond_error *err)
 {
   double t;
-  if (!parse_double(v, &t) || !(t > 0) || t >= 1)
+  if (!frond__parse_double(v, &t) || !(t > 0) || t >= 1)
     return frond__fail(err, FROND_ERR_INVALID, "%s must be in (0, 1), got '%s'", key, v);
   o->warn_rcond = t;
   return FROND_OK;
@@ -146,7 +128,7 @@ static frond_status opt_prefix(frond_solver_options *o, const char *key, const c
 static frond_status opt_tolerance(double *dst, const char *key, const char *v, frond_error *err)
 {
   double t;
-  if (!parse_double(v, &t) || !(t > 0) || t >= 1)
+  if (!frond__parse_double(v, &t) || !(t > 0) || t >= 1)
     return frond__fail(err, FROND_ERR_INVALID, "%s must be in (0, 1), got '%s'", key, v);
   *dst = t;
   return FROND_OK;
@@ -167,7 +149,7 @@ static frond_status opt_atol(frond_solver_options *o, const char *key, const cha
 static frond_status opt_count(int *dst, int lo, const char *key, const char *v, frond_error *err)
 {
   int k;
-  if (!parse_int(v, &k) || k < lo)
+  if (!frond__parse_int(v, &k) || k < lo)
     return frond__fail(err, FROND_ERR_INVALID, "%s must be an integer >= %d, got '%s'", key, lo,
                        v);
   *dst = k;

@@ -14,7 +14,9 @@
  * PCASM would otherwise reject a dense matrix: see petsc_layout.c).  Sparse
  * systems go into MATAIJ with exact preallocation: CG with GAMG when the
  * matrix is known SPD, else GMRES with the same Schwarz blocks (GAMG cannot
- * take the zero diagonal block of the polynomial side conditions).
+ * take the zero diagonal block of the polynomial side conditions); a
+ * kernel's interpolation matrix is factored by MUMPS instead (create_ksp
+ * says why).
  *
  * PETSc's runtime.  The first entry point starts PETSc if the host has not;
  * frond finalizes only a PETSc it started (petsc_runtime.c).
@@ -59,13 +61,14 @@ static frond_status fill_dense(petsc_state *s, const frond_matrix *A, frond_erro
   if ((ierr = MatDenseGetArrayWrite(s->A, &a)) || (ierr = MatDenseGetLDA(s->A, &lda)))
     return frond__petsc_fail(e, ierr, "getting the dense storage");
   int bad = 0;
-  if (A->format == FROND_MATRIX_DENSE) { /* no positions: the identity numbering */
-    for (PetscInt j = 0; j < N; j++) {
-      const double *col = A->a + (frond_index)j * A->lda + s->rstart;
-      double *dst = a + (frond_index)j * lda;
+  if (A->format == FROND_MATRIX_DENSE) { /* every rank holds it: this rank's rows, renumbered */
+    for (PetscInt jn = 0; jn < N; jn++) {
+      const double *col = A->a + (frond_index)(s->perm ? s->perm[jn] : jn) * A->lda;
+      double *dst = a + (frond_index)jn * lda;
       for (PetscInt k = 0; k < nloc; k++) {
-        dst[k] = col[k];
-        bad |= !isfinite(col[k]);
+        double v = col[frond__petsc_old_row(s, k)];
+        dst[k] = v;
+        bad |= !isfinite(v);
       }
     }
   } else if (nloc > 0) {

@@ -409,7 +409,7 @@ void frond__petsc_local_rows_free(petsc_local_rows *L)
 
 /* The stored entries of this rank's rows, from CSC (scanned whole: every
  * rank holds it) or from the sparse row callbacks (asked for these rows
- * only). */
+ * only), with rows and columns in the new numbering. */
 frond_status frond__petsc_local_rows(const petsc_state *s, const frond_matrix *A,
                                      petsc_local_rows *L, frond_error *e)
 {
@@ -422,7 +422,7 @@ frond_status frond__petsc_local_rows(const petsc_state *s, const frond_matrix *A
   if (A->format == FROND_MATRIX_CSC) {
     for (frond_index j = 0; j < N; j++)
       for (frond_index p = A->colptr[j]; p < A->colptr[j + 1]; p++) {
-        frond_index i = A->rowind[p];
+        frond_index i = s->iperm ? s->iperm[A->rowind[p]] : A->rowind[p];
         if (i >= s->rstart && i < s->rend) L->ptr[i - s->rstart + 1]++;
       }
   } else {
@@ -457,10 +457,10 @@ frond_status frond__petsc_local_rows(const petsc_state *s, const frond_matrix *A
     memcpy(next, L->ptr, sizeof(frond_index) * (size_t)nloc);
     for (frond_index j = 0; j < N; j++)
       for (frond_index p = A->colptr[j]; p < A->colptr[j + 1]; p++) {
-        frond_index i = A->rowind[p];
+        frond_index i = s->iperm ? s->iperm[A->rowind[p]] : A->rowind[p];
         if (i < s->rstart || i >= s->rend) continue;
         frond_index q = next[i - s->rstart]++;
-        L->cols[q] = (PetscInt)j;
+        L->cols[q] = s->iperm ? s->iperm[j] : (PetscInt)j;
         L->vals[q] = A->values[p];
       }
     free(next);
