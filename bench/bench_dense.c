@@ -123,20 +123,20 @@ static double time_fit(frond_rbf *r, const frond_solver *s, int n, const double 
   return best;
 }
 
-/* The peak resident memory (MB) of a child process that makes one fit
- * with solver s: the figure beside each time, so that copies show. */
-static double peak_mb(const frond_solver *s, double c, int n, const double *xy, const double *f)
+/* The peak resident memory (MB) of a fresh process (this program run again
+ * with --fit-child: a plain fork would inherit dead OpenBLAS and OpenMP
+ * thread pools and hang) that makes one fit with solver s: the figure
+ * beside each time, so that copies show. */
+static double peak_mb(const frond_solver *s, int n)
 {
   fflush(NULL);
+  char ns[32];
+  snprintf(ns, sizeof ns, "%d", n);
   pid_t pid = fork();
   if (pid < 0) return NAN;
   if (pid == 0) {
-    frond_rbf *r = NULL;
-    if (frond_rbf_create(&r, frond_kernel_mq, NULL) < 0 || frond_rbf_set_c(r, c) < 0 ||
-        frond_rbf_set_degree(r, 0) < 0 || frond_rbf_set_solver(r, s) < 0 ||
-        frond_rbf_fit(r, n, xy, 1, f) < 0)
-      _exit(1);
-    _exit(0);
+    execl("/proc/self/exe", "bench_dense", "--fit-child", s->name, ns, (char *)NULL);
+    _exit(127);
   }
   int status = 0;
   struct rusage ru;
@@ -145,7 +145,9 @@ static double peak_mb(const frond_solver *s, double c, int n, const double *xy, 
   return (double)ru.ru_maxrss / 1024.0;
 }
 
-static void bench_one(int n, frond_index m, int repeats, result *res)
+/* The benchmark's data at size n (sites, Franke's values, Franke's c): the
+ * same in the parent and in the measuring children. */
+static double make_data(int n, double **xy_out, double **f_out)
 {
   rng_state = 20240607u + (uint64_t)n;
   double *xy = xmalloc(sizeof(double) * 2 * (size_t)n);
@@ -159,7 +161,30 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
   frond_error err;
   frond_status st = frond_min_enclosing_circle(n, xy, &cx, &cy, &rad, &err);
   if (st < 0) die("min_enclosing_circle", st, NULL);
-  const double c = 1.25 * (2.0 * rad) / sqrt((double)n);
+  *xy_out = xy;
+  *f_out = f;
+  return 1.25 * (2.0 * rad) / sqrt((double)n);
+}
+
+/* --fit-child SOLVER N: one fit and exit (0 on success), for peak_mb. */
+static int fit_child(const char *solver, int n)
+{
+  double *xy, *f;
+  double c = make_data(n, &xy, &f);
+  frond_rbf *r = NULL;
+  if (frond_rbf_create(&r, frond_kernel_mq, NULL) < 0 || frond_rbf_set_c(r, c) < 0 ||
+      frond_rbf_set_degree(r, 0) < 0 || !frond_solver_by_name(solver) ||
+      frond_rbf_set_solver(r, frond_solver_by_name(solver)) < 0)
+    return 1;
+  return frond_rbf_fit(r, n, xy, 1, f) < 0;
+}
+
+static void bench_one(int n, frond_index m, int repeats, result *res)
+{
+  double *xy, *f;
+  const double c = make_data(n, &xy, &f);
+  frond_error err;
+  frond_status st;
   res->n = n;
   res->c = c;
 
@@ -172,9 +197,9 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
   res->t_ldlt = time_fit(r, frond_solver_ldlt, n, xy, f, repeats);
   res->t_tsvd = n <= 4000 ? time_fit(r, frond_solver_tsvd, n, xy, f, repeats) : NAN;
   res->t_fit = time_fit(r, frond_solver_lu, n, xy, f, repeats); /* the model kept below */
-  res->mb_lu = peak_mb(frond_solver_lu, c, n, xy, f);
-  res->mb_ldlt = peak_mb(frond_solver_ldlt, c, n, xy, f);
-  res->mb_tsvd = n <= 4000 ? peak_mb(frond_solver_tsvd, c, n, xy, f) : NAN;
+  res->mb_lu = peak_mb(frond_solver_lu, n);
+  res->mb_ldlt = peak_mb(frond_solver_ldlt, n);
+  res->mb_tsvd = n <= 4000 ? peak_mb(frond_solver_tsvd, n) : NAN;
 
   /* dgetrf alone on the same matrix; assembly and copies are not timed with it */
   const int N = n + 1;
@@ -272,6 +297,7 @@ static const char *env_or_unset(const char *name)
 
 int main(int argc, char **argv)
 {
+  if (argc == 4 && !strcmp(argv[1], "--fit-child")) return fit_child(argv[2], atoi(argv[3]));
   frond_index m = 100000;
   int repeats = 3;
   int sizes[64], ns = 0;
