@@ -234,9 +234,13 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
   dgetrs_("N", &N, &one, M, &N, ipiv, b, &N, &info, 1);
   frond_index ncoef = 0;
   const double *a = frond_rbf_coefficients(r, &ncoef);
+  /* frond's coefficients are those of its normalized frame (sites over
+   * scale, values over fscale): the MQ part maps back by fscale / scale */
+  double fr_scale, fr_fscale;
+  frond_rbf_frame(r, NULL, NULL, &fr_scale, &fr_fscale);
   double dmax = 0, amax = 0;
-  for (int i = 0; i < n; i++) { /* RBF part: frond's constant is in scaled coordinates too */
-    dmax = fmax(dmax, fabs(a[i] - b[i]));
+  for (int i = 0; i < n; i++) {
+    dmax = fmax(dmax, fabs(a[i] * fr_fscale / fr_scale - b[i]));
     amax = fmax(amax, fabs(b[i]));
   }
   res->coef_diff = amax > 0 ? dmax / amax : dmax;
@@ -263,8 +267,11 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
     res->t_val = fmin(res->t_val, t1 - t0);
     res->t_grad = fmin(res->t_grad, t2 - t1);
   }
-  /* the reference: one thread, one fused loop, no blocking */
-  const double c2 = c * c, a0 = a[n];
+  /* the reference: one thread, one fused loop, no blocking, over frond's
+   * coefficients mapped back to the caller's units */
+  double *ac = xmalloc(sizeof(double) * (size_t)n);
+  for (int j = 0; j < n; j++) ac[j] = a[j] * fr_fscale / fr_scale;
+  const double c2 = c * c, a0 = a[n] * fr_fscale;
   volatile double sink = 0;
   for (int k = 0; k < repeats; k++) {
     double t0 = now(), acc = 0;
@@ -272,7 +279,7 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
       double qx = q[2 * i], qy = q[2 * i + 1], s = 0;
       for (int j = 0; j < n; j++) {
         double dx = qx - xy[2 * j], dy = qy - xy[2 * j + 1];
-        s += a[j] * sqrt(c2 + dx * dx + dy * dy);
+        s += ac[j] * sqrt(c2 + dx * dx + dy * dy);
       }
       acc += s + a0;
     }
@@ -281,6 +288,7 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
     res->t_ref = fmin(res->t_ref, t);
   }
   (void)sink;
+  free(ac);
   frond_rbf_destroy(&r);
   free(q);
   free(val);

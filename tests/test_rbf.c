@@ -30,6 +30,17 @@ static frond_rbf *fit_kernel(const frond_kernel *k, frond_index n, const double 
   return r;
 }
 
+/* {xmin, xmax, ymin, ymax} of n sites */
+static void frond_bbox_test(frond_index n, const double *xy, double b[4])
+{
+  b[0] = b[2] = INFINITY;
+  b[1] = b[3] = -INFINITY;
+  for (frond_index i = 0; i < n; i++) {
+    b[0] = fmin(b[0], xy[2 * i]), b[1] = fmax(b[1], xy[2 * i]);
+    b[2] = fmin(b[2], xy[2 * i + 1]), b[3] = fmax(b[3], xy[2 * i + 1]);
+  }
+}
+
 static double *values_of(frond_index n, const double *xy, double (*fn)(double, double))
 {
   double *f = malloc(sizeof(double) * (size_t)n);
@@ -353,6 +364,86 @@ START_TEST(far_from_origin)
 }
 END_TEST
 
+/* The fit does not depend on the units: sites and queries scaled by s from
+ * 1e-150 to 1e50, with every default (Rippa's c included), give the
+ * unscaled values, gradients scaled by 1/s and Laplacians by 1/s^2; values
+ * scaled by 1e300 give scaled results.  Before the fit worked in a
+ * normalized frame, the max error went from 2.9e-5 at unit scale to 3.9e-3
+ * at 1e-6 and 0.11 at 1e-12. */
+START_TEST(invariant_to_units)
+{
+  static const double scales[] = {1e-150, 1e-12, 1e-6, 1e6, 1e50};
+  static const frond_kernel *const *kernels[] = {&frond_kernel_mq, &frond_kernel_phs3,
+                                                 &frond_kernel_tps, &frond_kernel_gaussian};
+  const frond_kernel *k = *kernels[_i];
+  frond_index n = 150, m = 60;
+  double *xy = test_random_sites(n, 91), *q = test_random_sites(m, 92);
+  double *f = values_of(n, xy, smooth);
+  double xs[300], qs[120], v0[60], g0[120], l0[60], v1[60], g1[120], l1[60], fb[150];
+  frond_rbf *a = NULL;
+  ck_assert_int_eq(frond_rbf_create(&a, k, NULL), FROND_OK);
+  if (k == frond_kernel_gaussian) frond_rbf_set_c(a, 0.3); /* Rippa's flat end is noise */
+  ck_assert_int_ge(frond_rbf_fit(a, n, xy, 1, f), 0);
+  ck_assert_int_eq(frond_rbf_eval(a, m, q, v0, g0, l0), FROND_OK);
+  double vmax = 0, gmax = 0, lmax = 0;
+  for (int i = 0; i < m; i++) {
+    vmax = fmax(vmax, fabs(v0[i]));
+    gmax = fmax(gmax, fmax(fabs(g0[2 * i]), fabs(g0[2 * i + 1])));
+    lmax = fmax(lmax, fabs(l0[i]));
+  }
+  for (size_t si = 0; si < sizeof scales / sizeof scales[0]; si++) {
+    double sc = scales[si];
+    for (int i = 0; i < 2 * n; i++) xs[i] = sc * xy[i];
+    for (int i = 0; i < 2 * m; i++) qs[i] = sc * q[i];
+    /* Every default: Rippa's cost curve is jagged at rounding level where
+     * truncation changes the rank (it agrees between scales to 1e-3 there),
+     * so its minimum may move between neighbouring jags; the fit stays as
+     * good.  Then c fixed at the unscaled choice times s: the same function. */
+    for (int fixed = 0; fixed < 2; fixed++) {
+      frond_rbf *b = NULL;
+      frond_rbf_create(&b, k, NULL);
+      if (k == frond_kernel_gaussian || fixed) frond_rbf_set_c(b, frond_rbf_c(a) * sc);
+      ck_assert_int_ge(frond_rbf_fit(b, n, xs, 1, f), 0);
+      if (k->uses_c) ck_assert_double_eq_tol(frond_rbf_c(b) / sc, frond_rbf_c(a), 0.1 * frond_rbf_c(a));
+      ck_assert_int_eq(frond_rbf_eval(b, m, qs, v1, g1, l1), FROND_OK);
+      double tol = fixed || !k->uses_c || k == frond_kernel_gaussian ? 1 : 100;
+      for (int i = 0; i < m; i++) {
+        REQUIRE(fabs(v1[i] - v0[i]) <= tol * 1e-6 * vmax);
+        REQUIRE(fabs(g1[2 * i] * sc - g0[2 * i]) <= tol * 1e-5 * gmax);
+        REQUIRE(fabs(g1[2 * i + 1] * sc - g0[2 * i + 1]) <= tol * 1e-5 * gmax);
+        REQUIRE(fabs(l1[i] * sc * sc - l0[i]) <= tol * 1e-4 * lmax);
+      }
+      frond_rbf_destroy(&b);
+    }
+  }
+  /* values near the top of the double range */
+  for (int i = 0; i < n; i++) fb[i] = 1e300 * f[i];
+  frond_rbf *c = NULL;
+  frond_rbf_create(&c, k, NULL);
+  if (k->uses_c) frond_rbf_set_c(c, frond_rbf_c(a));
+  ck_assert_int_ge(frond_rbf_fit(c, n, xy, 1, fb), 0);
+  ck_assert_int_eq(frond_rbf_eval(c, m, q, v1, g1, NULL), FROND_OK);
+  for (int i = 0; i < m; i++) {
+    REQUIRE(isfinite(v1[i]) && fabs(v1[i] / 1e300 - v0[i]) <= 1e-6 * vmax);
+    REQUIRE(fabs(g1[2 * i] / 1e300 - g0[2 * i]) <= 1e-5 * gmax);
+  }
+  /* the coefficients are those of the normalized frame it reports */
+  double cx, cy, scale, fscale, fmaxabs = 0;
+  for (int i = 0; i < n; i++) fmaxabs = fmax(fmaxabs, fabs(fb[i]));
+  frond_rbf_frame(c, &cx, &cy, &scale, &fscale);
+  ck_assert_double_eq(fscale, fmaxabs);
+  double b4[4];
+  frond_bbox_test(n, xy, b4);
+  ck_assert_double_eq_tol(cx, 0.5 * (b4[0] + b4[1]), 1e-15);
+  ck_assert_double_eq_tol(scale, 0.5 * fmax(b4[1] - b4[0], b4[3] - b4[2]), 1e-15);
+  frond_rbf_destroy(&c);
+  frond_rbf_destroy(&a);
+  free(xy);
+  free(q);
+  free(f);
+}
+END_TEST
+
 START_TEST(blocked_eval_matches_pointwise)
 {
   /* more queries than one block holds, against one-at-a-time evaluation */
@@ -438,6 +529,7 @@ static Suite *suite(void)
   tcase_add_test(t, ill_conditioned_warns_and_stays_finite);
   tcase_add_test(t, far_from_origin);
   tcase_add_test(t, blocked_eval_matches_pointwise);
+  tcase_add_loop_test(t, invariant_to_units, 0, 4);
   tcase_add_test(t, rippa_default_fit_is_accurate);
   tcase_add_test(t, warnings_carry_a_message);
   suite_add_tcase(s, t);

@@ -390,6 +390,42 @@ START_TEST(auto_picks_by_solver)
 }
 END_TEST
 
+/* Every strategy's c scales with the sites, from 1e-150 to 1e50 (Rippa's
+ * search, Welzl's circle and the neighbour distances all work in the unit
+ * box). */
+START_TEST(strategies_scale_with_the_sites)
+{
+  static const double scales[] = {1e-150, 1e-8, 1e8, 1e50};
+  const frond_shape *strategies[] = {frond_shape_rippa, frond_shape_franke, frond_shape_hardy,
+                                     frond_shape_density};
+  int n = 80;
+  double *xy = test_random_sites(n, 23), f[80], xs[160];
+  for (int i = 0; i < n; i++) f[i] = test_function(3, xy[2 * i], xy[2 * i + 1]);
+  frond_rbf_settings set;
+  frond_rbf_settings_default(&set);
+  set.shape_opts.density_sites = 20;
+  frond_shape_problem p = geometry(n, xy);
+  p.nvalues = 1;
+  p.values = f;
+  p.rbf = &set;
+  for (int k = 0; k < 4; k++) {
+    frond_shape_result r0, r1;
+    p.xy = xy;
+    ck_assert_int_ge(frond_shape_choose(strategies[k], &p, &r0, NULL), 0);
+    for (int si = 0; si < 4; si++) {
+      for (int i = 0; i < 2 * n; i++) xs[i] = scales[si] * xy[i];
+      p.xy = xs;
+      ck_assert_int_ge(frond_shape_choose(strategies[k], &p, &r1, NULL), 0);
+      ck_assert_msg(fabs(r1.c / scales[si] - r0.c) <= 1e-3 * r0.c, "%s at %g: %g vs %g",
+                    strategies[k]->name, scales[si], r1.c / scales[si], r0.c);
+      if (strategies[k] == frond_shape_rippa)
+        ck_assert_double_eq_tol(r1.cost, r0.cost, 1e-3 * r0.cost);
+    }
+  }
+  free(xy);
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("shape");
@@ -410,6 +446,7 @@ static Suite *suite(void)
   tcase_add_test(t, rippa_argument_errors);
   tcase_add_loop_test(t, density_matches_brute_force, 0, 3);
   tcase_add_test(t, auto_picks_by_solver);
+  tcase_add_test(t, strategies_scale_with_the_sites);
   suite_add_tcase(s, t);
   return s;
 }

@@ -322,21 +322,25 @@ START_TEST(compact_eval_matches_brute_force)
   double *q = test_random_sites(M, 32), v[M], g[2 * M], l[M];
   ck_assert_int_eq(frond_rbf_eval(r, M, q, v, g, l), FROND_OK);
   const frond_kernel *k = frond_kernel_wendland_c2;
-  frond__frame fr;
-  frond__frame_of(n, xy, &fr);
+  /* the coefficients are those of the normalized frame */
+  double cx, cy, sc, fs;
+  frond_rbf_frame(r, &cx, &cy, &sc, &fs);
+  const double cu = 0.1 / sc;
   for (int i = 0; i < M; i++) {
-    double x = q[2 * i], y = q[2 * i + 1], bv = 0, gx = 0, gy = 0, bl = 0;
+    double x = (q[2 * i] - cx) / sc, y = (q[2 * i + 1] - cy) / sc;
+    double bv = 0, gx = 0, gy = 0, bl = 0;
     for (frond_index j = 0; j < n; j++) {
-      double dx = x - xy[2 * j], dy = y - xy[2 * j + 1], rr = sqrt(dx * dx + dy * dy);
-      bv += coef[j] * k->phi(rr, 0.1);
-      gx += coef[j] * k->dphi_over_r(rr, 0.1) * dx;
-      gy += coef[j] * k->dphi_over_r(rr, 0.1) * dy;
-      bl += coef[j] * k->lap(rr, 0.1);
+      double uj = (xy[2 * j] - cx) / sc, vj = (xy[2 * j + 1] - cy) / sc;
+      double dx = x - uj, dy = y - vj, rr = sqrt(dx * dx + dy * dy);
+      bv += coef[j] * k->phi(rr, cu);
+      gx += coef[j] * k->dphi_over_r(rr, cu) * dx;
+      gy += coef[j] * k->dphi_over_r(rr, cu) * dy;
+      bl += coef[j] * k->lap(rr, cu);
     }
-    double u = (x - fr.cx) / fr.scale, w = (y - fr.cy) / fr.scale;
-    bv += coef[n] + coef[n + 1] * u + coef[n + 2] * w;
-    gx += coef[n + 1] / fr.scale;
-    gy += coef[n + 2] / fr.scale;
+    bv = fs * (bv + coef[n] + coef[n + 1] * x + coef[n + 2] * y);
+    gx = fs / sc * (gx + coef[n + 1]);
+    gy = fs / sc * (gy + coef[n + 2]);
+    bl = fs / (sc * sc) * bl;
     REQUIRE(fabs(v[i] - bv) <= 1e-12 * (1 + fabs(bv)));
     REQUIRE(fabs(g[2 * i] - gx) <= 1e-10 * (1 + fabs(gx)));
     REQUIRE(fabs(g[2 * i + 1] - gy) <= 1e-10 * (1 + fabs(gy)));
@@ -370,7 +374,15 @@ START_TEST(refit_values_reuses_the_factor)
   frond_index nb, no;
   const double *cb = frond_rbf_coefficients(both, &nb);
   ck_assert_int_eq(nb, 2 * n);
-  ck_assert_double_lt(rel_diff(n, cb, frond_rbf_coefficients(one, &no)), 1e-12);
+  /* the coefficients of the normalized frames: each fit's values' scale */
+  double fb, fo;
+  frond_rbf_frame(both, NULL, NULL, NULL, &fb);
+  frond_rbf_frame(one, NULL, NULL, NULL, &fo);
+  double *ub = malloc(sizeof(double) * 2 * (size_t)n), *uo = malloc(sizeof(double) * (size_t)n);
+  for (frond_index i = 0; i < 2 * n; i++) ub[i] = fb * cb[i];
+  const double *co = frond_rbf_coefficients(one, &no);
+  for (frond_index i = 0; i < n; i++) uo[i] = fo * co[i];
+  ck_assert_double_lt(rel_diff(n, ub, uo), 1e-12);
   double t_numeric;
   frond_factor_info info;
   frond_rbf_factor_info(one, &info);
@@ -380,7 +392,12 @@ START_TEST(refit_values_reuses_the_factor)
   frond_rbf_factor_info(one, &info);
   ck_assert_int_eq(info.refactorizations, 0);
   ck_assert_double_eq(info.seconds_numeric, t_numeric);
-  ck_assert_double_lt(rel_diff(n, frond_rbf_coefficients(one, &no), cb + n), 1e-12);
+  frond_rbf_frame(one, NULL, NULL, NULL, &fo);
+  co = frond_rbf_coefficients(one, &no);
+  for (frond_index i = 0; i < n; i++) uo[i] = fo * co[i];
+  ck_assert_double_lt(rel_diff(n, uo, ub + n), 1e-12);
+  free(ub);
+  free(uo);
   double bad[2] = {NAN, 1};
   ck_assert_int_eq(frond_rbf_refit_values(one, 1, bad), FROND_ERR_INVALID);
   frond_rbf *fresh = NULL;

@@ -22,6 +22,8 @@ typedef struct frond__frame {
 
 /* The frame of the polynomial coordinates: bounding-box centre, half extent. */
 void frond__frame_of(frond_index n, const double *xy, frond__frame *f);
+/* u = (xy - centre) / scale for n points (u may be xy). */
+void frond__frame_apply(const frond__frame *f, frond_index n, const double *xy, double *u);
 
 /* Monomials of total degree <= degree (<= FROND__DEGREE_MAX) at (u, v),
  * ordered 1, u, v, u^2, uv, v^2, ...; with derivatives in u and v and the

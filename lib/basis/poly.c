@@ -21,6 +21,14 @@ void frond__frame_of(frond_index n, const double *xy, frond__frame *f)
   if (!(f->scale > 0)) f->scale = 1.0;
 }
 
+void frond__frame_apply(const frond__frame *f, frond_index n, const double *xy, double *u)
+{
+  for (frond_index i = 0; i < n; i++) {
+    u[2 * i] = (xy[2 * i] - f->cx) / f->scale;
+    u[2 * i + 1] = (xy[2 * i + 1] - f->cy) / f->scale;
+  }
+}
+
 void frond__poly_eval2(int degree, double u, double v, double *p, double *pu, double *pv,
                        double *puu, double *puv, double *pvv)
 {

@@ -300,18 +300,29 @@ static int small_lu_solve(local_work *w, int N, int m, int np)
 }
 
 /* Fit the stencil's RBF and write its gradient at npt points pts into g.
- * The degree drops (to 0, then -1) when the stencil cannot carry it. */
+ * The degree drops (to 0, then -1) when the stencil cannot carry it.  The
+ * patch is fitted in its own normalized frame (sites in the unit box, c
+ * with them, values of unit magnitude), as the global RBF is, so that the
+ * gradients do not depend on the units; w's stencil sites and values are
+ * overwritten by their normalized forms. */
 static frond_status local_fit(const frond_gradient_problem *p, double c, int m, local_work *w,
                               int npt, const double *pts, double *g, frond_error *err)
 {
   const frond_kernel *k = kernel_of(p);
   frond__frame fr;
   frond__frame_of(m, w->sxy, &fr);
+  frond__frame_apply(&fr, m, w->sxy, w->sxy);
+  const frond__frame unit = {0, 0, 1};
+  double fs = 0;
+  for (int j = 0; j < m; j++) fs = fmax(fs, fabs(w->sf[j]));
+  if (!(fs > 0)) fs = 1;
+  for (int j = 0; j < m; j++) w->sf[j] /= fs;
+  const double cu = c / fr.scale, gscale = fs / fr.scale;
   int degree = degree_of(p);
-  while (degree >= 0 && frond__check_unisolvent(m, w->sxy, degree, &fr, NULL) < 0) degree--;
+  while (degree >= 0 && frond__check_unisolvent(m, w->sxy, degree, &unit, NULL) < 0) degree--;
   int np = frond_poly_count(degree);
   frond_index N = m + np;
-  frond_status st = frond__assemble(k, c, m, w->sxy, degree, &fr, w->M, N, err);
+  frond_status st = frond__assemble(k, cu, m, w->sxy, degree, &unit, w->M, N, err);
   if (st < 0) return st;
   frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = N, .symmetric = 1, .a = w->M, .lda = N};
   if (small_lu_solve(w, (int)N, m, np) != 0) {
@@ -335,23 +346,24 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, int m, 
     w->fallbacks++;
   }
   for (int q = 0; q < npt; q++) {
-    double x = pts[2 * q], y = pts[2 * q + 1], gx = 0, gy = 0;
+    double x = (pts[2 * q] - fr.cx) / fr.scale, y = (pts[2 * q + 1] - fr.cy) / fr.scale;
+    double gx = 0, gy = 0;
     for (int j = 0; j < m; j++) {
       double dx = x - w->sxy[2 * j], dy = y - w->sxy[2 * j + 1];
-      double d = k->dphi_over_r(sqrt(dx * dx + dy * dy), c) * w->B[j];
+      double d = k->dphi_over_r(sqrt(dx * dx + dy * dy), cu) * w->B[j];
       gx += d * dx;
       gy += d * dy;
     }
     if (np > 0) {
       double pu[FROND__POLY_MAX], pv[FROND__POLY_MAX];
-      frond__poly_eval(degree, (x - fr.cx) / fr.scale, (y - fr.cy) / fr.scale, NULL, pu, pv, NULL);
+      frond__poly_eval(degree, x, y, NULL, pu, pv, NULL);
       for (int a = 0; a < np; a++) {
-        gx += w->B[m + a] * pu[a] / fr.scale;
-        gy += w->B[m + a] * pv[a] / fr.scale;
+        gx += w->B[m + a] * pu[a];
+        gy += w->B[m + a] * pv[a];
       }
     }
-    g[2 * q] = gx;
-    g[2 * q + 1] = gy;
+    g[2 * q] = gscale * gx;
+    g[2 * q + 1] = gscale * gy;
   }
   return FROND_OK;
 }

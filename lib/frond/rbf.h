@@ -2,9 +2,11 @@
  *
  *   s(x) = sum_j a_j phi(|x - x_j|; c) + sum_k b_k p_k(x)
  *
- * with p_k the monomials of total degree <= degree (in coordinates centred
- * on the sites and scaled to unit half-extent, for conditioning) and the side
- * conditions sum_j a_j p_k(x_j) = 0.  Several value sets share one
+ * with p_k the monomials of total degree <= degree and the side conditions
+ * sum_j a_j p_k(x_j) = 0.  The fit works in coordinates centred on the
+ * sites and scaled to unit half-extent, and in values scaled to unit
+ * magnitude, so that it gives the same interpolant in any units (from
+ * 1e-150 to 1e50).  Several value sets share one
  * factorization.  The system is dense for kernels without compact support;
  * for the compactly supported Wendland kernels on a sparse solver (cholmod,
  * umfpack) it is assembled as compressed columns from a radius search, and
@@ -92,8 +94,15 @@ void frond_rbf_factor_info(const frond_rbf *r, frond_factor_info *info);
 void frond_rbf_comm(const frond_rbf *r, int *rank, int *size);
 /* The result of the shape strategy of the last fit (NULL before a fit). */
 const frond_shape_result *frond_rbf_shape_result(const frond_rbf *r);
-/* RBF coefficients a (n per value set) then polynomial ones b (per set). */
+/* The coefficients of the normalized frame the fit works in (see
+ * frond_rbf_frame): per value set, a (n) then b (the polynomial part), so
+ * that s(x) = fscale * (sum_j a_j phi(|u - u_j|; c / scale) + sum_k b_k p_k(u))
+ * with u = (x - centre) / scale. */
 const double *frond_rbf_coefficients(const frond_rbf *r, frond_index *ncoef);
+/* That frame: the sites' bounding-box centre (cx, cy), half extent scale,
+ * and the values' largest magnitude fscale (NaN before a fit; any output
+ * may be NULL). */
+void frond_rbf_frame(const frond_rbf *r, double *cx, double *cy, double *scale, double *fscale);
 const char *frond_rbf_last_message(const frond_rbf *r);
 
 #ifdef __cplusplus

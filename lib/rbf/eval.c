@@ -64,7 +64,8 @@ FROND_VECTOR_CLONES static void tile_kernel(frond_kernel_block_fn f, double c, f
 }
 
 /* Everything for one chunk of queries: RBF part through the tiles, then the
- * polynomial part.  acc holds EVAL_QB x (5 nv) accumulators. */
+ * polynomial part, in the normalized frame; outputs back in the caller's
+ * units.  acc holds EVAL_QB x (5 nv) accumulators. */
 static void eval_chunk(const frond_rbf *r, frond_index i0, frond_index qb, const double *q,
                        frond_index m, double *val, double *grad, double *lap, double *T,
                        double *acc)
@@ -74,46 +75,49 @@ static void eval_chunk(const frond_rbf *r, frond_index i0, frond_index qb, const
   const frond_kernel *k = frond_rbf_settings_kernel(&r->set);
   double *av = acc, *ag = acc + EVAL_QB * nv, *al = acc + 4 * EVAL_QB * nv;
   memset(acc, 0, sizeof(double) * EVAL_QB * 5 * (size_t)nv);
-  const double *qc = q + 2 * i0;
+  double qc[2 * EVAL_QB];
+  frond__frame_apply(&r->frame, qb, q + 2 * i0, qc);
   for (frond_index j0 = 0; j0 < n; j0 += EVAL_SB) {
     frond_index sb = n - j0 < EVAL_SB ? n - j0 : EVAL_SB;
     const double *x = r->xy + 2 * j0;
     if (val) {
-      tile_kernel(k->phi_block, r->c, qb, qc, sb, x, T);
+      tile_kernel(k->phi_block, r->cu, qb, qc, sb, x, T);
       tile_product(qb, sb, nv, T, r->coef + j0, N, av);
     }
     if (grad) {
-      tile_kernel(k->dphi_over_r_block, r->c, qb, qc, sb, x, T);
+      tile_kernel(k->dphi_over_r_block, r->cu, qb, qc, sb, x, T);
       tile_product(qb, sb, 3 * nv, T, r->wgrad + j0, n, ag);
     }
     if (lap) {
-      tile_kernel(k->lap_block, r->c, qb, qc, sb, x, T);
+      tile_kernel(k->lap_block, r->cu, qb, qc, sb, x, T);
       tile_product(qb, sb, nv, T, r->coef + j0, N, al);
     }
   }
-  const double sc = r->frame.scale;
+  /* d/dx = (1/scale) d/du: the units of each output */
+  const double fv = r->fscale, fg = r->fscale / r->frame.scale, fl2 = fg / r->frame.scale;
   for (frond_index i = 0; i < qb; i++) {
-    double qx = qc[2 * i] - r->frame.cx, qy = qc[2 * i + 1] - r->frame.cy;
-    double p[FROND__POLY_MAX], pu[FROND__POLY_MAX], pv[FROND__POLY_MAX], pl[FROND__POLY_MAX];
-    if (r->npoly > 0) frond__poly_eval(r->degree, qx / sc, qy / sc, p, pu, pv, pl);
+    double qx = qc[2 * i], qy = qc[2 * i + 1];
+    double p[FROND__POLY_MAX] = {0}, pu[FROND__POLY_MAX] = {0}, pv[FROND__POLY_MAX] = {0},
+           pl[FROND__POLY_MAX] = {0};
+    if (r->npoly > 0) frond__poly_eval(r->degree, qx, qy, p, pu, pv, pl);
     for (int s = 0; s < nv; s++) {
       const double *b = r->coef + s * N + n;
-      double f = 0, fu = 0, fv = 0, fl = 0;
+      double f = 0, fu = 0, fvv = 0, fl = 0;
       for (int a = 0; a < r->npoly; a++) {
         f += b[a] * p[a];
         fu += b[a] * pu[a];
-        fv += b[a] * pv[a];
+        fvv += b[a] * pv[a];
         fl += b[a] * pl[a];
       }
       frond_index o = s * m + i0 + i;
-      if (val) val[o] = av[s * EVAL_QB + i] + f;
+      if (val) val[o] = fv * (av[s * EVAL_QB + i] + f);
       if (grad) {
-        /* grad s(q) = q' (G a) - G (a x') with x' centred: see frond_rbf_fit */
+        /* grad s(q) = q' (G a) - G (a x') with x' centred: see make_wgrad */
         const double *g = ag + 3 * s * EVAL_QB;
-        grad[2 * o] = qx * g[i] - g[EVAL_QB + i] + fu / sc;
-        grad[2 * o + 1] = qy * g[i] - g[2 * EVAL_QB + i] + fv / sc;
+        grad[2 * o] = fg * (qx * g[i] - g[EVAL_QB + i] + fu);
+        grad[2 * o + 1] = fg * (qy * g[i] - g[2 * EVAL_QB + i] + fvv);
       }
-      if (lap) lap[o] = al[s * EVAL_QB + i] + fl / (sc * sc);
+      if (lap) lap[o] = fl2 * (al[s * EVAL_QB + i] + fl);
     }
   }
 }
@@ -129,9 +133,11 @@ static int eval_compact(const frond_rbf *r, frond_index i0, frond_index i1, cons
   const frond_index n = r->n, N = n + r->npoly;
   const int nv = r->nvalues;
   const frond_kernel *k = frond_rbf_settings_kernel(&r->set);
-  const double sc = r->frame.scale, c = r->c;
+  const double c = r->cu;
+  const double fv = r->fscale, fg = r->fscale / r->frame.scale, fl2 = fg / r->frame.scale;
   for (frond_index i = i0; i < i1; i++) {
-    double x = q[2 * i], y = q[2 * i + 1];
+    double x = (q[2 * i] - r->frame.cx) / r->frame.scale;
+    double y = (q[2 * i + 1] - r->frame.cy) / r->frame.scale;
     frond_index got = frond__grid_radius(r->grid, x, y, c, *cap, *idx, *d2);
     if (got > *cap) {
       frond_index room = got + got / 2;
@@ -146,8 +152,7 @@ static int eval_compact(const frond_rbf *r, frond_index i0, frond_index i1, cons
     const frond_index *id = *idx;
     const double *dd = *d2;
     double p[FROND__POLY_MAX], pu[FROND__POLY_MAX], pv[FROND__POLY_MAX], pl[FROND__POLY_MAX];
-    if (r->npoly > 0)
-      frond__poly_eval(r->degree, (x - r->frame.cx) / sc, (y - r->frame.cy) / sc, p, pu, pv, pl);
+    if (r->npoly > 0) frond__poly_eval(r->degree, x, y, p, pu, pv, pl);
     for (int s = 0; s < nv; s++) {
       const double *a = r->coef + s * N, *b = a + n;
       double f = 0, gx = 0, gy = 0, fl = 0;
@@ -164,17 +169,17 @@ static int eval_compact(const frond_rbf *r, frond_index i0, frond_index i1, cons
       }
       for (int e = 0; e < r->npoly; e++) {
         f += b[e] * p[e];
-        gx += b[e] * pu[e] / sc;
-        gy += b[e] * pv[e] / sc;
-        fl += b[e] * pl[e] / (sc * sc);
+        gx += b[e] * pu[e];
+        gy += b[e] * pv[e];
+        fl += b[e] * pl[e];
       }
       frond_index o = s * m + i;
-      if (val) val[o] = f;
+      if (val) val[o] = fv * f;
       if (grad) {
-        grad[2 * o] = gx;
-        grad[2 * o + 1] = gy;
+        grad[2 * o] = fg * gx;
+        grad[2 * o + 1] = fg * gy;
       }
-      if (lap) lap[o] = fl;
+      if (lap) lap[o] = fl2 * fl;
     }
   }
   return 0;

@@ -133,8 +133,9 @@ frond_status frond_rbf_set_option(frond_rbf *r, const char *key, const char *val
   return FROND_OK;
 }
 
-/* Choose c by the configured strategy (or the fixed value). */
-static frond_status rbf_choose_c(frond_rbf *r, const double *values)
+/* Choose c, in the caller's units, by the configured strategy (or the
+ * fixed value). */
+static frond_status rbf_choose_c(frond_rbf *r, const double *xy, const double *values)
 {
   const frond_kernel *k = frond_rbf_settings_kernel(&r->set);
   if (!k->uses_c) {
@@ -148,7 +149,7 @@ static frond_status rbf_choose_c(frond_rbf *r, const double *values)
   frond_shape_problem p;
   frond_shape_problem_init(&p);
   p.n = r->n;
-  p.xy = r->xy;
+  p.xy = xy; /* the caller's units: the strategies normalize themselves */
   p.nvalues = r->nvalues;
   p.values = values;
   p.rbf = &r->set;
@@ -160,8 +161,8 @@ static frond_status rbf_choose_c(frond_rbf *r, const double *values)
 }
 
 /* The solution weights for dense gradients: grad s(q) = q' (G a) - G (a x')
- * per axis, with coordinates x' relative to the frame centre (which keeps
- * the difference free of cancellation for sites far from the origin). */
+ * per axis, in the normalized frame (centred on the sites, which keeps the
+ * difference free of cancellation for sites far from the origin). */
 static frond_status make_wgrad(frond_rbf *r)
 {
   free(r->wgrad);
@@ -175,18 +176,27 @@ static frond_status make_wgrad(frond_rbf *r)
     double *w = r->wgrad + 3 * s * n;
     for (frond_index i = 0; i < n; i++) {
       w[i] = a[i];
-      w[n + i] = a[i] * (r->xy[2 * i] - r->frame.cx);
-      w[2 * n + i] = a[i] * (r->xy[2 * i + 1] - r->frame.cy);
+      w[n + i] = a[i] * r->xy[2 * i];
+      w[2 * n + i] = a[i] * r->xy[2 * i + 1];
     }
   }
   return FROND_OK;
+}
+
+/* The values' largest magnitude, the unit of the normalized frame. */
+static double value_scale(frond_index count, const double *v)
+{
+  double m = 0;
+  for (frond_index i = 0; i < count; i++) m = fmax(m, fabs(v[i]));
+  return m > 0 ? m : 1.0;
 }
 
 /* Assemble in the form the solver takes and factor. */
 static frond_status rbf_factor(frond_rbf *r, const frond_kernel *k, const frond_solver *s)
 {
   const frond_index n = r->n, N = n + r->npoly;
-  frond__system sys = {k, r->c, n, r->xy, r->degree, r->npoly, r->frame, r->grid};
+  const frond__frame unit = {0, 0, 1};
+  frond__system sys = {k, r->cu, n, r->xy, r->degree, r->npoly, unit, r->grid};
   frond_matrix A;
   memset(&A, 0, sizeof A);
   A.n = N;
@@ -196,7 +206,7 @@ static frond_status rbf_factor(frond_rbf *r, const frond_kernel *k, const frond_
   if (k->compact) { /* where the unknowns are: geometric orderings and partitions */
     A.npositioned = n;
     A.xy = r->xy;
-    A.coupling_radius = r->c;
+    A.coupling_radius = r->cu;
   }
   frond_status st;
   if (s->flags & FROND_SOLVER_ROWS) {
@@ -234,7 +244,7 @@ static frond_status rbf_factor(frond_rbf *r, const frond_kernel *k, const frond_
   if (!M)
     return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory for a %lld x %lld system",
                        (long long)N, (long long)N);
-  st = frond__assemble(k, r->c, n, r->xy, r->degree, &r->frame, M, N, &r->err);
+  st = frond__assemble(k, r->cu, n, r->xy, r->degree, &unit, M, N, &r->err);
   if (st < 0) {
     free(M);
     return st;
@@ -256,9 +266,9 @@ static frond_status maybe_grid(frond_rbf *r, const frond_kernel *k, const frond_
   frond__bbox(r->n, r->xy, b);
   double area = (b[1] - b[0]) * (b[3] - b[2]);
   int sparse_system = (s->flags & (FROND_SOLVER_SPARSE | FROND_SOLVER_ROWS)) != 0;
-  int small = area > 0 && M_PI * r->c * r->c < 0.25 * area;
+  int small = area > 0 && M_PI * r->cu * r->cu < 0.25 * area;
   if (!small && !sparse_system) return FROND_OK;
-  return frond__grid_create(&r->grid, r->n, r->xy, 0.5 * r->c, &r->err);
+  return frond__grid_create(&r->grid, r->n, r->xy, 0.5 * r->cu, &r->err);
 }
 
 frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nvalues,
@@ -291,12 +301,12 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
     st = frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
     goto fail;
   }
-  memcpy(r->xy, xy, sizeof(double) * 2 * (size_t)n);
   frond__frame_of(n, xy, &r->frame);
+  frond__frame_apply(&r->frame, n, xy, r->xy);
   st = frond__check_unisolvent(n, xy, r->degree, &r->frame, &r->err);
   if (st < 0) goto fail;
 
-  frond_status warn = rbf_choose_c(r, values);
+  frond_status warn = rbf_choose_c(r, xy, values);
   if (warn < 0) {
     st = warn;
     goto fail;
@@ -305,12 +315,21 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
   char shape_note[FROND_MESSAGE_MAX] = "";
   if (warn > 0) snprintf(shape_note, sizeof shape_note, "%s", r->err.message);
 
+  r->cu = r->c / r->frame.scale;
+  if (k->uses_c && !(r->cu > 0 && isfinite(r->cu))) {
+    st = frond__fail(&r->err, FROND_ERR_RANGE,
+                     "c = %g is not representable in the sites' frame (scale %g)", r->c,
+                     r->frame.scale);
+    goto fail;
+  }
   if ((st = maybe_grid(r, k, s)) < 0) goto fail;
   st = rbf_factor(r, k, s);
   if (st < 0) goto fail;
   frond_status factor_warn = st;
   warn = frond__worse(warn, st);
+  r->fscale = value_scale(n * nvalues, values);
   frond__rhs(n, r->npoly, nvalues, values, r->coef);
+  for (frond_index i = 0; i < N * nvalues; i++) r->coef[i] /= r->fscale;
   st = frond_factor_solve(r->factor, nvalues, r->coef, N, &r->err);
   if (st < 0) goto fail;
   char solve_note[FROND_MESSAGE_MAX] = "";
@@ -368,7 +387,9 @@ frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *val
       return frond__fail(&r->err, FROND_ERR_INVALID, "value %lld is not finite", (long long)i);
   double *coef = frond__malloc_array(N * nvalues, sizeof(double));
   if (!coef) return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+  double fscale = value_scale(n * nvalues, values);
   frond__rhs(n, r->npoly, nvalues, values, coef);
+  for (frond_index i = 0; i < N * nvalues; i++) coef[i] /= fscale;
   frond_status st = frond_factor_solve(r->factor, nvalues, coef, N, &r->err);
   if (st < 0) {
     free(coef);
@@ -378,6 +399,7 @@ frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *val
   free(r->loo);
   r->loo = NULL;
   r->coef = coef;
+  r->fscale = fscale;
   r->nvalues = nvalues;
   frond_status g = make_wgrad(r);
   if (g < 0) {
@@ -413,7 +435,7 @@ frond_status frond_rbf_loo_errors(frond_rbf *r, double *E)
     }
     for (int s = 0; s < r->nvalues; s++)
       for (frond_index k = 0; k < n; k++)
-        r->loo[s * n + k] = d[k] != 0 ? r->coef[s * N + k] / d[k] : INFINITY;
+        r->loo[s * n + k] = d[k] != 0 ? r->coef[s * N + k] / d[k] * r->fscale : INFINITY;
     free(d);
   }
   memcpy(E, r->loo, sizeof(double) * (size_t)(n * r->nvalues));
@@ -448,6 +470,15 @@ const frond_shape_result *frond_rbf_shape_result(const frond_rbf *r)
 {
   return r && r->fitted && r->has_shape_result ? &r->shape_result : NULL;
 }
+void frond_rbf_frame(const frond_rbf *r, double *cx, double *cy, double *scale, double *fscale)
+{
+  int ok = r && r->fitted;
+  if (cx) *cx = ok ? r->frame.cx : NAN;
+  if (cy) *cy = ok ? r->frame.cy : NAN;
+  if (scale) *scale = ok ? r->frame.scale : NAN;
+  if (fscale) *fscale = ok ? r->fscale : NAN;
+}
+
 const double *frond_rbf_coefficients(const frond_rbf *r, frond_index *ncoef)
 {
   if (!r || !r->fitted) {

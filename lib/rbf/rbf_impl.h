@@ -1,5 +1,14 @@
 /* Private state of the global RBF interpolant (fit in rbf.c, evaluation in
- * eval.c). */
+ * eval.c).
+ *
+ * The fit works in a normalized frame: sites u = (x - centre) / scale in the
+ * unit box (c / scale with them), values divided by their largest
+ * magnitude.  The interpolant is the same function (every kernel is
+ * homogeneous in (r, c), up to polynomials the side conditions absorb),
+ * but the system is then of unit size whatever the units: no
+ * underflow of squared distances at 1e-150, no overflow of values near
+ * 1e305, and the kernel block of the polynomial block's size, which the
+ * relative truncation of tsvd needs. */
 #ifndef FROND_RBF_IMPL_H
 #define FROND_RBF_IMPL_H
 
@@ -13,12 +22,14 @@ struct frond_rbf {
   int fitted;
   frond_index n;
   int nvalues, degree, npoly;
-  double c;
+  double c;          /* in the caller's units */
+  double cu;         /* c / frame.scale: the normalized frame's */
   frond__frame frame;
-  double *xy;        /* 2n, the sites */
-  double *coef;      /* (n + npoly) * nvalues, leading dimension n + npoly */
-  double *wgrad;     /* dense evaluation: n * 3 * nvalues, a, a*x, a*y per value set */
-  frond__grid *grid; /* compact evaluation: the sites by cells of about c / 2 */
+  double fscale;     /* the values' largest magnitude (1 when all are 0) */
+  double *xy;        /* 2n, the normalized sites u */
+  double *coef;      /* (n + npoly) * nvalues, leading dimension n + npoly: normalized */
+  double *wgrad;     /* dense evaluation: n * 3 * nvalues, a, a*u, a*v per value set */
+  frond__grid *grid; /* compact evaluation: the normalized sites by cells of about cu / 2 */
   frond_factor *factor;
   double *loo;       /* n * nvalues once computed */
   frond_shape_result shape_result;

@@ -24,13 +24,29 @@ static frond_status density_choose(const frond_shape_problem *p, frond_shape_res
                        FROND__KNN_MAX, k);
   /* the site itself comes first: its k-th other neighbour is number k + 1 */
   int want = k + 1 < p->n ? k + 1 : (int)p->n;
+  /* in the unit box, where squared distances neither underflow nor overflow */
+  double b[4];
+  frond__bbox(p->n, p->xy, b);
+  double ox = 0.5 * (b[0] + b[1]), oy = 0.5 * (b[2] + b[3]);
+  double sc = 0.5 * fmax(b[1] - b[0], b[3] - b[2]);
+  if (!(sc > 0) || !isfinite(sc)) sc = 1;
+  double *u = frond__malloc_array(2 * p->n, sizeof(double));
+  if (!u) return frond__fail(err, FROND_ERR_NOMEM, "density: out of memory");
+  for (frond_index i = 0; i < p->n; i++) {
+    u[2 * i] = (p->xy[2 * i] - ox) / sc;
+    u[2 * i + 1] = (p->xy[2 * i + 1] - oy) / sc;
+  }
   frond__grid *g = NULL;
-  frond_status st = frond__grid_create(&g, p->n, p->xy, 0, err);
-  if (st < 0) return st;
+  frond_status st = frond__grid_create(&g, p->n, u, 0, err);
+  if (st < 0) {
+    free(u);
+    return st;
+  }
   frond_index m = p->n < DENSITY_SAMPLES ? p->n : DENSITY_SAMPLES;
   double *d = frond__malloc_array(m, sizeof(double));
   if (!d) {
     frond__grid_destroy(&g);
+    free(u);
     return frond__fail(err, FROND_ERR_NOMEM, "density: out of memory");
   }
   int nomem = 0;
@@ -43,14 +59,15 @@ static frond_status density_choose(const frond_shape_problem *p, frond_shape_res
     for (frond_index s = 0; s < m; s++) {
       if (!idx || !d2) continue;
       frond_index i = (frond_index)((double)s * (double)p->n / (double)m);
-      int got = frond__grid_knn(g, p->xy[2 * i], p->xy[2 * i + 1], want, idx, d2);
+      int got = frond__grid_knn(g, u[2 * i], u[2 * i + 1], want, idx, d2);
       d[s] = got > 0 ? sqrt(d2[got - 1]) : 0;
     }
     free(idx);
     free(d2);
   }
   frond__grid_destroy(&g);
-  double c = nomem ? NAN : frond__median(d, m);
+  free(u);
+  double c = nomem ? NAN : sc * frond__median(d, m);
   free(d);
   if (nomem) return frond__fail(err, FROND_ERR_NOMEM, "density: out of memory");
   if (!(c > 0))

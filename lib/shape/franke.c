@@ -53,7 +53,17 @@ frond_status frond_min_enclosing_circle(frond_index n, const double *xy, double 
     return frond__fail(err, FROND_ERR_INVALID, "min_enclosing_circle: needs at least one site");
   double *p = frond__malloc_array(2 * n, sizeof(double));
   if (!p) return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
-  memcpy(p, xy, sizeof(double) * 2 * (size_t)n);
+  /* in the unit box: the circle tests square products of coordinates, which
+   * underflow below 1e-150 and overflow above 1e150 */
+  double b[4];
+  frond__bbox(n, xy, b);
+  double ox = 0.5 * (b[0] + b[1]), oy = 0.5 * (b[2] + b[3]);
+  double sc = 0.5 * fmax(b[1] - b[0], b[3] - b[2]);
+  if (!(sc > 0) || !isfinite(sc)) sc = 1;
+  for (frond_index i = 0; i < n; i++) {
+    p[2 * i] = (xy[2 * i] - ox) / sc;
+    p[2 * i + 1] = (xy[2 * i + 1] - oy) / sc;
+  }
   /* A fixed-seed shuffle: the expected-linear bound needs a random order, and
    * a local generator keeps the library deterministic and free of globals. */
   unsigned long long s = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)n;
@@ -80,9 +90,9 @@ frond_status frond_min_enclosing_circle(frond_index n, const double *xy, double 
     }
   }
   free(p);
-  *cx = c.x;
-  *cy = c.y;
-  *radius = c.r;
+  *cx = ox + sc * c.x;
+  *cy = oy + sc * c.y;
+  *radius = sc * c.r;
   return FROND_OK;
 }
 

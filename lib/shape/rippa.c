@@ -2,7 +2,15 @@
  * E_k = a_k / (M^-1)_kk, from one factorization of the (augmented) system
  * per trial c.  A coarse log-spaced scan brackets the global minimum, which
  * the cost curve's many local minima make necessary; Brent's method (golden
- * section with parabolic steps) refines it in log c. */
+ * section with parabolic steps) refines it in log c.
+ *
+ * The trials run in a normalized frame: sites mapped to the unit box
+ * (c with them), values divided by their largest magnitude.  The
+ * interpolant is the same function, but the kernel block is then of the
+ * polynomial block's size whatever the units: in raw units at 1e-6 the
+ * kernel entries were a millionth of the polynomial ones, the truncation
+ * relative to the largest eigenvalue cut the kernel's spectrum, and the
+ * search chose another c (cost 0.049 against 0.00051 at unit scale). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,7 +32,10 @@ typedef struct rippa_work {
   int norm;
   int degree, npoly;
   frond_index N;
-  frond__frame frame;
+  frond__frame frame;   /* of the sites: u = (x - centre) / scale */
+  double *u;            /* 2n, the normalized sites */
+  double *f;            /* n * nvalues, the values over fscale */
+  double fscale;        /* the largest |value| (1 when all are 0) */
   double *M, *B, *d;
   int tsvd_trials, evaluations;
   int curve_len;
@@ -36,6 +47,8 @@ static void work_free(rippa_work *w)
 {
   frond_factor_destroy(&w->f_trial);
   frond_factor_destroy(&w->f_fallback);
+  free(w->u);
+  free(w->f);
   free(w->M);
   free(w->B);
   free(w->d);
@@ -83,6 +96,14 @@ static frond_status work_init(rippa_work *w, const frond_shape_problem *p,
   frond__frame_of(p->n, p->xy, &w->frame);
   frond_status st = frond__check_unisolvent(p->n, p->xy, w->degree, &w->frame, err);
   if (st < 0) return st;
+  w->u = frond__malloc_array(2 * p->n, sizeof(double));
+  w->f = frond__malloc_array(p->n * p->nvalues, sizeof(double));
+  if (!w->u || !w->f) return frond__fail(err, FROND_ERR_NOMEM, "rippa: out of memory");
+  frond__frame_apply(&w->frame, p->n, p->xy, w->u);
+  w->fscale = 0;
+  for (frond_index i = 0; i < p->n * p->nvalues; i++) w->fscale = fmax(w->fscale, fabs(p->values[i]));
+  if (!(w->fscale > 0) || !isfinite(w->fscale)) w->fscale = 1;
+  for (frond_index i = 0; i < p->n * p->nvalues; i++) w->f[i] = p->values[i] / w->fscale;
   w->M = frond__malloc_array(w->N * w->N, sizeof(double));
   w->B = frond__malloc_array(w->N * p->nvalues, sizeof(double));
   w->d = frond__malloc_array(w->N, sizeof(double));
@@ -110,7 +131,9 @@ static frond_status work_cost(rippa_work *w, double c, double *cost, double *E, 
 {
   const frond_shape_problem *p = w->p;
   const frond_index n = p->n, N = w->N;
-  frond_status st = frond__assemble(w->kernel, c, n, p->xy, w->degree, &w->frame, w->M, N, err);
+  const frond__frame unit = {0, 0, 1};
+  frond_status st = frond__assemble(w->kernel, c / w->frame.scale, n, w->u, w->degree, &unit,
+                                    w->M, N, err);
   if (st < 0) return st;
   frond_factor *f = NULL;
   int tsvd = w->trial == w->fallback;
@@ -128,7 +151,7 @@ static frond_status work_cost(rippa_work *w, double c, double *cost, double *E, 
   if (st < 0) return st;
   w->tsvd_trials += tsvd;
   if (used_tsvd) *used_tsvd = tsvd;
-  frond__rhs(n, w->npoly, p->nvalues, p->values, w->B);
+  frond__rhs(n, w->npoly, p->nvalues, w->f, w->B);
   st = frond_factor_solve(f, p->nvalues, w->B, N, err);
   if (st >= 0) st = frond_factor_inverse_diag(f, w->d, err);
   int truncated = frond_factor_rank(f) < N;
@@ -139,7 +162,7 @@ static frond_status work_cost(rippa_work *w, double c, double *cost, double *E, 
     double acc = 0;
     for (frond_index k = 0; k < n; k++) {
       double e = a[k] / w->d[k];
-      if (E) E[v * n + k] = e;
+      if (E) E[v * n + k] = e * w->fscale;
       /* A truncated solution no longer interpolates: its error at the site
        * itself, |f_k - s(x_k)|, is added, or heavy truncation (a flat,
        * low-rank fit whose a_k and (A+)_kk are both small) would look
@@ -147,13 +170,14 @@ static frond_status work_cost(rippa_work *w, double c, double *cost, double *E, 
       if (truncated) {
         double s_k = 0;
         for (frond_index j = 0; j < N; j++) s_k += w->M[k + j * N] * a[j];
-        e = fabs(e) + fabs(p->values[v * n + k] - s_k);
+        e = fabs(e) + fabs(w->f[v * n + k] - s_k);
       }
       acc += w->norm == 2 ? e * e : fabs(e);
     }
     total += acc;
   }
   if (w->norm == 2) total = sqrt(total);
+  total *= w->fscale; /* back in the values' units */
   *cost = isfinite(total) ? total : INFINITY;
   w->evaluations++;
   return FROND_OK;
