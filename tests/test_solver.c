@@ -956,6 +956,88 @@ START_TEST(test_ldlt_matches_lu_on_saddle)
 }
 END_TEST
 
+/* ldlt on a matrix marked as a definite saddle (nconstraint, definite_sign)
+ * against LU on the same matrix: solutions of three right-hand sides at a
+ * leading dimension past N, the condition estimate and diag(A^-1), after a
+ * refactorization of the same factor.  Expects the method to contain what. */
+static void ldlt_marked_matches_lu(double *a, int N, int m, int sign, const char *what)
+{
+  frond_matrix A = dense(N, a, N, 1);
+  A.nconstraint = m;
+  A.definite_sign = sign;
+  const int nr = 3, ldb = N + 2;
+  double *b = random_vector(ldb * nr, 93), *x = alloc_d(ldb * nr), *y = alloc_d(ldb * nr);
+  frond_factor *fl = NULL, *fu = NULL;
+  ck_assert_int_ge(frond_factor_create(&fl, frond_solver_ldlt, &A, NULL, NULL), 0);
+  ck_assert_int_ge(frond_factor_numeric(fl, &A, NULL), 0); /* refactor the same values */
+  ck_assert_int_ge(frond_factor_create(&fu, frond_solver_lu, &A, NULL, NULL), 0);
+  memcpy(x, b, sizeof(double) * ldb * nr);
+  memcpy(y, b, sizeof(double) * ldb * nr);
+  ck_assert_int_eq(frond_factor_solve(fl, nr, x, ldb, NULL), FROND_OK);
+  ck_assert_int_eq(frond_factor_solve(fu, nr, y, ldb, NULL), FROND_OK);
+  double tol = 100 * 2.2e-16 / frond_factor_rcond(fu);
+  for (int c = 0; c < nr; c++) {
+    ck_assert_double_lt(rel_residual(N, a, N, x + c * ldb, b + c * ldb), 1e-13);
+    double ymax = 0;
+    for (int i = 0; i < N; i++) ymax = fmax(ymax, fabs(y[i + c * ldb]));
+    for (int i = 0; i < N; i++) REQUIRE(fabs(x[i + c * ldb] - y[i + c * ldb]) <= tol * ymax);
+    for (int i = N; i < ldb; i++) ck_assert_double_eq(x[i + c * ldb], b[i + c * ldb]);
+  }
+  double rl = frond_factor_rcond(fl), ru = frond_factor_rcond(fu);
+  ck_assert_msg(rl > 0.1 * ru && rl < 10 * ru, "ldlt %g lu %g", rl, ru);
+  double *dl = alloc_d(N), *du = alloc_d(N), dmax = 0;
+  ck_assert_int_eq(frond_factor_inverse_diag(fl, dl, NULL), FROND_OK);
+  ck_assert_int_eq(frond_factor_inverse_diag(fu, du, NULL), FROND_OK);
+  for (int i = 0; i < N; i++) dmax = fmax(dmax, fabs(du[i]));
+  for (int i = 0; i < N; i++) REQUIRE(fabs(dl[i] - du[i]) <= tol * dmax);
+  frond_factor_info info;
+  frond_factor_get_info(fl, &info);
+  ck_assert_msg(strstr(info.method, what), "method '%s', expected '%s'", info.method, what);
+  frond_factor_destroy(&fl);
+  frond_factor_destroy(&fu);
+  free(b), free(x), free(y), free(dl), free(du);
+}
+
+/* The null-space Cholesky: MQ with linear polynomials (-K definite on the
+ * null space of P^T), a wrong sign (the projected block is indefinite:
+ * Bunch-Kaufman in the same frame), an SPD matrix without constraints,
+ * and one constraint.  A sign on a matrix that is no saddle is refused. */
+START_TEST(test_ldlt_null_space)
+{
+  int N;
+  double *a = saddle(60, 91, &N);
+  ldlt_marked_matches_lu(a, N, 3, -1, "null-space Cholesky");
+  ldlt_marked_matches_lu(a, N, 3, 1, "null-space frame");
+  free(a);
+  double *p = random_spd(40, 5);
+  ldlt_marked_matches_lu(p, 40, 0, 1, "null-space Cholesky");
+  free(p);
+  /* one constraint: MQ with a constant */
+  int n = 50, M = n + 1;
+  double *xy = random_vector(2 * n, 17), *q = alloc_d(M * M);
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < n; i++) {
+      double dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1];
+      q[i + j * M] = sqrt(0.09 + dx * dx + dy * dy);
+    }
+    q[j + n * M] = q[n + j * M] = 1;
+  }
+  q[n + n * M] = 0;
+  ldlt_marked_matches_lu(q, M, 1, -1, "null-space Cholesky");
+  frond_matrix A = dense(M, q, M, 1);
+  A.nconstraint = M; /* more constraints than half the order: no saddle */
+  A.definite_sign = -1;
+  frond_factor *f = NULL;
+  frond_error err;
+  ck_assert_int_ge(frond_factor_create(&f, frond_solver_ldlt, &A, NULL, &err), 0);
+  frond_factor_info info;
+  frond_factor_get_info(f, &info);
+  ck_assert_ptr_null(strstr(info.method, "null-space"));
+  frond_factor_destroy(&f);
+  free(xy), free(q);
+}
+END_TEST
+
 /* A buffer given away (owned) gives the same factorization as a copy, for
  * every dense solver; the buffer is the back end's afterwards (ASan checks
  * that it is freed exactly once). */
@@ -1135,6 +1217,7 @@ static Suite *solver_suite(void)
   tcase_add_test(tc, test_destroy_null_safe);
   tcase_add_test(tc, test_backend_direct);
   tcase_add_test(tc, test_ldlt_matches_lu_on_saddle);
+  tcase_add_test(tc, test_ldlt_null_space);
   tcase_add_test(tc, test_owned_buffer);
   tcase_add_test(tc, test_dense_refactor);
   tcase_add_test(tc, test_options_layer);

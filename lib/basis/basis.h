@@ -77,4 +77,16 @@ frond_status frond__assemble_csc(const frond__system *s, frond_triangle tri, fro
  * support, sparse (a radius search per row) for compact ones. */
 void frond__system_rows(const frond__system *s, frond_matrix_rows *rows);
 
+/* Mark a kernel's interpolation matrix (npoly polynomial columns, sites
+ * unisolvent for the degree) for the solvers: definite_sign * K is
+ * positive definite on the polynomials' null space when the degree reaches
+ * the kernel's order of conditional definiteness, and the zero block is
+ * npoly wide. */
+static inline void frond__mark_saddle(frond_matrix *A, const frond_kernel *k, int degree,
+                                      int npoly)
+{
+  A->nconstraint = npoly;
+  A->definite_sign = degree >= k->min_degree ? k->sign : 0;
+}
+
 #endif

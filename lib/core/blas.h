@@ -38,9 +38,15 @@ void dgemm_(const char *transa, const char *transb, const int *m, const int *n, 
 void dsymm_(const char *side, const char *uplo, const int *m, const int *n, const double *alpha,
             const double *a, const int *lda, const double *b, const int *ldb, const double *beta,
             double *c, const int *ldc, size_t side_len, size_t uplo_len);
+void dsyr2k_(const char *uplo, const char *trans, const int *n, const int *k, const double *alpha,
+             const double *a, const int *lda, const double *b, const int *ldb, const double *beta,
+             double *c, const int *ldc, size_t uplo_len, size_t trans_len);
 void dsyrk_(const char *uplo, const char *trans, const int *n, const int *k, const double *alpha,
             const double *a, const int *lda, const double *beta, double *c, const int *ldc,
             size_t uplo_len, size_t trans_len);
+void dtrmm_(const char *side, const char *uplo, const char *transa, const char *diag, const int *m,
+            const int *n, const double *alpha, const double *a, const int *lda, double *b,
+            const int *ldb, size_t side_len, size_t uplo_len, size_t transa_len, size_t diag_len);
 void dtrsm_(const char *side, const char *uplo, const char *transa, const char *diag, const int *m,
             const int *n, const double *alpha, const double *a, const int *lda, double *b,
             const int *ldb, size_t side_len, size_t uplo_len, size_t transa_len, size_t diag_len);
@@ -86,6 +92,16 @@ void dpotri_(const char *uplo, const int *n, double *a, const int *lda, int *inf
              size_t uplo_len);
 void dtrtri_(const char *uplo, const char *diag, const int *n, double *a, const int *lda,
              int *info, size_t uplo_len, size_t diag_len);
+
+/* ---- LAPACK: QR with Householder reflectors ------------------------------------------------ */
+void dgeqrf_(const int *m, const int *n, double *a, const int *lda, double *tau, double *work,
+             const int *lwork, int *info);
+void dlarft_(const char *direct, const char *storev, const int *n, const int *k, const double *v,
+             const int *ldv, const double *tau, double *t, const int *ldt, size_t direct_len,
+             size_t storev_len);
+void dormqr_(const char *side, const char *trans, const int *m, const int *n, const int *k,
+             const double *a, const int *lda, const double *tau, double *c, const int *ldc,
+             double *work, const int *lwork, int *info, size_t side_len, size_t trans_len);
 
 /* ---- LAPACK: symmetric eigenproblems and the SVD -------------------------------------------- */
 void dsyevd_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda,

@@ -96,6 +96,15 @@ typedef struct frond_matrix {
   frond_index npositioned;
   const double *xy;
   double coupling_radius;
+  /* optional, dense symmetric: A = [K P; P^T 0] with its last nconstraint
+   * rows and columns the zero block, and definite_sign * K positive
+   * definite on the null space of P^T (a conditionally positive definite
+   * kernel with a unisolvent polynomial block; with nconstraint 0,
+   * definite_sign * A is SPD).  0: nothing known.  ldlt then factors by a
+   * null-space Cholesky, falling back to Bunch-Kaufman when rounding
+   * leaves the projected block indefinite. */
+  frond_index nconstraint;
+  int definite_sign;
 } frond_matrix;
 
 /* Options every back end reads what it needs from; one value, copied with

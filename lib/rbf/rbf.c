@@ -203,6 +203,7 @@ static frond_status rbf_factor(frond_rbf *r, const frond_kernel *k, const frond_
   A.symmetric = 1;
   A.positive_definite = k->positive_definite && r->npoly == 0;
   A.kernel_matrix = 1;
+  frond__mark_saddle(&A, k, r->degree, (int)r->npoly);
   if (k->compact) { /* where the unknowns are: geometric orderings and partitions */
     A.npositioned = n;
     A.xy = r->xy;

@@ -118,6 +118,7 @@ static frond_status factor_with(const frond_solver *s, frond_factor **f, rippa_w
 {
   frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = w->N, .symmetric = 1, .a = w->M,
                     .lda = w->N};
+  frond__mark_saddle(&A, w->kernel, w->degree, w->npoly);
   if (!*f) {
     frond_status st = frond_factor_analyze(f, s, &A, &w->rbf->solver_opts, err);
     if (st < 0) return st;

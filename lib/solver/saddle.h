@@ -1,0 +1,58 @@
+/* The null-space frame of a dense symmetric saddle matrix M = [K P; P^T 0]
+ * (K n x n, P n x m, M of order N = n + m): with P = Q [R; 0] (Householder
+ * QR) and T = diag(Q, I_m), M' = T^T M T has the blocks
+ *
+ *        [ K11 K12 R ]     K11 m x m, K22 (n - m) x (n - m),
+ *   M' = [ K21 K22 0 ]     R m x m upper triangular,
+ *        [ R^T  0  0 ]
+ *
+ * and when sign * K is positive definite on the null space of P^T (a
+ * conditionally positive definite kernel with a unisolvent polynomial
+ * block), S = sign * K22 = U^T U is SPD: M x = f is solved by one Cholesky
+ * of order n - m and triangular solves with R (Beatson, Light and Billings
+ * 2000, among others).  That is half the flops of Bunch-Kaufman's LDL^T,
+ * and LAPACK's dpotrf runs at a higher rate than dsytrf.  Private to ldlt.
+ * Not installed. */
+#ifndef FROND_SOLVER_SADDLE_H
+#define FROND_SOLVER_SADDLE_H
+
+#include "frond/core.h"
+
+typedef struct frond__saddle {
+  int N, n, m;  /* orders: M, K, the constraints */
+  int sign;     /* sign * K22 is SPD when chol is 1 */
+  int chol;     /* 1: S factored in place (upper triangle of M'(m:n, m:n)) */
+  double *v;    /* n x m: dgeqrf's reflectors below the diagonal, R on and above */
+  double *tau;  /* m */
+} frond__saddle;
+
+void frond__saddle_free(frond__saddle *s);
+
+/* Transform a (N x N, leading dimension N, both triangles) to M' in place,
+ * then try the Cholesky of sign * K22; only upper triangles are read and
+ * written.  On success s->chol = 1; when the block is numerically
+ * indefinite, a's upper triangle holds M' again and s->chol = 0, for a
+ * Bunch-Kaufman factorization in that frame.  Errors:
+ * FROND_ERR_NOMEM, FROND_ERR_LAPACK, FROND_ERR_INVALID (m out of range). */
+frond_status frond__saddle_factor(frond__saddle *s, int N, int m, int sign, double *a,
+                                  frond_error *err);
+
+/* Map right-hand sides (first n rows of each of nrhs columns) into the
+ * frame (Q^T) or back (Q). */
+frond_status frond__saddle_to_frame(const frond__saddle *s, int nrhs, double *B, int ldb,
+                                    int back, frond_error *err);
+
+/* Solve M' y = g in the frame with the Cholesky factor (s->chol = 1). */
+frond_status frond__saddle_solve_chol(const frond__saddle *s, const double *a, int nrhs,
+                                      double *B, int ldb, frond_error *err);
+
+/* diag(M^-1) (N entries) from the Cholesky factor (s->chol = 1). */
+frond_status frond__saddle_inverse_diag_chol(const frond__saddle *s, const double *a, double *d,
+                                             frond_error *err);
+
+/* diag(M^-1) from the full symmetric inverse of M' (inv, N x N, both
+ * triangles; overwritten). */
+frond_status frond__saddle_inverse_diag_of(const frond__saddle *s, double *inv, double *d,
+                                           frond_error *err);
+
+#endif
