@@ -129,8 +129,11 @@ FILE *cli_spool(FILE *f);
 /* Give stdout a large buffer: output is many short lines. */
 void cli_buffer_stdout(void);
 
-/* Print v with %.15g; every NaN as "nan" whatever its sign bit. */
+/* Print v in the shortest form that reads back as the same double (17
+ * significant digits at most); every NaN as "nan" whatever its sign bit. */
 void cli_put_double(FILE *f, double v);
+/* Print k numbers so, separated by spaces, and a newline. */
+void cli_put_row(FILE *f, int k, const double *v);
 /* v with the sign bit of a NaN cleared, so that "%.15g" prints "nan" and
  * never "-nan". */
 static inline double cli_num(double v) { return v != v ? fabs(v) : v; }

@@ -1,5 +1,6 @@
 /* frond droplet: droplet paths down a leaf surface fitted by frond leaf. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -106,11 +107,15 @@ int cli_cmd_droplet(int argc, char **argv)
       if (cli_parse_int(value, &nstarts) || nstarts < 1 || nstarts > 10000)
         return cli_bad_value(SUB, "--starts: '%s' is not an integer in 1..10000", value);
       break;
-    case OPT_GRAVITY:
-      if (sscanf(value, "%lf,%lf,%lf", &gs[0], &gs[1], &gs[2]) != 3 ||
+    case OPT_GRAVITY: {
+      int used = 0;
+      if (sscanf(value, "%lf,%lf,%lf%n", &gs[0], &gs[1], &gs[2], &used) != 3 ||
+          value[used] != '\0' || !isfinite(gs[0] + gs[1] + gs[2]) ||
           !(gs[0] * gs[0] + gs[1] * gs[1] + gs[2] * gs[2] > 0))
-        return cli_bad_value(SUB, "--gravity: '%s' is not a non-zero GX,GY,GZ", value);
+        return cli_bad_value(SUB, "--gravity: '%s' is not three finite numbers GX,GY,GZ, not all 0",
+                             value);
       break;
+    }
     case OPT_HELP: help(stdout); return CLI_EXIT_OK;
     default: break;
     }
@@ -151,7 +156,16 @@ int cli_cmd_droplet(int argc, char **argv)
     free(rows);
     goto done;
   }
-  for (frond_index t = 0; t < 3 * ntri; t++) tri[t] = (frond_index)rows[t];
+  for (frond_index t = 0; t < 3 * ntri; t++) {
+    /* a vertex index is a whole number naming a node, never truncated */
+    if (!(rows[t] >= 0 && rows[t] < (double)nn && rows[t] == floor(rows[t]))) {
+      cli_error(SUB, "%s: triangle %lld: vertex '%.17g' is not a node index (0 to %lld)", path,
+                (long long)(t / 3 + 1), rows[t], (long long)nn - 1);
+      free(rows);
+      goto done;
+    }
+    tri[t] = (frond_index)rows[t];
+  }
   free(rows);
   if (frond_mesh_from_triangles(&mesh, nn, frond_points_xy(nodes), ntri, tri, &err) != FROND_OK) {
     cli_error(SUB, "%s: %s", path, err.message);
@@ -235,8 +249,10 @@ int cli_cmd_droplet(int argc, char **argv)
       len += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     }
     fprintf(out, "# path %lld: %lld points, length %.6g, %s\n", (long long)k + 1, (long long)np, len, stop_name(stop));
-    for (frond_index j = 0; j < np; j++)
-      fprintf(out, "%lld %.10g %.10g %.10g\n", (long long)k + 1, uvw[3 * j], uvw[3 * j + 1], uvw[3 * j + 2]);
+    for (frond_index j = 0; j < np; j++) {
+      fprintf(out, "%lld ", (long long)k + 1);
+      cli_put_row(out, 3, uvw + 3 * j);
+    }
     printf("path %lld: from (%.4g, %.4g) to (%.4g, %.4g), length %.4g, %s\n", (long long)k + 1,
            uvw[0], uvw[1], uvw[3 * np - 3], uvw[3 * np - 2], len, stop_name(stop));
     double *grown = realloc(puvw, (size_t)(3 * (pstart[k] + np)) * sizeof *grown);

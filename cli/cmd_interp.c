@@ -228,8 +228,8 @@ static int validate(const interp_args *a, const frond_kernel **kernel, const fro
 
   if (a->tsvd_tol) {
     double t;
-    if (cli_parse_double(a->tsvd_tol, &t) != 0 || t < 0 || t >= 1)
-      return cli_bad_value(SUB, "--tsvd-tol must be a number in [0, 1), got '%s'", a->tsvd_tol);
+    if (cli_parse_double(a->tsvd_tol, &t) != 0 || !(t > 0) || t >= 1)
+      return cli_bad_value(SUB, "--tsvd-tol must be a number in (0, 1), got '%s'", a->tsvd_tol);
   }
 
   if (a->norm && strcmp(a->norm, "l1") != 0 && strcmp(a->norm, "l2") != 0)
@@ -373,20 +373,15 @@ static int evaluate(const void *obj, eval_fn eval, message_fn message, const fro
       return CLI_EXIT_FAIL;
     }
     if (cli_rank() != 0) continue; /* rank 0 writes, in query order */
-    /* One fprintf per line: the formatting, not the RBF, dominates the
-     * time for cheap kernels and many queries. */
+    /* One write per line, numbers in the shortest form that reads back
+     * exactly: the formatting, not the RBF, dominates the time for cheap
+     * kernels and many queries. */
     for (frond_index i = 0; i < len; i++) {
-      double x = cli_num(qc[2 * i]), y = cli_num(qc[2 * i + 1]), v = cli_num(val[i]);
-      if (gradient && laplacian)
-        fprintf(out, "%.15g %.15g %.15g %.15g %.15g %.15g\n", x, y, v, cli_num(grad[2 * i]),
-                cli_num(grad[2 * i + 1]), cli_num(lap[i]));
-      else if (gradient)
-        fprintf(out, "%.15g %.15g %.15g %.15g %.15g\n", x, y, v, cli_num(grad[2 * i]),
-                cli_num(grad[2 * i + 1]));
-      else if (laplacian)
-        fprintf(out, "%.15g %.15g %.15g %.15g\n", x, y, v, cli_num(lap[i]));
-      else
-        fprintf(out, "%.15g %.15g %.15g\n", x, y, v);
+      double row[6] = {qc[2 * i], qc[2 * i + 1], val[i]};
+      int k = 3;
+      if (gradient) row[k++] = grad[2 * i], row[k++] = grad[2 * i + 1];
+      if (laplacian) row[k++] = lap[i];
+      cli_put_row(out, k, row);
     }
     if (ferror(out)) break; /* main reports it */
   }

@@ -68,9 +68,10 @@ static void help(FILE *f)
           "outline, choose triangulation nodes among the scan points (at most 10%%),\n"
           "give them values, fit a Clough-Tocher scheme, and test the surface on every\n"
           "scan point that is not a node.  SCAN: x y z text (extra columns ignored) or\n"
-          "PLY (ASCII or binary).  Prints the seed's Table 1 figures; writes into DIR\n"
-          "(created if missing): report.json, points.txt (u v w_data w_fit tested),\n"
-          "nodes.txt, triangles.txt, surface.ply, surface.vtu and leaf.png.\n"
+          "PLY (ASCII or binary), - for standard input.  Prints the seed's Table 1\n"
+          "figures; writes into DIR (created if missing): report.json, points.txt\n"
+          "(u v w_data w_fit tested), nodes.txt, triangles.txt, surface.ply,\n"
+          "surface.vtu and leaf.png.\n"
           "\n"
           "options (defaults in brackets):\n"
           "  --scheme NAME        ct-rbf-local | ct-rbf-global | ct-nielson | ct-lsq | linear\n"
@@ -273,7 +274,12 @@ int cli_cmd_leaf(int argc, char **argv)
       memcpy(k, value, len);
       k[len] = 0;
       if (frond_leaf_set_option(L, k, eq + 1) != FROND_OK) {
-        rc = cli_bad_value(SUB, "--option %s", frond_leaf_last_message(L));
+        /* the library's "option KEY: ..." would repeat what this line names */
+        const char *m = frond_leaf_last_message(L);
+        size_t kl = strlen(k);
+        if (!strncmp(m, "option ", 7) && !strncmp(m + 7, k, kl) && !strncmp(m + 7 + kl, ": ", 2))
+          m += 7 + kl + 2;
+        rc = cli_bad_value(SUB, "--option %s: %s", value, m);
         goto done;
       }
       break;
@@ -304,7 +310,10 @@ int cli_cmd_leaf(int argc, char **argv)
   double t0 = cli_seconds();
   frond_index n = 0;
   double *xyz = NULL;
-  if (frond_scan_read(scan, &n, &xyz, &err) != FROND_OK) {
+  frond_status rst = strcmp(scan, "-") == 0
+                         ? frond_scan_read_stream(stdin, "<stdin>", &n, &xyz, &err)
+                         : frond_scan_read(scan, &n, &xyz, &err);
+  if (rst != FROND_OK) {
     cli_error(SUB, "%s", cli_message(&err, err.code));
     rc = CLI_EXIT_FAIL;
     goto done;

@@ -170,8 +170,8 @@ static int validate(const shape_args *a, shape_setup *s)
   if (a->solver && (rc = cli_find_solver(SUB, a->solver, &rbf->solver))) return rc;
   if (a->tsvd_tol) {
     double t;
-    if (cli_parse_double(a->tsvd_tol, &t) != 0 || t < 0 || t >= 1)
-      return cli_bad_value(SUB, "--tsvd-tol must be a number in [0, 1), got '%s'", a->tsvd_tol);
+    if (cli_parse_double(a->tsvd_tol, &t) != 0 || !(t > 0) || t >= 1)
+      return cli_bad_value(SUB, "--tsvd-tol must be a number in (0, 1), got '%s'", a->tsvd_tol);
     rbf->solver_opts.tsvd_tol = t;
   }
   frond_shape_options *so = &rbf->shape_opts;
@@ -322,12 +322,14 @@ static int run(const shape_args *a)
     rc = CLI_EXIT_FAIL;
     goto done;
   }
-  if (st > 0) cli_warning(SUB, "%s: %s", name, cli_message(&err, st));
   /* auto names the strategy it ran: print as that one */
   const frond_shape *used = res.used ? res.used : s.strategy;
-  /* Say it once: when the library warned, it has said so already. */
-  if (st == FROND_OK && used->needs_values && res.at_bound)
-    cli_warning(SUB, "the minimum lies at an end of the search interval; widen --cmin/--cmax");
+  /* The library names its own options (rippa.cmin); this command's are flags.  Once. */
+  if (used->needs_values && res.at_bound)
+    cli_warning(SUB, "%s: the cost is smallest at an end of the search interval (c = %g); "
+                "widen it with --cmin and --cmax", name, res.c);
+  else if (st > 0)
+    cli_warning(SUB, "%s: %s", name, cli_message(&err, st));
   if (a->verbose && used->needs_values)
     cli_note(SUB, "%d cost evaluations (%d solved with tsvd), %.3f s", res.evaluations,
              res.tsvd_trials, t1 - t0);

@@ -194,7 +194,7 @@ static int parse_args(int argc, char **argv, synth_args *a)
 
 static void put3(FILE *f, const double *p)
 {
-  fprintf(f, "%.12g %.12g %.12g\n", cli_num(p[0]), cli_num(p[1]), cli_num(p[2]));
+  cli_put_row(f, 3, p);
 }
 
 static int write_points(const char *path, const char *what, const frond_synth_leaf_options *o,

@@ -1,6 +1,7 @@
 /* Helpers shared by the frond subcommands. */
 #define _GNU_SOURCE /* RTLD_DEFAULT */
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -286,6 +287,9 @@ int cli_check_shape_value(const char *sub, const char *text, int *is_number, dou
   if (cli_parse_double(text, &v) != 0)
     return cli_bad_value(sub, "--shape: c must be a finite number, got '%s'", text);
   if (!(v > 0)) return cli_bad_value(sub, "--shape: c must be positive, got %s", text);
+  if (v < DBL_MIN)
+    return cli_bad_value(sub, "--shape: c = %s is below the smallest normal double (%g)", text,
+                         DBL_MIN);
   *c = v;
   return CLI_EXIT_OK;
 }
@@ -325,7 +329,24 @@ void cli_buffer_stdout(void)
   setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
 }
 
-void cli_put_double(FILE *f, double v) { fprintf(f, "%.15g", cli_num(v)); }
+void cli_put_double(FILE *f, double v)
+{
+  char s[FROND_DOUBLE_CHARS];
+  frond_format_double(s, cli_num(v));
+  fputs(s, f);
+}
+
+void cli_put_row(FILE *f, int k, const double *v)
+{
+  char line[8 * FROND_DOUBLE_CHARS];
+  size_t len = 0;
+  for (int i = 0; i < k; i++) {
+    if (len + FROND_DOUBLE_CHARS > sizeof line) fwrite(line, 1, len, f), len = 0;
+    len += frond_format_double(line + len, cli_num(v[i]));
+    line[len++] = i + 1 < k ? ' ' : '\n';
+  }
+  fwrite(line, 1, len, f);
+}
 
 int cli_close_output(const char *sub, FILE *f, const char *name)
 {

@@ -658,6 +658,42 @@ START_TEST(test_err_duplicate)
 }
 END_TEST
 
+
+/* frond_format_double: the shortest digits that read back exactly (200,000
+ * random bit patterns, powers of ten, the extremes), no decimal
+ * comma, nan and the infinities by name. */
+START_TEST(test_format_double_round_trips)
+{
+  char s[FROND_DOUBLE_CHARS];
+  unsigned long long x = 88172645463325252ULL;
+  for (int i = 0; i < 200000; i++) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    double v;
+    memcpy(&v, &x, sizeof v);
+    if (!isfinite(v)) continue;
+    size_t k = frond_format_double(s, v);
+    ck_assert_uint_eq(k, strlen(s));
+    ck_assert_uint_lt(k, FROND_DOUBLE_CHARS);
+    REQUIRE(strtod(s, NULL) == v && !strchr(s, ','));
+  }
+  const double cases[] = {0.1, 0.30000000000000004, 1.0 / 3, 1e-300, 4.9e-324, 2.2250738585072014e-308,
+                          1.7976931348623157e308, -0.0, 123456789012345680.0, 1e23, 5e-324};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    frond_format_double(s, cases[i]);
+    ck_assert_msg(strtod(s, NULL) == cases[i] && signbit(strtod(s, NULL)) == signbit(cases[i]),
+                  "%.17g printed as %s", cases[i], s);
+  }
+  frond_format_double(s, 0.1);
+  ck_assert_str_eq(s, "0.1");
+  frond_format_double(s, 0.30000000000000004);
+  ck_assert_str_eq(s, "0.30000000000000004");
+  frond_format_double(s, NAN);
+  ck_assert_str_eq(s, "nan");
+  frond_format_double(s, -INFINITY);
+  ck_assert_str_eq(s, "-inf");
+}
+END_TEST
+
 static Suite *points_suite(void)
 {
   Suite *s = suite_create("points");
@@ -702,6 +738,7 @@ static Suite *points_suite(void)
   tcase_add_test(tc, test_err_columns);
   tcase_add_test(tc, test_err_ragged);
   tcase_add_test(tc, test_err_duplicate);
+  tcase_add_test(tc, test_format_double_round_trips);
   suite_add_tcase(s, tc);
   return s;
 }

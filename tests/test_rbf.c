@@ -444,6 +444,25 @@ START_TEST(invariant_to_units)
 }
 END_TEST
 
+/* A c that is a number but no usable length (subnormal) is refused as
+ * such, through the string layer and the setter. */
+START_TEST(subnormal_c_refused)
+{
+  frond_rbf_settings set;
+  frond_rbf_settings_default(&set);
+  frond_error err;
+  ck_assert_int_eq(frond_rbf_settings_set(&set, "shape", "1e-320", &err), FROND_ERR_RANGE);
+  ck_assert_ptr_nonnull(strstr(err.message, "positive normal double"));
+  ck_assert_int_eq(frond_rbf_settings_set(&set, "c", "1e-320", &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_settings_set(&set, "shape", "1e-3", &err), FROND_OK);
+  frond_rbf *r = NULL;
+  ck_assert_int_eq(frond_rbf_create(&r, frond_kernel_mq, NULL), FROND_OK);
+  ck_assert_int_eq(frond_rbf_set_c(r, 1e-320), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_c(r, 2.5e-308), FROND_OK);
+  frond_rbf_destroy(&r);
+}
+END_TEST
+
 START_TEST(blocked_eval_matches_pointwise)
 {
   /* more queries than one block holds, against one-at-a-time evaluation */
@@ -529,6 +548,7 @@ static Suite *suite(void)
   tcase_add_test(t, ill_conditioned_warns_and_stays_finite);
   tcase_add_test(t, far_from_origin);
   tcase_add_test(t, blocked_eval_matches_pointwise);
+  tcase_add_test(t, subnormal_c_refused);
   tcase_add_loop_test(t, invariant_to_units, 0, 4);
   tcase_add_test(t, rippa_default_fit_is_accurate);
   tcase_add_test(t, warnings_carry_a_message);

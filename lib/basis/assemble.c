@@ -69,8 +69,10 @@ frond_status frond__assemble(const frond_kernel *k, double c, frond_index n, con
     if (acc != 0) bad = 1;
   }
   if (bad)
-    return frond__fail(err, FROND_ERR_INVALID,
-                       "kernel %s gives a non-finite matrix entry at c = %g", k->name, c);
+    return k->uses_c ? frond__fail(err, FROND_ERR_INVALID,
+                                   "kernel %s gives a non-finite matrix entry at c = %g", k->name, c)
+                     : frond__fail(err, FROND_ERR_INVALID,
+                                   "kernel %s gives a non-finite matrix entry", k->name);
   return FROND_OK;
 }
 

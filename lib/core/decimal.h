@@ -1,4 +1,5 @@
-/* Fast, correctly rounded decimal conversion for the point reader; private. */
+/* Fast, correctly rounded decimal conversion for the point reader, and
+ * shortest round-trip output; private. */
 #ifndef FROND_DECIMAL_H
 #define FROND_DECIMAL_H
 
@@ -8,5 +9,17 @@
  * strtod rounds.  Returns 0 for anything else, which the caller hands to
  * strtod. */
 int frond__parse_decimal(const char *p, const char *end, double *v);
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* d in decimal at s (at most 20 characters, no terminator); returns the length. */
+size_t frond__put_uint(char *s, uint64_t d);
+
+/* v at s with the fewest significant digits (15, 16 or 17; fewer when
+ * trailing zeros drop) that read back as v, "nan", "inf" or "-inf"; at
+ * most 25 characters, no terminator, never a decimal comma.  Returns the
+ * length. */
+size_t frond__format_shortest(char *s, double v);
 
 #endif

@@ -66,4 +66,11 @@ static inline frond_status frond__worse(frond_status a, frond_status b)
   return a > b ? a : b;
 }
 
+/* strerror_r's text for errno value e in buf (size bytes): thread-safe,
+ * unlike strerror.  FROND__STRERROR(e) gives it a buffer that lives to the
+ * end of the enclosing block. */
+const char *frond__strerror(int e, char *buf, size_t size);
+#define FROND__ERRNO_TEXT 128
+#define FROND__STRERROR(e) frond__strerror((e), (char[FROND__ERRNO_TEXT]){0}, FROND__ERRNO_TEXT)
+
 #endif

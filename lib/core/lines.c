@@ -42,7 +42,7 @@ int frond__lines_next(frond__lines *r, char **line, size_t *len)
       if (ferror(r->f)) {
         int e = errno;
         return frond__fail(r->err, FROND_ERR_IO, "%s:%lld: read error: %s", r->name, r->line + 1,
-                           e ? strerror(e) : "unknown error");
+                           e ? FROND__STRERROR(e) : "unknown error");
       }
       r->eof = 1;
     }

@@ -92,7 +92,7 @@ static long fill(ply_in *r, size_t want)
       if (ferror(r->f)) {
         int e = errno;
         frond__fail(r->err, FROND_ERR_IO, "%s: read error: %s", r->name,
-                    e ? strerror(e) : "unknown error");
+                    e ? FROND__STRERROR(e) : "unknown error");
         r->io_failed = 1;
         return -1;
       }

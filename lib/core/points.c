@@ -237,10 +237,9 @@ frond_index frond__points_coincident(const double *xy, frond_index n, frond_inde
 void frond__format_double(char *buf, size_t size, double v)
 {
   if (!buf || size == 0) return;
-  for (int prec = 15; prec <= 17; prec++) {
-    snprintf(buf, size, "%.*g", prec, v);
-    if (strtod(buf, NULL) == v) return;
-  }
+  char s[FROND_DOUBLE_CHARS];
+  frond_format_double(s, v);
+  snprintf(buf, size, "%s", s);
 }
 
 frond_status frond_points_find_duplicate(const frond_points *p, frond_index *first,

@@ -338,7 +338,7 @@ frond_status frond_points_read(frond_points **out, const char *path, frond_read_
   if (!f) {
     int e = errno;
     return frond__fail(err, FROND_ERR_IO, "%s: cannot open: %s", path,
-                       e ? strerror(e) : "unknown error");
+                       e ? FROND__STRERROR(e) : "unknown error");
   }
   frond_status st = frond_points_read_stream(out, f, path, mode, flags, err);
   fclose(f);

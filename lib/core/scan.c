@@ -115,13 +115,25 @@ frond_status frond_scan_read(const char *path, frond_index *n, double **xyz, fro
   if (!f) {
     int e = errno;
     return frond__fail(err, FROND_ERR_IO, "%s: cannot open: %s", path,
-                       e ? strerror(e) : "unknown error");
+                       e ? FROND__STRERROR(e) : "unknown error");
   }
+  frond_status st = frond_scan_read_stream(f, path, n, xyz, err);
+  fclose(f);
+  return st;
+}
+
+frond_status frond_scan_read_stream(FILE *f, const char *name, frond_index *n, double **xyz,
+                                    frond_error *err)
+{
+  frond_error_clear(err);
+  if (n) *n = 0;
+  if (xyz) *xyz = NULL;
+  const char *path = name ? name : "<stream>";
+  if (!f) return frond__fail(err, FROND_ERR_INVALID, "%s: scan_read: the stream is NULL", path);
+  if (!n || !xyz)
+    return frond__fail(err, FROND_ERR_INVALID, "%s: scan_read: %s is NULL", path, !n ? "n" : "xyz");
   char *buf = malloc(SCAN_BLOCK + 1);
-  if (!buf) {
-    fclose(f);
-    return frond__fail(err, FROND_ERR_NOMEM, "%s: out of memory", path);
-  }
+  if (!buf) return frond__fail(err, FROND_ERR_NOMEM, "%s: out of memory", path);
   /* Look at no more than the magic line, "ply\n" or "ply\r\n", so that the
    * PLY reader can go on from the stream (pipes cannot be rewound) and the
    * text reader from these bytes. */
@@ -131,7 +143,7 @@ frond_status frond_scan_read(const char *path, frond_index *n, double **xyz, fro
   if (ferror(f)) {
     int e = errno;
     st = frond__fail(err, FROND_ERR_IO, "%s: read error: %s", path,
-                     e ? strerror(e) : "unknown error");
+                     e ? FROND__STRERROR(e) : "unknown error");
   } else if ((got == 3 && memcmp(buf, "ply", 3) == 0) ||
              (got == 4 && memcmp(buf, "ply\n", 4) == 0) ||
              (got == 5 && memcmp(buf, "ply\r\n", 5) == 0)) {
@@ -142,7 +154,6 @@ frond_status frond_scan_read(const char *path, frond_index *n, double **xyz, fro
     st = read_text(f, path, buf, got, feof(f), n, xyz, err);
   }
   free(buf);
-  fclose(f);
   if (st) {
     *n = 0;
     *xyz = NULL;

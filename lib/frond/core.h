@@ -61,6 +61,12 @@ void frond_error_clear(frond_error *err);
 /* The library's version, "MAJOR.MINOR.PATCH". */
 const char *frond_version(void);
 
+/* v in decimal with the fewest significant digits that read back as the
+ * same double (17 at most), "nan", "inf" or "-inf", whatever the locale;
+ * buf needs FROND_DOUBLE_CHARS bytes.  Returns the length. */
+#define FROND_DOUBLE_CHARS 32
+size_t frond_format_double(char *buf, double v);
+
 #ifdef __cplusplus
 }
 #endif

@@ -8,6 +8,8 @@
 #ifndef FROND_SCAN_H
 #define FROND_SCAN_H
 
+#include <stdio.h>
+
 #include "core.h"
 
 #ifdef __cplusplus
@@ -28,6 +30,10 @@ extern "C" {
  * no points.  Errors: FROND_ERR_IO, FROND_ERR_PARSE, FROND_ERR_INVALID,
  * FROND_ERR_NOMEM; *xyz is NULL and *n is 0 then. */
 frond_status frond_scan_read(const char *path, frond_index *n, double **xyz, frond_error *err);
+/* The same from an open stream (standard input, a pipe), named name in
+ * messages; the stream is read to its end and not closed. */
+frond_status frond_scan_read_stream(FILE *f, const char *name, frond_index *n, double **xyz,
+                                    frond_error *err);
 
 /* A triangle mesh with named per-vertex scalar fields, for the writers. */
 typedef struct frond_surface_data {

@@ -36,6 +36,15 @@ frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned 
   double ev[3], work[64];
   dsyevd_("V", "U", &three, a, &three, ev, work, &lwork, iwork, &liwork, &info, 1, 1);
   if (info != 0) return frond__fail(err, FROND_ERR_LAPACK, "dsyevd failed (info %d)", info);
+  /* A scan must spread in two directions: points on one line (a width
+   * below 1e-6 of the length) or at one spot have no plane to fit, and the
+   * steps after this one would search them for neighbours in vain. */
+  if (!(ev[2] > 0))
+    return frond__fail(err, FROND_ERR_INVALID, "all %lld scan points coincide", (long long)m);
+  if (!(ev[1] > 1e-12 * ev[2]))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "the scan points lie on a line (width %.3g against length %.3g)",
+                       sqrt(fmax(ev[1], 0) / (double)m), sqrt(ev[2] / (double)m));
   /* eigenvalues ascend: column 2 is the longest axis, column 0 the normal */
   double axis[3][3];
   for (int k = 0; k < 3; k++)

@@ -264,12 +264,33 @@ frond_status frond_leaf_truth_rms(frond_leaf *L, frond_index n, const double *tr
     free(q), free(w), free(f);
     return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
   }
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (frond_index i = 0; i < L->n; i++) {
-    const double *t = truth + 3 * L->source[i];
+    const double *t = truth + 3 * L->source[i], *u = L->uvw + 3 * i;
+    for (int a = 0; a < 3; a++) lo[a] = fmin(lo[a], u[a]), hi[a] = fmax(hi[a], u[a]);
     if (L->role[i] != FROND_LEAF_TESTED || !isfinite(t[0] + t[1] + t[2])) continue;
     double p[3];
     frond_leaf_to_plane(&L->report, 1, t, p);
-    q[2 * m] = p[0], q[2 * m + 1] = p[1], w[m++] = p[2];
+    q[2 * m] = p[0], q[2 * m + 1] = p[1], w[m] = p[2];
+    /* f holds each truth point's distance from its scan point, for now */
+    f[m++] = sqrt((p[0] - u[0]) * (p[0] - u[0]) + (p[1] - u[1]) * (p[1] - u[1]) +
+                  (p[2] - u[2]) * (p[2] - u[2]));
+  }
+  /* A truth that cannot be the noiseless form of this scan is refused
+   * rather than scored: no finite point, or points a median of more than
+   * 5% of the scan's extent from their scan points. */
+  double extent = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                       (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  double median = m > 0 ? frond__nth(f, m, m / 2) : NAN;
+  if (m == 0 || !(median <= 0.05 * extent)) {
+    free(q), free(w), free(f);
+    if (m == 0)
+      return frond__fail(&L->err, FROND_ERR_INVALID,
+                         "the truth has no finite point where the scan has a tested one");
+    return frond__fail(&L->err, FROND_ERR_INVALID,
+                       "the truth is not this scan's: its points lie a median %.3g from the "
+                       "scan's (%.1f%% of the scan's extent %.3g)",
+                       median, 100 * median / extent, extent);
   }
   frond_status st = frond_interp_eval(L->interp, m, q, f, NULL);
   double ss = 0;

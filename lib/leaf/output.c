@@ -26,7 +26,7 @@ static frond_status open_out(frond_leaf *L, out_file *o, const char *dir, const 
   if (snprintf(o->path, sizeof o->path, "%s/%s", dir, name) >= (int)sizeof o->path)
     return frond__fail(&L->err, FROND_ERR_INVALID, "output directory name too long");
   o->f = fopen(o->path, "w");
-  if (!o->f) return frond__fail(&L->err, FROND_ERR_IO, "%s: %s", o->path, strerror(errno));
+  if (!o->f) return frond__fail(&L->err, FROND_ERR_IO, "%s: %s", o->path, FROND__STRERROR(errno));
   static const size_t buffer = 1 << 16;
   setvbuf(o->f, NULL, _IOFBF, buffer);
   return FROND_OK;
@@ -41,16 +41,19 @@ static frond_status close_out(frond_leaf *L, out_file *o)
   return FROND_OK;
 }
 
-/* %.17g, with JSON's null for a non-finite number */
+/* The shortest digits that read back exactly, with JSON's null for a
+ * non-finite number */
 static void json_num(FILE *f, double v)
 {
-  if (isfinite(v)) fprintf(f, "%.17g", v);
+  char s[FROND_DOUBLE_CHARS];
+  if (isfinite(v)) frond_format_double(s, v), fputs(s, f);
   else fputs("null", f);
 }
 
 static void put_num(FILE *f, double v)
 {
-  if (isfinite(v)) fprintf(f, "%.17g", v);
+  char s[FROND_DOUBLE_CHARS];
+  if (isfinite(v)) frond_format_double(s, v), fputs(s, f);
   else fputs("nan", f);
 }
 

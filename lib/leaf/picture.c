@@ -1111,7 +1111,7 @@ frond_status frond_leaf_picture_write(const char *path, const frond_leaf_picture
   if (cs != CAIRO_STATUS_SUCCESS)
     return frond__fail(err, cs == CAIRO_STATUS_NO_MEMORY ? FROND_ERR_NOMEM : FROND_ERR_IO,
                        "%s: cannot write the PNG: %s", path,
-                       e ? strerror(e) : cairo_status_to_string(cs));
+                       e ? FROND__STRERROR(e) : cairo_status_to_string(cs));
   return FROND_OK;
 }
 

@@ -1,6 +1,7 @@
 /* The global RBF interpolant: configuration, fit (dense, sparse or
  * generated rows, by what the solver takes), refits and leave-one-out
  * errors. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -73,8 +74,10 @@ frond_status frond_rbf_set_kernel(frond_rbf *r, const frond_kernel *k)
 frond_status frond_rbf_set_c(frond_rbf *r, double c)
 {
   RBF_CHECK(r);
-  if (!(c > 0) || !isfinite(c))
-    return frond__fail(&r->err, FROND_ERR_INVALID, "c must be a positive number, got %g", c);
+  if (!(c >= DBL_MIN) || !isfinite(c))
+    return frond__fail(&r->err, FROND_ERR_INVALID,
+                       "c must be a positive normal double (%g to %g), got %g", DBL_MIN, DBL_MAX,
+                       c);
   rbf_clear_fit(r);
   r->set.c = c;
   r->set.shape = NULL;
@@ -342,10 +345,13 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
     /* the factorization's verdict (rank, condition), the solve's, the
      * shape strategy's: each that has something to say */
     char fnote[FROND_MESSAGE_MAX] = "";
-    if (factor_warn == FROND_WARN_ILL_CONDITIONED || factor_warn == FROND_WARN_RANK_DEFICIENT)
-      snprintf(fnote, sizeof fnote, "c = %.6g: %s (rcond %.2e, rank %lld of %lld)", r->c,
+    if (factor_warn == FROND_WARN_ILL_CONDITIONED || factor_warn == FROND_WARN_RANK_DEFICIENT) {
+      char cnote[64] = ""; /* kernels without a shape parameter have no c to name */
+      if (k->uses_c) snprintf(cnote, sizeof cnote, "c = %.6g: ", r->c);
+      snprintf(fnote, sizeof fnote, "%s%s (rcond %.2e, rank %lld of %lld)", cnote,
                frond_strerror(factor_warn), frond_factor_rcond(r->factor),
                (long long)frond_factor_rank(r->factor), (long long)N);
+    }
     const char *parts[3] = {fnote, solve_note, shape_note};
     char msg[FROND_MESSAGE_MAX] = "";
     size_t len = 0;

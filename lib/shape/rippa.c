@@ -350,9 +350,11 @@ static frond_status rippa_choose(const frond_shape_problem *p, frond_shape_resul
     fs[kmin] = INFINITY; /* done: the next round takes the next deepest */
   }
   free(fs);
+  /* Brent's last bracket is a few tol wide: a minimum at an end of the
+   * interval leaves the refined point within 10 tol of the end. */
   if (st >= 0)
     res->at_bound = (kbest == 0 || kbest == K - 1) &&
-                    (fabs(tbest - tlo) < 1.5 * tol || fabs(tbest - thi) < 1.5 * tol);
+                    (fabs(tbest - tlo) < 10 * tol || fabs(tbest - thi) < 10 * tol);
   if (st >= 0) {
     res->c = exp(tbest);
     res->cost = ft;

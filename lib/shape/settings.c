@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -59,8 +60,10 @@ static frond_status set_c(frond_rbf_settings *s, const char *key, const char *v,
                           frond_error *err)
 {
   double c;
-  if (!frond__parse_double(v, &c) || !(c > 0))
-    return frond__fail(err, FROND_ERR_INVALID, "%s must be a positive number, got '%s'", key, v);
+  if (!frond__parse_double(v, &c) || !(c >= DBL_MIN))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "%s must be a positive normal double (%g to %g), got '%s'", key, DBL_MIN,
+                       DBL_MAX, v);
   s->c = c;
   s->shape = NULL;
   return FROND_OK;
@@ -71,6 +74,11 @@ static frond_status set_shape(frond_rbf_settings *s, const char *key, const char
 {
   double c;
   if (frond__parse_double(v, &c)) return set_c(s, key, v, err);
+  char *end;
+  if (v[0] != '\0' && (strtod(v, &end), *end == '\0')) /* a number, but out of range */
+    return frond__fail(err, FROND_ERR_RANGE,
+                       "%s: c = %s is not a positive normal double (%g to %g)", key, v, DBL_MIN,
+                       DBL_MAX);
   const frond_shape *sh = frond_shape_by_name(v);
   if (!sh) return frond__fail(err, FROND_ERR_UNKNOWN_NAME, "unknown shape strategy '%s'", v);
   if (sh == frond_shape_fixed)

@@ -161,6 +161,16 @@ expect_fail "an unknown subcommand" "unknown subcommand 'xyz' (try frond --help)
 expect_fail "help for an unknown subcommand" "unknown subcommand 'xyz'" -- "$FROND" help xyz
 expect_fail "an unknown top-level option" "unknown option '--bogus'" -- "$FROND" --bogus
 
+# numbers out of range say so (not "unknown shape strategy"), one rule for tolerances
+EXPECT_STATUS=2 expect_fail "a subnormal --shape" "below the smallest normal double" -- \
+  "$FROND" interp --scheme rbf --shape 1e-320 "$D/good.txt" "$D/q.txt"
+EXPECT_STATUS= expect_fail "a subnormal shape option" "not a positive normal double" -- \
+  "$FROND" interp --scheme rbf --option shape=1e-320 "$D/good.txt" "$D/q.txt"
+EXPECT_STATUS=2 expect_fail "--tsvd-tol 0" "in (0, 1)" -- \
+  "$FROND" interp --scheme rbf --tsvd-tol 0 "$D/good.txt" "$D/q.txt"
+EXPECT_STATUS=2 expect_fail "frond shape --tsvd-tol 0" "in (0, 1)" -- \
+  "$FROND" shape --tsvd-tol 0 "$D/good.txt"
+
 # No arguments at all: the usage goes to stderr (several lines, by design).
 run "$FROND"
 check "frond without arguments: status 2, usage on stderr, nothing on stdout" \

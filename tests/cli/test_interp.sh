@@ -243,6 +243,25 @@ run "$FROND" --version
 check "frond --version" \
   eval 'test "$STATUS" -eq 0 && grep -Eq "^frond [0-9]+\.[0-9]+\.[0-9]+$" "$OUT"'
 
+# ---- a kernel without a shape parameter names no c in its warnings ----------------------------
+random_sites 300 3 | with_values 'sin(3*x)' >"$TMP/p7.txt"
+if expect_ok "phs7 on 300 sites with lu" -- "$FROND" interp --scheme rbf --kernel phs7 --solver lu \
+  "$TMP/p7.txt" "$TMP/q.txt"; then
+  check "  its ill-conditioning warning names no c" eval \
+    'grep -q "ill-conditioned" "$ERR" && ! grep -q "c = " "$ERR"'
+fi
+
+# ---- numbers are printed so that they read back exactly --------------------------------------
+printf '0 0 0.1\n1 0 0.30000000000000004\n0 1 0.33333333333333331\n' >"$TMP/exact.txt"
+printf '0.30000000000000004 1e-300\n1 0\n0 1\n' >"$TMP/exactq.txt"
+if expect_ok "interp --scheme linear on three sites" -- "$FROND" interp --scheme linear \
+  "$TMP/exact.txt" "$TMP/exactq.txt"; then
+  check "  query coordinates read back exactly" \
+    eval 'head -n 1 "$OUT" | awk "{ exit !(\$1 == \"0.30000000000000004\" && \$2 == \"1e-300\") }"'
+  check "  values at the sites read back exactly" \
+    eval 'sed -n "2p;3p" "$OUT" | awk "{ print \$3 }" | tr "\n" " " | grep -qx "0.30000000000000004 0.3333333333333333 "'
+fi
+
 # ---- a full disk is an error, not a silent truncation -------------------------------------
 if [ -w /dev/full ]; then
   "$FROND" interp --scheme rbf --kernel tps "$TMP/lin.txt" "$TMP/q.txt" >/dev/full 2>"$ERR"

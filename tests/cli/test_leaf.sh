@@ -117,17 +117,42 @@ expect_fail "a curled scan is refused, saying how much folds" "folds over its le
 printf '1 2 3\n4 five 6\n' >"$TMP/badtruth.xyz"
 EXPECT_STATUS=1 expect_fail "a bad truth file names file and line" "badtruth.xyz:2" -- \
   "$FROND" leaf "$SCAN" --truth "$TMP/badtruth.xyz" --out "$TMP/h"
+awk '/^#/ { print; next } { print "nan nan nan" }' "$TRUTH" >"$TMP/nantruth.xyz"
+EXPECT_STATUS=1 expect_fail "an all-nan truth is refused" "no finite point" -- \
+  "$FROND" leaf "$SCAN" --truth "$TMP/nantruth.xyz" --out "$TMP/h"
+awk '/^#/ { print; next } { print $1 + 1000, $2, $3 }' "$TRUTH" >"$TMP/fartruth.xyz"
+EXPECT_STATUS=1 expect_fail "a truth nowhere near the scan is refused" "not this scan's" -- \
+  "$FROND" leaf "$SCAN" --truth "$TMP/fartruth.xyz" --out "$TMP/h"
+awk 'BEGIN { for (i = 0; i < 3000; i++) print i * 0.01, 2 + i * 0.02, 5 - i * 0.003 }' >"$TMP/line.xyz"
+EXPECT_STATUS=1 expect_fail "a collinear scan is refused at once" "lie on a line" -- \
+  timeout 10 "$FROND" leaf "$TMP/line.xyz" --out "$TMP/h"
+awk 'BEGIN { for (i = 0; i < 500; i++) print "1.5 2.5 3.5" }' >"$TMP/spot.xyz"
+EXPECT_STATUS=1 expect_fail "500 copies of one point are refused" "coincide" -- \
+  timeout 10 "$FROND" leaf "$TMP/spot.xyz" --out "$TMP/h"
 head -n 100 "$TRUTH" >"$TMP/shorttruth.xyz"
 EXPECT_STATUS=1 expect_fail "a truth of the wrong length" "truth has" -- \
   "$FROND" leaf "$SCAN" --truth "$TMP/shorttruth.xyz" --out "$TMP/h"
 cp -r "$TMP/a" "$TMP/abad" && printf '0 1\n' >"$TMP/abad/triangles.txt"
 EXPECT_STATUS=1 expect_fail "droplet names a short triangles.txt row" "triangles.txt:1" -- \
   "$FROND" droplet "$TMP/abad"
+cp -r "$TMP/a" "$TMP/afrac" && awk 'NR == 1 || /^#/ { print; next } !done { $1 = $1 + 0.5; done = 1 } { print }' \
+  "$TMP/a/triangles.txt" >"$TMP/afrac/triangles.txt"
+EXPECT_STATUS=1 expect_fail "droplet refuses a fractional vertex index" "is not a node index" -- \
+  "$FROND" droplet "$TMP/afrac"
+EXPECT_STATUS=2 expect_fail "droplet with a 4th gravity component" "three finite numbers" -- \
+  "$FROND" droplet "$TMP/a" --gravity 0,0,-1,5
 EXPECT_STATUS=2 expect_fail "no --out" "no --out DIR" -- "$FROND" leaf "$SCAN"
 EXPECT_STATUS=2 expect_fail "unknown option" "unknown option" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --bogus
 EXPECT_STATUS=2 expect_fail "bad --values" "smooth or raw" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --values soft
 EXPECT_STATUS=2 expect_fail "unknown fit option" "fit.nonsense" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --option fit.nonsense=1
+EXPECT_STATUS=2 expect_fail "a bad leaf option names it once" "--option noise.k=abc: 'abc' is not" -- \
+  "$FROND" leaf "$SCAN" --out "$TMP/h" --option noise.k=abc
+check "  and does not repeat 'option'" eval '! grep -q "option option\|noise.k: option" "$ERR"'
 EXPECT_STATUS=2 expect_fail "non-triangulated scheme" "triangulated" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --scheme rbf
+"$FROND" leaf - --out "$TMP/stdin" --quiet <"$SCAN" >"$OUT" 2>"$ERR"
+STATUS=$?
+check "leaf reads the scan from standard input ('-')" \
+  eval 'test "$STATUS" -eq 0 && test -s "$TMP/stdin/report.json" && test ! -s "$ERR"'
 EXPECT_STATUS=1 expect_fail "missing scan" "nope.xyz" -- "$FROND" leaf "$TMP/nope.xyz" --out "$TMP/h"
 printf '1 2 3\n4 5\n' >"$TMP/ragged.xyz"
 EXPECT_STATUS=1 expect_fail "short row names file and line" "ragged.xyz:2" -- "$FROND" leaf "$TMP/ragged.xyz" --out "$TMP/h"

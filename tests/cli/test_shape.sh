@@ -85,6 +85,11 @@ if expect_ok "rippa with --kernel gaussian --norm l2 --degree 1" -- \
   "$FROND" shape --strategy rippa --kernel gaussian --norm l2 --degree 1 "$TMP/bump.txt"; then
   check "rippa names the kernel it tuned" grep -q "^rippa gaussian cost" "$OUT"
 fi
+if expect_ok "rippa on an interval whose end is the minimum" -- \
+  "$FROND" shape --cmin 0.001 --cmax 0.002 "$TMP/bump.txt"; then
+  check "  warns once, naming this command's flags" eval \
+    'test "$(grep -c warning "$ERR")" -eq 1 && grep -q -- "--cmin and --cmax" "$ERR" && ! grep -q "rippa.cmin" "$ERR"'
+fi
 if expect_ok "rippa within --cmin 0.05 --cmax 0.5" -- \
   "$FROND" shape --cmin 0.05 --cmax 0.5 "$TMP/bump.txt"; then
   c=$(last_token "$OUT")
