@@ -129,6 +129,17 @@ FILE *cli_spool(FILE *f);
 /* Give stdout a large buffer: output is many short lines. */
 void cli_buffer_stdout(void);
 
+/* Open a fresh temporary file beside path (its name in tmp, size bytes)
+ * for writing; NULL after one line of error.  cli_close_atomic closes it,
+ * reports a write error, and renames it over path (removing it on error). */
+FILE *cli_open_atomic(const char *sub, const char *path, char *tmp, size_t size);
+int cli_close_atomic(const char *sub, FILE *f, const char *tmp, const char *path);
+
+/* 1 when paths a and b name the same file: the same device and inode when
+ * both exist, else the same resolved directory and file name (so that
+ * "s.xyz" and "./s.xyz" are one file before either is written). */
+int cli_same_file(const char *a, const char *b);
+
 /* Print v in the shortest form that reads back as the same double (17
  * significant digits at most); every NaN as "nan" whatever its sign bit. */
 void cli_put_double(FILE *f, double v);

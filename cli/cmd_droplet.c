@@ -221,15 +221,15 @@ int cli_cmd_droplet(int argc, char **argv)
       s0[2 * k + 1] = (xy[2 * tri[3 * t] + 1] + xy[2 * tri[3 * t + 1] + 1] + xy[2 * tri[3 * t + 2] + 1]) / 3;
     }
   }
+  /* written beside its name and renamed when complete (cli_open_atomic) */
   snprintf(path, sizeof path, "%s/droplets.txt", dir);
-  FILE *out = fopen(path, "w");
-  if (!out) {
-    cli_error(SUB, "%s: %s", path, strerror(errno));
-    goto done;
-  }
+  char tmp[sizeof path + 8];
+  FILE *out = cli_open_atomic(SUB, path, tmp, sizeof tmp);
+  if (!out) goto done;
   pstart = calloc((size_t)ns + 1, sizeof *pstart);
   if (!pstart) {
     fclose(out);
+    remove(tmp);
     goto done;
   }
   fprintf(out, "# path u v w   (plane frame; gravity %g,%g,%g in the scanner frame)\n", gs[0], gs[1], gs[2]);
@@ -259,6 +259,7 @@ int cli_cmd_droplet(int argc, char **argv)
     if (!grown) {
       free(uvw);
       fclose(out);
+      remove(tmp);
       goto done;
     }
     puvw = grown;
@@ -266,7 +267,7 @@ int cli_cmd_droplet(int argc, char **argv)
     pstart[k + 1] = pstart[k] + np;
     free(uvw);
   }
-  if (cli_close_output(SUB, out, path) != CLI_EXIT_OK) goto done;
+  if (cli_close_atomic(SUB, out, tmp, path) != CLI_EXIT_OK) goto done;
   /* redraw leaf.png with the paths */
   if (frond_picture_available()) {
     if (frond_surface_display(it, 6, &nv, &duvw, &dnrm, &nt, &dtri, &err) != FROND_OK) goto done;

@@ -262,18 +262,16 @@ static int read_sites(const char *path, unsigned flags, frond_points **out)
 static int write_curve(const char *path, const frond_shape_result *res, const double *cs,
                        const double *costs)
 {
-  FILE *f = fopen(path, "w");
-  if (!f) {
-    cli_error(SUB, "--curve: cannot create %s: %s", path, strerror(errno));
-    return CLI_EXIT_FAIL;
-  }
+  char tmp[4200];
+  FILE *f = cli_open_atomic(SUB, path, tmp, sizeof tmp);
+  if (!f) return CLI_EXIT_FAIL;
   for (int i = 0; i < res->curve_len && i < CURVE_CAPACITY; i++) {
     cli_put_double(f, cs[i]);
     putc(' ', f);
     cli_put_double(f, costs[i]);
     putc('\n', f);
   }
-  return cli_close_output(SUB, f, path);
+  return cli_close_atomic(SUB, f, tmp, path);
 }
 
 static int run(const shape_args *a)

@@ -185,8 +185,9 @@ static int parse_args(int argc, char **argv, synth_args *a)
     }
     if (rc) return rc;
   }
-  if (a->out && a->truth && strcmp(a->out, a->truth) == 0)
-    return cli_usage_error(SUB, "--out and --truth name the same file '%s'", a->out);
+  if (a->out && a->truth && strcmp(a->out, "-") != 0 && strcmp(a->truth, "-") != 0 &&
+      cli_same_file(a->out, a->truth))
+    return cli_usage_error(SUB, "--out %s and --truth %s name the same file", a->out, a->truth);
   if (a->truth && strcmp(a->truth, "-") == 0 && (!a->out || strcmp(a->out, "-") == 0))
     return cli_usage_error(SUB, "--out and --truth cannot both be standard output");
   return -1;
@@ -202,11 +203,9 @@ static int write_points(const char *path, const char *what, const frond_synth_le
 {
   int is_stdout = !path || strcmp(path, "-") == 0;
   const char *name = is_stdout ? "<stdout>" : path;
-  FILE *f = is_stdout ? stdout : fopen(path, "w");
-  if (!f) {
-    cli_error(SUB, "cannot create %s: %s", path, strerror(errno));
-    return CLI_EXIT_FAIL;
-  }
+  char tmp[4200];
+  FILE *f = is_stdout ? stdout : cli_open_atomic(SUB, path, tmp, sizeof tmp);
+  if (!f) return CLI_EXIT_FAIL;
   fprintf(f, "# frond synth-leaf seed=%" PRIu64 " points=%lld sigma=%.9g outliers=%lld n=%lld%s\n",
           o->seed, (long long)o->points, sigma, (long long)o->outliers, (long long)n, what);
   fprintf(f,
@@ -215,7 +214,7 @@ static int write_points(const char *path, const char *what, const frond_synth_le
           o->length, o->width, o->fold, o->curl, o->wave, o->waves, o->undulation, o->noise,
           o->petiole, o->tilt);
   for (frond_index i = 0; i < n; i++) put3(f, p + 3 * i);
-  return cli_close_output(SUB, f, name);
+  return is_stdout ? cli_close_output(SUB, f, name) : cli_close_atomic(SUB, f, tmp, path);
 }
 
 int cli_cmd_synth_leaf(int argc, char **argv)

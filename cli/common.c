@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 
@@ -468,4 +470,68 @@ double *cli_read_rows(const char *sub, const char *path, int ncols, frond_index 
   if (!v) cli_error(sub, "%s: out of memory", path);
   *nrows = m;
   return v;
+}
+
+/* dir's resolved path and the last component of path; 0 when the
+ * directory does not resolve. */
+static int resolve_parent(const char *path, char *dir, size_t size, const char **base)
+{
+  const char *slash = strrchr(path, '/');
+  char parent[4096];
+  if (!slash) snprintf(parent, sizeof parent, ".");
+  else if (slash == path) snprintf(parent, sizeof parent, "/");
+  else snprintf(parent, sizeof parent, "%.*s", (int)(slash - path), path);
+  *base = slash ? slash + 1 : path;
+  char *r = realpath(parent, NULL);
+  if (!r) return 0;
+  snprintf(dir, size, "%s", r);
+  free(r);
+  return 1;
+}
+
+int cli_same_file(const char *a, const char *b)
+{
+  struct stat sa, sb;
+  int ha = stat(a, &sa) == 0, hb = stat(b, &sb) == 0;
+  if (ha && hb) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  if (ha != hb) return 0;
+  char da[4096], db[4096];
+  const char *ba, *bb;
+  if (!resolve_parent(a, da, sizeof da, &ba) || !resolve_parent(b, db, sizeof db, &bb)) return 0;
+  return strcmp(da, db) == 0 && strcmp(ba, bb) == 0;
+}
+
+FILE *cli_open_atomic(const char *sub, const char *path, char *tmp, size_t size)
+{
+  if (snprintf(tmp, size, "%s.XXXXXX", path) >= (int)size) {
+    cli_error(sub, "%s: path too long", path);
+    return NULL;
+  }
+  int fd = mkstemp(tmp);
+  if (fd < 0) {
+    cli_error(sub, "%s: cannot create a temporary file: %s", path, strerror(errno));
+    return NULL;
+  }
+  fchmod(fd, 0644); /* mkstemp's 0600 would make the output private */
+  FILE *f = fdopen(fd, "w");
+  if (!f) {
+    cli_error(sub, "%s: %s", tmp, strerror(errno));
+    close(fd);
+    remove(tmp);
+  }
+  return f;
+}
+
+int cli_close_atomic(const char *sub, FILE *f, const char *tmp, const char *path)
+{
+  if (cli_close_output(sub, f, path) != CLI_EXIT_OK) {
+    remove(tmp);
+    return CLI_EXIT_FAIL;
+  }
+  if (rename(tmp, path) != 0) {
+    cli_error(sub, "%s: %s", path, strerror(errno));
+    remove(tmp);
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_EXIT_OK;
 }

@@ -10,6 +10,8 @@
  * default ct-rbf-local: it fits in milliseconds where the default's shape
  * search takes most of a second. */
 #include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -930,11 +932,18 @@ START_TEST(writes_every_file)
     char dir[] = "/tmp/frond-leaf-XXXXXX";
     ck_assert_ptr_nonnull(mkdtemp(dir));
     ck_assert_msg(frond_leaf_write(L, dir, scanner) == FROND_OK, "%s", frond_leaf_last_message(L));
-    int entries = 0;
+    /* the outputs and the lock file, no staging directory left behind */
+    int entries = 0, lock = 0;
     DIR *d = opendir(dir);
-    while (readdir(d)) entries++;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+      if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+      if (!strcmp(e->d_name, ".frond-leaf.lock")) lock = 1;
+      else entries++;
+    }
     closedir(d);
-    ck_assert_int_eq(entries - 2, 6 + pictures);
+    ck_assert_int_eq(lock, 1);
+    ck_assert_int_eq(entries, 6 + pictures);
     for (int k = 0; k < 7; k++) {
       char path[512];
       struct stat st;
@@ -961,6 +970,23 @@ START_TEST(writes_every_file)
   }
   ck_assert_int_eq(frond_leaf_write(L, "/nonexistent-frond-dir/x", 0), FROND_ERR_IO);
   ck_assert_int_eq(frond_leaf_write(L, NULL, 0), FROND_ERR_INVALID);
+  /* a directory whose lock another writer holds is refused, and left as it was */
+  char dir[] = "/tmp/frond-leaf-XXXXXX", lock[64];
+  ck_assert_ptr_nonnull(mkdtemp(dir));
+  snprintf(lock, sizeof lock, "%s/.frond-leaf.lock", dir);
+  int fd = open(lock, O_RDWR | O_CREAT, 0644);
+  ck_assert_int_ge(fd, 0);
+  ck_assert_int_eq(flock(fd, LOCK_EX | LOCK_NB), 0);
+  ck_assert_int_eq(frond_leaf_write(L, dir, 0), FROND_ERR_IO);
+  ck_assert_ptr_nonnull(strstr(frond_leaf_last_message(L), "in use by another frond leaf run"));
+  int entries = 0;
+  DIR *d = opendir(dir);
+  while (readdir(d)) entries++;
+  closedir(d);
+  ck_assert_int_eq(entries, 3); /* ., .. and the lock */
+  close(fd);
+  ck_assert_int_eq(frond_leaf_write(L, dir, 0), FROND_OK);
+  remove_dir(dir);
   frond_leaf_destroy(&L);
   free_synth(&s);
 }

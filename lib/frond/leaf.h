@@ -156,8 +156,17 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
 
 /* Write report.json, points.txt, nodes.txt, triangles.txt, surface.ply,
  * surface.vtu and (when pictures are built in) leaf.png into the existing
- * directory dir.  scanner != 0 writes coordinates in the scanner frame. */
+ * directory dir.  scanner != 0 writes coordinates in the scanner frame.
+ * The files appear together or not at all: they are written into a staging
+ * directory inside dir and renamed into place, under an exclusive lock on
+ * dir/.frond-leaf.lock; a run that finds the lock held fails with
+ * FROND_ERR_IO rather than wait.  An earlier run's droplets.txt (from its
+ * surface) is removed. */
 frond_status frond_leaf_write(frond_leaf *L, const char *dir, int scanner);
+
+/* The names frond_leaf_write writes, NULL-terminated (so that a caller can
+ * check that none of them is one of its inputs). */
+const char *const *frond_leaf_output_files(void);
 
 #ifdef __cplusplus
 }

@@ -5,20 +5,26 @@
 #endif
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "frond/picture.h"
 #include "frond/scan.h"
 #include "leaf_impl.h"
 
 enum { DISPLAY_REFINE = 6, PICTURE_W = 1600, PICTURE_H = 800 };
+/* A directory name may take DIR_MAX bytes; paths inside it get PATH_ROOM
+ * (the staging directory's suffix and a file name fit in the difference). */
+enum { DIR_MAX = 4000, PATH_ROOM = 4200 };
 
 typedef struct out_file {
   FILE *f;
-  char path[4096];
+  char path[2 * PATH_ROOM];
 } out_file;
 
 static frond_status open_out(frond_leaf *L, out_file *o, const char *dir, const char *name)
@@ -237,7 +243,7 @@ static frond_status write_surface_and_picture(frond_leaf *L, const char *dir, in
   const char *names[2] = {"height", "error"};
   const double *fields[2] = {height, errs};
   frond_surface_data s = {nv, xyz, nt, tri, 2, names, fields};
-  char path[4096];
+  char path[2 * PATH_ROOM];
   snprintf(path, sizeof path, "%s/surface.ply", dir);
   if ((st = frond_surface_write_ply(path, &s, &L->err)) != FROND_OK) goto done;
   snprintf(path, sizeof path, "%s/surface.vtu", dir);
@@ -270,13 +276,81 @@ done:
   return st;
 }
 
+static const char *const output_names[] = {"report.json",  "points.txt",  "nodes.txt",
+                                           "triangles.txt", "surface.ply", "surface.vtu",
+                                           "leaf.png",      NULL};
+/* what an earlier run's surface gave (frond droplet), which this run's does not replace */
+static const char *const stale_names[] = {"droplets.txt", NULL};
+
+const char *const *frond_leaf_output_files(void) { return output_names; }
+
+/* Remove what the staging directory holds, then the directory. */
+static void remove_staging(const char *stage)
+{
+  char path[2 * PATH_ROOM];
+  for (int i = 0; output_names[i]; i++) {
+    snprintf(path, sizeof path, "%s/%s", stage, output_names[i]);
+    remove(path);
+  }
+  rmdir(stage);
+}
+
+/* The files are written into a fresh directory inside dir and renamed into
+ * place only when all of them are complete, under an exclusive lock on
+ * dir/.frond-leaf.lock that a second run does not wait for: it refuses.
+ * So a failed run leaves dir as it was, and two runs never mix their
+ * files (each file is whole and from one run). */
 frond_status frond_leaf_write(frond_leaf *L, const char *dir, int scanner)
 {
   if (!L || !dir) return FROND_ERR_INVALID;
   if (!L->have_result) return frond__fail(&L->err, FROND_ERR_STATE, "no result to write");
-  frond_status st = write_report(L, dir, scanner);
-  if (st == FROND_OK) st = write_points(L, dir, scanner);
-  if (st == FROND_OK) st = write_mesh_text(L, dir, scanner);
-  if (st == FROND_OK) st = write_surface_and_picture(L, dir, scanner);
+  if (strlen(dir) > DIR_MAX)
+    return frond__fail(&L->err, FROND_ERR_INVALID, "output directory name too long");
+  char lock[PATH_ROOM], stage[PATH_ROOM], from[2 * PATH_ROOM], to[PATH_ROOM];
+  snprintf(lock, sizeof lock, "%s/.frond-leaf.lock", dir);
+  snprintf(stage, sizeof stage, "%s/.frond-leaf.XXXXXX", dir);
+  int fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return frond__fail(&L->err, FROND_ERR_IO, "%s: %s", lock, FROND__STRERROR(errno));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    int e = errno;
+    close(fd);
+    if (e == EWOULDBLOCK)
+      return frond__fail(&L->err, FROND_ERR_IO,
+                         "%s: in use by another frond leaf run (its lock %s is held)", dir, lock);
+    return frond__fail(&L->err, FROND_ERR_IO, "%s: cannot lock: %s", lock, FROND__STRERROR(e));
+  }
+  frond_status st = FROND_OK;
+  if (!mkdtemp(stage)) {
+    st = frond__fail(&L->err, FROND_ERR_IO, "%s: cannot create a staging directory: %s", dir,
+                     FROND__STRERROR(errno));
+    close(fd);
+    return st;
+  }
+  st = write_report(L, stage, scanner);
+  if (st == FROND_OK) st = write_points(L, stage, scanner);
+  if (st == FROND_OK) st = write_mesh_text(L, stage, scanner);
+  if (st == FROND_OK) st = write_surface_and_picture(L, stage, scanner);
+  if (st == FROND_OK) {
+    for (int i = 0; stale_names[i]; i++) {
+      snprintf(to, sizeof to, "%s/%s", dir, stale_names[i]);
+      if (remove(to) != 0 && errno != ENOENT) {
+        st = frond__fail(&L->err, FROND_ERR_IO, "%s: %s", to, FROND__STRERROR(errno));
+        break;
+      }
+    }
+  }
+  for (int i = 0; st == FROND_OK && output_names[i]; i++) {
+    snprintf(from, sizeof from, "%s/%s", stage, output_names[i]);
+    snprintf(to, sizeof to, "%s/%s", dir, output_names[i]);
+    if (access(from, F_OK) != 0) { /* leaf.png without pictures: an old one would mislead */
+      if (remove(to) != 0 && errno != ENOENT)
+        st = frond__fail(&L->err, FROND_ERR_IO, "%s: %s", to, FROND__STRERROR(errno));
+      continue;
+    }
+    if (rename(from, to) != 0)
+      st = frond__fail(&L->err, FROND_ERR_IO, "%s: %s", to, FROND__STRERROR(errno));
+  }
+  remove_staging(stage);
+  close(fd); /* releases the lock */
   return st;
 }

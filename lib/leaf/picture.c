@@ -19,6 +19,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/internal.h"
 #include "frond/picture.h"
@@ -1104,14 +1106,36 @@ frond_status frond_leaf_picture_write(const char *path, const frond_leaf_picture
     return frond__fail(err, st, "%s: drawing failed: %s", path, why);
   }
 
+  /* into a temporary file beside path, renamed over it when complete: a
+   * reader never sees half a picture, a failure leaves the old one */
+  char tmp[4200];
+  if (snprintf(tmp, sizeof tmp, "%s.XXXXXX", path) >= (int)sizeof tmp) {
+    cairo_surface_destroy(surf);
+    return frond__fail(err, FROND_ERR_INVALID, "%s: path too long", path);
+  }
+  int fd = mkstemp(tmp);
+  if (fd < 0) {
+    int e = errno;
+    cairo_surface_destroy(surf);
+    return frond__fail(err, FROND_ERR_IO, "%s: cannot create a temporary file: %s", path,
+                       FROND__STRERROR(e));
+  }
+  fchmod(fd, 0644); /* mkstemp's 0600 would make the picture private */
+  close(fd);
   errno = 0;
-  cairo_status_t cs = cairo_surface_write_to_png(surf, path);
+  cairo_status_t cs = cairo_surface_write_to_png(surf, tmp);
   int e = errno;
   cairo_surface_destroy(surf);
-  if (cs != CAIRO_STATUS_SUCCESS)
+  if (cs == CAIRO_STATUS_SUCCESS && rename(tmp, path) != 0) {
+    e = errno;
+    cs = CAIRO_STATUS_WRITE_ERROR;
+  }
+  if (cs != CAIRO_STATUS_SUCCESS) {
+    remove(tmp);
     return frond__fail(err, cs == CAIRO_STATUS_NO_MEMORY ? FROND_ERR_NOMEM : FROND_ERR_IO,
                        "%s: cannot write the PNG: %s", path,
                        e ? FROND__STRERROR(e) : cairo_status_to_string(cs));
+  }
   return FROND_OK;
 }
 

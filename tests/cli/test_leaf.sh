@@ -141,6 +141,44 @@ EXPECT_STATUS=1 expect_fail "droplet refuses a fractional vertex index" "is not 
   "$FROND" droplet "$TMP/afrac"
 EXPECT_STATUS=2 expect_fail "droplet with a 4th gravity component" "three finite numbers" -- \
   "$FROND" droplet "$TMP/a" --gravity 0,0,-1,5
+# ---- outputs: never over an input, never mixed, nothing stale ---------------------------------
+mkdir -p "$TMP/own" && cp "$SCAN" "$TMP/own/points.txt"
+cp "$TMP/own/points.txt" "$TMP/own-before.txt"
+EXPECT_STATUS=2 expect_fail "leaf refuses to write over its own scan" "would overwrite the input" -- \
+  "$FROND" leaf "$TMP/own/points.txt" --out "$TMP/own/./"
+check "  the scan is untouched" cmp -s "$TMP/own/points.txt" "$TMP/own-before.txt"
+EXPECT_STATUS=2 expect_fail "synth-leaf refuses --out and --truth naming one file" "name the same file" -- \
+  "$FROND" synth-leaf --seed 3 --out "$TMP/s.xyz" --truth "$TMP/./s.xyz"
+check "  and writes neither" test ! -e "$TMP/s.xyz"
+# two runs into one directory at once: each file whole, all from one run
+"$FROND" synth-leaf --seed 12 --out "$TMP/scan12.xyz" >/dev/null 2>&1
+for round in 1 2 3; do
+  rm -rf "$TMP/both"
+  mkdir -p "$TMP/both"
+  "$FROND" leaf "$SCAN" --out "$TMP/both" --quiet >"$TMP/r1.out" 2>"$TMP/r1.err" &
+  p1=$!
+  "$FROND" leaf "$TMP/scan12.xyz" --out "$TMP/both" --quiet >"$TMP/r2.out" 2>"$TMP/r2.err" &
+  p2=$!
+  wait $p1; s1=$?
+  wait $p2; s2=$?
+  n1=$(json "$TMP/both/report.json" points)
+  np=$(grep -vc '^#' "$TMP/both/points.txt")
+  cols=$(awk '!/^#/ { print NF }' "$TMP/both/points.txt" | sort -u | tr '\n' ' ')
+  check "concurrent runs, round $round: one succeeds (statuses $s1, $s2)" \
+    eval 'test "$s1" -eq 0 -o "$s2" -eq 0'
+  check "  a refused run says the directory is in use" \
+    eval 'test "$s1" -eq 0 || grep -q "in use by another frond leaf run" "$TMP/r1.err"; test "$s2" -eq 0 || grep -q "in use by another frond leaf run" "$TMP/r2.err"'
+  nt=$(awk '!/^#/ && $5 == 1 { k++ } END { print k + 0 }' "$TMP/both/points.txt")
+  check "  report.json and points.txt are from one run ($n1 points; $np rows, $nt tested; columns $cols)" \
+    eval 'test "$(json "$TMP/both/report.json" points_tested)" -eq "$nt" && test "$(echo $cols | wc -w)" -eq 1'
+  check "  no staging directory is left" eval '! ls -d "$TMP/both"/.frond-leaf.?????? 2>/dev/null | grep -q .'
+done
+# a second run removes the first run's droplets
+"$FROND" leaf "$SCAN" --out "$TMP/drop" --quiet >/dev/null 2>&1
+"$FROND" droplet "$TMP/drop" --starts 3 >/dev/null 2>&1
+check "droplet wrote droplets.txt" test -s "$TMP/drop/droplets.txt"
+"$FROND" leaf "$TMP/scan12.xyz" --out "$TMP/drop" --quiet >/dev/null 2>&1
+check "a new leaf run removes the old droplets.txt" test ! -e "$TMP/drop/droplets.txt"
 EXPECT_STATUS=2 expect_fail "no --out" "no --out DIR" -- "$FROND" leaf "$SCAN"
 EXPECT_STATUS=2 expect_fail "unknown option" "unknown option" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --bogus
 EXPECT_STATUS=2 expect_fail "bad --values" "smooth or raw" -- "$FROND" leaf "$SCAN" --out "$TMP/h" --values soft
