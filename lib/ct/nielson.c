@@ -117,18 +117,30 @@ static frond_status nielson_estimate(const frond_gradient_problem *p, double *gr
     return frond__fail(err, FROND_ERR_INVALID, "nielson: NULL %s",
                        !p ? "problem" : !p->mesh ? "mesh" : !p->f ? "values" : "gradient output");
   const frond_mesh *m = p->mesh;
-  const double *f = p->f, *xy = frond_mesh_xy(m);
+  const double *xy = frond_mesh_xy(m);
   frond_index n = frond_mesh_npoints(m);
   for (frond_index i = 0; i < n; i++)
-    if (!isfinite(f[i]))
+    if (!isfinite(p->f[i]))
       return frond__fail(err, FROND_ERR_INVALID, "nielson: value %lld is not finite",
                          (long long)i);
+  /* The sweeps run on values of unit magnitude (differences over cubed
+   * edge lengths overflow for values near 1e305), the gradients are scaled
+   * back at the end. */
+  double fscale = 0;
+  for (frond_index i = 0; i < n; i++) fscale = fmax(fscale, fabs(p->f[i]));
+  if (!(fscale > 0)) fscale = 1;
+  double *fs = frond__malloc_array(n, sizeof *fs);
+  if (!fs) return frond__fail(err, FROND_ERR_NOMEM, "nielson: out of memory");
+  for (frond_index i = 0; i < n; i++) fs[i] = p->f[i] / fscale;
+  const double *f = fs;
   double tol = p->tol > 0 ? p->tol : DEFAULT_TOL; /* NaN also takes the default */
   int max_iter = p->max_iter > 0 ? p->max_iter : DEFAULT_MAX_ITER;
 
   frond_index *start = NULL, *adj = NULL;
-  if (frond__mesh_vertex_adjacency(m, NULL, &start, &adj) != FROND_OK)
+  if (frond__mesh_vertex_adjacency(m, NULL, &start, &adj) != FROND_OK) {
+    free(fs);
     return frond__fail(err, FROND_ERR_NOMEM, "nielson: out of memory");
+  }
   frond_index nadj = start[n];
   /* Per directed edge u = e / L^(3/2), so that (e.g_j) e / L^3 = (u.g_j) u;
    * per vertex the constant part of the right-hand side and the inverse of
@@ -142,6 +154,7 @@ static frond_status nielson_estimate(const frond_gradient_problem *p, double *gr
     free(u);
     free(rhs0);
     free(qinv);
+    free(fs);
     return frond__fail(err, FROND_ERR_NOMEM, "nielson: out of memory");
   }
   start_estimate(m, f, grad, rhs0);
@@ -204,6 +217,8 @@ static frond_status nielson_estimate(const frond_gradient_problem *p, double *gr
   free(u);
   free(rhs0);
   free(qinv);
+  free(fs);
+  for (frond_index i = 0; i < 2 * n; i++) grad[i] *= fscale;
   if (sweep == max_iter)
     return frond__fail(err, FROND_WARN_NOT_CONVERGED,
                        "nielson: relative change %.3g after %d sweeps, above tol %.3g",

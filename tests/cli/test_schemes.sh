@@ -33,6 +33,23 @@ for s in ct-rbf-local ct-rbf-global ct-nielson ct-lsq linear; do
   fi
 done
 
+# values near the top of the double range: every scheme gives the scaled results
+awk '{ printf "%s %s %.17g\n", $1, $2, $3 * 1e300 }' "$TMP/bump.txt" >"$TMP/bump-big.txt"
+for s in ct-rbf-local ct-rbf-global ct-nielson ct-lsq linear rbf; do
+  if expect_ok "$s with values near 1e300" -- "$FROND" interp --scheme "$s" --gradient \
+    "$TMP/bump-big.txt" "$TMP/q.txt"; then
+    awk '{ printf "%s %s %s\n", $1, $2, $3 == "nan" ? "nan" : $3 / 1e300 }' "$OUT" >"$TMP/big-$s.txt"
+    check "  $s: finite values and gradients inside the hull" \
+      eval '! awk "\$3 != \"nan\"" "$OUT" | grep -Eqi "inf|nan"'
+    run "$FROND" interp --scheme "$s" "$TMP/bump.txt" "$TMP/q.txt"
+    eb=$(rms_bump "$TMP/big-$s.txt")
+    e1=$(rms_bump "$OUT")
+    # the same accuracy (Rippa's jagged cost curve may pick a neighbouring c)
+    check "  $s: RMS error $eb, unscaled $e1, within 2x" \
+      awk -v a="$eb" -v b="$e1" 'BEGIN { exit !(a <= 2 * b && b <= 2 * a) }'
+  fi
+done
+
 run "$FROND" interp "$TMP/bump.txt" "$TMP/q.txt"
 check "the default scheme is ct-rbf-local" same_numbers "$OUT" "$TMP/out-ct-rbf-local.txt"
 lin=$(rms_bump "$TMP/out-linear.txt")
