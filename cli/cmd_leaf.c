@@ -300,15 +300,18 @@ int cli_cmd_leaf(int argc, char **argv)
     rc = cli_usage_error(SUB, "no --out DIR given");
     goto done;
   }
-  /* no output may be one of the inputs, by whatever name they are given */
-  for (const char *const *name = frond_leaf_output_files(); *name; name++) {
+  /* no output may be one of the inputs, by whatever name they are given
+   * (nor the earlier run's droplets.txt, which the writer removes) */
+  const char *const *outputs = frond_leaf_output_files();
+  for (int k = 0; k == 0 || outputs[k - 1]; k++) {
+    const char *name = outputs[k] ? outputs[k] : "droplets.txt";
     char path[4200];
-    snprintf(path, sizeof path, "%s/%s", out, *name);
+    snprintf(path, sizeof path, "%s/%s", out, name);
     const char *inputs[3] = {scan, truth, boundary};
     for (int i = 0; i < 3; i++)
       if (inputs[i] && strcmp(inputs[i], "-") != 0 && cli_same_file(inputs[i], path)) {
         rc = cli_usage_error(SUB, "--out %s would overwrite the input %s (as %s)", out,
-                             inputs[i], *name);
+                             inputs[i], name);
         goto done;
       }
   }

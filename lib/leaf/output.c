@@ -313,11 +313,17 @@ frond_status frond_leaf_write(frond_leaf *L, const char *dir, int scanner)
   if (fd < 0) return frond__fail(&L->err, FROND_ERR_IO, "%s: %s", lock, FROND__STRERROR(errno));
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
     int e = errno;
-    close(fd);
-    if (e == EWOULDBLOCK)
+    if (e == EWOULDBLOCK) {
+      close(fd);
       return frond__fail(&L->err, FROND_ERR_IO,
                          "%s: in use by another frond leaf run (its lock %s is held)", dir, lock);
-    return frond__fail(&L->err, FROND_ERR_IO, "%s: cannot lock: %s", lock, FROND__STRERROR(e));
+    }
+    /* a file system without locks (ENOLCK, EOPNOTSUPP): the staging still
+     * keeps every file whole */
+    if (e != ENOLCK && e != EOPNOTSUPP) {
+      close(fd);
+      return frond__fail(&L->err, FROND_ERR_IO, "%s: cannot lock: %s", lock, FROND__STRERROR(e));
+    }
   }
   frond_status st = FROND_OK;
   if (!mkdtemp(stage)) {
