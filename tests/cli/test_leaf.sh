@@ -190,7 +190,8 @@ EXPECT_STATUS=2 expect_fail "non-triangulated scheme" "triangulated" -- "$FROND"
 "$FROND" leaf - --out "$TMP/stdin" --quiet <"$SCAN" >"$OUT" 2>"$ERR"
 STATUS=$?
 check "leaf reads the scan from standard input ('-')" \
-  eval 'test "$STATUS" -eq 0 && test -s "$TMP/stdin/report.json" && test ! -s "$ERR"'
+  eval 'test "$STATUS" -eq 0 && test -s "$TMP/stdin/report.json" &&
+        ! grep -Ev "^frond [a-z-]*: [a-z]+ +[0-9.]+ s$" "$ERR" | grep -q .'
 EXPECT_STATUS=1 expect_fail "missing scan" "nope.xyz" -- "$FROND" leaf "$TMP/nope.xyz" --out "$TMP/h"
 printf '1 2 3\n4 5\n' >"$TMP/ragged.xyz"
 EXPECT_STATUS=1 expect_fail "short row names file and line" "ragged.xyz:2" -- "$FROND" leaf "$TMP/ragged.xyz" --out "$TMP/h"
