@@ -100,6 +100,9 @@ int cli_find_solver(const char *sub, const char *name, const frond_solver **out)
 /* Validate a fixed c for --shape: a finite number > 0.  Returns 0, or prints
  * an error and returns CLI_EXIT_USAGE.  *is_number tells a number from a name. */
 int cli_check_shape_value(const char *sub, const char *text, int *is_number, double *c);
+/* --tsvd-tol: a number in (0, 1), as the solver options take it; CLI_EXIT_OK
+ * and *t, or one line of error and CLI_EXIT_USAGE. */
+int cli_check_tsvd_tol(const char *sub, const char *text, double *t);
 
 /* ---- input and output ------------------------------------------------------- */
 

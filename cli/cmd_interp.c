@@ -228,8 +228,7 @@ static int validate(const interp_args *a, const frond_kernel **kernel, const fro
 
   if (a->tsvd_tol) {
     double t;
-    if (cli_parse_double(a->tsvd_tol, &t) != 0 || !(t > 0) || t >= 1)
-      return cli_bad_value(SUB, "--tsvd-tol must be a number in (0, 1), got '%s'", a->tsvd_tol);
+    if ((rc = cli_check_tsvd_tol(SUB, a->tsvd_tol, &t)) != CLI_EXIT_OK) return rc;
   }
 
   if (a->norm && strcmp(a->norm, "l1") != 0 && strcmp(a->norm, "l2") != 0)

@@ -170,8 +170,7 @@ static int validate(const shape_args *a, shape_setup *s)
   if (a->solver && (rc = cli_find_solver(SUB, a->solver, &rbf->solver))) return rc;
   if (a->tsvd_tol) {
     double t;
-    if (cli_parse_double(a->tsvd_tol, &t) != 0 || !(t > 0) || t >= 1)
-      return cli_bad_value(SUB, "--tsvd-tol must be a number in (0, 1), got '%s'", a->tsvd_tol);
+    if ((rc = cli_check_tsvd_tol(SUB, a->tsvd_tol, &t)) != CLI_EXIT_OK) return rc;
     rbf->solver_opts.tsvd_tol = t;
   }
   frond_shape_options *so = &rbf->shape_opts;

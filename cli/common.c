@@ -296,6 +296,13 @@ int cli_check_shape_value(const char *sub, const char *text, int *is_number, dou
   return CLI_EXIT_OK;
 }
 
+int cli_check_tsvd_tol(const char *sub, const char *text, double *t)
+{
+  if (cli_parse_double(text, t) != 0 || !(*t > 0) || *t >= 1)
+    return cli_bad_value(sub, "--tsvd-tol must be a number in (0, 1), got '%s'", text);
+  return CLI_EXIT_OK;
+}
+
 /* ---- input and output ------------------------------------------------------- */
 
 int cli_read_points(const char *sub, frond_points **out, const char *path, frond_read_mode mode,
