@@ -23,12 +23,11 @@
  * Every time is wall clock (CLOCK_MONOTONIC), the minimum of the repeats
  * (default 3).  Output is Markdown tables.  Machines are shared and noisy:
  * read the ratios, not the seconds; nothing here is an assertion. */
-#define _DEFAULT_SOURCE /* wait4 */
+#define _DEFAULT_SOURCE /* fork, pipe */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -103,6 +102,7 @@ typedef struct result {
   double c, t_fit, t_getrf, t_asm, coef_diff;
   double t_ldlt, t_tsvd;            /* the other dense fits */
   double mb_lu, mb_ldlt, mb_tsvd;   /* peak resident MB of a process that only fits */
+  double mb_none;                   /* ... of the same process without the fit */
   double t_val, t_grad, t_ref;
 } result;
 
@@ -126,23 +126,39 @@ static double time_fit(frond_rbf *r, const frond_solver *s, int n, const double 
 /* The peak resident memory (MB) of a fresh process (this program run again
  * with --fit-child: a plain fork would inherit dead OpenBLAS and OpenMP
  * thread pools and hang) that makes one fit with solver s: the figure
- * beside each time, so that copies show. */
-static double peak_mb(const frond_solver *s, int n)
+ * beside each time, so that copies show.  The child reports its own
+ * high-water mark (VmHWM) through a pipe: the rusage of a forked child
+ * carries the parent's resident set at the fork into ru_maxrss through the
+ * exec, which would put this benchmark's own arrays into every figure. */
+static double peak_mb(const char *solver, int n)
 {
   fflush(NULL);
   char ns[32];
   snprintf(ns, sizeof ns, "%d", n);
+  int fd[2];
+  if (pipe(fd) < 0) return NAN;
   pid_t pid = fork();
-  if (pid < 0) return NAN;
+  if (pid < 0) {
+    close(fd[0]), close(fd[1]);
+    return NAN;
+  }
   if (pid == 0) {
-    execl("/proc/self/exe", "bench_dense", "--fit-child", s->name, ns, (char *)NULL);
+    close(fd[0]);
+    if (dup2(fd[1], STDOUT_FILENO) < 0) _exit(127);
+    execl("/proc/self/exe", "bench_dense", "--fit-child", solver, ns, (char *)NULL);
     _exit(127);
   }
+  close(fd[1]);
+  char buf[64] = {0};
+  ssize_t got = 0, r;
+  while (got < (ssize_t)sizeof buf - 1 && (r = read(fd[0], buf + got, sizeof buf - 1 - got)) > 0)
+    got += r;
+  close(fd[0]);
   int status = 0;
-  struct rusage ru;
-  if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return NAN;
-  return (double)ru.ru_maxrss / 1024.0;
+  double kb = strtod(buf, NULL);
+  return kb > 0 ? kb / 1024.0 : NAN;
 }
 
 /* The benchmark's data at size n (sites, Franke's values, Franke's c): the
@@ -172,11 +188,21 @@ static int fit_child(const char *solver, int n)
   double *xy, *f;
   double c = make_data(n, &xy, &f);
   frond_rbf *r = NULL;
+  const int fit = strcmp(solver, "none") != 0; /* none: the process without a fit */
   if (frond_rbf_create(&r, frond_kernel_mq, NULL) < 0 || frond_rbf_set_c(r, c) < 0 ||
-      frond_rbf_set_degree(r, 0) < 0 || !frond_solver_by_name(solver) ||
-      frond_rbf_set_solver(r, frond_solver_by_name(solver)) < 0)
+      frond_rbf_set_degree(r, 0) < 0 ||
+      (fit && (!frond_solver_by_name(solver) ||
+               frond_rbf_set_solver(r, frond_solver_by_name(solver)) < 0)))
     return 1;
-  return frond_rbf_fit(r, n, xy, 1, f) < 0;
+  if (fit && frond_rbf_fit(r, n, xy, 1, f) < 0) return 1;
+  FILE *st = fopen("/proc/self/status", "r");
+  char line[256];
+  long kb = -1;
+  while (st && fgets(line, sizeof line, st))
+    if (!strncmp(line, "VmHWM:", 6)) kb = strtol(line + 6, NULL, 10);
+  if (st) fclose(st);
+  printf("%ld\n", kb);
+  return kb > 0 ? 0 : 1;
 }
 
 static void bench_one(int n, frond_index m, int repeats, result *res)
@@ -197,9 +223,10 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
   res->t_ldlt = time_fit(r, frond_solver_ldlt, n, xy, f, repeats);
   res->t_tsvd = n <= 4000 ? time_fit(r, frond_solver_tsvd, n, xy, f, repeats) : NAN;
   res->t_fit = time_fit(r, frond_solver_lu, n, xy, f, repeats); /* the model kept below */
-  res->mb_lu = peak_mb(frond_solver_lu, n);
-  res->mb_ldlt = peak_mb(frond_solver_ldlt, n);
-  res->mb_tsvd = n <= 4000 ? peak_mb(frond_solver_tsvd, n) : NAN;
+  res->mb_lu = peak_mb(frond_solver_lu->name, n);
+  res->mb_ldlt = peak_mb(frond_solver_ldlt->name, n);
+  res->mb_tsvd = n <= 4000 ? peak_mb(frond_solver_tsvd->name, n) : NAN;
+  res->mb_none = peak_mb("none", n);
 
   /* dgetrf alone on the same matrix; assembly and copies are not timed with it */
   const int N = n + 1;
@@ -359,14 +386,14 @@ int main(int argc, char **argv)
            res[k].t_getrf, res[k].t_fit / res[k].t_getrf, res[k].t_asm, res[k].coef_diff);
   printf("\n### The dense solvers: whole fits (mq, fixed c, degree 0) and peak memory\n\n");
   printf("| n | lu fit s | ldlt fit s | ldlt / lu | tsvd fit s | tsvd / lu "
-         "| lu peak MB | ldlt peak MB | tsvd peak MB | one n^2 array MB |\n");
-  printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+         "| lu peak MB | ldlt peak MB | tsvd peak MB | no fit peak MB | one n^2 array MB |\n");
+  printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int k = 0; k < ns; k++) {
     double N = res[k].n + 1.0;
-    printf("| %d | %.3f | %.3f | %.2f | %.3f | %.2f | %.0f | %.0f | %.0f | %.0f |\n", res[k].n,
-           res[k].t_fit, res[k].t_ldlt, res[k].t_ldlt / res[k].t_fit, res[k].t_tsvd,
+    printf("| %d | %.3f | %.3f | %.2f | %.3f | %.2f | %.0f | %.0f | %.0f | %.0f | %.0f |\n",
+           res[k].n, res[k].t_fit, res[k].t_ldlt, res[k].t_ldlt / res[k].t_fit, res[k].t_tsvd,
            res[k].t_tsvd / res[k].t_fit, res[k].mb_lu, res[k].mb_ldlt, res[k].mb_tsvd,
-           8.0 * N * N / (1024.0 * 1024.0));
+           res[k].mb_none, 8.0 * N * N / (1024.0 * 1024.0));
   }
   printf("\n### Evaluation: frond_rbf_eval of %lld points\n\n", (long long)m);
   printf("| n | values s | values Mevals/s | values+grad s | values+grad Mevals/s "
@@ -380,8 +407,11 @@ int main(int argc, char **argv)
 
   /* what these show, from the numbers above only */
   double rlo = INFINITY, rhi = 0, dmax = 0, vlo = INFINITY, vhi = 0, glo = INFINITY, ghi = 0;
-  double llo = INFINITY, lhi = 0;
+  double llo = INFINITY, lhi = 0, mlo = INFINITY, mhi = 0;
   for (int k = 0; k < ns; k++) {
+    double mr = (res[k].mb_ldlt - res[k].mb_none) / (res[k].mb_lu - res[k].mb_none);
+    mlo = fmin(mlo, mr);
+    mhi = fmax(mhi, mr);
     llo = fmin(llo, res[k].t_ldlt / res[k].t_fit);
     lhi = fmax(lhi, res[k].t_ldlt / res[k].t_fit);
     double r = res[k].t_fit / res[k].t_getrf;
@@ -399,8 +429,9 @@ int main(int argc, char **argv)
          "times as fast (on its OpenMP threads) as the plain single-threaded loop over the "
          "same coefficients, and "
          "values with gradients took %.2f to %.2f times as long as values alone.  The LDL^T "
-         "fit took %.2f to %.2f times the LU fit.\n",
-         res[0].n, res[ns - 1].n, rlo, rhi, dmax, vlo, vhi, glo, ghi, llo, lhi);
+         "fit took %.2f to %.2f times the LU fit, and above the same process without a fit "
+         "its peak memory was %.2f to %.2f times the LU fit's.\n",
+         res[0].n, res[ns - 1].n, rlo, rhi, dmax, vlo, vhi, glo, ghi, llo, lhi, mlo, mhi);
   free(res);
   return 0;
 }

@@ -241,6 +241,62 @@ START_TEST(solvers_agree)
 }
 END_TEST
 
+/* ldlt against lu for every kernel at its default degree, on enough sites
+ * for several blocks of generated rows: the same values at queries, the
+ * same leave-one-out errors; the definite saddles factored in packed
+ * storage.  An overflowing c is named as the dense assembly names it. */
+START_TEST(ldlt_agrees_with_lu)
+{
+  const frond_kernel *k = frond_kernel_at(_i);
+  frond_index n = 300, m = 40;
+  double *xy = test_random_sites(n, 23), *f = values_of(n, xy, smooth), *q = test_random_sites(m, 4);
+  double a[40], b[40], *ea = malloc(sizeof(double) * n), *eb = malloc(sizeof(double) * n);
+  frond_rbf *lu = NULL, *ld = NULL;
+  for (int which = 0; which < 2; which++) {
+    frond_rbf **r = which ? &ld : &lu;
+    ck_assert_int_eq(frond_rbf_create(r, k, NULL), FROND_OK);
+    if (k->uses_c) /* five times the sites of kernel_c's: narrower */
+      ck_assert_int_eq(frond_rbf_set_c(*r, kernel_c(k) * (k->compact ? 1 : 0.45)), FROND_OK);
+    ck_assert_int_eq(frond_rbf_set_solver(*r, which ? frond_solver_ldlt : frond_solver_lu),
+                     FROND_OK);
+    ck_assert_msg(frond_rbf_fit(*r, n, xy, 1, f) >= 0, "%s: %s", k->name,
+                  frond_rbf_last_message(*r));
+  }
+  ck_assert_int_eq(frond_rbf_eval(lu, m, q, a, NULL, NULL), FROND_OK);
+  ck_assert_int_eq(frond_rbf_eval(ld, m, q, b, NULL, NULL), FROND_OK);
+  frond_factor_info info;
+  frond_rbf_factor_info(lu, &info);
+  double tol = 1e3 * 2.2e-16 / info.rcond, fmax_ = 0;
+  for (frond_index i = 0; i < n; i++) fmax_ = fmax(fmax_, fabs(f[i]));
+  for (int i = 0; i < m; i++)
+    ck_assert_msg(fabs(a[i] - b[i]) <= tol * fmax_ + 1e-12, "%s: query %d: lu %.17g ldlt %.17g",
+                  k->name, i, a[i], b[i]);
+  ck_assert_int_eq(frond_rbf_loo_errors(lu, ea), FROND_OK);
+  ck_assert_int_eq(frond_rbf_loo_errors(ld, eb), FROND_OK);
+  for (frond_index i = 0; i < n; i++)
+    ck_assert_msg(fabs(ea[i] - eb[i]) <= 10 * tol * fmax_ + 1e-12, "%s: loo %d: %g vs %g",
+                  k->name, (int)i, ea[i], eb[i]);
+  frond_rbf_factor_info(ld, &info);
+  if (!k->compact && frond_rbf_degree(ld) >= k->min_degree)
+    ck_assert_msg(strstr(info.method, "packed"), "%s: %s", k->name, info.method);
+  frond_rbf_destroy(&lu);
+  frond_rbf_destroy(&ld);
+  if (k->uses_c && !k->compact) {
+    frond_rbf *r = NULL;
+    ck_assert_int_eq(frond_rbf_create(&r, k, NULL), FROND_OK);
+    ck_assert_int_eq(frond_rbf_set_c(r, 1e200), FROND_OK);
+    ck_assert_int_eq(frond_rbf_set_solver(r, frond_solver_ldlt), FROND_OK);
+    frond_status st = frond_rbf_fit(r, n, xy, 1, f);
+    if (st < 0)
+      ck_assert_msg(strstr(frond_rbf_last_message(r), "non-finite matrix entry") ||
+                        strstr(frond_rbf_last_message(r), "singular"),
+                    "%s: %s", k->name, frond_rbf_last_message(r));
+    frond_rbf_destroy(&r);
+  }
+  free(xy), free(f), free(q), free(ea), free(eb);
+}
+END_TEST
+
 START_TEST(cholesky_rejects_indefinite_system)
 {
   double *xy = test_random_sites(20, 1), f[20] = {0};
@@ -549,6 +605,7 @@ static Suite *suite(void)
   tcase_add_test(t, far_from_origin);
   tcase_add_test(t, blocked_eval_matches_pointwise);
   tcase_add_test(t, subnormal_c_refused);
+  tcase_add_loop_test(t, ldlt_agrees_with_lu, 0, NK);
   tcase_add_loop_test(t, invariant_to_units, 0, 4);
   tcase_add_test(t, rippa_default_fit_is_accurate);
   tcase_add_test(t, warnings_carry_a_message);

@@ -956,6 +956,71 @@ START_TEST(test_ldlt_matches_lu_on_saddle)
 }
 END_TEST
 
+/* A dense test matrix handed out by rows (FROND_MATRIX_ROWS), through the
+ * dense callback or the sparse pair (its nonzero entries). */
+typedef struct rows_of {
+  const double *a;
+  frond_index n;
+} rows_of;
+
+static frond_status rows_of_dense(void *ctx, frond_index nrows, const frond_index *rows,
+                                  double *out, frond_index ld)
+{
+  const rows_of *r = ctx;
+  for (frond_index k = 0; k < nrows; k++)
+    for (frond_index j = 0; j < r->n; j++) out[k + j * ld] = r->a[rows[k] + j * r->n];
+  return FROND_OK;
+}
+
+static frond_status rows_of_count(void *ctx, frond_index nrows, const frond_index *rows,
+                                  frond_index *count)
+{
+  const rows_of *r = ctx;
+  for (frond_index k = 0; k < nrows; k++) {
+    count[k] = 0;
+    for (frond_index j = 0; j < r->n; j++) count[k] += r->a[rows[k] + j * r->n] != 0;
+  }
+  return FROND_OK;
+}
+
+static frond_status rows_of_fill(void *ctx, frond_index nrows, const frond_index *rows,
+                                 const frond_index *ptr, frond_index *cols, double *vals)
+{
+  const rows_of *r = ctx;
+  for (frond_index k = 0; k < nrows; k++) {
+    frond_index p = ptr[k];
+    for (frond_index j = 0; j < r->n; j++)
+      if (r->a[rows[k] + j * r->n] != 0) {
+        cols[p] = j;
+        vals[p++] = r->a[rows[k] + j * r->n];
+      }
+  }
+  return FROND_OK;
+}
+
+/* A by rows: sparse callbacks when sparse is 1. */
+static frond_matrix by_rows(frond_matrix_rows *R, rows_of *ctx, const double *a, int N,
+                            int sparse)
+{
+  ctx->a = a;
+  ctx->n = N;
+  memset(R, 0, sizeof *R);
+  R->ctx = ctx;
+  if (sparse) {
+    R->sparse_count = rows_of_count;
+    R->sparse_fill = rows_of_fill;
+  } else {
+    R->dense = rows_of_dense;
+  }
+  frond_matrix A;
+  memset(&A, 0, sizeof A);
+  A.format = FROND_MATRIX_ROWS;
+  A.n = N;
+  A.symmetric = 1;
+  A.rows = R;
+  return A;
+}
+
 /* ldlt on a matrix marked as a definite saddle (nconstraint, definite_sign)
  * against LU on the same matrix: solutions of three right-hand sides at a
  * leading dimension past N, the condition estimate and diag(A^-1), after a
@@ -993,6 +1058,44 @@ static void ldlt_marked_matches_lu(double *a, int N, int m, int sign, const char
   frond_factor_info info;
   frond_factor_get_info(fl, &info);
   ck_assert_msg(strstr(info.method, what), "method '%s', expected '%s'", info.method, what);
+  /* The same matrix by rows (dense and sparse callbacks): the same
+   * solutions, estimate and diagonal; a Cholesky there is held packed
+   * (S's triangle and m rows of the frame, under half of N^2). */
+  for (int sparse = 0; sparse <= 1; sparse++) {
+    frond_matrix_rows R;
+    rows_of ctx;
+    frond_matrix Ar = by_rows(&R, &ctx, a, N, sparse);
+    Ar.nconstraint = m;
+    Ar.definite_sign = sign;
+    frond_factor *fr = NULL;
+    double *z = alloc_d(ldb * nr), *dr = alloc_d(N);
+    ck_assert_int_ge(frond_factor_create(&fr, frond_solver_ldlt, &Ar, NULL, NULL), 0);
+    ck_assert_int_ge(frond_factor_numeric(fr, &Ar, NULL), 0);
+    memcpy(z, b, sizeof(double) * ldb * nr);
+    ck_assert_int_eq(frond_factor_solve(fr, nr, z, ldb, NULL), FROND_OK);
+    for (int c = 0; c < nr; c++) {
+      ck_assert_double_lt(rel_residual(N, a, N, z + c * ldb, b + c * ldb), 1e-13);
+      double ymax = 0;
+      for (int i = 0; i < N; i++) ymax = fmax(ymax, fabs(y[i + c * ldb]));
+      for (int i = 0; i < N; i++) REQUIRE(fabs(z[i + c * ldb] - y[i + c * ldb]) <= tol * ymax);
+      for (int i = N; i < ldb; i++) ck_assert_double_eq(z[i + c * ldb], b[i + c * ldb]);
+    }
+    double rr = frond_factor_rcond(fr);
+    ck_assert_msg(rr > 0.1 * ru && rr < 10 * ru, "ldlt by rows %g lu %g", rr, ru);
+    ck_assert_int_eq(frond_factor_inverse_diag(fr, dr, NULL), FROND_OK);
+    for (int i = 0; i < N; i++) REQUIRE(fabs(dr[i] - du[i]) <= tol * dmax);
+    frond_factor_info ir;
+    frond_factor_get_info(fr, &ir);
+    ck_assert_msg(strstr(ir.method, what), "method '%s', expected '%s'", ir.method, what);
+    if (strstr(what, "Cholesky")) {
+      frond_index k = N - 2 * m;
+      ck_assert_ptr_nonnull(strstr(ir.method, "packed"));
+      ck_assert_int_eq(ir.nnz_factor, k * (k + 1) / 2 + (frond_index)m * (N - m));
+      ck_assert_int_lt(ir.nnz_factor, (frond_index)N * N / 2 + N);
+    }
+    frond_factor_destroy(&fr);
+    free(z), free(dr);
+  }
   frond_factor_destroy(&fl);
   frond_factor_destroy(&fu);
   free(b), free(x), free(y), free(dl), free(du);
@@ -1024,6 +1127,34 @@ START_TEST(test_ldlt_null_space)
   }
   q[n + n * M] = 0;
   ldlt_marked_matches_lu(q, M, 1, -1, "null-space Cholesky");
+  /* several blocks of generated rows, the last one partial; odd and even
+   * packed orders */
+  for (int big = 150; big <= 151; big++) {
+    double *g = saddle(big, 97 + big, &N);
+    ldlt_marked_matches_lu(g, N, 3, -1, "null-space Cholesky");
+    free(g);
+  }
+  /* a non-finite generated entry is refused, naming it */
+  {
+    double *g = saddle(70, 31, &N);
+    g[40 + 65 * N] = g[65 + 40 * N] = INFINITY;
+    frond_matrix_rows R;
+    rows_of ctx;
+    frond_matrix Ar = by_rows(&R, &ctx, g, N, 0);
+    Ar.nconstraint = 3;
+    Ar.definite_sign = -1;
+    frond_factor *f = NULL;
+    frond_error err;
+    ck_assert_int_eq(frond_factor_create(&f, frond_solver_ldlt, &Ar, NULL, &err),
+                     FROND_ERR_INVALID);
+    ck_assert_ptr_null(f);
+    ck_assert_msg(strstr(err.message, "not finite") && strstr(err.message, "A("),
+                  "message: %s", err.message);
+    Ar.definite_sign = 0; /* the whole-matrix path checks too */
+    ck_assert_int_eq(frond_factor_create(&f, frond_solver_ldlt, &Ar, NULL, &err),
+                     FROND_ERR_INVALID);
+    free(g);
+  }
   frond_matrix A = dense(M, q, M, 1);
   A.nconstraint = M; /* more constraints than half the order: no saddle */
   A.definite_sign = -1;

@@ -20,6 +20,14 @@ static void assemble_column(const frond_kernel *k, double c, frond_index n, cons
   k->phi_block(n, r2, c, out);
 }
 
+static frond_status nonfinite(const frond_kernel *k, double c, frond_error *err)
+{
+  return k->uses_c ? frond__fail(err, FROND_ERR_INVALID,
+                                 "kernel %s gives a non-finite matrix entry at c = %g", k->name, c)
+                   : frond__fail(err, FROND_ERR_INVALID,
+                                 "kernel %s gives a non-finite matrix entry", k->name);
+}
+
 frond_status frond__assemble(const frond_kernel *k, double c, frond_index n, const double *xy,
                              int degree, const frond__frame *f, double *M, frond_index ld,
                              frond_error *err)
@@ -68,12 +76,17 @@ frond_status frond__assemble(const frond_kernel *k, double c, frond_index n, con
     for (frond_index i = 0; i < n + np; i++) acc += col[i] * 0.0;
     if (acc != 0) bad = 1;
   }
-  if (bad)
-    return k->uses_c ? frond__fail(err, FROND_ERR_INVALID,
-                                   "kernel %s gives a non-finite matrix entry at c = %g", k->name, c)
-                     : frond__fail(err, FROND_ERR_INVALID,
-                                   "kernel %s gives a non-finite matrix entry", k->name);
-  return FROND_OK;
+  return bad ? nonfinite(k, c, err) : FROND_OK;
+}
+
+frond_status frond__kernel_range_check(const frond_kernel *k, double c, frond_index n,
+                                       const double *xy, frond_error *err)
+{
+  double b[4];
+  frond__bbox(n, xy, b);
+  double dx = b[1] - b[0], dy = b[3] - b[2], r2[2] = {0, dx * dx + dy * dy}, phi[2];
+  k->phi_block(2, r2, c, phi);
+  return isfinite(phi[0]) && isfinite(phi[1]) ? FROND_OK : nonfinite(k, c, err);
 }
 
 void frond__rhs(frond_index n, int npoly, int nvalues, const double *values, double *B)

@@ -93,6 +93,17 @@ void dpotri_(const char *uplo, const int *n, double *a, const int *lda, int *inf
 void dtrtri_(const char *uplo, const char *diag, const int *n, double *a, const int *lda,
              int *info, size_t uplo_len, size_t diag_len);
 
+/* ---- LAPACK: rectangular full packed (RFP) storage, half of a full square ------------------- */
+void dpftrf_(const char *transr, const char *uplo, const int *n, double *a, int *info,
+             size_t transr_len, size_t uplo_len);
+void dpftrs_(const char *transr, const char *uplo, const int *n, const int *nrhs, const double *a,
+             double *b, const int *ldb, int *info, size_t transr_len, size_t uplo_len);
+void dsfrk_(const char *transr, const char *uplo, const char *trans, const int *n, const int *k,
+            const double *alpha, const double *a, const int *lda, const double *beta, double *c,
+            size_t transr_len, size_t uplo_len, size_t trans_len);
+void dtfttr_(const char *transr, const char *uplo, const int *n, const double *arf, double *a,
+             const int *lda, int *info, size_t transr_len, size_t uplo_len);
+
 /* ---- LAPACK: QR with Householder reflectors ------------------------------------------------ */
 void dgeqrf_(const int *m, const int *n, double *a, const int *lda, double *tau, double *work,
              const int *lwork, int *info);

@@ -213,14 +213,24 @@ static frond_status rbf_factor(frond_rbf *r, const frond_kernel *k, const frond_
     A.coupling_radius = r->cu;
   }
   frond_status st;
-  if (s->flags & FROND_SOLVER_ROWS) {
+  const int sparse = k->compact && (s->flags & FROND_SOLVER_SPARSE);
+  if (!sparse && !(s->flags & FROND_SOLVER_DISTRIBUTED) &&
+      (!frond__fits_int(N) || N > RBF_DENSE_MAX))
+    return frond__fail(&r->err, FROND_ERR_RANGE,
+                       "%lld sites is too many for a dense global RBF (use a compactly "
+                       "supported kernel with a sparse solver, or a local scheme)",
+                       (long long)n);
+  if ((s->flags & FROND_SOLVER_ROWS) && !sparse) {
+    /* the generated rows are never checked whole: an overflowing c shows
+     * at the nearest and farthest pairs */
+    if ((st = frond__kernel_range_check(k, r->cu, n, r->xy, &r->err)) < 0) return st;
     frond_matrix_rows rows;
     frond__system_rows(&sys, &rows);
     A.format = FROND_MATRIX_ROWS;
     A.rows = &rows;
     return frond_factor_create(&r->factor, s, &A, &r->set.solver_opts, &r->err);
   }
-  if (k->compact && (s->flags & FROND_SOLVER_SPARSE)) {
+  if (sparse) {
     frond_index *cp, *ri;
     double *v;
     A.triangle = s->flags & FROND_SOLVER_LOWER_ONLY ? FROND_TRIANGLE_LOWER : FROND_TRIANGLE_BOTH;
@@ -239,11 +249,6 @@ static frond_status rbf_factor(frond_rbf *r, const frond_kernel *k, const frond_
   if (!(s->flags & FROND_SOLVER_DENSE))
     return frond__fail(&r->err, FROND_ERR_UNSUPPORTED, "solver %s takes no dense matrix",
                        s->name);
-  if (!frond__fits_int(N) || N > RBF_DENSE_MAX)
-    return frond__fail(&r->err, FROND_ERR_RANGE,
-                       "%lld sites is too many for a dense global RBF (use a compactly "
-                       "supported kernel with a sparse solver, or a local scheme)",
-                       (long long)n);
   double *M = frond__malloc_array(N * N, sizeof(double));
   if (!M)
     return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory for a %lld x %lld system",

@@ -10,14 +10,20 @@
  * order as a LAPACK int in *n on the first call: *n = 0 in, the order out).
  * Then its values as a packed n x n column-major array in *buf: the owned
  * buffer itself when A gives one (a previous *buf is freed), else a copy into
- * *buf (allocated when NULL).  Non-finite entries are rejected, because
+ * *buf (allocated when NULL); a rows matrix is generated into *buf.  Non-finite entries are rejected, because
  * LAPACK's eigen/SVD drivers may loop or return garbage on them; A's owned
  * buffer is then freed.  Errors: FROND_ERR_INVALID, FROND_ERR_UNSUPPORTED
  * (not dense), FROND_ERR_RANGE (n too large for int), FROND_ERR_NOMEM. */
 frond_status frond__dense_values(const frond_matrix *A, const char *who, int *n, double **buf,
                                  frond_error *err);
 
-/* The order check of analyze(): A dense and n within LAPACK's int. */
+/* Rows r0 .. r0 + nr - 1 of a FROND_MATRIX_ROWS matrix (dense or sparse
+ * callbacks), every column: entry (r0 + k, j) at out[k + j*ld]. */
+frond_status frond__rows_block(const frond_matrix *A, frond_index r0, frond_index nr, double *out,
+                               frond_index ld, const char *who, frond_error *err);
+
+/* The order check of analyze(): A dense (or given by rows, for the back
+ * ends that take them) and n within LAPACK's int. */
 frond_status frond__dense_order(const frond_matrix *A, const char *who, int *n, frond_error *err);
 
 /* Check the right-hand-side block of a dense solve and narrow nrhs and ldb

@@ -11,7 +11,13 @@
  * time at n = 4000 on the development machine, dpotrf at 0.52, so that only
  * the Cholesky gives the symmetric factorization its flop advantage.  When
  * rounding leaves the projected block indefinite (tiny c), the same frame
- * is factored by dsytrf. */
+ * is factored by dsytrf.
+ *
+ * Given the matrix by rows (FROND_MATRIX_ROWS, as the RBF fit does), the
+ * null-space Cholesky never holds the whole matrix: the projected block
+ * goes into rectangular full packed storage as the rows are generated
+ * (saddle_rfp.c), about half the memory of lu, which needs all N^2
+ * entries.  Other matrices given by rows are generated whole. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -70,11 +76,32 @@ static frond_status rcond_solve(void *ctx, double *x, int transpose, frond_error
   return ldlt_solve(s, 1, x, s->n, err);
 }
 
+/* A marked definite saddle matrix (the null-space Cholesky applies). */
+static int definite_saddle(const frond_matrix *A, int n)
+{
+  return A->definite_sign != 0 && A->nconstraint >= 0 && A->nconstraint <= n / 2;
+}
+
 static frond_status ldlt_numeric(void *state, const frond_matrix *A, frond_error *err)
 {
   ldlt_state *s = state;
-  int n = s->n, info = 0, lwork = -1;
-  frond_status st = frond__dense_values(A, "ldlt", &n, &s->a, err);
+  int n = s->n, info = 0, lwork = -1, try_chol = 1;
+  double anorm = 0;
+  frond_status st;
+  s->framed = 0;
+  s->two_by_two = 0;
+  if (A->format == FROND_MATRIX_ROWS && definite_saddle(A, n)) {
+    /* half the memory: the rows go straight into a packed Cholesky */
+    free(s->a);
+    s->a = NULL;
+    st = frond__saddle_factor_rows(&s->sd, A, (int)A->nconstraint, A->definite_sign, &anorm,
+                                   err);
+    if (st < 0) return st;
+    s->framed = 1;
+    if (s->sd.chol) return frond__rcond_estimate(n, anorm, rcond_solve, s, &s->rcond, err);
+    try_chol = 0; /* indefinite: Bunch-Kaufman on the whole matrix, in the frame */
+  }
+  st = frond__dense_values(A, "ldlt", &n, &s->a, err);
   if (st < 0) return st;
   double *work = frond__malloc_array(2 * (frond_index)n, sizeof *work);
   int *iwork = frond__malloc_array(n, sizeof *iwork);
@@ -84,17 +111,18 @@ static frond_status ldlt_numeric(void *state, const frond_matrix *A, frond_error
   }
   /* the condition estimate needs the norm of the original matrix: take it
    * before the factorization overwrites it */
-  double anorm = dlansy_("1", "U", &n, s->a, &n, work, 1, 1);
-  s->framed = 0;
-  s->two_by_two = 0;
-  if (A->definite_sign != 0 && A->nconstraint >= 0 && A->nconstraint <= n / 2) {
-    st = frond__saddle_factor(&s->sd, n, (int)A->nconstraint, A->definite_sign, s->a, err);
+  anorm = dlansy_("1", "U", &n, s->a, &n, work, 1, 1);
+  if (definite_saddle(A, n)) {
+    st = frond__saddle_factor(&s->sd, n, (int)A->nconstraint, A->definite_sign, s->a, try_chol,
+                              err);
     if (st < 0) goto done;
     s->framed = 1;
     if (s->sd.chol) {
       st = frond__rcond_estimate(n, anorm, rcond_solve, s, &s->rcond, err);
       goto done;
     }
+  } else {
+    frond__saddle_free(&s->sd);
   }
   double q = 0;
   dsytrf_("U", &n, s->a, &n, s->ipiv, &q, &lwork, &info, 1);
@@ -139,7 +167,7 @@ static frond_status ldlt_solve(void *state, frond_index nrhs, double *B, frond_i
   if (st < 0 || nr == 0) return st;
   if (s->framed && (st = frond__saddle_to_frame(&s->sd, nr, B, lb, 0, err)) < 0) return st;
   if (s->framed && s->sd.chol) {
-    st = frond__saddle_solve_chol(&s->sd, s->a, nr, B, lb, err);
+    st = frond__saddle_solve_chol(&s->sd, nr, B, lb, err);
   } else {
     dsytrs_("U", &s->n, &nr, s->a, &s->n, s->ipiv, B, &lb, &info, 1);
     if (info != 0)
@@ -153,7 +181,7 @@ static frond_status ldlt_solve(void *state, frond_index nrhs, double *B, frond_i
 static frond_status ldlt_inverse_diag(void *state, double *d, frond_error *err)
 {
   ldlt_state *s = state;
-  if (s->framed && s->sd.chol) return frond__saddle_inverse_diag_chol(&s->sd, s->a, d, err);
+  if (s->framed && s->sd.chol) return frond__saddle_inverse_diag_chol(&s->sd, d, err);
   int n = s->n, lwork = -1, info = 0;
   frond_index nn = n;
   double q = 0;
@@ -194,9 +222,10 @@ static void ldlt_info(const void *state, frond_factor_info *info)
   if (s->framed && s->sd.chol) {
     double k = s->sd.n - s->sd.m;
     info->flops = k * k * k / 3.0;
+    info->nnz_factor = (frond_index)(k * (k + 1) / 2) + (frond_index)s->sd.m * s->sd.n;
     snprintf(info->method, sizeof info->method,
-             "null-space Cholesky (LAPACK dgeqrf of %d constraints, dpotrf of order %d)",
-             s->sd.m, s->sd.n - s->sd.m);
+             "null-space Cholesky (LAPACK dgeqrf of %d constraints, %s of order %d)", s->sd.m,
+             s->sd.rfp ? "dpftrf in packed storage" : "dpotrf", s->sd.n - s->sd.m);
   } else {
     info->flops = n * n * n / 3.0;
     snprintf(info->method, sizeof info->method, "LAPACK dsytrf%s, %d 2x2 pivots",
@@ -208,7 +237,8 @@ static void ldlt_info(const void *state, frond_factor_info *info)
 static const frond_solver ldlt_solver = {
   .name = "ldlt",
   .description = "dense symmetric-indefinite LDL^T (LAPACK dsytrf), half lu's work",
-  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_NEEDS_SYMMETRIC | FROND_SOLVER_TAKES_BUFFER,
+  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_ROWS | FROND_SOLVER_NEEDS_SYMMETRIC |
+           FROND_SOLVER_TAKES_BUFFER,
   .analyze = ldlt_analyze,
   .numeric = ldlt_numeric,
   .solve = ldlt_solve,

@@ -16,26 +16,57 @@
 #ifndef FROND_SOLVER_SADDLE_H
 #define FROND_SOLVER_SADDLE_H
 
-#include "frond/core.h"
+#include "frond/solver.h"
 
 typedef struct frond__saddle {
   int N, n, m;  /* orders: M, K, the constraints */
   int sign;     /* sign * K22 is SPD when chol is 1 */
-  int chol;     /* 1: S factored in place (upper triangle of M'(m:n, m:n)) */
+  int chol;     /* 1: S = sign * K22 = U^T U factored */
   double *v;    /* n x m: dgeqrf's reflectors below the diagonal, R on and above */
   double *tau;  /* m */
+  /* With chol = 1, where the factored frame is: M'(0:m, 0:n) (K11's upper
+   * triangle, K12) at top with leading dimension ldtop, and U either as
+   * the upper triangle at S (leading dimension lds) or, with rfp = 1, in
+   * rectangular full packed storage (LAPACK's TRANSR = 'N', UPLO = 'U').
+   * The dense path points them into the caller's matrix; the rows path
+   * owns them (own_top, S). */
+  const double *top;
+  int ldtop;
+  double *S;
+  int lds, rfp;
+  double *own_top;
 } frond__saddle;
 
 void frond__saddle_free(frond__saddle *s);
 
 /* Transform a (N x N, leading dimension N, both triangles) to M' in place,
- * then try the Cholesky of sign * K22; only upper triangles are read and
- * written.  On success s->chol = 1; when the block is numerically
- * indefinite, a's upper triangle holds M' again and s->chol = 0, for a
- * Bunch-Kaufman factorization in that frame.  Errors:
- * FROND_ERR_NOMEM, FROND_ERR_LAPACK, FROND_ERR_INVALID (m out of range). */
+ * then (when try_chol) the Cholesky of sign * K22; only upper triangles
+ * are read and written.  On success s->chol = 1; when the block is
+ * numerically indefinite (or try_chol is 0), a's upper triangle holds M'
+ * and s->chol = 0, for a Bunch-Kaufman factorization in that frame.
+ * Errors: FROND_ERR_NOMEM, FROND_ERR_LAPACK, FROND_ERR_INVALID (m out of
+ * range). */
 frond_status frond__saddle_factor(frond__saddle *s, int N, int m, int sign, double *a,
-                                  frond_error *err);
+                                  int try_chol, frond_error *err);
+
+/* The same factorization from a matrix given by rows (FROND_MATRIX_ROWS,
+ * order N), holding only the upper triangle of S in RFP storage: about
+ * N^2/2 doubles where the dense path needs N^2.  One pass generates every
+ * row once.  anorm gets A's 1-norm.  When S is numerically indefinite,
+ * s->chol = 0 and nothing is kept: the caller factors the full matrix.
+ * Errors as above, and FROND_ERR_INVALID for a non-finite entry. */
+frond_status frond__saddle_factor_rows(frond__saddle *s, const frond_matrix *A, int m, int sign,
+                                       double *anorm, frond_error *err);
+
+/* The dense path's pieces, shared with the rows path: the QR of P (n x m
+ * at p, leading dimension ldp) into s->v, s->tau; and, with V the
+ * explicit unit lower trapezoidal reflectors (n x m, from
+ * frond__saddle_reflectors) and W = K V, W <- Z such that
+ * Q^T K Q = K - V Z^T - Z V^T. */
+frond_status frond__saddle_qr(frond__saddle *s, const double *p, int ldp, frond_error *err);
+void frond__saddle_reflectors(const frond__saddle *s, double *V);
+frond_status frond__saddle_z(const frond__saddle *s, const double *V, double *W,
+                             frond_error *err);
 
 /* Map right-hand sides (first n rows of each of nrhs columns) into the
  * frame (Q^T) or back (Q). */
@@ -43,12 +74,11 @@ frond_status frond__saddle_to_frame(const frond__saddle *s, int nrhs, double *B,
                                     int back, frond_error *err);
 
 /* Solve M' y = g in the frame with the Cholesky factor (s->chol = 1). */
-frond_status frond__saddle_solve_chol(const frond__saddle *s, const double *a, int nrhs,
-                                      double *B, int ldb, frond_error *err);
+frond_status frond__saddle_solve_chol(const frond__saddle *s, int nrhs, double *B, int ldb,
+                                      frond_error *err);
 
 /* diag(M^-1) (N entries) from the Cholesky factor (s->chol = 1). */
-frond_status frond__saddle_inverse_diag_chol(const frond__saddle *s, const double *a, double *d,
-                                             frond_error *err);
+frond_status frond__saddle_inverse_diag_chol(const frond__saddle *s, double *d, frond_error *err);
 
 /* diag(M^-1) from the full symmetric inverse of M' (inv, N x N, both
  * triangles; overwritten). */
