@@ -68,7 +68,7 @@ class Method:
 
 def methods(sparse_peers):
     out = [Method('lu', 'dense', 'frond lu', 'lu', copies=1.2),
-           Method('ldlt', 'dense', 'frond ldlt', 'ldlt', copies=1.2),
+           Method('ldlt', 'dense', 'frond ldlt', 'ldlt', copies=0.6),
            Method('tsvd', 'dense', 'frond tsvd', 'tsvd', copies=3.0),
            Method('petsc-dense', 'dense', 'frond petsc, 1 rank', 'petsc', copies=4.0),
            Method('petsc-dense-2', 'dense', 'frond petsc, 2 ranks', 'petsc', ranks=2, copies=4.0),
