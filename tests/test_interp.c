@@ -235,6 +235,133 @@ START_TEST(options_and_errors)
 }
 END_TEST
 
+/* Every scheme gives the same answer in any units: sites and queries scaled
+ * by s from 2^-1000 to 2^990 (values unchanged, gradients times 1/s), the
+ * RMS errors of values and gradients against Franke's function within 2x
+ * of the unscaled run's, the same queries outside the hull, and with
+ * --extrapolate values there too.  ct-user gets its gradients scaled, and
+ * ct-rbf-local a fixed c scaled with the sites. */
+static const double unit_scales[] = {0x1p-1000, 1e-300, 1e-150, 1e-100, 1e-80,
+                                     1e-12,     1e20,   1e50,   1e200,  0x1p+990};
+enum { NSCALES = sizeof unit_scales / sizeof unit_scales[0], SCALE_N = 200, SCALE_M = 400 };
+
+typedef struct scaled_run {
+  double v[SCALE_M], g[2 * SCALE_M];
+  double err_v, err_g; /* RMS against Franke inside the hull */
+  int outside;         /* queries where the value is NaN */
+} scaled_run;
+
+static void run_scaled(const char *scheme, double s, int extrapolate, int fixed_c, scaled_run *r)
+{
+  double *xy = test_random_sites(SCALE_N, 41), *q = test_random_sites(SCALE_M, 42);
+  double f[SCALE_N], g[2 * SCALE_N];
+  for (int i = 0; i < SCALE_N; i++) {
+    double x = xy[2 * i], y = xy[2 * i + 1], h = 1e-6;
+    f[i] = test_function(1, x, y);
+    g[2 * i] = (test_function(1, x + h, y) - test_function(1, x - h, y)) / (2 * h) / s;
+    g[2 * i + 1] = (test_function(1, x, y + h) - test_function(1, x, y - h)) / (2 * h) / s;
+  }
+  for (int i = 0; i < 2 * SCALE_N; i++) xy[i] *= s;
+  for (int i = 0; i < 2 * SCALE_M; i++) q[i] = (-0.05 + 1.1 * q[i]) * s;
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, SCALE_N, 1, xy, f, NULL), FROND_OK);
+  frond_interp *it = NULL;
+  ck_assert_int_eq(frond_interp_create(&it, frond_scheme_by_name(scheme), NULL), FROND_OK);
+  if (extrapolate) ck_assert_int_eq(frond_interp_set_option(it, "extrapolate", "1"), FROND_OK);
+  if (fixed_c) ck_assert_int_eq(frond_interp_set_c(it, 0.25 * s), FROND_OK);
+  if (!strcmp(scheme, "ct-user")) ck_assert_int_eq(frond_interp_set_gradients(it, g, NULL), 0);
+  frond_status st = frond_interp_fit(it, p);
+  ck_assert_msg(st >= 0, "%s at scale %g: %s", scheme, s, frond_interp_last_message(it));
+  st = frond_interp_eval(it, SCALE_M, q, r->v, r->g);
+  ck_assert_msg(st >= 0, "%s at scale %g: eval: %s", scheme, s, frond_interp_last_message(it));
+  double ev = 0, eg = 0;
+  int in = 0;
+  r->outside = 0;
+  for (int i = 0; i < SCALE_M; i++) {
+    if (isnan(r->v[i])) {
+      r->outside++;
+      continue;
+    }
+    double x = q[2 * i] / s, y = q[2 * i + 1] / s, h = 1e-6;
+    double gx = (test_function(1, x + h, y) - test_function(1, x - h, y)) / (2 * h);
+    double gy = (test_function(1, x, y + h) - test_function(1, x, y - h)) / (2 * h);
+    ev += pow(r->v[i] - test_function(1, x, y), 2);
+    eg += pow(r->g[2 * i] * s - gx, 2) + pow(r->g[2 * i + 1] * s - gy, 2);
+    in++;
+  }
+  ck_assert_int_gt(in, SCALE_M / 2);
+  r->err_v = sqrt(ev / in);
+  r->err_g = sqrt(eg / in);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  free(xy), free(q);
+}
+
+static const char *const all_schemes[] = {"ct-rbf-local", "ct-rbf-global", "ct-nielson", "ct-lsq",
+                                          "ct-user",      "linear",        "rbf"};
+
+START_TEST(scale_invariance)
+{
+  const char *scheme = all_schemes[_i];
+  for (int variant = 0; variant < 3; variant++) {
+    int extrapolate = variant == 1, fixed_c = variant == 2;
+    if (fixed_c && strncmp(scheme, "ct-rbf", 6) && strcmp(scheme, "rbf")) continue;
+    if (extrapolate && !strcmp(scheme, "rbf")) continue;
+    scaled_run one, r;
+    run_scaled(scheme, 1.0, extrapolate, fixed_c, &one);
+    ck_assert(isfinite(one.err_v) && isfinite(one.err_g));
+    for (int k = 0; k < NSCALES; k++) {
+      double s = unit_scales[k];
+      run_scaled(scheme, s, extrapolate, fixed_c, &r);
+      ck_assert_msg(r.outside == one.outside, "%s (variant %d) at scale %g: %d outside, not %d",
+                    scheme, variant, s, r.outside, one.outside);
+      ck_assert_msg(r.err_v <= 2 * one.err_v + 1e-14,
+                    "%s (variant %d) at scale %g: value RMS %g against %g", scheme, variant, s,
+                    r.err_v, one.err_v);
+      ck_assert_msg(r.err_g <= 2 * one.err_g + 1e-12,
+                    "%s (variant %d) at scale %g: gradient RMS %g against %g", scheme, variant, s,
+                    r.err_g, one.err_g);
+    }
+  }
+}
+END_TEST
+
+/* The configurations the predicates lost to underflow: a square of side
+ * 3e-100 and a centre site interpolate linearly (0.5 half way), and a
+ * square of side 1e-200 is no collinear set. */
+START_TEST(tiny_squares)
+{
+  double xy[10] = {0, 0, 3e-100, 0, 0, 3e-100, 3e-100, 3e-100, 1e-100, 2e-100};
+  double f[5] = {0, 0, 0, 0, 1}, q[2] = {1e-100, 1e-100}, v;
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, 5, 1, xy, f, NULL), FROND_OK);
+  frond_interp *it = fitted("linear", p);
+  ck_assert_int_eq(frond_interp_eval(it, 1, q, &v, NULL), FROND_OK);
+  /* (1e-100, 1e-100) lies in the triangle (0,0), (3e-100,0), (1e-100,2e-100) half way
+   * up to the centre site: 0.5 */
+  ck_assert_double_eq_tol(v, 0.5, 1e-12);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  double sq[8] = {0, 0, 1e-200, 0, 0, 1e-200, 1e-200, 1e-200};
+  frond_mesh *m = NULL;
+  frond_error err;
+  ck_assert_msg(frond_mesh_delaunay(&m, 4, sq, FROND_DELAUNAY_INCREMENTAL, &err) == FROND_OK,
+                "%s", err.message);
+  ck_assert_int_eq(frond_mesh_ntriangles(m), 2);
+  ck_assert_int_eq(frond_mesh_validate(m, 1, NULL), FROND_OK);
+  frond_mesh_destroy(&m);
+  /* subnormal coordinates: still exact */
+  double sub[8] = {0, 0, 0x1p-1070, 0, 0, 0x1p-1070, 0x1p-1070, 0x1p-1070};
+  ck_assert_int_eq(frond_mesh_delaunay(&m, 4, sub, FROND_DELAUNAY_INCREMENTAL, NULL), FROND_OK);
+  ck_assert_int_eq(frond_mesh_ntriangles(m), 2);
+  frond_mesh_destroy(&m);
+  double col[6] = {0, 0, 1e-200, 1e-200, 2e-200, 2e-200};
+  ck_assert_int_eq(frond_mesh_delaunay(&m, 3, col, FROND_DELAUNAY_INCREMENTAL, &err),
+                   FROND_ERR_INVALID);
+  ck_assert_ptr_nonnull(strstr(err.message, "collinear"));
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("interp");
@@ -248,6 +375,8 @@ static Suite *suite(void)
   tcase_add_test(t, user_gradients_reproduce_a_cubic);
   tcase_add_test(t, global_hybrid_extrapolates_with_its_rbf);
   tcase_add_test(t, options_and_errors);
+  tcase_add_loop_test(t, scale_invariance, 0, sizeof all_schemes / sizeof all_schemes[0]);
+  tcase_add_test(t, tiny_squares);
   suite_add_tcase(s, t);
   return s;
 }

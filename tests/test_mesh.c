@@ -666,10 +666,15 @@ START_TEST(test_delaunay_bad_arguments)
   ck_assert_int_eq(frond_mesh_delaunay(&m, 4, xy, FROND_DELAUNAY_INCREMENTAL, &err),
                    FROND_ERR_INVALID);
   ck_assert_msg(strstr(err.message, "site 1"), "message: %s", err.message);
-  xy[3] = 1e200;
+  xy[3] = 1e301; /* a difference could overflow */
   ck_assert_int_eq(frond_mesh_delaunay(&m, 4, xy, FROND_DELAUNAY_INCREMENTAL, &err),
                    FROND_ERR_INVALID);
   ck_assert_ptr_null(m);
+  ck_assert_msg(strstr(err.message, "1e300"), "message: %s", err.message);
+  xy[3] = 1e200; /* far from the others, but every predicate keeps its sign */
+  ck_assert_int_eq(frond_mesh_delaunay(&m, 4, xy, FROND_DELAUNAY_INCREMENTAL, &err), FROND_OK);
+  ck_assert_int_eq(frond_mesh_validate(m, 1, NULL), FROND_OK);
+  frond_mesh_destroy(&m);
   /* accessors and destroy are NULL-safe */
   ck_assert_int_eq(frond_mesh_npoints(NULL), 0);
   ck_assert_int_eq(frond_mesh_ntriangles(NULL), 0);

@@ -8,9 +8,10 @@
 #include "frond/rbf.h"
 
 /* Column j of the kernel block: squared distances into r2, kernel values into
- * out (which may be r2). */
-static void assemble_column(const frond_kernel *k, double c, frond_index n, const double *xy,
-                            frond_index j, double *r2, double *out)
+ * out (which may be r2).  0 when a value is not finite (an overflowing c),
+ * checked while the column is in cache. */
+static int assemble_column(const frond_kernel *k, double c, frond_index n, const double *xy,
+                           frond_index j, double *r2, double *out)
 {
   double xj = xy[2 * j], yj = xy[2 * j + 1];
   for (frond_index i = 0; i < n; i++) {
@@ -18,6 +19,9 @@ static void assemble_column(const frond_kernel *k, double c, frond_index n, cons
     r2[i] = dx * dx + dy * dy;
   }
   k->phi_block(n, r2, c, out);
+  double acc = 0;
+  for (frond_index i = 0; i < n; i++) acc += out[i] * 0.0; /* NaN or Inf make acc NaN */
+  return acc == 0;
 }
 
 static frond_status nonfinite(const frond_kernel *k, double c, frond_error *err)
@@ -40,15 +44,16 @@ frond_status frond__assemble(const frond_kernel *k, double c, frond_index n, con
    * thousands of them) stay out of OpenMP altogether: even a region with a
    * false if() costs futex calls. */
   if (n < 256) {
-    for (frond_index j = 0; j < n; j++) assemble_column(k, c, n, xy, j, M + j * ld, M + j * ld);
+    for (frond_index j = 0; j < n; j++)
+      bad |= !assemble_column(k, c, n, xy, j, M + j * ld, M + j * ld);
   } else {
-#pragma omp parallel reduction(| : nomem)
+#pragma omp parallel reduction(| : nomem, bad)
     {
       double *col = frond__malloc_array(n, sizeof(double));
       if (!col) nomem = 1;
 #pragma omp for schedule(static)
       for (frond_index j = 0; j < n; j++)
-        if (col) assemble_column(k, c, n, xy, j, col, M + j * ld);
+        if (col) bad |= !assemble_column(k, c, n, xy, j, col, M + j * ld);
       free(col);
     }
   }
@@ -67,14 +72,6 @@ frond_status frond__assemble(const frond_kernel *k, double c, frond_index n, con
     }
     for (int a = 0; a < np; a++)
       for (int b = 0; b < np; b++) M[(n + a) + (n + b) * ld] = 0.0;
-  }
-  /* non-finite kernel values (an overflowing c): one multiply-add per entry */
-#pragma omp parallel for schedule(static) reduction(| : bad) if (n >= 256)
-  for (frond_index j = 0; j < n + np; j++) {
-    double acc = 0;
-    const double *col = M + j * ld;
-    for (frond_index i = 0; i < n + np; i++) acc += col[i] * 0.0;
-    if (acc != 0) bad = 1;
   }
   return bad ? nonfinite(k, c, err) : FROND_OK;
 }

@@ -31,7 +31,7 @@ typedef enum frond_delaunay_method {
  * hull stay hull vertices (no zero-area triangles).  Triangles come numbered
  * in a spatially coherent order.  Errors: FROND_ERR_TOO_FEW (n < 3),
  * FROND_ERR_DUPLICATE (coincident sites, with their indices),
- * FROND_ERR_INVALID (non-finite coordinates or beyond 1e60 in magnitude, or
+ * FROND_ERR_INVALID (non-finite coordinates or beyond 1e300 in magnitude, or
  * all sites collinear: "sites are collinear"), FROND_ERR_UNSUPPORTED (Qhull
  * not built in), FROND_ERR_RANGE (more than about 1.3e8 sites for the
  * incremental method), FROND_ERR_NOMEM. */
@@ -65,10 +65,15 @@ frond_status frond_mesh_validate(const frond_mesh *m, int delaunay, frond_error 
 /* ---- exact geometric predicates ----------------------------------------- */
 
 /* Positive when a, b, c turn counter-clockwise, negative when clockwise, zero
- * when collinear; the sign is exact (adaptive precision). */
+ * when collinear; the sign is exact (adaptive precision) at any scale, from
+ * subnormal coordinates to about 1e300.  The magnitude is twice the
+ * triangle's signed area, times a power of four when the points' differences
+ * lie outside 2^-400..2^500 (the predicate then works on the points scaled by
+ * a power of two). */
 double frond_orient2d(const double *a, const double *b, const double *c);
 /* Positive when d lies inside the circle through a, b, c (counter-clockwise),
- * negative outside, zero on it; exact sign. */
+ * negative outside, zero on it; exact sign at any scale, as orient2d (the
+ * points are scaled when their differences lie outside 2^-180..2^250). */
 double frond_incircle(const double *a, const double *b, const double *c, const double *d);
 
 /* ---- point location ------------------------------------------------------- */

@@ -30,9 +30,10 @@
 
 typedef int32_t ix;
 
-/* Coordinates beyond this would overflow the in-circle determinant (fourth
- * powers of differences). */
-#define COORD_LIMIT 1e60
+/* Coordinates beyond this could make a difference overflow; below it the
+ * predicates keep their exact sign at any scale (they rescale by powers of
+ * two), down to subnormal coordinates. */
+#define COORD_LIMIT 1e300
 /* Sites in the first BRIO round at least; rounds grow by ROUND_RATIO. */
 #define FIRST_ROUND 64
 #define ROUND_RATIO 8
@@ -74,14 +75,24 @@ static inline uint32_t next_rand(uint32_t *s)
 #define KEY_SHIFT IDX_BITS
 #define ROUND_SHIFT (IDX_BITS + 32)
 
-/* A box and the scale that maps it onto the 2^16 grid. */
+/* A box and the scale that maps it onto the 2^16 grid; boxes narrower
+ * than about 4e-300, whose scale would overflow, divide by their extent
+ * instead. */
 typedef struct grid_box {
-  double x0, y0, scale;
+  double x0, y0, scale, ext;
+  int divide;
 } grid_box;
 
 static inline uint32_t box_key(const frond__hilbert_table *h, const grid_box *b, const double *q)
 {
-  double fx = (q[0] - b->x0) * b->scale, fy = (q[1] - b->y0) * b->scale;
+  double fx, fy;
+  if (b->divide) {
+    fx = (q[0] - b->x0) / b->ext * 65535.0;
+    fy = (q[1] - b->y0) / b->ext * 65535.0;
+  } else {
+    fx = (q[0] - b->x0) * b->scale;
+    fy = (q[1] - b->y0) * b->scale;
+  }
   uint32_t cx = fx >= 65535.0 ? 65535u : (uint32_t)fx, cy = fy >= 65535.0 ? 65535u : (uint32_t)fy;
   return frond__hilbert_key(h, cx, cy);
 }
@@ -92,7 +103,9 @@ static int make_box(grid_box *b, double x0, double y0, double x1, double y1)
   double ext = fmax(x1 - x0, y1 - y0);
   b->x0 = x0;
   b->y0 = y0;
+  b->ext = ext;
   b->scale = ext > 0 ? 65535.0 / ext : 0;
+  b->divide = !isfinite(b->scale);
   return ext > 0;
 }
 
@@ -536,7 +549,7 @@ frond_status frond_mesh_delaunay(frond_mesh **out, frond_index n, const double *
     if (!(fabs(xy[i]) <= COORD_LIMIT))
       return frond__fail(err, FROND_ERR_INVALID, "site %lld: coordinate %g is %s",
                          (long long)(i / 2), xy[i],
-                         isfinite(xy[i]) ? "beyond 1e60 in magnitude" : "not finite");
+                         isfinite(xy[i]) ? "beyond 1e300 in magnitude" : "not finite");
   switch (method) {
   case FROND_DELAUNAY_INCREMENTAL: return delaunay_incremental(out, n, xy, err);
   case FROND_DELAUNAY_QHULL: {

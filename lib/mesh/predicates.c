@@ -16,8 +16,14 @@
  * exact with fma where the target has one, because then the compiler may
  * also contract a*b+c across statements on its own (GCC does by default),
  * which would break Dekker's splitting; otherwise with Dekker/Veltkamp
- * splitting.  Overflow and underflow are not handled: frond_mesh_delaunay
- * refuses coordinates beyond 1e60 in magnitude. */
+ * splitting.  Against underflow and overflow, a predicate whose largest
+ * coordinate difference lies outside a safe range (FROND__CCW_RANGE,
+ * FROND__ICC_RANGE) is evaluated on the points scaled by a power of two,
+ * which is exact: the sign does not depend on the units, from subnormal
+ * coordinates to about 1e300.  What stays out of reach is one call whose
+ * differences span more than about 1e120 (incircle) or 1e270 (orient2d)
+ * at once, where the smallest products would underflow whatever the
+ * scale. */
 #include <math.h>
 
 #include "predicates.h"
@@ -202,6 +208,27 @@ double frond__orient2d_adapt(const double *a, const double *b, const double *c, 
   return D[dl - 1];
 }
 
+/* Points scaled by 2^k, k putting the largest difference m near 1. */
+static int rescale_exponent(double m) { return m > 0 && isfinite(m) ? -ilogb(m) : 0; }
+
+static void scaled(const double *p, int k, double *out)
+{
+  out[0] = ldexp(p[0], k);
+  out[1] = ldexp(p[1], k);
+}
+
+double frond__orient2d_rescaled(const double *a, const double *b, const double *c)
+{
+  double m = fmax(fmax(fabs(a[0] - c[0]), fabs(b[1] - c[1])),
+                  fmax(fabs(a[1] - c[1]), fabs(b[0] - c[0])));
+  int k = rescale_exponent(m);
+  if (k == 0) /* NaN or infinite differences: the plain formula says so */
+    return (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
+  double sa[2], sb[2], sc[2];
+  scaled(a, k, sa), scaled(b, k, sb), scaled(c, k, sc);
+  return frond__orient2d(sa, sb, sc);
+}
+
 double frond_orient2d(const double *a, const double *b, const double *c)
 {
   return frond__orient2d(a, b, c);
@@ -300,6 +327,19 @@ double frond__incircle_adapt(const double *a, const double *b, const double *c, 
   int sl = expansion_sum(tal, ta, tbl, tb, sab);
   int tl = expansion_sum(sl, sab, tcl, tc, all);
   return all[tl - 1];
+}
+
+double frond__incircle_rescaled(const double *a, const double *b, const double *c,
+                                const double *d)
+{
+  double m = 0;
+  const double *p[3] = {a, b, c};
+  for (int i = 0; i < 3; i++) m = fmax(m, fmax(fabs(p[i][0] - d[0]), fabs(p[i][1] - d[1])));
+  int k = rescale_exponent(m);
+  if (k == 0) return NAN; /* NaN or infinite differences */
+  double sa[2], sb[2], sc[2], sd[2];
+  scaled(a, k, sa), scaled(b, k, sb), scaled(c, k, sc), scaled(d, k, sd);
+  return frond__incircle(sa, sb, sc, sd);
 }
 
 double frond_incircle(const double *a, const double *b, const double *c, const double *d)

@@ -20,10 +20,27 @@ double frond__orient2d_adapt(const double *a, const double *b, const double *c, 
 double frond__incircle_adapt(const double *a, const double *b, const double *c, const double *d,
                              double permanent);
 
+/* The entry points for differences of a magnitude that the stages could
+ * underflow or overflow in: the points are scaled by a power of two
+ * (exactly) so that the largest difference is near 1, which keeps the
+ * sign and scales the determinant by a power of four (orient2d) or of
+ * sixteen (incircle). */
+double frond__orient2d_rescaled(const double *a, const double *b, const double *c);
+double frond__incircle_rescaled(const double *a, const double *b, const double *c,
+                                const double *d);
+
+/* Differences whose products (orient2d) and fourth powers (incircle),
+ * roundoff tails included, stay normal and finite. */
+#define FROND__CCW_RANGE(m) ((m) >= 0x1p-400 && (m) <= 0x1p+500)
+#define FROND__ICC_RANGE(m) ((m) >= 0x1p-180 && (m) <= 0x1p+250)
+
 static inline double frond__orient2d(const double *a, const double *b, const double *c)
 {
-  double detleft = (a[0] - c[0]) * (b[1] - c[1]);
-  double detright = (a[1] - c[1]) * (b[0] - c[0]);
+  double acx = a[0] - c[0], bcy = b[1] - c[1], acy = a[1] - c[1], bcx = b[0] - c[0];
+  double m = fmax(fmax(fabs(acx), fabs(bcy)), fmax(fabs(acy), fabs(bcx)));
+  if (!FROND__CCW_RANGE(m)) return m == 0 ? 0.0 : frond__orient2d_rescaled(a, b, c);
+  double detleft = acx * bcy;
+  double detright = acy * bcx;
   double det = detleft - detright, detsum;
   /* opposite signs (or a zero) cannot cancel: the rounded sign is right */
   if (detleft > 0) {
@@ -45,6 +62,9 @@ static inline double frond__incircle(const double *a, const double *b, const dou
 {
   double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
   double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+  double m = fmax(fmax(fmax(fabs(adx), fabs(bdx)), fmax(fabs(cdx), fabs(ady))),
+                  fmax(fabs(bdy), fabs(cdy)));
+  if (!FROND__ICC_RANGE(m)) return m == 0 ? 0.0 : frond__incircle_rescaled(a, b, c, d);
   double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy, alift = adx * adx + ady * ady;
   double cdxady = cdx * ady, adxcdy = adx * cdy, blift = bdx * bdx + bdy * bdy;
   double adxbdy = adx * bdy, bdxady = bdx * ady, clift = cdx * cdx + cdy * cdy;

@@ -1,6 +1,14 @@
 /* frond_interp: one face over every interpolation scheme.  A scheme is a row
  * of a table: its family (global RBF, Clough-Tocher, piecewise linear) gives
- * the fit and evaluation, and CT rows name their gradient estimator. */
+ * the fit and evaluation, and CT rows name their gradient estimator.
+ *
+ * The triangulated families work in a power-of-two frame: the mesh's sites
+ * scaled by 2^k so that their largest coordinate lies in [1/2, 1).  The
+ * scaling is exact, so the triangulation and every value are those of the
+ * caller's units at any scale (1e-300 to 1e300), where the Clough-Tocher
+ * element's cubed edge lengths and the gradient estimators' products
+ * would underflow or overflow; gradients are mapped back by 2^k, lengths
+ * (c, Rippa's interval) by 2^-k.  The global RBF normalizes on its own. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,7 +38,12 @@ struct frond_interp {
   /* the fit */
   int fitted;
   frond_mesh *mesh;       /* owned when made by the fit */
-  const frond_mesh *use;  /* the mesh in use (owned or the caller's) */
+  const frond_mesh *use;  /* the mesh in use (owned or the caller's), in the caller's units */
+  int k;                  /* the families' frame: the caller's coordinates times 2^k */
+  frond_mesh *scaled;     /* use in that frame (owned; NULL when k = 0) */
+  const frond_mesh *wm;   /* the mesh the families work on: scaled, or use */
+  frond_rbf_settings wset; /* the settings in that frame (c and Rippa's interval scaled) */
+  double *wgrad, *wmid;   /* ct-user's gradients in that frame */
   frond_locator *loc;
   frond_ct *ct;
   double *f;              /* values at the mesh vertices (linear, extrapolation) */
@@ -52,7 +65,7 @@ static frond_status model_fit(frond_interp *it, frond_index n, const double *xy,
                               const double *f)
 {
   frond_status st = it->model ? FROND_OK : frond_rbf_create(&it->model, NULL, &it->err);
-  if (st >= 0) st = frond_rbf_set_settings(it->model, &it->set);
+  if (st >= 0) st = frond_rbf_set_settings(it->model, &it->wset);
   if (st >= 0) st = frond_rbf_fit(it->model, n, xy, nvalues, f);
   if (st != FROND_OK && it->model) frond__fail(&it->err, st, "%s", frond_rbf_last_message(it->model));
   if (st >= 0) it->c = frond_rbf_c(it->model);
@@ -76,7 +89,7 @@ enum { EXTRAPOLATE_SITES = 20 };
 static frond_status extrapolate_point(const frond_interp *it, const double *q, double *val,
                                       double *grad)
 {
-  const frond_mesh *m = it->use;
+  const frond_mesh *m = it->wm;
   const double *xy = frond_mesh_xy(m);
   frond_index n = frond_mesh_npoints(m), k = n < EXTRAPOLATE_SITES ? n : EXTRAPOLATE_SITES;
   /* k nearest by a partial selection: outside points are few, and this keeps
@@ -161,12 +174,12 @@ static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const doubl
   frond_gradient_problem_init(&p);
   p.mesh = mesh;
   p.f = f;
-  p.rbf = &it->set;
+  p.rbf = &it->wset;
   p.neighbors = it->neighbors;
   p.per_patch_c = it->per_patch_c;
   p.global_c_max = it->global_c_max;
-  p.user_grad = it->user_grad;
-  p.user_mid = it->user_mid;
+  p.user_grad = it->wgrad;
+  p.user_mid = it->wmid;
   double c_used = NAN;
   p.c_used = &c_used;
   frond_index n = frond_mesh_npoints(mesh), nt = frond_mesh_ntriangles(mesh);
@@ -213,8 +226,8 @@ static frond_status linear_fit(frond_interp *it, const frond_mesh *mesh, const d
 static frond_status linear_eval(const frond_interp *it, frond_index m, const double *q,
                                 double *val, double *grad)
 {
-  const frond_index *tri = frond_mesh_triangles(it->use);
-  const double *xy = frond_mesh_xy(it->use);
+  const frond_index *tri = frond_mesh_triangles(it->wm);
+  const double *xy = frond_mesh_xy(it->wm);
 #pragma omp parallel for schedule(static) if (m > 4096)
   for (frond_index i = 0; i < m; i++) {
     double b[3];
@@ -291,9 +304,13 @@ static void clear_fit(frond_interp *it)
   frond_ct_destroy(&it->ct);
   frond_locator_destroy(&it->loc);
   frond_mesh_destroy(&it->mesh);
+  frond_mesh_destroy(&it->scaled);
   free(it->f);
-  it->f = NULL;
-  it->use = NULL;
+  free(it->wgrad);
+  free(it->wmid);
+  it->f = it->wgrad = it->wmid = NULL;
+  it->use = it->wm = NULL;
+  it->k = 0;
   it->fitted = 0;
   it->global_outside = 0;
   it->c = NAN;
@@ -457,10 +474,56 @@ frond_status frond_interp_set_option(frond_interp *it, const char *key, const ch
   return FROND_OK;
 }
 
+/* The largest coordinate magnitude of n sites, as the k that puts it in
+ * [1/2, 1) times 2^k; 0 for all-zero or non-finite coordinates. */
+static int frame_exponent(frond_index n, const double *xy)
+{
+  double m = 0;
+  for (frond_index i = 0; i < 2 * n; i++) m = fmax(m, fabs(xy[i]));
+  return m > 0 && isfinite(m) ? -(ilogb(m) + 1) : 0;
+}
+
+/* A copy of n values (count per item) times 2^e; NULL in, NULL out. */
+static frond_status scaled_copy(const double *v, frond_index count, int e, double **out,
+                                frond_error *err)
+{
+  *out = NULL;
+  if (!v) return FROND_OK;
+  *out = frond__malloc_array(count, sizeof(double));
+  if (!*out) return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
+  for (frond_index i = 0; i < count; i++) (*out)[i] = ldexp(v[i], e);
+  return FROND_OK;
+}
+
+/* The families' frame for mesh: the scaled mesh, settings and gradients. */
+static frond_status make_frame(frond_interp *it, const frond_mesh *mesh)
+{
+  const frond_index n = frond_mesh_npoints(mesh), nt = frond_mesh_ntriangles(mesh);
+  it->wset = it->set;
+  it->k = it->scheme->family == &family_rbf ? 0 : frame_exponent(n, frond_mesh_xy(mesh));
+  it->wm = mesh;
+  const int k = it->k;
+  frond_status st = scaled_copy(it->user_grad, 2 * n, -k, &it->wgrad, &it->err);
+  if (st >= 0) st = scaled_copy(it->user_mid, 6 * nt, -k, &it->wmid, &it->err);
+  if (st < 0 || k == 0) return st;
+  if (it->wset.c > 0) it->wset.c = ldexp(it->wset.c, k);
+  frond_shape_options *so = &it->wset.shape_opts;
+  if (so->c_min > 0) so->c_min = ldexp(so->c_min, k);
+  if (so->c_max > 0) so->c_max = ldexp(so->c_max, k);
+  double *sxy = NULL;
+  if ((st = scaled_copy(frond_mesh_xy(mesh), 2 * n, k, &sxy, &it->err)) < 0) return st;
+  st = frond_mesh_from_triangles(&it->scaled, n, sxy, nt, frond_mesh_triangles(mesh), &it->err);
+  free(sxy);
+  if (st < 0) return st;
+  it->wm = it->scaled;
+  return FROND_OK;
+}
+
 static frond_status fit_common(frond_interp *it, const frond_mesh *mesh, const double *f)
 {
   it->use = mesh;
-  frond_status st = it->scheme->family->fit(it, mesh, f);
+  frond_status st = make_frame(it, mesh);
+  if (st >= 0) st = it->scheme->family->fit(it, it->wm, f);
   if (st < 0) {
     frond_error keep = it->err;
     clear_fit(it);
@@ -479,6 +542,7 @@ frond_status frond_interp_fit(frond_interp *it, const frond_points *p)
   if (!p || frond_points_nvalues(p) < 1)
     return frond__fail(&it->err, FROND_ERR_INVALID, "fit needs points with values");
   if (it->scheme->family == &family_rbf) {
+    it->wset = it->set;
     frond_status st = model_fit(it, frond_points_count(p), frond_points_xy(p), 1,
                                 frond_points_values(p));
     if (st >= 0) it->fitted = 1;
@@ -506,9 +570,27 @@ frond_status frond_interp_eval(const frond_interp *it, frond_index m, const doub
   if (!it->fitted) return FROND_ERR_STATE;
   if (m < 0 || (m > 0 && (!q || !val))) return FROND_ERR_INVALID;
   if (m == 0) return FROND_OK;
-  return it->scheme->family->eval(it, m, q, val, grad);
+  if (it->k == 0) return it->scheme->family->eval(it, m, q, val, grad);
+  /* in the families' frame, a block of queries at a time */
+  enum { BLOCK = 65536 };
+  double *sq = frond__malloc_array(2 * (m < BLOCK ? m : BLOCK), sizeof(double));
+  if (!sq) return FROND_ERR_NOMEM;
+  frond_status st = FROND_OK;
+  for (frond_index i0 = 0; i0 < m && st >= 0; i0 += BLOCK) {
+    frond_index len = m - i0 < BLOCK ? m - i0 : BLOCK;
+    for (frond_index i = 0; i < 2 * len; i++) sq[i] = ldexp(q[2 * i0 + i], it->k);
+    double *g = grad ? grad + 2 * i0 : NULL;
+    st = it->scheme->family->eval(it, len, sq, val + i0, g);
+    if (g)
+      for (frond_index i = 0; i < 2 * len; i++) g[i] = ldexp(g[i], it->k);
+  }
+  free(sq);
+  return st;
 }
 
 const char *frond_interp_last_message(const frond_interp *it) { return it ? it->err.message : ""; }
 const frond_mesh *frond_interp_mesh(const frond_interp *it) { return it && it->fitted ? it->use : NULL; }
-double frond_interp_c(const frond_interp *it) { return it && it->fitted ? it->c : NAN; }
+double frond_interp_c(const frond_interp *it)
+{
+  return it && it->fitted ? ldexp(it->c, -it->k) : NAN;
+}

@@ -40,7 +40,7 @@ static frond_status chol_numeric(void *state, const frond_matrix *A, frond_error
 {
   chol_state *s = state;
   int n = s->n, info = 0;
-  frond_status st = frond__dense_values(A, "cholesky", &n, &s->l, err);
+  frond_status st = frond__dense_values(A, "cholesky", &n, &s->l, NULL, err);
   if (st < 0) return st;
   int *iwork = frond__malloc_array(n, sizeof *iwork);
   double *work = frond__malloc_array(3 * (frond_index)n, sizeof *work);

@@ -28,23 +28,28 @@ frond_status frond__dense_order(const frond_matrix *A, const char *who, int *n, 
 }
 
 /* The first non-finite entry of the n x n block at a (leading dimension
- * lda), as a message; 0 when there is none. */
+ * lda), as a message; 0 when there is none.  On the way, the 1-norm (the
+ * largest column sum of magnitudes) into *norm1 when not NULL: one pass
+ * over the matrix for both, which LU's condition estimate then reuses. */
 static int find_nonfinite(const double *a, frond_index n, frond_index lda, frond_index *ri,
-                          frond_index *rj, double *v)
+                          frond_index *rj, double *v, double *norm1)
 {
+  double best = 0;
   for (frond_index j = 0; j < n; j++) {
     const double *col = a + j * lda;
     double acc = 0;
-    for (frond_index i = 0; i < n; i++) acc += col[i] * 0.0; /* NaN or Inf make acc NaN */
-    if (acc == 0) continue;
-    for (frond_index i = 0; i < n; i++)
-      if (!isfinite(col[i])) {
-        *ri = i;
-        *rj = j;
-        *v = col[i];
-        return 1;
-      }
+    for (frond_index i = 0; i < n; i++) acc += fabs(col[i]); /* NaN or Inf stay */
+    if (!isfinite(acc))
+      for (frond_index i = 0; i < n; i++)
+        if (!isfinite(col[i])) {
+          *ri = i;
+          *rj = j;
+          *v = col[i];
+          return 1;
+        }
+    best = fmax(best, acc); /* an overflowing sum of finite entries: Inf */
   }
+  if (norm1) *norm1 = best;
   return 0;
 }
 
@@ -104,7 +109,7 @@ done:
 }
 
 frond_status frond__dense_values(const frond_matrix *A, const char *who, int *n, double **buf,
-                                 frond_error *err)
+                                 double *norm1, frond_error *err)
 {
   if (A && A->format == FROND_MATRIX_ROWS) { /* every row into the buffer: A is symmetric or
                                                 not, rows[k] + j*N is A's (k, j) either way */
@@ -122,7 +127,7 @@ frond_status frond__dense_values(const frond_matrix *A, const char *who, int *n,
     if ((st = frond__rows_block(A, 0, nn, *buf, nn, who, err)) < 0) return st;
     frond_index ri, rj;
     double v;
-    if (find_nonfinite(*buf, nn, nn, &ri, &rj, &v))
+    if (find_nonfinite(*buf, nn, nn, &ri, &rj, &v, norm1))
       return frond__fail(err, FROND_ERR_INVALID, "%s: matrix entry A(%lld,%lld) = %g is not finite",
                          who, (long long)ri + 1, (long long)rj + 1, v);
     *n = order;
@@ -153,7 +158,7 @@ frond_status frond__dense_values(const frond_matrix *A, const char *who, int *n,
   }
   frond_index ri, rj;
   double v;
-  if (find_nonfinite(A->a, A->n, A->lda, &ri, &rj, &v)) {
+  if (find_nonfinite(A->a, A->n, A->lda, &ri, &rj, &v, norm1)) {
     st = frond__fail(err, FROND_ERR_INVALID, "%s: matrix entry A(%lld,%lld) = %g is not finite",
                      who, (long long)ri + 1, (long long)rj + 1, v);
     goto fail;

@@ -10,12 +10,14 @@
  * order as a LAPACK int in *n on the first call: *n = 0 in, the order out).
  * Then its values as a packed n x n column-major array in *buf: the owned
  * buffer itself when A gives one (a previous *buf is freed), else a copy into
- * *buf (allocated when NULL); a rows matrix is generated into *buf.  Non-finite entries are rejected, because
+ * *buf (allocated when NULL); a rows matrix is generated into *buf.  The
+ * 1-norm of all n x n entries into *norm1 when not NULL (the pass that
+ * checks them gives it).  Non-finite entries are rejected, because
  * LAPACK's eigen/SVD drivers may loop or return garbage on them; A's owned
  * buffer is then freed.  Errors: FROND_ERR_INVALID, FROND_ERR_UNSUPPORTED
  * (not dense), FROND_ERR_RANGE (n too large for int), FROND_ERR_NOMEM. */
 frond_status frond__dense_values(const frond_matrix *A, const char *who, int *n, double **buf,
-                                 frond_error *err);
+                                 double *norm1, frond_error *err);
 
 /* Rows r0 .. r0 + nr - 1 of a FROND_MATRIX_ROWS matrix (dense or sparse
  * callbacks), every column: entry (r0 + k, j) at out[k + j*ld]. */

@@ -101,7 +101,7 @@ static frond_status ldlt_numeric(void *state, const frond_matrix *A, frond_error
     if (s->sd.chol) return frond__rcond_estimate(n, anorm, rcond_solve, s, &s->rcond, err);
     try_chol = 0; /* indefinite: Bunch-Kaufman on the whole matrix, in the frame */
   }
-  st = frond__dense_values(A, "ldlt", &n, &s->a, err);
+  st = frond__dense_values(A, "ldlt", &n, &s->a, NULL, err);
   if (st < 0) return st;
   double *work = frond__malloc_array(2 * (frond_index)n, sizeof *work);
   int *iwork = frond__malloc_array(n, sizeof *iwork);

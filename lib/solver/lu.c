@@ -46,7 +46,8 @@ static frond_status lu_numeric(void *state, const frond_matrix *A, frond_error *
 {
   lu_state *s = state;
   int n = s->n, info = 0;
-  frond_status st = frond__dense_values(A, "lu", &n, &s->lu, err);
+  double anorm = 0;
+  frond_status st = frond__dense_values(A, "lu", &n, &s->lu, &anorm, err);
   if (st < 0) return st;
   int *iwork = frond__malloc_array(n, sizeof *iwork);
   double *work = frond__malloc_array(4 * (frond_index)n, sizeof *work);
@@ -54,8 +55,8 @@ static frond_status lu_numeric(void *state, const frond_matrix *A, frond_error *
     st = frond__fail(err, FROND_ERR_NOMEM, "lu: cannot allocate workspace for n = %d", n);
     goto done;
   }
-  /* dgecon needs the norm of the original matrix, so take it before dgetrf overwrites it. */
-  double anorm = dlange_("1", &n, &n, s->lu, &n, work, 1);
+  /* dgecon needs the norm of the original matrix: frond__dense_values took
+   * it before dgetrf overwrites the matrix */
   dgetrf_(&n, &n, s->lu, &n, s->ipiv, &info);
   if (info < 0) {
     st = frond__fail(err, FROND_ERR_LAPACK, "lu: dgetrf: argument %d is invalid", -info);

@@ -220,7 +220,7 @@ static frond_status tsvd_numeric(void *state, const frond_matrix *A, frond_error
   double *a = NULL;
   tsvd_clear(s);
   /* the matrix is overwritten: the owned buffer, or a fresh copy */
-  frond_status st = frond__dense_values(A, "tsvd", &n, &a, err);
+  frond_status st = frond__dense_values(A, "tsvd", &n, &a, NULL, err);
   if (st < 0) return st;
   if (s->symmetric) {
     st = factor_symmetric(s, a, s->tol, err); /* on success a becomes s->u */
