@@ -24,11 +24,20 @@ frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned 
   if (m < 3) return frond__fail(err, FROND_ERR_TOO_FEW, "fewer than 3 points for a plane");
   for (int d = 0; d < 3; d++) c[d] /= (double)m;
   /* The covariance's eigenvectors are the SVD's right singular vectors of
-   * the centred points; the 3x3 eigenproblem is the cheap way to them. */
+   * the centred points; the 3x3 eigenproblem is the cheap way to them.  The
+   * deviations are scaled by a power of two (exactly) to magnitudes near 1,
+   * so that their products neither underflow nor overflow at any units. */
+  double dmax = 0;
+  for (frond_index i = 0; i < n; i++) {
+    if (keep && !keep[i]) continue;
+    for (int d = 0; d < 3; d++) dmax = fmax(dmax, fabs(xyz[3 * i + d] - c[d]));
+  }
+  const int e = dmax > 0 && isfinite(dmax) ? -ilogb(dmax) : 0;
   double a[9] = {0};
   for (frond_index i = 0; i < n; i++) {
     if (keep && !keep[i]) continue;
-    double p[3] = {xyz[3 * i] - c[0], xyz[3 * i + 1] - c[1], xyz[3 * i + 2] - c[2]};
+    double p[3] = {ldexp(xyz[3 * i] - c[0], e), ldexp(xyz[3 * i + 1] - c[1], e),
+                   ldexp(xyz[3 * i + 2] - c[2], e)};
     for (int r = 0; r < 3; r++)
       for (int s = 0; s < 3; s++) a[3 * r + s] += p[r] * p[s];
   }
@@ -44,7 +53,8 @@ frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned 
   if (!(ev[1] > 1e-12 * ev[2]))
     return frond__fail(err, FROND_ERR_INVALID,
                        "the scan points lie on a line (width %.3g against length %.3g)",
-                       sqrt(fmax(ev[1], 0) / (double)m), sqrt(ev[2] / (double)m));
+                       ldexp(sqrt(fmax(ev[1], 0) / (double)m), -e),
+                       ldexp(sqrt(ev[2] / (double)m), -e));
   /* eigenvalues ascend: column 2 is the longest axis, column 0 the normal */
   double axis[3][3];
   for (int k = 0; k < 3; k++)
@@ -56,7 +66,7 @@ frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned 
     for (frond_index i = 0; i < n; i++) {
       if (keep && !keep[i]) continue;
       double t = 0;
-      for (int d = 0; d < 3; d++) t += (xyz[3 * i + d] - c[d]) * axis[k][d];
+      for (int d = 0; d < 3; d++) t += ldexp(xyz[3 * i + d] - c[d], e) * axis[k][d];
       m3 += t * t * t;
     }
     if (m3 < 0)
@@ -107,10 +117,10 @@ double frond__leaf_spacing(const frond__grid *g, frond_index n, const double *uv
       if (idx[j] == i) continue;
       double dx = uvw[3 * idx[j]] - uvw[3 * i], dy = uvw[3 * idx[j] + 1] - uvw[3 * i + 1],
              dz = uvw[3 * idx[j] + 2] - uvw[3 * i + 2];
-      double r = dx * dx + dy * dy + dz * dz;
+      double r = hypot(hypot(dx, dy), dz); /* squares would underflow below 1e-154 */
       if (r > 0 && r < best) best = r;
     }
-    d[i] = sqrt(best);
+    d[i] = best;
   }
   double med = frond__median(d, n);
   free(d);

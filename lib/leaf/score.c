@@ -108,10 +108,12 @@ frond_status frond__leaf_score(frond_leaf *L, const double *loo)
   R->rms = tested ? sqrt(ss / (double)tested) : NAN;
   R->max_error = tested ? mx : NAN;
   R->noise_rms = tested ? sqrt(noise / (double)tested) : NAN;
-  double range = R->height_range > 0 ? R->height_range : NAN;
-  R->scaled_rms = R->rms / range;
-  R->scaled_max = R->max_error / range;
-  R->noise_floor = R->noise_rms / range;
+  /* a flat scan (every tested height equal) has no range to scale by: an
+   * exact fit scores 0 there, any error infinitely much */
+  double range = R->height_range;
+  R->scaled_rms = range > 0 ? R->rms / range : R->rms == 0 ? 0 : INFINITY;
+  R->scaled_max = range > 0 ? R->max_error / range : R->max_error == 0 ? 0 : INFINITY;
+  R->noise_floor = range > 0 ? R->noise_rms / range : R->noise_rms == 0 ? 0 : INFINITY;
   /* boundary points: the mesh's vertices on its boundary edges */
   const frond_index *tri = frond_mesh_triangles(L->mesh), *nb = frond_mesh_neighbors(L->mesh);
   unsigned char *onb = calloc((size_t)nn, 1);
