@@ -21,7 +21,8 @@
  *           frond's own coefficients is timed as well.
  *
  * Every time is wall clock (CLOCK_MONOTONIC), the minimum of the repeats
- * (default 3).  Output is Markdown tables.  Machines are shared and noisy:
+ * (default 5; the LU fit, the LDL^T fit and dgetrf alone take turns in each
+ * round, so that their ratios see the same load).  Output is Markdown tables.  Machines are shared and noisy:
  * read the ratios, not the seconds; nothing here is an assertion. */
 #define _DEFAULT_SOURCE /* fork, pipe */
 #include <math.h>
@@ -220,15 +221,16 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
   if (st < 0) die("rbf_create", st, NULL);
   if ((st = frond_rbf_set_c(r, c)) < 0 || (st = frond_rbf_set_degree(r, 0)) < 0)
     die("rbf setters", st, r);
-  res->t_ldlt = time_fit(r, frond_solver_ldlt, n, xy, f, repeats);
   res->t_tsvd = n <= 4000 ? time_fit(r, frond_solver_tsvd, n, xy, f, repeats) : NAN;
-  res->t_fit = time_fit(r, frond_solver_lu, n, xy, f, repeats); /* the model kept below */
   res->mb_lu = peak_mb(frond_solver_lu->name, n);
   res->mb_ldlt = peak_mb(frond_solver_ldlt->name, n);
   res->mb_tsvd = n <= 4000 ? peak_mb(frond_solver_tsvd->name, n) : NAN;
   res->mb_none = peak_mb("none", n);
 
-  /* dgetrf alone on the same matrix; assembly and copies are not timed with it */
+  /* The LU fit, the LDL^T fit and dgetrf alone on the same matrix (assembly
+   * and copies not timed with it) take turns in each round, so that the
+   * ratios compare runs under the same load of this shared machine; the
+   * minimum of each over the rounds. */
   const int N = n + 1;
   const size_t NN = (size_t)N * (size_t)N;
   double *M0 = xmalloc(sizeof(double) * NN), *M = xmalloc(sizeof(double) * NN);
@@ -240,8 +242,14 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
     double t = now() - t0;
     if (t < res->t_asm) res->t_asm = t;
   }
-  res->t_getrf = INFINITY;
+  frond_rbf *rl = NULL;
+  if ((st = frond_rbf_create(&rl, frond_kernel_mq, &err)) < 0) die("rbf_create", st, NULL);
+  if ((st = frond_rbf_set_c(rl, c)) < 0 || (st = frond_rbf_set_degree(rl, 0)) < 0)
+    die("rbf setters", st, rl);
+  res->t_fit = res->t_ldlt = res->t_getrf = INFINITY;
   for (int k = 0; k < repeats; k++) {
+    res->t_fit = fmin(res->t_fit, time_fit(r, frond_solver_lu, n, xy, f, 1)); /* r kept below */
+    res->t_ldlt = fmin(res->t_ldlt, time_fit(rl, frond_solver_ldlt, n, xy, f, 1));
     memcpy(M, M0, sizeof(double) * NN);
     int info = 0;
     double t0 = now();
@@ -253,6 +261,7 @@ static void bench_one(int n, frond_index m, int repeats, result *res)
     }
     if (t < res->t_getrf) res->t_getrf = t;
   }
+  frond_rbf_destroy(&rl);
   /* Same system? Solve it and compare with frond's coefficients. */
   double *b = xmalloc(sizeof(double) * (size_t)N);
   memcpy(b, f, sizeof(double) * (size_t)n);
@@ -334,7 +343,7 @@ int main(int argc, char **argv)
 {
   if (argc == 4 && !strcmp(argv[1], "--fit-child")) return fit_child(argv[2], atoi(argv[3]));
   frond_index m = 100000;
-  int repeats = 3;
+  int repeats = 5;
   int sizes[64], ns = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "-m") && i + 1 < argc) {

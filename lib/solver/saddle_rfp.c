@@ -19,17 +19,10 @@
 #include "dense.h"
 #include "saddle.h"
 
-/* Entry (i, j), i <= j, of the upper triangle of an order-k matrix in RFP
- * storage with TRANSR = 'N': the last k - k/2 columns stand whole in an
- * array of leading dimension k (odd k) or k + 1 (even), and the leading
- * k/2 x k/2 triangle is stored transposed below them. */
-static size_t rfp_index(int k, int i, int j)
-{
-  const int n1 = k / 2, n2 = k - n1, even = k % 2 == 0;
-  const size_t ld = (size_t)(even ? k + 1 : k);
-  if (j >= n1) return (size_t)i + (size_t)(j - n1) * ld;
-  return (size_t)(n2 + even + j) + (size_t)i * ld;
-}
+/* S is the upper triangle of an order-k matrix in RFP storage with TRANSR
+ * = 'N': the last k - k/2 columns stand whole in an array of leading
+ * dimension k (odd k) or k + 1 (even), and the leading k/2 x k/2 triangle
+ * is stored transposed below them. */
 
 /* Rows per block of the pass: W's product and the scatter into S work on
  * a block while it is in cache. */
@@ -60,23 +53,49 @@ static frond_status generate(const frond_matrix *A, frond_index r0, frond_index 
   return st;
 }
 
-/* Row sums of |entries| of a generated block (nr rows of width N at ld),
- * into sums; FROND_ERR_INVALID naming the first non-finite entry. */
-static frond_status block_sums(const double *B, frond_index nr, frond_index N, frond_index ld,
-                               frond_index r0, double *sums, frond_error *err)
+/* The first non-finite entry of a generated block (nr rows from r0, width
+ * N, leading dimension ld) as the error. */
+static frond_status nonfinite_entry(const double *B, frond_index nr, frond_index N,
+                                    frond_index ld, frond_index r0, frond_error *err)
 {
-  for (frond_index q = 0; q < nr; q++) sums[q] = 0;
   for (frond_index j = 0; j < N; j++)
-    for (frond_index q = 0; q < nr; q++) sums[q] += fabs(B[q + j * ld]);
-  for (frond_index q = 0; q < nr; q++) {
-    if (isfinite(sums[q])) continue;
-    for (frond_index j = 0; j < N; j++)
+    for (frond_index q = 0; q < nr; q++)
       if (!isfinite(B[q + j * ld]))
         return frond__fail(err, FROND_ERR_INVALID,
                            "ldlt: matrix entry A(%lld,%lld) = %g is not finite",
                            (long long)(r0 + q) + 1, (long long)j + 1, B[q + j * ld]);
-  }
   return FROND_OK;
+}
+
+/* One generated block of rows r0 .. r0 + nr - 1, column by column (in
+ * parallel, each column of the block contiguous): its magnitudes into the
+ * column sums colsum (A's 1-norm is their largest, A being symmetric), and
+ * its entries (i, j) with m <= i <= j < n, times sign, into S's upper
+ * triangle (RFP, order k = n - m).  0 when an entry is not finite. */
+static int absorb_block(const double *B, frond_index nr, frond_index ld, frond_index r0,
+                        frond_index N, int n, int m, int sign, double *colsum, double *S)
+{
+  const int k = n - m, n1 = k / 2, n2 = k - n1, even = k % 2 == 0;
+  const frond_index lds = even ? k + 1 : k, lo = r0 > m ? r0 : m;
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad) if (nr * N > 65536)
+  for (frond_index j = 0; j < N; j++) {
+    const double *col = B + j * ld;
+    double acc = 0;
+    for (frond_index q = 0; q < nr; q++) acc += fabs(col[q]);
+    colsum[j] += acc;
+    if (!isfinite(acc)) bad = 1;
+    if (j < lo || j >= n) continue;
+    const frond_index hi = j < r0 + nr - 1 ? j : r0 + nr - 1, t = j - m;
+    if (t >= n1) { /* a whole column of the array: entry (s, t) at s + (t - n1) lds */
+      double *dst = S + (t - n1) * lds;
+      for (frond_index i = lo; i <= hi; i++) dst[i - m] = sign * col[i - r0];
+    } else { /* the transposed triangle: (s, t) at (n2 + even + t) + s lds */
+      double *dst = S + (n2 + even + t);
+      for (frond_index i = lo; i <= hi; i++) dst[(i - m) * lds] = sign * col[i - r0];
+    }
+  }
+  return !bad;
 }
 
 /* S <- S - sign (V Z^T + Z V^T) over S's rows and columns, V and Z k x m
@@ -128,12 +147,12 @@ frond_status frond__saddle_factor_rows(frond__saddle *s, const frond_matrix *A, 
   double *V = frond__malloc_array((frond_index)n * mm, sizeof *V);
   double *W = frond__malloc_array((frond_index)n * mm, sizeof *W);
   double *B = frond__malloc_array((b > m ? b : m) * N, sizeof *B);
-  double *sums = frond__malloc_array(b > mm ? b : mm, sizeof *sums);
+  double *colsum = frond__calloc_array(N, sizeof *colsum);
   s->own_top = frond__malloc_array((frond_index)mm * n, sizeof *s->own_top);
   s->S = k > 0 ? frond__malloc_array((frond_index)k * (k + 1) / 2, sizeof *s->S) : NULL;
   s->rfp = 1; /* S is owned from here on */
   frond_status st = FROND_OK;
-  if (!P || !V || !W || !B || !sums || !s->own_top || (k > 0 && !s->S)) {
+  if (!P || !V || !W || !B || !colsum || !s->own_top || (k > 0 && !s->S)) {
     st = frond__fail(err, FROND_ERR_NOMEM,
                      "ldlt: out of memory for a packed null-space Cholesky of order %d", k);
     goto done;
@@ -142,8 +161,10 @@ frond_status frond__saddle_factor_rows(frond__saddle *s, const frond_matrix *A, 
   /* the constraint rows [P^T 0] give P and their column sums */
   if (m > 0) {
     if ((st = generate(A, n, m, B, m, err)) < 0) goto done;
-    if ((st = block_sums(B, m, N, m, n, sums, err)) < 0) goto done;
-    for (int a = 0; a < m; a++) *anorm = fmax(*anorm, sums[a]);
+    if (!absorb_block(B, m, m, n, N, n, m, sign, colsum, s->S)) {
+      st = nonfinite_entry(B, m, N, m, n, err);
+      goto done;
+    }
     for (int a = 0; a < m; a++)
       for (int i = 0; i < n; i++) P[i + (size_t)a * n] = B[a + (size_t)i * m];
   }
@@ -155,19 +176,15 @@ frond_status frond__saddle_factor_rows(frond__saddle *s, const frond_matrix *A, 
     const frond_index nr = n - r0 < b ? n - r0 : b;
     const int inr = (int)nr, ib = (int)b;
     if ((st = generate(A, r0, nr, B, b, err)) < 0) goto done;
-    if ((st = block_sums(B, nr, N, b, r0, sums, err)) < 0) goto done;
-    for (frond_index q = 0; q < nr; q++) *anorm = fmax(*anorm, sums[q]);
+    if (!absorb_block(B, nr, b, r0, N, n, m, sign, colsum, s->S)) {
+      st = nonfinite_entry(B, nr, N, b, r0, err);
+      goto done;
+    }
     if (m > 0) dgemm_("N", "N", &inr, &m, &n, &one, B, &ib, V, &n, &zero, W + r0, &n, 1, 1);
     for (frond_index i = r0; i < r0 + nr && i < m; i++)
       for (int j = 0; j < n; j++) s->own_top[i + (size_t)j * m] = B[(i - r0) + (size_t)j * b];
-    const frond_index lo = r0 > m ? r0 : m;
-    for (frond_index j = lo; j < n; j++) {
-      const frond_index hi = j < r0 + nr - 1 ? j : r0 + nr - 1;
-      const double *col = B + (size_t)j * b;
-      for (frond_index i = lo; i <= hi; i++)
-        s->S[rfp_index(k, (int)(i - m), (int)(j - m))] = sign * col[i - r0];
-    }
   }
+  for (frond_index j = 0; j < N; j++) *anorm = fmax(*anorm, colsum[j]);
   if (m > 0) {
     if ((st = frond__saddle_z(s, V, W, err)) < 0) goto done; /* W is Z now */
     /* M'(0:m, 0:n) = K(0:m, :) - V(0:m, :) Z^T - Z(0:m, :) V^T */
@@ -189,6 +206,6 @@ frond_status frond__saddle_factor_rows(frond__saddle *s, const frond_matrix *A, 
     s->lds = 0;
   }
 done:
-  free(P), free(V), free(W), free(B), free(sums);
+  free(P), free(V), free(W), free(B), free(colsum);
   return st;
 }
