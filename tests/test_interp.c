@@ -230,6 +230,38 @@ START_TEST(options_and_errors)
   frond_points_destroy(&p);
   frond_interp_destroy(&it);
   frond_interp_destroy(&it);
+  /* an option the scheme does not read is refused, naming it */
+  static const struct {
+    const char *scheme, *key, *value;
+  } unread[] = {{"linear", "kernel", "tps"},         {"ct-nielson", "rippa.cmin", "5"},
+                {"ct-lsq", "solver", "lu"},          {"ct-user", "shape", "franke"},
+                {"linear", "rippa.norm", "2"},       {"ct-nielson", "tsvd.tol", "1e-10"},
+                {"ct-rbf-global", "local.neighbors", "8"}, {"linear", "element", "reduced"},
+                {"rbf", "delaunay", "qhull"},        {"rbf", "local.per_patch_c", "1"}};
+  for (size_t k = 0; k < sizeof unread / sizeof unread[0]; k++) {
+    ck_assert_int_eq(frond_interp_create(&it, frond_scheme_by_name(unread[k].scheme), NULL),
+                     FROND_OK);
+    ck_assert_msg(frond_interp_set_option(it, unread[k].key, unread[k].value) == FROND_ERR_INVALID,
+                  "%s took %s", unread[k].scheme, unread[k].key);
+    ck_assert_msg(strstr(frond_interp_last_message(it), unread[k].key), "%s: %s", unread[k].key,
+                  frond_interp_last_message(it));
+    frond_interp_destroy(&it);
+  }
+  ck_assert_int_eq(frond_interp_create(&it, frond_scheme_linear, NULL), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_kernel(it, frond_kernel_tps), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_c(it, 0.5), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(it, "extrapolate", "1"), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(it, "delaunay", "qhull"), FROND_OK);
+  frond_interp_destroy(&it);
+  /* the global hybrid reads Rippa's interval: an empty one is refused at the fit */
+  ck_assert_int_eq(frond_interp_create(&it, frond_scheme_ct_rbf_global, NULL), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(it, "rippa.cmin", "5"), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(it, "rippa.cmax", "1"), FROND_OK);
+  frond_points *sp = sample(60, 5, 1);
+  ck_assert_int_lt(frond_interp_fit(it, sp), 0);
+  ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "empty interval"));
+  frond_points_destroy(&sp);
+  frond_interp_destroy(&it);
   ck_assert_ptr_nonnull(frond_scheme_by_name("linear"));
   ck_assert_ptr_null(frond_scheme_by_name("pu-rbf"));
 }

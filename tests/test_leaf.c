@@ -1046,11 +1046,22 @@ START_TEST(errors_and_states)
     {"outliers", "off"}, {"outliers", "6"}, {"petiole", "0"}, {"boundary", "convex"}, {"alpha", "3"},
     {"nodes", "greedy"}, {"nodes", "auto"}, {"edge", "0"}, {"node_fraction", "0.2"},
     {"max_fraction", "1"}, {"tolerance", "0"}, {"guide", "none"}, {"values", "raw"},
-    {"smooth.k", "6"}, {"smooth.k", "64"}, {"noise.k", "63"}, {"scheme", "linear"},
+    {"smooth.k", "6"}, {"smooth.k", "64"}, {"noise.k", "63"}, {"scheme", "ct-rbf-local"},
     {"fold.max", "0"}, {"fit.local.neighbors", "8"}};
   for (size_t k = 0; k < sizeof good / sizeof good[0]; k++)
     ck_assert_msg(frond_leaf_set_option(L, good[k][0], good[k][1]) == FROND_OK, "%s=%s: %s", good[k][0],
                   good[k][1], frond_leaf_last_message(L));
+
+  /* a fit option the scheme does not read is refused, whichever comes first */
+  ck_assert_int_eq(frond_leaf_set_option(L, "scheme", "linear"), FROND_ERR_INVALID);
+  ck_assert_ptr_nonnull(strstr(frond_leaf_last_message(L), "local.neighbors"));
+  frond_leaf *L2 = NULL;
+  ck_assert_int_eq(frond_leaf_create(&L2, NULL), FROND_OK);
+  ck_assert_int_eq(frond_leaf_set_option(L2, "scheme", "ct-nielson"), FROND_OK);
+  ck_assert_int_eq(frond_leaf_set_option(L2, "fit.kernel", "tps"), FROND_ERR_INVALID);
+  ck_assert_ptr_nonnull(strstr(frond_leaf_last_message(L2), "fits no RBF"));
+  ck_assert_int_eq(frond_leaf_set_option(L2, "fit.element", "reduced"), FROND_OK);
+  frond_leaf_destroy(&L2);
 
   /* boundary and guide arguments */
   double pts[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, nanpts[9] = {0, 0, 0, NAN, 0, 0, 0, 1, 0};

@@ -56,6 +56,10 @@ int frond_scheme_is_triangulated(const frond_scheme *s);
 frond_status frond_interp_create(frond_interp **out, const frond_scheme *s, frond_error *err);
 void frond_interp_destroy(frond_interp **it);
 
+/* The RBF settings, for the schemes that fit an RBF (rbf, ct-rbf-local,
+ * ct-rbf-global); the others (linear, ct-nielson, ct-lsq, ct-user) refuse
+ * them with FROND_ERR_INVALID rather than ignore them, and extrapolate
+ * outside the hull with MQ at Franke's c. */
 frond_status frond_interp_set_kernel(frond_interp *it, const frond_kernel *k);
 frond_status frond_interp_set_shape(frond_interp *it, const frond_shape *s);
 frond_status frond_interp_set_c(frond_interp *it, double c);
@@ -74,7 +78,10 @@ frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, co
  * rippa.cmin, rippa.cmax, rippa.scan, density.sites), plus extrapolate (0|1), local.neighbors (1..64),
  * local.per_patch_c (0|1), local.global_c_max (nodes up to which rbf-local's c
  * comes from one global run of the shape strategy, default 1000; beyond, the
- * median over 64 patches), delaunay (incremental|qhull), element (full|reduced). */
+ * median over 64 patches), delaunay (incremental|qhull), element (full|reduced).
+ * An option the scheme does not read is refused (FROND_ERR_INVALID): the RBF
+ * settings as above, local.* but by ct-rbf-local, element but by the CT
+ * schemes, delaunay by rbf. */
 frond_status frond_interp_set_option(frond_interp *it, const char *key, const char *value);
 
 /* Fit the sites and the first value set of p.  Triangulation schemes build

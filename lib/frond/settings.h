@@ -57,6 +57,8 @@ void frond_rbf_settings_default(frond_rbf_settings *s);
  * lacks, FROND_ERR_INVALID for a bad value. */
 frond_status frond_rbf_settings_set(frond_rbf_settings *s, const char *key, const char *value,
                                     frond_error *err);
+/* 1 when key names an option frond_rbf_settings_set takes. */
+int frond_rbf_settings_has_key(const char *key);
 
 /* The kernel, solver and degree in effect (defaults resolved). */
 const frond_kernel *frond_rbf_settings_kernel(const frond_rbf_settings *s);

@@ -83,6 +83,20 @@ static frond_status bad_value(frond_leaf *L, const char *key, const char *value,
   return frond__fail(&L->err, FROND_ERR_INVALID, "option %s: '%s' is not %s", key, value, want);
 }
 
+/* Whether scheme s takes fit option key=value (frond_interp's string
+ * layer on a scratch interpolator); the message names the option. */
+static frond_status probe_fit_option(frond_leaf *L, const frond_scheme *s, const char *key,
+                                     const char *value)
+{
+  frond_interp *probe = NULL;
+  frond_status st = frond_interp_create(&probe, s, &L->err);
+  if (st == FROND_OK) st = frond_interp_set_option(probe, key, value);
+  if (st != FROND_OK && probe)
+    frond__fail(&L->err, st, "option fit.%s: %s", key, frond_interp_last_message(probe));
+  frond_interp_destroy(&probe);
+  return st;
+}
+
 frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *value)
 {
   if (!L) return FROND_ERR_INVALID;
@@ -91,12 +105,7 @@ frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *v
   int isnum = parse_number(value, &x) == 0;
   if (!strncmp(key, "fit.", 4)) {
     /* checked now on a scratch interpolator, applied at fit time */
-    frond_interp *probe = NULL;
-    frond_status st = frond_interp_create(&probe, L->scheme, &L->err);
-    if (st == FROND_OK) st = frond_interp_set_option(probe, key + 4, value);
-    if (st != FROND_OK && probe)
-      frond__fail(&L->err, st, "option %s: %s", key, frond_interp_last_message(probe));
-    frond_interp_destroy(&probe);
+    frond_status st = probe_fit_option(L, L->scheme, key + 4, value);
     if (st != FROND_OK) return st;
     leaf_fit_option *o = realloc(L->fit_opts, (size_t)(L->nfit_opts + 1) * sizeof *o);
     if (!o) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
@@ -173,6 +182,10 @@ frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *v
                          "its own gradients (ct-rbf-local, ct-rbf-global, ct-nielson, ct-lsq, "
                          "linear)",
                          value);
+    for (int i = 0; i < L->nfit_opts; i++) { /* the fit options given so far must apply */
+      frond_status st = probe_fit_option(L, s, L->fit_opts[i].key, L->fit_opts[i].value);
+      if (st != FROND_OK) return st;
+    }
     L->scheme = s;
   } else if (!strcmp(key, "fold.max")) {
     if (!isnum || x < 0 || x > 1) return bad_value(L, key, value, "in [0, 1]");
@@ -637,7 +650,8 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   if ((st = frond_interp_create(&L->interp, L->scheme, &L->err)) != FROND_OK) goto done;
   /* a global Rippa run costs n^3 per trial c: beyond a few hundred nodes
    * the patches' median keeps the pipeline within seconds */
-  st = frond_interp_set_option(L->interp, "local.global_c_max", "150"); /* also in output.c */
+  if (L->scheme == frond_scheme_ct_rbf_local) /* also in output.c */
+    st = frond_interp_set_option(L->interp, "local.global_c_max", "150");
   for (int i = 0; i < L->nfit_opts && st == FROND_OK; i++)
     st = frond_interp_set_option(L->interp, L->fit_opts[i].key, L->fit_opts[i].value);
   if (st == FROND_OK) st = frond_interp_fit_mesh(L->interp, L->mesh, L->node_values);

@@ -102,9 +102,12 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
   fprintf(f, "  \"scheme\": \"%s\",\n", frond_scheme_name(L->scheme));
   fprintf(f, "  \"values\": \"%s\",\n", L->raw_values ? "raw" : "smooth");
   /* what frond droplet needs to refit the same surface from nodes.txt */
-  fputs("  \"fit_options\": [\"local.global_c_max=150\"", f);
+  fputs("  \"fit_options\": [", f);
+  int nopt = 0;
+  if (L->scheme == frond_scheme_ct_rbf_local) /* as the fit step sets it */
+    fprintf(f, "%s\"local.global_c_max=150\"", nopt++ ? ", " : "");
   for (int i = 0; i < L->nfit_opts; i++)
-    fprintf(f, ", \"%s=%s\"", L->fit_opts[i].key, L->fit_opts[i].value);
+    fprintf(f, "%s\"%s=%s\"", nopt++ ? ", " : "", L->fit_opts[i].key, L->fit_opts[i].value);
   fputs("],\n", f);
   fprintf(f, "  \"coordinates\": \"%s\",\n", scanner ? "scanner" : "plane");
 #undef NUM

@@ -340,11 +340,29 @@ void frond_interp_destroy(frond_interp **it)
   *it = NULL;
 }
 
+/* Whether the scheme fits an RBF (so that the RBF settings take effect):
+ * rbf itself and the CT schemes with RBF gradients.  The others refuse
+ * them rather than ignore them; outside the hull they extrapolate with
+ * MQ at Franke's c. */
+static int uses_rbf(const frond_scheme *s)
+{
+  return s->family == &family_rbf || (s->estimator && !strncmp(s->estimator, "rbf-", 4));
+}
+
+static frond_status no_rbf(frond_interp *it, const char *what)
+{
+  return frond__fail(&it->err, FROND_ERR_INVALID,
+                     "scheme %s fits no RBF: %s does not apply to it (it does to rbf, "
+                     "ct-rbf-local and ct-rbf-global)",
+                     it->scheme->name, what);
+}
+
 /* The typed setters go through a scratch RBF, whose setters own the
  * validation, so that both objects accept exactly the same values. */
 static frond_status through_rbf(frond_interp *it, frond_status (*set)(frond_rbf *, const void *),
                                 const void *arg)
 {
+  if (!uses_rbf(it->scheme)) return no_rbf(it, "an RBF setting");
   frond_rbf *r = NULL;
   frond_status st = frond_rbf_create(&r, NULL, &it->err);
   if (st >= 0) st = frond_rbf_set_settings(r, &it->set);
@@ -392,6 +410,7 @@ frond_status frond_interp_set_settings(frond_interp *it, const frond_rbf_setting
 {
   if (!it) return FROND_ERR_INVALID;
   if (!s) return frond__fail(&it->err, FROND_ERR_INVALID, "settings are NULL");
+  if (!uses_rbf(it->scheme)) return no_rbf(it, "frond_interp_set_settings");
   clear_fit(it);
   it->set = *s;
   return FROND_OK;
@@ -422,6 +441,20 @@ frond_status frond_interp_set_option(frond_interp *it, const char *key, const ch
 {
   if (!it) return FROND_ERR_INVALID;
   if (!key || !value) return frond__fail(&it->err, FROND_ERR_INVALID, "option key or value is NULL");
+  /* options that only some schemes read are refused by the others */
+  const int ct = it->scheme->estimator != NULL, local = ct && !strcmp(it->scheme->estimator, "rbf-local");
+  if (!strncmp(key, "local.", 6) && !local)
+    return frond__fail(&it->err, FROND_ERR_INVALID,
+                       "option %s applies to scheme ct-rbf-local only, not %s", key,
+                       it->scheme->name);
+  if (!strcmp(key, "element") && !ct)
+    return frond__fail(&it->err, FROND_ERR_INVALID,
+                       "option element applies to the Clough-Tocher schemes, not %s",
+                       it->scheme->name);
+  if (!strcmp(key, "delaunay") && !frond_scheme_is_triangulated(it->scheme))
+    return frond__fail(&it->err, FROND_ERR_INVALID,
+                       "option delaunay applies to the triangulated schemes, not %s",
+                       it->scheme->name);
   if (!strcmp(key, "extrapolate") || !strcmp(key, "local.per_patch_c")) {
     int flag;
     if (!parse_flag(value, &flag))
@@ -465,6 +498,11 @@ frond_status frond_interp_set_option(frond_interp *it, const char *key, const ch
     clear_fit(it);
     it->reduced = value[0] == 'r';
     return FROND_OK;
+  }
+  if (!uses_rbf(it->scheme) && frond_rbf_settings_has_key(key)) {
+    char what[96];
+    snprintf(what, sizeof what, "option %s", key);
+    return no_rbf(it, what);
   }
   frond_rbf_settings set = it->set;
   frond_status st = frond_rbf_settings_set(&set, key, value, &it->err);

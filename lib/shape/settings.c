@@ -191,6 +191,14 @@ frond_status frond_rbf_settings_set(frond_rbf_settings *s, const char *key, cons
   return frond__fail(err, FROND_ERR_UNKNOWN_NAME, "unknown option '%s'", key);
 }
 
+int frond_rbf_settings_has_key(const char *key)
+{
+  if (!key) return 0;
+  for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+    if (!strcmp(key, table[i].key)) return 1;
+  return frond_solver_options_has_key(key);
+}
+
 frond_status frond_rbf_settings_check(const frond_rbf_settings *s, frond_error *err)
 {
   if (!s) return frond__fail(err, FROND_ERR_INVALID, "settings are NULL");

@@ -188,6 +188,27 @@ if [ -s "$TMP/default.out" ]; then
   fi
 fi
 
+# ---- every accepted option takes effect; the others are refused ---------------------
+EXPECT_STATUS=2 expect_fail "linear refuses --kernel" "fits no RBF" -- \
+  "$FROND" interp --scheme linear --kernel tps "$TMP/lin.txt" "$TMP/q.txt"
+EXPECT_STATUS=2 expect_fail "ct-nielson refuses a Rippa option" "rippa.cmin" -- \
+  "$FROND" interp --scheme ct-nielson --option rippa.cmin=5 "$TMP/lin.txt" "$TMP/q.txt"
+EXPECT_STATUS=2 expect_fail "ct-lsq refuses --norm" "rippa.norm" -- \
+  "$FROND" interp --scheme ct-lsq --norm l2 "$TMP/lin.txt" "$TMP/q.txt"
+EXPECT_STATUS=2 expect_fail "ct-rbf-global refuses local.neighbors" "ct-rbf-local only" -- \
+  "$FROND" interp --scheme ct-rbf-global --option local.neighbors=8 "$TMP/lin.txt" "$TMP/q.txt"
+expect_fail "ct-rbf-global reads Rippa's interval" "empty interval" -- \
+  "$FROND" interp --scheme ct-rbf-global --option rippa.cmin=5 --option rippa.cmax=1 \
+  "$TMP/lin.txt" "$TMP/q.txt"
+awk 'NR > 1 { printf "%.17g %.17g %.17g\n", $1, $2, sin(3 * $1) * cos(2 * $2) }' "$TMP/lin.txt" \
+  >"$TMP/wave.txt"
+"$FROND" interp --scheme ct-rbf-global "$TMP/wave.txt" "$TMP/q.txt" >"$TMP/g0.out" 2>/dev/null
+for o in "--norm l2" "--option rippa.scan=3"; do
+  # shellcheck disable=SC2086
+  "$FROND" interp --scheme ct-rbf-global $o "$TMP/wave.txt" "$TMP/q.txt" >"$OUT" 2>/dev/null
+  check "ct-rbf-global: $o changes the fit" bash -c "! cmp -s '$OUT' '$TMP/g0.out'"
+done
+
 # ---- duplicates merged on request --------------------------------------------------
 {
   echo "0 0 1"
