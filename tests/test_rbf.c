@@ -297,6 +297,70 @@ START_TEST(ldlt_agrees_with_lu)
 }
 END_TEST
 
+/* A fit that TSVD truncates (MQ, c = 1.5 on 60 sites: rank about 52 of 61)
+ * no longer interpolates, and a_k / (M^+)_kk is no refit's error: the LOO
+ * errors are those of refits without each site, at the same c and solver.
+ * Two value sets at once; over 300 sites a truncated fit refuses. */
+START_TEST(loo_errors_under_truncation)
+{
+  frond_index n = 60;
+  double *xy = test_random_sites(n, 18), f[120], E[120], sub[118], fs[118], s[2];
+  for (int i = 0; i < n; i++) {
+    f[i] = smooth(xy[2 * i], xy[2 * i + 1]);
+    f[n + i] = 1e3 * xy[2 * i] * xy[2 * i] - 2e3 * xy[2 * i + 1];
+  }
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_mq, NULL);
+  frond_rbf_set_c(r, 1.5);
+  frond_rbf_set_solver(r, frond_solver_tsvd);
+  ck_assert_int_ge(frond_rbf_fit(r, n, xy, 2, f), 0);
+  ck_assert_int_lt(frond_rbf_rank(r), n + 1);
+  ck_assert_int_eq(frond_rbf_loo_errors(r, E), FROND_OK);
+  double worst = 0, scale = 0;
+  for (int k = 0; k < n; k++) {
+    int m = 0;
+    for (int i = 0; i < n; i++)
+      if (i != k) {
+        sub[2 * m] = xy[2 * i];
+        sub[2 * m + 1] = xy[2 * i + 1];
+        fs[m] = f[i];
+        fs[(n - 1) + m++] = f[n + i];
+      }
+    frond_rbf *rk = NULL;
+    frond_rbf_create(&rk, frond_kernel_mq, NULL);
+    frond_rbf_set_c(rk, 1.5);
+    frond_rbf_set_solver(rk, frond_solver_tsvd);
+    ck_assert_int_ge(frond_rbf_fit(rk, m, sub, 2, fs), 0);
+    frond_rbf_eval(rk, 1, xy + 2 * k, s, NULL, NULL);
+    for (int v = 0; v < 2; v++) {
+      double brute = f[v * n + k] - s[v];
+      worst = fmax(worst, fabs(E[v * n + k] - brute));
+      scale = fmax(scale, fabs(brute));
+    }
+    frond_rbf_destroy(&rk);
+  }
+  /* a truncated solution moves by about eps / tsvd.tol under rounding: the refits here and
+   * in the library see the same system in different frames */
+  ck_assert_msg(worst <= 1e-3 * scale, "LOO errors off refits by %g (largest %g)", worst, scale);
+  frond_rbf_destroy(&r);
+  free(xy);
+  /* beyond 300 sites: a clear refusal */
+  frond_index big = 320;
+  double *bxy = test_random_sites(big, 19), *bf = values_of(big, bxy, smooth);
+  double *bE = malloc(sizeof(double) * (size_t)big);
+  frond_rbf_create(&r, frond_kernel_mq, NULL);
+  frond_rbf_set_c(r, 3.0);
+  frond_rbf_set_solver(r, frond_solver_tsvd);
+  ck_assert_int_ge(frond_rbf_fit(r, big, bxy, 1, bf), 0);
+  if (frond_rbf_rank(r) < big + 1) {
+    ck_assert_int_eq(frond_rbf_loo_errors(r, bE), FROND_ERR_UNSUPPORTED);
+    ck_assert_ptr_nonnull(strstr(frond_rbf_last_message(r), "truncated"));
+  }
+  frond_rbf_destroy(&r);
+  free(bxy), free(bf), free(bE);
+}
+END_TEST
+
 START_TEST(cholesky_rejects_indefinite_system)
 {
   double *xy = test_random_sites(20, 1), f[20] = {0};
@@ -597,6 +661,7 @@ static Suite *suite(void)
   tcase_add_loop_test(t, laplacian_matches_fd, 0, NK);
   tcase_add_test(t, several_value_sets_share_a_fit);
   tcase_add_loop_test(t, loo_errors_match_refits, 0, 3);
+  tcase_add_test(t, loo_errors_under_truncation);
   tcase_add_test(t, solvers_agree);
   tcase_add_test(t, cholesky_rejects_indefinite_system);
   tcase_add_test(t, duplicates_and_collinear_rejected);

@@ -77,7 +77,10 @@ frond_status frond_rbf_eval_distributed(frond_rbf *r, frond_index m, const doubl
 
 /* Leave-one-out errors E_k = f_k - s^{(k)}(x_k) = a_k / (M^-1)_kk, n*nvalues,
  * where M is the full (augmented) system matrix.  Computed on first call;
- * FROND_ERR_UNSUPPORTED for a solver that cannot give diag(M^-1). */
+ * FROND_ERR_UNSUPPORTED for a solver that cannot give diag(M^-1).  A fit
+ * that TSVD truncated no longer interpolates, and the formula then gives
+ * no refit's error: its E_k come from n refits without site k at the same
+ * c, degree and solver, up to 300 sites (FROND_ERR_UNSUPPORTED beyond). */
 frond_status frond_rbf_loo_errors(frond_rbf *r, double *E);
 
 double frond_rbf_c(const frond_rbf *r);          /* c used by the fit */

@@ -12,6 +12,9 @@
 
 /* Dense systems above this order would need more than 80 GB. */
 #define RBF_DENSE_MAX 100000
+/* Sites up to which a truncated fit's leave-one-out errors are computed by
+ * refits (n dense fits: about 10 s at this size with tsvd). */
+#define RBF_LOO_REFIT_MAX 300
 
 static void rbf_clear_fit(frond_rbf *r)
 {
@@ -19,7 +22,8 @@ static void rbf_clear_fit(frond_rbf *r)
   free(r->coef);
   free(r->wgrad);
   free(r->loo);
-  r->xy = r->coef = r->wgrad = r->loo = NULL;
+  free(r->vals);
+  r->xy = r->coef = r->wgrad = r->loo = r->vals = NULL;
   frond__grid_destroy(&r->grid);
   frond_factor_destroy(&r->factor);
   r->fitted = 0;
@@ -337,6 +341,11 @@ frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nv
   frond_status factor_warn = st;
   warn = frond__worse(warn, st);
   r->fscale = value_scale(n * nvalues, values);
+  if (!(r->vals = frond__malloc_array(n * nvalues, sizeof(double)))) {
+    st = frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+    goto fail;
+  }
+  for (frond_index i = 0; i < n * nvalues; i++) r->vals[i] = values[i] / r->fscale;
   frond__rhs(n, r->npoly, nvalues, values, r->coef);
   for (frond_index i = 0; i < N * nvalues; i++) r->coef[i] /= r->fscale;
   st = frond_factor_solve(r->factor, nvalues, r->coef, N, &r->err);
@@ -398,18 +407,25 @@ frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *val
     if (!isfinite(values[i]))
       return frond__fail(&r->err, FROND_ERR_INVALID, "value %lld is not finite", (long long)i);
   double *coef = frond__malloc_array(N * nvalues, sizeof(double));
-  if (!coef) return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+  double *vals = frond__malloc_array(n * nvalues, sizeof(double));
+  if (!coef || !vals) {
+    free(coef), free(vals);
+    return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+  }
   double fscale = value_scale(n * nvalues, values);
+  for (frond_index i = 0; i < n * nvalues; i++) vals[i] = values[i] / fscale;
   frond__rhs(n, r->npoly, nvalues, values, coef);
   for (frond_index i = 0; i < N * nvalues; i++) coef[i] /= fscale;
   frond_status st = frond_factor_solve(r->factor, nvalues, coef, N, &r->err);
   if (st < 0) {
-    free(coef);
+    free(coef), free(vals);
     return st;
   }
   free(r->coef);
   free(r->loo);
+  free(r->vals);
   r->loo = NULL;
+  r->vals = vals;
   r->coef = coef;
   r->fscale = fscale;
   r->nvalues = nvalues;
@@ -423,12 +439,78 @@ frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *val
   return st;
 }
 
+/* Leave-one-out errors by n refits (in the normalized frame, at the fit's
+ * c, degree and solver): a truncated fit no longer interpolates, and
+ * Rippa's a_k / (M^+)_kk is then no error of any refit. */
+static frond_status loo_by_refits(frond_rbf *r, double *loo)
+{
+  const frond_index n = r->n;
+  const int nv = r->nvalues;
+  double *xy = frond__malloc_array(2 * (n - 1), sizeof(double));
+  double *f = frond__malloc_array((n - 1) * nv, sizeof(double));
+  double *s = frond__malloc_array(nv, sizeof(double));
+  frond_rbf *sub = NULL;
+  frond_status st = FROND_OK;
+  if (!xy || !f || !s) {
+    st = frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  frond_rbf_settings set = r->set;
+  set.shape = NULL; /* the fit's c, in the frame's units */
+  set.c = r->cu > 0 ? r->cu : 1.0;
+  set.degree = r->degree;
+  if ((st = frond_rbf_create(&sub, NULL, &r->err)) < 0 ||
+      (st = frond_rbf_set_settings(sub, &set)) < 0)
+    goto done;
+  for (frond_index k = 0; k < n; k++) {
+    for (frond_index i = 0, j = 0; i < n; i++) {
+      if (i == k) continue;
+      xy[2 * j] = r->xy[2 * i];
+      xy[2 * j + 1] = r->xy[2 * i + 1];
+      for (int v = 0; v < nv; v++) f[v * (n - 1) + j] = r->vals[v * n + i];
+      j++;
+    }
+    st = frond_rbf_fit(sub, n - 1, xy, nv, f);
+    if (st >= 0) st = frond_rbf_eval(sub, 1, r->xy + 2 * k, s, NULL, NULL);
+    if (st < 0) {
+      frond__fail(&r->err, st, "leave-one-out refit without site %lld: %s", (long long)k,
+                  frond_rbf_last_message(sub));
+      goto done;
+    }
+    for (int v = 0; v < nv; v++) loo[v * n + k] = (r->vals[v * n + k] - s[v]) * r->fscale;
+  }
+  st = FROND_OK;
+done:
+  frond_rbf_destroy(&sub);
+  free(xy), free(f), free(s);
+  return st;
+}
+
 frond_status frond_rbf_loo_errors(frond_rbf *r, double *E)
 {
   RBF_CHECK(r);
   if (!r->fitted) return frond__fail(&r->err, FROND_ERR_STATE, "loo_errors before fit");
   if (!E) return frond__fail(&r->err, FROND_ERR_INVALID, "E is NULL");
   frond_index n = r->n, N = n + r->npoly;
+  if (!r->loo && frond_factor_rank(r->factor) < N) {
+    if (n > RBF_LOO_REFIT_MAX)
+      return frond__fail(&r->err, FROND_ERR_UNSUPPORTED,
+                         "the fit is truncated (rank %lld of %lld), where leave-one-out errors "
+                         "take one refit per site, and %lld sites is over the %d allowed: use "
+                         "a solver that does not truncate",
+                         (long long)frond_factor_rank(r->factor), (long long)N, (long long)n,
+                         RBF_LOO_REFIT_MAX);
+    if (n < 2)
+      return frond__fail(&r->err, FROND_ERR_TOO_FEW, "leave-one-out needs 2 sites");
+    if (!(r->loo = frond__malloc_array(n * r->nvalues, sizeof(double))))
+      return frond__fail(&r->err, FROND_ERR_NOMEM, "out of memory");
+    frond_status st = loo_by_refits(r, r->loo);
+    if (st < 0) {
+      free(r->loo);
+      r->loo = NULL;
+      return st;
+    }
+  }
   if (!r->loo) {
     double *d = frond__malloc_array(N, sizeof(double));
     r->loo = frond__malloc_array(n * r->nvalues, sizeof(double));

@@ -32,6 +32,7 @@ struct frond_rbf {
   frond__grid *grid; /* compact evaluation: the normalized sites by cells of about cu / 2 */
   frond_factor *factor;
   double *loo;       /* n * nvalues once computed */
+  double *vals;      /* n * nvalues: the values fitted, over fscale (leave-one-out refits) */
   frond_shape_result shape_result;
   int has_shape_result;
   frond_error err;
