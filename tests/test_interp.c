@@ -358,6 +358,45 @@ START_TEST(scale_invariance)
 }
 END_TEST
 
+/* Two sites 1e-15 apart with different values: the triangulated schemes
+ * refuse them as coincident (ct-nielson gave 1e13 at the centre), at any
+ * units; 1e-9 of the extent apart they are taken.  rbf warns and
+ * truncates. */
+START_TEST(near_coincident_sites)
+{
+  const int n = 51;
+  for (int scale = 0; scale < 2; scale++) {
+    double s = scale ? 1e-200 : 1.0, gap[2] = {1e-15, 1e-9};
+    for (int g = 0; g < 2; g++) {
+      double *xy = test_random_sites(n, 77), f[51];
+      for (int i = 0; i < n; i++) f[i] = sin(3 * xy[2 * i]) * cos(2 * xy[2 * i + 1]);
+      xy[2 * 50] = xy[2 * 7] + gap[g];
+      xy[2 * 50 + 1] = xy[2 * 7 + 1];
+      f[50] = f[7] + 0.5;
+      for (int i = 0; i < 2 * n; i++) xy[i] *= s;
+      frond_points *p = NULL;
+      ck_assert_int_eq(frond_points_create(&p, n, 1, xy, f, NULL), FROND_OK);
+      for (size_t k = 0; k < NSCHEMES; k++) {
+        frond_interp *it = NULL;
+        ck_assert_int_eq(frond_interp_create(&it, frond_scheme_by_name(schemes[k]), NULL), 0);
+        frond_status st = frond_interp_fit(it, p);
+        if (!strcmp(schemes[k], "rbf")) {
+          ck_assert_int_ge(st, 0);
+        } else if (g == 0) {
+          ck_assert_msg(st == FROND_ERR_DUPLICATE, "%s took sites 1e-15 apart", schemes[k]);
+          ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "sites 7 and 50"));
+        } else {
+          ck_assert_msg(st >= 0, "%s: %s", schemes[k], frond_interp_last_message(it));
+        }
+        frond_interp_destroy(&it);
+      }
+      frond_points_destroy(&p);
+      free(xy);
+    }
+  }
+}
+END_TEST
+
 /* The configurations the predicates lost to underflow: a square of side
  * 3e-100 and a centre site interpolate linearly (0.5 half way), and a
  * square of side 1e-200 is no collinear set. */
@@ -409,6 +448,7 @@ static Suite *suite(void)
   tcase_add_test(t, options_and_errors);
   tcase_add_loop_test(t, scale_invariance, 0, sizeof all_schemes / sizeof all_schemes[0]);
   tcase_add_test(t, tiny_squares);
+  tcase_add_test(t, near_coincident_sites);
   suite_add_tcase(s, t);
   return s;
 }

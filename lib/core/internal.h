@@ -45,6 +45,13 @@ void *frond__calloc_array(frond_index count, size_t size);
 /* The bounding box of n >= 1 sites: box = {xmin, xmax, ymin, ymax}. */
 void frond__bbox(frond_index n, const double *xy, double box[4]);
 
+/* The closest pair of distinct sites (*first < *second, their distance in
+ * *distance when not NULL) among those nearer to each other than rel times
+ * the sites' extent (the larger side of their bounding box): 1 when there is
+ * one, 0 when not, FROND_ERR_NOMEM.  Coincident sites are not reported. */
+int frond__find_near_sites(frond_index n, const double *xy, double rel, frond_index *first,
+                           frond_index *second, double *distance);
+
 /* The k-th smallest of a[0..n-1] (0-based; a is reordered), and the median
  * (a reordered; NaN when n = 0).  No NaN in a. */
 double frond__nth(double *a, frond_index n, frond_index k);

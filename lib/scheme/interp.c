@@ -557,10 +557,31 @@ static frond_status make_frame(frond_interp *it, const frond_mesh *mesh)
   return FROND_OK;
 }
 
+/* Sites nearer than this fraction of their extent: a triangle between two
+ * of them has a slope of (difference of values) / (a few rounding units),
+ * so the triangulated schemes refuse them as they refuse coincident ones. */
+#define NEAR_SITES_REL 1e-12
+
+static frond_status check_near_sites(frond_interp *it, const frond_mesh *mesh)
+{
+  frond_index a = -1, b = -1;
+  double d = 0;
+  int near = frond__find_near_sites(frond_mesh_npoints(mesh), frond_mesh_xy(mesh),
+                                    NEAR_SITES_REL, &a, &b, &d);
+  if (near < 0) return frond__fail(&it->err, FROND_ERR_NOMEM, "out of memory");
+  if (!near) return FROND_OK;
+  return frond__fail(&it->err, FROND_ERR_DUPLICATE,
+                     "sites %lld and %lld nearly coincide (%.3g apart, under %g of the sites' "
+                     "extent): a triangle between them would have no meaningful slope; merge "
+                     "or drop one",
+                     (long long)a, (long long)b, d, NEAR_SITES_REL);
+}
+
 static frond_status fit_common(frond_interp *it, const frond_mesh *mesh, const double *f)
 {
   it->use = mesh;
-  frond_status st = make_frame(it, mesh);
+  frond_status st = frond_scheme_is_triangulated(it->scheme) ? check_near_sites(it, mesh) : 0;
+  if (st >= 0) st = make_frame(it, mesh);
   if (st >= 0) st = it->scheme->family->fit(it, it->wm, f);
   if (st < 0) {
     frond_error keep = it->err;
