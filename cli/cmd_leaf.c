@@ -198,6 +198,8 @@ static void print_table(const frond_leaf_report *R, const char *scheme, int raw,
   printf("triangulation points  %lld\n", (long long)R->triangulation_points);
   printf("outside points        %lld\n", (long long)R->outside_points);
   printf("triangles             %lld\n", (long long)R->triangles);
+  if (R->duplicates_removed)
+    printf("duplicates removed    %lld\n", (long long)R->duplicates_removed);
   printf("outliers removed      %lld\n", (long long)R->outliers_removed);
   if (R->petiole_removed) printf("petiole points        %lld\n", (long long)R->petiole_removed);
   printf("surface area          %.6g\n", R->surface_area);

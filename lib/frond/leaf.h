@@ -89,6 +89,7 @@ typedef struct frond_leaf_report {
   double height_range;           /* max - min of the tested heights */
   frond_index boundary_points, points_tested, triangulation_points, outside_points, triangles;
   frond_index points, outliers_removed, petiole_removed; /* input, removed */
+  frond_index duplicates_removed; /* exact repeats of a scan point, dropped before cleaning */
   double surface_area, projected_area;     /* plane units squared */
   double noise_floor, noise_rms;           /* scaled and in plane units */
   double fold_fraction;                    /* share of points over another part */

@@ -457,6 +457,82 @@ static double edge_for_nodes(double area, double perim, double want)
     goto done;                                                                                    \
   } while (0)
 
+typedef struct xyz_rec {
+  double p[3];
+  frond_index i;
+} xyz_rec;
+
+static int xyz_cmp(const void *pa, const void *pb)
+{
+  const xyz_rec *a = pa, *b = pb;
+  for (int d = 0; d < 3; d++)
+    if (a->p[d] != b->p[d]) return a->p[d] < b->p[d] ? -1 : 1;
+  return (a->i > b->i) - (a->i < b->i);
+}
+
+/* The scan without exact repeats of a point (the first of each kept, in
+ * scan order), into *out (NULL when there are none) with *m points;
+ * L->source maps them to the scan's indices.  A repeated point would
+ * double its weight in every fit and halve the spacing the thresholds
+ * are measured in. */
+static frond_status drop_repeats(frond_leaf *L, frond_index n, const double *xyz, double **out,
+                                 frond_index *m)
+{
+  *out = NULL;
+  xyz_rec *r = frond__malloc_array(n, sizeof *r);
+  unsigned char *first = calloc((size_t)n, 1);
+  if (!r || !first) {
+    free(r), free(first);
+    return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  }
+  for (frond_index i = 0; i < n; i++) {
+    memcpy(r[i].p, xyz + 3 * i, sizeof r[i].p);
+    r[i].i = i;
+  }
+  qsort(r, (size_t)n, sizeof *r, xyz_cmp);
+  frond_index repeats = 0;
+  for (frond_index k = 0; k < n; k++) {
+    int same = k > 0 && r[k].p[0] == r[k - 1].p[0] && r[k].p[1] == r[k - 1].p[1] &&
+               r[k].p[2] == r[k - 1].p[2];
+    if (same) repeats++;
+    else first[r[k].i] = 1;
+  }
+  free(r);
+  L->report.duplicates_removed = repeats;
+  frond_status st = FROND_OK;
+  if (n > 1 && repeats == n - 1) {
+    free(first);
+    return frond__fail(&L->err, FROND_ERR_INVALID, "all %lld scan points coincide", (long long)n);
+  }
+  if (repeats > 0) {
+    double *u = frond__malloc_array(3 * (n - repeats), sizeof *u);
+    double *rm = frond__malloc_array(3 * repeats, sizeof *rm);
+    frond_index *src = frond__malloc_array(n - repeats, sizeof *src);
+    if (!u || !rm || !src) {
+      free(u), free(rm), free(src);
+      st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    } else { /* the repeats are listed with the removed points */
+      frond_index w = 0, d = 0;
+      for (frond_index i = 0; i < n; i++)
+        if (first[i]) {
+          memcpy(u + 3 * w, xyz + 3 * i, 3 * sizeof *u);
+          src[w++] = i;
+        } else {
+          memcpy(rm + 3 * d++, xyz + 3 * i, 3 * sizeof *rm);
+        }
+      free(L->source);
+      L->source = src;
+      free(L->removed_xyz);
+      L->removed_xyz = rm;
+      L->nremoved = d;
+      *out = u;
+      *m = w;
+    }
+  }
+  free(first);
+  return st;
+}
+
 frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
 {
   if (!L) return FROND_ERR_INVALID;
@@ -474,13 +550,16 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
   R->raw_values = L->raw_values;
   R->truth_rms = R->truth_sigma = NAN;
   frond_status st = FROND_OK, warn = FROND_OK;
-  double *pts = NULL, *xy = NULL, *target = NULL, *loo = NULL, *nodexy = NULL;
+  double *pts = NULL, *xy = NULL, *target = NULL, *loo = NULL, *nodexy = NULL, *uniq = NULL;
   unsigned char *keep = NULL, *inside = NULL;
   frond_index *loop = NULL, *nodes = NULL, *tri = NULL, nloop = 0, nnodes = 0, ntri = 0;
   frond__grid *g = NULL;
 
-  /* 1. clean: outliers tested in a first plane frame */
+  /* 1. clean: exact repeats dropped (a scan read twice, overlapping
+   * passes), then outliers tested in a first plane frame */
   step_clock clk = step_begin(L, "clean");
+  if ((st = drop_repeats(L, n, xyz, &uniq, &n)) != FROND_OK) goto done;
+  if (uniq) xyz = uniq;
   keep = malloc((size_t)n);
   double *tmp = frond__malloc_array(3 * n, sizeof *tmp);
   if (!keep || !tmp) {
@@ -677,7 +756,7 @@ frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
 
 done:
   frond__grid_destroy(&g);
-  free(pts), free(xy), free(target), free(loo), free(nodexy), free(keep), free(inside);
+  free(pts), free(xy), free(target), free(loo), free(nodexy), free(keep), free(inside), free(uniq);
   free(loop), free(nodes), free(tri);
   if (st != FROND_OK) {
     clear_results(L);

@@ -82,6 +82,7 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
   INT("triangles", R->triangles);
   NUM("surface_area", R->surface_area);
   NUM("projected_area", R->projected_area);
+  INT("duplicates_removed", R->duplicates_removed);
   INT("outliers_removed", R->outliers_removed);
   INT("petiole_removed", R->petiole_removed);
   INT("points", R->points);
@@ -141,7 +142,7 @@ static frond_status write_points(frond_leaf *L, const char *dir, int scanner)
     fputs("# x y z x_fit y_fit z_fit tested   (scanner frame; the fit is the surface point over "
           "the scan point's plane position; removed points last, with nan)\n", f);
   else
-    fputs("# u v w_data w_fit tested   (plane frame; removed outliers and petiole last, "
+    fputs("# u v w_data w_fit tested   (plane frame; removed repeats, outliers and petiole last, "
           "w_fit nan)\n", f);
   for (frond_index i = 0; i < L->n; i++) {
     const double *p = L->uvw + 3 * i;

@@ -66,6 +66,17 @@ check "scaled_rms unchanged by motion and scale" same_rel "$(json "$R" scaled_rm
 check "surface area scales with the square" \
   same_rel "$(awk -v a="$(json "$R" surface_area)" 'BEGIN { printf "%.17g", a * 3.7 * 3.7 }')" "$(json "$R2" surface_area)" 1e-6
 
+# a scan with every point twice: the repeats are dropped, listed with the
+# removed points, and change nothing else
+awk '!/^#/ { print; print }' "$SCAN" >"$TMP/twice.xyz"
+expect_ok "leaf on a scan with every point twice" -- "$FROND" leaf "$TMP/twice.xyz" --out "$TMP/tw"
+check "the repeats are counted" test "$(json "$TMP/tw/report.json" duplicates_removed)" -eq "$(grep -vc '^#' "$SCAN")"
+for k in scaled_rms surface_area c points_tested triangulation_points; do
+  check "a doubled scan: $k unchanged" test "$(json "$TMP/tw/report.json" "$k")" = "$(json "$R" "$k")"
+done
+check "a doubled scan: every scan point has a row" \
+  test "$(grep -vc '^#' "$TMP/tw/points.txt")" -eq "$(grep -vc '^#' "$TMP/twice.xyz")"
+
 # the seed's Table 1 protocol: given boundary, edge length, raw values, global hybrid
 expect_ok "convex boundary, raw values, ct-rbf-global, edge 6, guide v" -- \
   "$FROND" leaf "$SCAN" --boundary convex --values raw --scheme ct-rbf-global --edge 6 --guide v --out "$TMP/c"
