@@ -349,9 +349,18 @@ START_TEST(nielson_converges)
   double *f = values(n, xy, franke);
   frond_gradient_problem p;
   problem(&p, m, f);
-  max_error(NIELSON, &p, NULL, FROND_OK);
-  p.tol = 1e-13; /* close to rounding, still within the default 400 sweeps */
-  max_error(NIELSON, &p, NULL, FROND_OK);
+  /* Franke's gradients to a tenth of their size on 500 sites (an RMS error
+   * of 0.069 against an RMS gradient of 1.53 when this was written), and
+   * the default tolerance stops where a much tighter one (close to
+   * rounding, still within the default 400 sweeps) changes the error by
+   * under 1% of itself: the iteration has converged */
+  double rg, e_default = rms_error(NIELSON, &p, franke_grad, &rg);
+  ck_assert_msg(e_default < 0.1 * rg, "RMS gradient error %g against RMS gradient %g",
+                e_default, rg);
+  p.tol = 1e-13;
+  double e_tight = rms_error(NIELSON, &p, franke_grad, &rg);
+  ck_assert_msg(fabs(e_tight - e_default) < 0.01 * e_default, "default %g, tight %g", e_default,
+                e_tight);
   free(f);
   frond_mesh_destroy(&m);
   free(xy);

@@ -145,17 +145,43 @@ END_TEST
 
 START_TEST(global_hybrid_extrapolates_with_its_rbf)
 {
-  /* outside the hull ct-rbf-global is its global RBF: the rbf scheme's values */
+  /* outside the hull ct-rbf-global follows its global RBF (the rbf scheme's):
+   * its value at the nearest boundary point plus the RBF's change from there,
+   * so that outside values differ from the RBF's by what the hybrid and the
+   * RBF differ by on the boundary, and gradients are the RBF's */
   frond_points *p = sample(60, 8, 4);
-  frond_interp *ct = NULL, *rbf = fitted("rbf", p);
+  frond_interp *ct = NULL, *rbf = fitted("rbf", p), *inner = fitted("ct-rbf-global", p);
   frond_interp_create(&ct, frond_scheme_ct_rbf_global, NULL);
   frond_interp_set_option(ct, "extrapolate", "1");
   ck_assert_int_ge(frond_interp_fit(ct, p), 0);
-  double q[4] = {1.3, 0.4, 0.5, -0.25}, a[2], b[2];
-  frond_interp_eval(ct, 2, q, a, NULL);
-  frond_interp_eval(rbf, 2, q, b, NULL);
-  ck_assert_double_eq_tol(a[0], b[0], 1e-12);
-  ck_assert_double_eq_tol(a[1], b[1], 1e-12);
+  double q[4] = {1.3, 0.4, 0.5, -0.25}, a[2], b[2], ga[4], gb[4];
+  frond_interp_eval(ct, 2, q, a, ga);
+  frond_interp_eval(rbf, 2, q, b, gb);
+  for (int k = 0; k < 4; k++) ck_assert_double_eq_tol(ga[k], gb[k], 1e-12);
+  /* the largest difference of the hybrid and the RBF along the boundary,
+   * sampled 1e-9 inside it at 64 points per edge, bounds the outside one */
+  const frond_mesh *m = frond_interp_mesh(inner);
+  const double *xy = frond_mesh_xy(m);
+  const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
+  double gap = 0;
+  for (frond_index e = 0; e < 3 * frond_mesh_ntriangles(m); e++) {
+    if (nb[e] >= 0) continue;
+    const frond_index *v = tri + 3 * (e / 3);
+    const double *pa = xy + 2 * v[(e % 3 + 1) % 3], *pb = xy + 2 * v[(e % 3 + 2) % 3];
+    double ex = pb[0] - pa[0], ey = pb[1] - pa[1], len = hypot(ex, ey);
+    for (int k = 0; k <= 64; k++) {
+      double t = k / 64.0, pt[2] = {pa[0] + t * ex + 1e-9 * ey / len * -1,
+                                     pa[1] + t * ey + 1e-9 * ex / len};
+      double u, w;
+      frond_interp_eval(inner, 1, pt, &u, NULL);
+      frond_interp_eval(rbf, 1, pt, &w, NULL);
+      if (!isnan(u)) gap = fmax(gap, fabs(u - w));
+    }
+  }
+  for (int k = 0; k < 2; k++)
+    ck_assert_msg(fabs(a[k] - b[k]) <= 1.05 * gap + 1e-12, "outside %g, RBF %g, boundary gap %g",
+                  a[k], b[k], gap);
+  frond_interp_destroy(&inner);
   /* the same c, reported by both */
   ck_assert(frond_interp_c(ct) > 0);
   ck_assert_double_eq_tol(frond_interp_c(ct), frond_interp_c(rbf), 1e-12);
@@ -358,6 +384,50 @@ START_TEST(scale_invariance)
 }
 END_TEST
 
+/* With extrapolation every triangulated scheme is continuous across the
+ * boundary of its triangulation: points 1e-9 inside and outside the middle
+ * of each boundary edge differ by what the slope makes of 2e-9 (the
+ * extrapolant used to jump by up to 0.05 for CT, 0.34 for linear); and
+ * values inside are those without extrapolation. */
+START_TEST(extrapolation_is_continuous)
+{
+  const char *scheme = schemes[_i];
+  if (!strcmp(scheme, "rbf")) return;
+  frond_points *p = sample(300, 21, 1);
+  for (int pass = 0; pass < 2; pass++) {
+    frond_interp *it = NULL, *plain = NULL;
+    ck_assert_int_eq(frond_interp_create(&it, frond_scheme_by_name(scheme), NULL), FROND_OK);
+    ck_assert_int_eq(frond_interp_set_option(it, "extrapolate", "1"), FROND_OK);
+    ck_assert_int_ge(frond_interp_fit(it, p), 0);
+    plain = fitted(scheme, p);
+    const frond_mesh *m = frond_interp_mesh(it);
+    const double *xy = frond_mesh_xy(m);
+    const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
+    double worst = 0;
+    int edges = 0;
+    for (frond_index e = 0; e < 3 * frond_mesh_ntriangles(m); e++) {
+      if (nb[e] >= 0) continue;
+      const frond_index *v = tri + 3 * (e / 3);
+      const double *a = xy + 2 * v[(e % 3 + 1) % 3], *b = xy + 2 * v[(e % 3 + 2) % 3];
+      double ex = b[0] - a[0], ey = b[1] - a[1], len = hypot(ex, ey);
+      /* counter-clockwise triangles: the outward normal is (ey, -ex) */
+      double nx = ey / len, ny = -ex / len, mx = 0.5 * (a[0] + b[0]), my = 0.5 * (a[1] + b[1]);
+      double q[4] = {mx - 1e-9 * nx, my - 1e-9 * ny, mx + 1e-9 * nx, my + 1e-9 * ny}, val[2], v0;
+      ck_assert_int_eq(frond_interp_eval(it, 2, q, val, NULL), FROND_OK);
+      ck_assert_int_eq(frond_interp_eval(plain, 1, q, &v0, NULL), FROND_OK);
+      ck_assert_msg(val[0] == v0, "%s: extrapolation changed a value inside", scheme);
+      worst = fmax(worst, fabs(val[1] - val[0]));
+      edges++;
+    }
+    ck_assert_int_gt(edges, 10);
+    ck_assert_msg(worst < 1e-6, "%s: a jump of %g across the boundary", scheme, worst);
+    frond_interp_destroy(&it);
+    frond_interp_destroy(&plain);
+  }
+  frond_points_destroy(&p);
+}
+END_TEST
+
 /* Two sites 1e-15 apart with different values: the triangulated schemes
  * refuse them as coincident (ct-nielson gave 1e13 at the centre), at any
  * units; 1e-9 of the extent apart they are taken.  rbf warns and
@@ -449,6 +519,7 @@ static Suite *suite(void)
   tcase_add_loop_test(t, scale_invariance, 0, sizeof all_schemes / sizeof all_schemes[0]);
   tcase_add_test(t, tiny_squares);
   tcase_add_test(t, near_coincident_sites);
+  tcase_add_loop_test(t, extrapolation_is_continuous, 0, NSCHEMES);
   suite_add_tcase(s, t);
   return s;
 }

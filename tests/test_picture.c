@@ -301,6 +301,28 @@ static frond_status write_scene(const scene *s, const char *name, int w, int h, 
   return frond_leaf_picture_write(path, &s->pic, w, h, err);
 }
 
+/* Both panels inked (over a tenth of each), the surface in over 300 colours,
+ * and the error map using both ends of its diverging colour map. */
+static void expect_panels(const uint32_t *px, int w, int h)
+{
+  long ink_left, distinct_left, ink_right, distinct_right;
+  count_ink(px, w, h, 0, w / 2, &ink_left, &distinct_left);
+  count_ink(px, w, h, w / 2, w, &ink_right, &distinct_right);
+  long panel = (long)(w / 2) * h;
+  ck_assert_msg(ink_left > panel / 10, "left panel nearly empty: %ld pixels drawn", ink_left);
+  ck_assert_msg(ink_right > panel / 10, "right panel nearly empty: %ld pixels drawn", ink_right);
+  ck_assert_msg(distinct_left > 300, "left panel has only %ld colours", distinct_left);
+  ck_assert_msg(distinct_right > 20, "right panel has only %ld colours", distinct_right);
+  long blue = 0, red = 0;
+  for (size_t i = 0; i < (size_t)w * h; i++) {
+    if ((int)(i % w) < w / 2) continue;
+    int r = px[i] >> 16 & 0xff, g = px[i] >> 8 & 0xff, b = px[i] & 0xff;
+    if (b > r + 60 && b > g + 20) blue++;
+    if (r > b + 60 && r > g + 60) red++;
+  }
+  ck_assert_msg(blue > 100 && red > 100, "error map: %ld blue, %ld red pixels", blue, red);
+}
+
 /* ---- the picture ----------------------------------------------------------------------- */
 
 START_TEST(test_writes_png)
@@ -319,15 +341,8 @@ START_TEST(test_writes_png)
   uint32_t *px = read_pixels(path, &w, &h);
   ck_assert_int_eq(w, 1000);
   ck_assert_int_eq(h, 520);
-  long ink_left, distinct_left, ink_right, distinct_right;
-  count_ink(px, w, h, 0, w / 2, &ink_left, &distinct_left);
-  count_ink(px, w, h, w / 2, w, &ink_right, &distinct_right);
-  long panel = (long)(w / 2) * h;
-  ck_assert_msg(ink_left > panel / 10, "left panel nearly empty: %ld pixels drawn", ink_left);
-  ck_assert_msg(ink_right > panel / 10, "right panel nearly empty: %ld pixels drawn", ink_right);
   /* height colours and shading: many colours, dark and light */
-  ck_assert_msg(distinct_left > 300, "left panel has only %ld colours", distinct_left);
-  ck_assert_msg(distinct_right > 20, "right panel has only %ld colours", distinct_right);
+  expect_panels(px, w, h);
   double lmin = 1, lmax = 0;
   for (int y = h / 4; y < 3 * h / 4; y++)
     for (int x = w / 8; x < 3 * w / 8; x++) {
@@ -337,15 +352,6 @@ START_TEST(test_writes_png)
       lmax = fmax(lmax, luminance(p));
     }
   ck_assert_msg(lmax - lmin > 0.4, "left panel luminance only spans %g..%g", lmin, lmax);
-  /* the error map uses both ends of the diverging map: blue and red points */
-  long blue = 0, red = 0;
-  for (size_t i = 0; i < (size_t)w * h; i++) {
-    if ((int)(i % w) < w / 2) continue;
-    int r = px[i] >> 16 & 0xff, g = px[i] >> 8 & 0xff, b = px[i] & 0xff;
-    if (b > r + 60 && b > g + 20) blue++;
-    if (r > b + 60 && r > g + 60) red++;
-  }
-  ck_assert_msg(blue > 100 && red > 100, "error map: %ld blue, %ld red pixels", blue, red);
   free(px);
   remove_tmp(path);
   scene_free(&s);
@@ -593,6 +599,14 @@ START_TEST(test_pipeline_size)
   frond_status st = write_scene(&s, "big.png", 1600, 800, path, sizeof path, &err);
   ck_assert_msg(st == FROND_OK, "status %d: %s", (int)st, err.message);
   expect_png_header(path, 1600, 800);
+  /* at the pipeline's size the whole surface and the error map are drawn:
+   * both panels inked, shaded in many colours, both ends of the error map */
+  int w, h;
+  uint32_t *px = read_pixels(path, &w, &h);
+  ck_assert_int_eq(w, 1600);
+  ck_assert_int_eq(h, 800);
+  expect_panels(px, w, h);
+  free(px);
   remove_tmp(path);
   scene_free(&s);
 }

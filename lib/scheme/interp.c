@@ -44,6 +44,9 @@ struct frond_interp {
   const frond_mesh *wm;   /* the mesh the families work on: scaled, or use */
   frond_rbf_settings wset; /* the settings in that frame (c and Rippa's interval scaled) */
   double *wgrad, *wmid;   /* ct-user's gradients in that frame */
+  frond_index *boundary;  /* extrapolation: the boundary edges of wm, as 3 t + k (the edge
+                             opposite vertex k of triangle t) */
+  frond_index nboundary;
   frond_locator *loc;
   frond_ct *ct;
   double *f;              /* values at the mesh vertices (linear, extrapolation) */
@@ -86,9 +89,17 @@ static frond_status rbf_eval(const frond_interp *it, frond_index m, const double
 /* Outside the triangulation: a local RBF on the nearest sites of each point. */
 enum { EXTRAPOLATE_SITES = 20 };
 
-static frond_status extrapolate_point(const frond_interp *it, const double *q, double *val,
-                                      double *grad)
+/* The extrapolant for the outside point q at q and at p: the local RBF of
+ * q's nearest sites (or ct-rbf-global's own RBF), eq and its gradient at q,
+ * ep at p. */
+static frond_status extrapolant(const frond_interp *it, const double *q, const double *p,
+                                double *eq, double *grad, double *ep)
 {
+  if (it->global_outside) {
+    frond_status st = frond_rbf_eval(it->model, 1, q, eq, grad, NULL);
+    if (st >= 0) st = frond_rbf_eval(it->model, 1, p, ep, NULL, NULL);
+    return st < 0 ? st : FROND_OK;
+  }
   const frond_mesh *m = it->wm;
   const double *xy = frond_mesh_xy(m);
   frond_index n = frond_mesh_npoints(m), k = n < EXTRAPOLATE_SITES ? n : EXTRAPOLATE_SITES;
@@ -116,7 +127,7 @@ static frond_status extrapolate_point(const frond_interp *it, const double *q, d
     sf[j] = it->f[idx[j]];
   }
   frond_rbf *r = NULL;
-  const frond_kernel *kern = frond_rbf_settings_kernel(&it->set);
+  const frond_kernel *kern = frond_rbf_settings_kernel(&it->wset);
   frond_status st = frond_rbf_create(&r, kern, NULL);
   if (st < 0) return st;
   if (kern->uses_c) {
@@ -124,21 +135,54 @@ static frond_status extrapolate_point(const frond_interp *it, const double *q, d
     else st = frond_rbf_set_shape(r, frond_shape_franke);
   }
   if (st >= 0) st = frond_rbf_fit(r, len, sxy, 1, sf);
-  if (st >= 0) st = frond_rbf_eval(r, 1, q, val, grad, NULL);
+  if (st >= 0) st = frond_rbf_eval(r, 1, q, eq, grad, NULL);
+  if (st >= 0) st = frond_rbf_eval(r, 1, p, ep, NULL, NULL);
   frond_rbf_destroy(&r);
   return st < 0 ? st : FROND_OK;
 }
 
+/* The point of the mesh boundary nearest to q, moved a hair (1e-10 of the
+ * way to its triangle's centroid) inside, where the interpolant is defined. */
+static void boundary_point(const frond_interp *it, const double *q, double p[2])
+{
+  const frond_mesh *m = it->wm;
+  const double *xy = frond_mesh_xy(m);
+  const frond_index *tri = frond_mesh_triangles(m);
+  double best = INFINITY;
+  p[0] = q[0], p[1] = q[1];
+  for (frond_index e = 0; e < it->nboundary; e++) {
+    const frond_index *v = tri + 3 * (it->boundary[e] / 3);
+    const int k = (int)(it->boundary[e] % 3);
+    const double *a = xy + 2 * v[(k + 1) % 3], *b = xy + 2 * v[(k + 2) % 3], *c = xy + 2 * v[k];
+    double ex = b[0] - a[0], ey = b[1] - a[1], len2 = ex * ex + ey * ey;
+    double t = len2 > 0 ? ((q[0] - a[0]) * ex + (q[1] - a[1]) * ey) / len2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    double px = a[0] + t * ex, py = a[1] + t * ey, d = hypot(q[0] - px, q[1] - py);
+    if (!(d < best)) continue;
+    best = d;
+    double cx = (a[0] + b[0] + c[0]) / 3, cy = (a[1] + b[1] + c[1]) / 3;
+    p[0] = px + 1e-10 * (cx - px);
+    p[1] = py + 1e-10 * (cy - py);
+  }
+}
+
+/* Outside the triangulation, continuous across its boundary: the
+ * interpolant at the nearest boundary point p, plus the extrapolant's
+ * change from p to q; the gradient is the extrapolant's.  inside()
+ * evaluates the interpolant where it is defined (NaN elsewhere). */
 static frond_status extrapolate_outside(const frond_interp *it, frond_index m, const double *q,
-                                        double *val, double *grad)
+                                        double *val, double *grad,
+                                        frond_status (*inside)(const frond_interp *,
+                                                               const double *, double *))
 {
   for (frond_index i = 0; i < m; i++) {
     if (!isnan(val[i])) continue;
-    double g[2];
-    frond_status st = it->global_outside
-                          ? frond_rbf_eval(it->model, 1, q + 2 * i, &val[i], grad ? g : NULL, NULL)
-                          : extrapolate_point(it, q + 2 * i, &val[i], grad ? g : NULL);
+    double g[2], p[2], eq, ep, sp;
+    boundary_point(it, q + 2 * i, p);
+    frond_status st = extrapolant(it, q + 2 * i, p, &eq, grad ? g : NULL, &ep);
+    if (st >= 0) st = inside(it, p, &sp);
     if (st < 0) return st;
+    val[i] = isnan(sp) ? eq : sp + (eq - ep);
     if (grad) {
       grad[2 * i] = g[0];
       grad[2 * i + 1] = g[1];
@@ -149,10 +193,19 @@ static frond_status extrapolate_outside(const frond_interp *it, frond_index m, c
 
 static frond_status mesh_setup(frond_interp *it, const frond_mesh *mesh, const double *f)
 {
-  frond_index n = frond_mesh_npoints(mesh);
+  frond_index n = frond_mesh_npoints(mesh), nt = frond_mesh_ntriangles(mesh);
   it->f = frond__malloc_array(n, sizeof(double));
   if (!it->f) return frond__fail(&it->err, FROND_ERR_NOMEM, "out of memory");
   memcpy(it->f, f, sizeof(double) * (size_t)n);
+  if (it->extrapolate) {
+    const frond_index *nb = frond_mesh_neighbors(mesh);
+    frond_index count = 0;
+    for (frond_index e = 0; e < 3 * nt; e++) count += nb[e] < 0;
+    it->boundary = frond__malloc_array(count, sizeof *it->boundary);
+    if (!it->boundary) return frond__fail(&it->err, FROND_ERR_NOMEM, "out of memory");
+    for (frond_index e = 0; e < 3 * nt; e++)
+      if (nb[e] < 0) it->boundary[it->nboundary++] = e;
+  }
   return frond_locator_create(&it->loc, mesh, &it->err);
 }
 
@@ -210,12 +263,17 @@ static frond_status ct_fit(frond_interp *it, const frond_mesh *mesh, const doubl
   return warn;
 }
 
+static frond_status ct_inside(const frond_interp *it, const double *p, double *v)
+{
+  return frond_ct_eval(it->ct, it->loc, 1, p, v, NULL, NULL);
+}
+
 static frond_status ct_eval(const frond_interp *it, frond_index m, const double *q, double *val,
                             double *grad)
 {
   frond_status st = frond_ct_eval(it->ct, it->loc, m, q, val, grad, NULL);
   if (st < 0 || !it->extrapolate) return st;
-  return extrapolate_outside(it, m, q, val, grad);
+  return extrapolate_outside(it, m, q, val, grad, ct_inside);
 }
 
 static frond_status linear_fit(frond_interp *it, const frond_mesh *mesh, const double *f)
@@ -223,8 +281,25 @@ static frond_status linear_fit(frond_interp *it, const frond_mesh *mesh, const d
   return mesh_setup(it, mesh, f);
 }
 
+static frond_status linear_values(const frond_interp *it, frond_index m, const double *q,
+                                  double *val, double *grad);
+
+static frond_status linear_inside(const frond_interp *it, const double *p, double *v)
+{
+  return linear_values(it, 1, p, v, NULL);
+}
+
 static frond_status linear_eval(const frond_interp *it, frond_index m, const double *q,
                                 double *val, double *grad)
+{
+  frond_status st = linear_values(it, m, q, val, grad);
+  if (st < 0 || !it->extrapolate) return st;
+  return extrapolate_outside(it, m, q, val, grad, linear_inside);
+}
+
+/* The piecewise linear interpolant, NaN outside the triangulation. */
+static frond_status linear_values(const frond_interp *it, frond_index m, const double *q,
+                                  double *val, double *grad)
 {
   const frond_index *tri = frond_mesh_triangles(it->wm);
   const double *xy = frond_mesh_xy(it->wm);
@@ -250,8 +325,7 @@ static frond_status linear_eval(const frond_interp *it, frond_index m, const dou
       grad[2 * i + 1] = ((f2 - f0) * x1 - (f1 - f0) * x2) / det;
     }
   }
-  if (!it->extrapolate) return FROND_OK;
-  return extrapolate_outside(it, m, q, val, grad);
+  return FROND_OK;
 }
 
 static const scheme_family family_rbf = {rbf_fit, rbf_eval};
@@ -308,6 +382,9 @@ static void clear_fit(frond_interp *it)
   free(it->f);
   free(it->wgrad);
   free(it->wmid);
+  free(it->boundary);
+  it->boundary = NULL;
+  it->nboundary = 0;
   it->f = it->wgrad = it->wmid = NULL;
   it->use = it->wm = NULL;
   it->k = 0;

@@ -59,13 +59,30 @@ for s in ct-rbf-local ct-rbf-global ct-nielson ct-lsq; do
     le "$(awk -v e="$e" 'BEGIN { print 3 * e }')" "$lin"
 done
 
-if expect_ok "--extrapolate" -- "$FROND" interp --extrapolate "$TMP/bump.txt" "$TMP/q.txt"; then
-  check "  the outside point gets a finite value" eval '! grep -qw nan "$OUT"'
-fi
-if expect_ok "--gradient with ct-rbf-global" -- \
-  "$FROND" interp --scheme ct-rbf-global --gradient "$TMP/bump.txt" "$TMP/q.txt"; then
-  check "  five columns" eval 'head -n 1 "$OUT" | awk "{ exit NF != 5 }"'
-fi
+# --extrapolate: values inside unchanged, the outside point finite, and a
+# point just outside the sites' square close to the bump (the boundary value
+# plus the extrapolant's change)
+for s in ct-rbf-local ct-rbf-global ct-nielson ct-lsq linear; do
+  if expect_ok "$s --extrapolate" -- "$FROND" interp --scheme "$s" --extrapolate "$TMP/bump.txt" "$TMP/q.txt"; then
+    check "  $s: the outside point gets a finite value" eval '! grep -qw nan "$OUT"'
+    check "  $s: values inside unchanged" \
+      cmp -s <(head -n -1 "$OUT") <(head -n -1 "$TMP/out-$s.txt")
+  fi
+done
+# --gradient against the bump's own gradient (relative RMS over the queries
+# inside; measured 4e-4 ct-rbf-global, 2e-3 ct-rbf-local, 6e-3 ct-lsq, 1.3e-2
+# ct-nielson, 0.10 linear, 2e-6 rbf)
+for sb in ct-rbf-local:0.01 ct-rbf-global:0.005 ct-nielson:0.05 ct-lsq:0.03 linear:0.25 rbf:1e-4; do
+  s=${sb%%:*} bound=${sb#*:}
+  if expect_ok "--gradient with $s" -- "$FROND" interp --scheme "$s" --gradient "$TMP/bump.txt" "$TMP/q.txt"; then
+    check "  $s: five columns" eval 'head -n 1 "$OUT" | awk "{ exit NF != 5 }"'
+    rel=$(awk '$3 != "nan" && $1 <= 1 { x = $1; y = $2; E = exp(-((x-0.4)^2 + (y-0.6)^2) * 3)
+                gx = -6 * (x-0.4) * E + 1.5 * cos(3*x); gy = -6 * (y-0.6) * E
+                se += ($4 - gx)^2 + ($5 - gy)^2; sg += gx^2 + gy^2 }
+              END { printf "%.3g\n", sqrt(se / sg) }' "$OUT")
+    check "  $s: gradient error $rel relative, under $bound" le "$rel" "$bound"
+  fi
+done
 expect_ok "--option local.neighbors=8" -- \
   "$FROND" interp --option local.neighbors=8 "$TMP/bump.txt" "$TMP/q.txt"
 expect_ok "--option delaunay=qhull" -- \
