@@ -54,7 +54,8 @@ static void help(FILE *f)
   fprintf(f,
           "usage: frond interp [options] DATA QUERY\n"
           "\n"
-          "Fit the scattered data in DATA (rows x y f) and print one line per row of QUERY\n"
+          "Fit the scattered data in DATA (rows x y f; x y f df/dx df/dy for --scheme\n"
+          "ct-user) and print one line per row of QUERY\n"
           "(rows x y), in query order: x y value [dfdx dfdy] [laplacian].  Fields are\n"
           "separated by spaces, tabs or commas; '#' starts a comment; blank lines are\n"
           "skipped.  Either file may be '-' for standard input.\n"
@@ -450,8 +451,25 @@ static int run_interp(const interp_args *a, const frond_scheme *scheme, const fr
   if (!rc && a->verbose)
     cli_note(SUB, "%s: fitting %lld sites...", frond_scheme_name(scheme),
              (long long)frond_points_count(data));
+  /* ct-user: DATA's 4th and 5th columns are the gradients at the sites */
+  double *grad = NULL;
+  if (!rc && scheme == frond_scheme_ct_user) {
+    frond_index n = frond_points_count(data);
+    const double *v = frond_points_values(data);
+    if (!(grad = malloc(sizeof *grad * 2 * (size_t)n))) {
+      cli_error(SUB, "out of memory");
+      rc = CLI_EXIT_FAIL;
+    } else {
+      for (frond_index i = 0; i < n; i++) grad[2 * i] = v[n + i], grad[2 * i + 1] = v[2 * n + i];
+      if (frond_interp_set_gradients(it, grad, NULL) < 0) {
+        cli_error(SUB, "%s", frond_interp_last_message(it));
+        rc = CLI_EXIT_FAIL;
+      }
+    }
+  }
   double t0 = cli_seconds();
   st = rc ? FROND_OK : frond_interp_fit(it, data);
+  free(grad); /* copied by the fit */
   if (!rc) rc = report_status(st, frond_interp_last_message(it), data_name);
   if (!rc && a->verbose) {
     const frond_mesh *m = frond_interp_mesh(it);
@@ -506,8 +524,15 @@ static int run(const interp_args *a)
   if ((rc = distributed_setup(a)) != CLI_EXIT_OK) return rc;
   const char *data_path = a->positional[0], *query_path = a->positional[1];
   unsigned flags = a->merge ? FROND_READ_MERGE_DUPLICATES : 0;
-  if (!(rc = cli_read_points(SUB, &data, data_path, FROND_READ_XYF, flags)) &&
-      !(rc = cli_read_points(SUB, &query, query_path, FROND_READ_XY, 0))) {
+  const int user = scheme == frond_scheme_ct_user; /* rows x y f df/dx df/dy */
+  rc = cli_read_points(SUB, &data, data_path, user ? FROND_READ_XYF_ANY : FROND_READ_XYF, flags);
+  if (!rc && user && frond_points_nvalues(data) != 3) {
+    cli_error(SUB, "%s: --scheme ct-user takes rows x y f df/dx df/dy (5 columns), not %d",
+              strcmp(data_path, "-") == 0 ? "<stdin>" : data_path,
+              2 + frond_points_nvalues(data));
+    rc = CLI_EXIT_FAIL;
+  }
+  if (!rc && !(rc = cli_read_points(SUB, &query, query_path, FROND_READ_XY, 0))) {
     const char *data_name = strcmp(data_path, "-") == 0 ? "<stdin>" : data_path;
     rc = scheme == frond_scheme_rbf ? run_rbf(a, kernel, data, query, data_name)
                                     : run_interp(a, scheme, data, query, data_name);

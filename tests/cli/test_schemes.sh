@@ -59,6 +59,19 @@ for s in ct-rbf-local ct-rbf-global ct-nielson ct-lsq; do
     le "$(awk -v e="$e" 'BEGIN { print 3 * e }')" "$lin"
 done
 
+# ct-user from the command line: DATA's 4th and 5th columns are the gradients
+awk '{ x = $1; y = $2; E = exp(-((x-0.4)^2 + (y-0.6)^2) * 3)
+       printf "%s %s %s %.17g %.17g\n", $1, $2, $3, -6*(x-0.4)*E + 1.5*cos(3*x), -6*(y-0.6)*E }' \
+  "$TMP/bump.txt" >"$TMP/bump-grad.txt"
+if expect_ok "ct-user with the exact gradients" -- \
+  "$FROND" interp --scheme ct-user "$TMP/bump-grad.txt" "$TMP/q.txt"; then
+  eu=$(rms_bump "$OUT")
+  en=$(rms_bump "$TMP/out-ct-nielson.txt")
+  check "  ct-user (rms $eu) beats ct-nielson's estimated gradients (rms $en)" le "$eu" "$en"
+fi
+expect_fail "ct-user without gradient columns" "5 columns" -- \
+  "$FROND" interp --scheme ct-user "$TMP/bump.txt" "$TMP/q.txt"
+
 # --extrapolate: values inside unchanged, the outside point finite, and a
 # point just outside the sites' square close to the bump (the boundary value
 # plus the extrapolant's change)
