@@ -148,7 +148,7 @@ START_TEST(test_text_columns_commas_comments)
                         &n);
   const double want[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, -150, 2.25, 0.3, 1, 2, 3, 0.1, 0.2, 0.3};
   expect_points(xyz, n, want, 6);
-  free(xyz);
+  frond_free(xyz);
 }
 END_TEST
 
@@ -169,7 +169,7 @@ START_TEST(test_text_large)
   }
   double *xyz = scan_ok_at("large text", b.b, b.n, &n);
   expect_points(xyz, n, want, m);
-  free(xyz);
+  frond_free(xyz);
   free(want);
   free(b.b);
 }
@@ -201,7 +201,7 @@ START_TEST(test_text_errors)
   frond_index n = 0;
   double *xyz = scan_ok_at("long but accepted", big, 60000, &n);
   ck_assert_int_eq(n, 2);
-  free(xyz);
+  frond_free(xyz);
   free(big);
 }
 END_TEST
@@ -263,7 +263,7 @@ START_TEST(test_ply_ascii_normals_colour_faces)
                         &n);
   const double want[] = {1.5, 2.5, 3.5, -1, -2, -300, 0.1, 0.2, 0.3};
   expect_points(xyz, n, want, 3);
-  free(xyz);
+  frond_free(xyz);
 
   /* CRLF header, integer coordinates, a list property inside the vertex element. */
   xyz = SCAN_OK("ply\r\nformat ascii 1\r\nelement vertex 2\r\nproperty int x\r\n"
@@ -272,7 +272,7 @@ START_TEST(test_ply_ascii_normals_colour_faces)
                 &n);
   const double want2[] = {1, 2, 3, -4, 5, -6};
   expect_points(xyz, n, want2, 2);
-  free(xyz);
+  frond_free(xyz);
 }
 END_TEST
 
@@ -300,7 +300,7 @@ START_TEST(test_ply_ascii_large)
     ck_assert(xyz[3 * i + 1] == (double)-i);
     ck_assert(xyz[3 * i + 2] == 1.0 / (double)(i + 1));
   }
-  free(xyz);
+  frond_free(xyz);
   free(b.b);
 }
 END_TEST
@@ -367,7 +367,7 @@ START_TEST(test_ply_binary_le_be)
       make_binary(&b, big, nvert);
       double *xyz = scan_ok_at(big ? "big endian" : "little endian", b.b, b.n, &n);
       check_binary_points(xyz, n, nvert);
-      free(xyz);
+      frond_free(xyz);
       free(b.b);
     }
   }
@@ -408,7 +408,7 @@ START_TEST(test_ply_binary_every_type)
         ck_assert_int_eq(n, 1);
         ck_assert_msg(xyz[0] == types[t].value && xyz[1] == types[t].value && xyz[2] == -0.5,
                       "%s (%s): %.17g", name, big ? "BE" : "LE", xyz[0]);
-        free(xyz);
+        frond_free(xyz);
         free(b.b);
       }
 }
@@ -489,7 +489,7 @@ START_TEST(test_ply_body_errors)
   frond_index n = 0;
   double *xyz = scan_ok_at("cut in the face after the vertices", b.b, full - 2, &n);
   check_binary_points(xyz, n, 10);
-  free(xyz);
+  frond_free(xyz);
   expect_error_at("cut in the last vertex", b.b, full - 13 - 5, FROND_ERR_PARSE, 0,
                   "vertex 9: unexpected end of file (truncated binary body; the header declares 10)");
   expect_error_at("cut before the vertices", b.b, header + 42, FROND_ERR_PARSE, 0,
@@ -589,7 +589,7 @@ START_TEST(test_write_ply_roundtrip)
   ck_assert_int_eq(frond_scan_read(path, &n, &xyz, &err), FROND_OK);
   ck_assert_int_eq(n, g.nv);
   ck_assert_msg(memcmp(xyz, g.xyz, sizeof(double) * 3 * (size_t)n) == 0, "coordinates differ");
-  free(xyz);
+  frond_free(xyz);
 
   /* The header, then the body byte for byte: fields and faces too. */
   size_t len;
@@ -741,7 +741,7 @@ START_TEST(test_write_vtu_numbers)
   }
   ck_assert_ptr_nonnull(strstr(file, " inf\n-inf nan ")); /* as VTK reads them */
   free(file);
-  free(xyz);
+  frond_free(xyz);
   free(field);
   free(back);
   remove(path);

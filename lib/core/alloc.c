@@ -59,3 +59,7 @@ void frond__bbox(frond_index n, const double *xy, double box[4])
     box[3] = fmax(box[3], xy[2 * i + 1]);
   }
 }
+
+/* The arrays handed to callers come from malloc or posix_memalign, which
+ * free releases alike. */
+void frond_free(void *p) { free(p); }

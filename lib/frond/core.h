@@ -58,6 +58,14 @@ typedef struct frond_error {
 /* Reset an error record to FROND_OK with an empty message.  NULL-safe. */
 void frond_error_clear(frond_error *err);
 
+/* Free an array that a frond function allocated for the caller (the scan
+ * readers' points, synth-leaf's scan and truth, the display and droplet
+ * arrays, the Gmsh mesh's arrays, triangle lists read from files).  A
+ * caller whose allocator may not be the library's (another C runtime, a
+ * language binding) must free them here rather than with its own free().
+ * NULL-safe. */
+void frond_free(void *p);
+
 /* The library's version, "MAJOR.MINOR.PATCH". */
 const char *frond_version(void);
 

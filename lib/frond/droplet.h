@@ -37,7 +37,7 @@ typedef struct frond_droplet_options {
 void frond_droplet_defaults(frond_droplet_options *o);
 
 /* Integrate one path from start (u, v), which must be inside the mesh.
- * *uvw gets 3 * *npoints points on the surface (malloc'ed, caller frees),
+ * *uvw gets 3 * *npoints points on the surface (for the caller to frond_free),
  * the first the start and the last on the edge of the leaf when the path
  * leaves it (found by bisection to 1e-9 of the mesh size); *stop says why it
  * ended.  Errors: FROND_ERR_INVALID (start outside the mesh, a scheme without

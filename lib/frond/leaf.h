@@ -144,7 +144,7 @@ void frond_leaf_to_scanner(const frond_leaf_report *r, frond_index n, const doub
 
 /* The surface refined for display: every triangle split into refine^2
  * (1..64), vertices shared along edges, with heights and unit normals.
- * Arrays malloc'ed for the caller.  Errors: FROND_ERR_STATE, FROND_ERR_INVALID,
+ * Arrays for the caller to frond_free.  Errors: FROND_ERR_STATE, FROND_ERR_INVALID,
  * FROND_ERR_NOMEM. */
 frond_status frond_leaf_display(const frond_leaf *L, int refine, frond_index *nv, double **uvw,
                                 double **normals, frond_index *nt, frond_index **tri);

@@ -20,9 +20,9 @@ int frond_qmesh_available(void);
  * target edge length h > 0, keeping the polygon's vertices as nodes.  An
  * optional guide polyline (nguide >= 2 vertices, strictly inside the polygon,
  * or nguide = 0 and guide NULL) is embedded so that mesh edges follow it, as
- * the seed's vertical line does.  On success *xy is a malloc'ed array of
- * 2 * *n node coordinates and *on_boundary a malloc'ed array of *n flags (1:
- * the node lies on the polygon), both freed by the caller; *tri (may be NULL
+ * the seed's vertical line does.  On success *xy is an array of
+ * 2 * *n node coordinates and *on_boundary an array of *n flags (1:
+ * the node lies on the polygon), both the caller's to frond_free; *tri (may be NULL
  * to skip) receives 3 * *ntri 0-based vertex indices of Gmsh's triangles.
  * Errors: FROND_ERR_INVALID (fewer than 3 vertices, non-finite numbers,
  * h <= 0, a self-intersecting polygon, a guide outside the polygon),

@@ -22,8 +22,8 @@ extern "C" {
  * at least 3 numbers "x y z [...]" (extra columns, such as normals or colour,
  * are ignored unparsed; '#' comments and blank lines are skipped; separators
  * spaces, tabs or commas; lines up to 65536 bytes).  A PLY file is read up to
- * the end of its vertex element: a damaged element after it does not matter.  On success *xyz is a malloc'ed array of 3 * *n doubles
- * the caller frees.  Every error names the file and, for text, the line (for
+ * the end of its vertex element: a damaged element after it does not matter.  On success *xyz is an array of 3 * *n doubles
+ * the caller frees with frond_free.  Every error names the file and, for text, the line (for
  * PLY, the header line or the vertex number, counted from 0 as PLY's face
  * indices are): unreadable file, truncated
  * binary body, missing x/y/z, non-finite coordinates, fewer than 3 columns,

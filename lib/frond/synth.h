@@ -42,8 +42,8 @@ void frond_synth_leaf_defaults(frond_synth_leaf_options *o);
 /* Make a scan.  *xyz (3 * *n, scanner coordinates) are the noisy points;
  * *truth (3 * *n) the noiseless points they were made from (the true surface
  * point each scan point measures), NaN for the gross outliers; *sigma the
- * noise standard deviation in scanner units.  Both arrays are malloc'ed for
- * the caller to free.  Errors: FROND_ERR_INVALID (an option out of range:
+ * noise standard deviation in scanner units.  Both arrays are the caller's
+ * to frond_free.  Errors: FROND_ERR_INVALID (an option out of range:
  * points < 100 or > 10^7, non-positive sizes, noise < 0 or > 0.2, fold or
  * curl so large the leaf is not a height field over its own plane),
  * FROND_ERR_NOMEM. */
