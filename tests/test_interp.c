@@ -1,6 +1,7 @@
 /* frond_interp: every scheme behind one interface; C1 of the CT schemes
  * across edges; NaN outside the hull and extrapolation; caller meshes. */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -503,6 +504,52 @@ START_TEST(tiny_squares)
 }
 END_TEST
 
+/* Two threads fit and evaluate different objects at once and get the
+ * serial results, bit for bit, for every scheme (the library keeps no
+ * shared mutable state). */
+typedef struct thread_job {
+  const char *scheme;
+  unsigned long long seed;
+  double val[300], grad[600];
+  int status;
+} thread_job;
+
+static void *run_job(void *arg)
+{
+  thread_job *j = arg;
+  frond_points *p = sample(250, j->seed, 1);
+  double *q = test_random_sites(300, j->seed + 1);
+  frond_interp *it = NULL;
+  j->status = frond_interp_create(&it, frond_scheme_by_name(j->scheme), NULL);
+  if (j->status >= 0) j->status = frond_interp_fit(it, p);
+  if (j->status >= 0) j->status = frond_interp_eval(it, 300, q, j->val, j->grad);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  free(q);
+  return NULL;
+}
+
+START_TEST(two_threads_bit_identical)
+{
+  const char *scheme = schemes[_i];
+  thread_job serial[2] = {{scheme, 31, {0}, {0}, 0}, {scheme, 47, {0}, {0}, 0}};
+  thread_job both[2] = {{scheme, 31, {0}, {0}, 0}, {scheme, 47, {0}, {0}, 0}};
+  for (int k = 0; k < 2; k++) run_job(&serial[k]);
+  for (int round = 0; round < 3; round++) {
+    pthread_t t[2];
+    for (int k = 0; k < 2; k++) ck_assert_int_eq(pthread_create(&t[k], NULL, run_job, &both[k]), 0);
+    for (int k = 0; k < 2; k++) ck_assert_int_eq(pthread_join(t[k], NULL), 0);
+    for (int k = 0; k < 2; k++) {
+      ck_assert_msg(serial[k].status >= 0 && both[k].status == serial[k].status, "%s: status %d",
+                    scheme, both[k].status);
+      ck_assert_msg(!memcmp(serial[k].val, both[k].val, sizeof serial[k].val) &&
+                        !memcmp(serial[k].grad, both[k].grad, sizeof serial[k].grad),
+                    "%s: a concurrent run differs from the serial one", scheme);
+    }
+  }
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("interp");
@@ -520,6 +567,7 @@ static Suite *suite(void)
   tcase_add_test(t, tiny_squares);
   tcase_add_test(t, near_coincident_sites);
   tcase_add_loop_test(t, extrapolation_is_continuous, 0, NSCHEMES);
+  tcase_add_loop_test(t, two_threads_bit_identical, 0, NSCHEMES);
   suite_add_tcase(s, t);
   return s;
 }

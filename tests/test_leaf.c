@@ -13,6 +13,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -1229,6 +1230,60 @@ START_TEST(explicit_edge_respects_the_cap)
 }
 END_TEST
 
+/* Two leaf pipelines at once (Gmsh's sessions serialised inside, everything
+ * else concurrent) give the serial runs' results bit for bit. */
+typedef struct leaf_job {
+  const synth *scan;
+  const char *nodes;
+  frond_leaf_report report;
+  double *node_values;
+  frond_index nnodes;
+  int status;
+} leaf_job;
+
+static void *run_leaf_job(void *arg)
+{
+  leaf_job *j = arg;
+  frond_leaf *L = NULL;
+  j->status = frond_leaf_create(&L, NULL);
+  if (j->status >= 0) j->status = frond_leaf_set_option(L, "nodes", j->nodes);
+  if (j->status >= 0) j->status = frond_leaf_run(L, j->scan->n, j->scan->xyz);
+  if (j->status >= 0) {
+    j->report = *frond_leaf_report_of(L);
+    const frond_mesh *m = frond_leaf_mesh(L);
+    j->nnodes = frond_mesh_npoints(m);
+    j->node_values = malloc(sizeof(double) * (size_t)j->nnodes);
+    memcpy(j->node_values, frond_leaf_node_values(L), sizeof(double) * (size_t)j->nnodes);
+  }
+  frond_leaf_destroy(&L);
+  return NULL;
+}
+
+START_TEST(two_threads_bit_identical)
+{
+  synth a = make_synth(5, 3000, 0, 0), b = make_synth(6, 3500, 0, 0);
+  const char *nodes = _i ? "greedy" : "auto";
+  leaf_job serial[2] = {{&a, nodes, {0}, NULL, 0, 0}, {&b, nodes, {0}, NULL, 0, 0}};
+  leaf_job both[2] = {{&a, nodes, {0}, NULL, 0, 0}, {&b, nodes, {0}, NULL, 0, 0}};
+  for (int k = 0; k < 2; k++) run_leaf_job(&serial[k]);
+  pthread_t t[2];
+  for (int k = 0; k < 2; k++) ck_assert_int_eq(pthread_create(&t[k], NULL, run_leaf_job, &both[k]), 0);
+  for (int k = 0; k < 2; k++) ck_assert_int_eq(pthread_join(t[k], NULL), 0);
+  for (int k = 0; k < 2; k++) {
+    ck_assert_msg(serial[k].status >= 0 && both[k].status == serial[k].status, "status %d",
+                  both[k].status);
+    const frond_leaf_report *r = &serial[k].report, *c = &both[k].report;
+    ck_assert(r->scaled_rms == c->scaled_rms && r->surface_area == c->surface_area &&
+              r->c == c->c && r->triangles == c->triangles);
+    ck_assert_int_eq(serial[k].nnodes, both[k].nnodes);
+    ck_assert(!memcmp(serial[k].node_values, both[k].node_values,
+                      sizeof(double) * (size_t)serial[k].nnodes));
+    free(serial[k].node_values), free(both[k].node_values);
+  }
+  free_synth(&a), free_synth(&b);
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("leaf");
@@ -1236,6 +1291,7 @@ static Suite *suite(void)
   tcase_set_timeout(t, 120);
   tcase_add_loop_test(t, quadratic_scan_is_reproduced, 0, 3);
   tcase_add_test(t, frame_of_a_tilted_plane);
+  tcase_add_loop_test(t, two_threads_bit_identical, 0, 2);
   tcase_add_test(t, invariant_under_motion_and_scale);
   tcase_add_loop_test(t, closer_to_truth_than_the_noise, 0, 2);
   tcase_add_test(t, area_of_a_paraboloid_cap);
