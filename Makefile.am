@@ -55,7 +55,7 @@ lib_libfrond_la_SOURCES = \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
 	lib/kernel/phs.c lib/kernel/wendland.c \
-	lib/core/blas.h lib/neighbor/grid.h lib/neighbor/grid.c \
+	lib/core/blas.h lib/core/threads.h lib/neighbor/grid.h lib/neighbor/grid.c \
 	lib/solver/solver_impl.h lib/solver/dense.h lib/solver/dense.c lib/solver/factor.c \
 	lib/solver/options.c lib/solver/registry.c lib/solver/rcond.c lib/solver/csc.c lib/solver/nd.c \
 	lib/solver/lu.c lib/solver/ldlt.c lib/solver/saddle.c lib/solver/saddle_rfp.c lib/solver/saddle.h lib/solver/cholesky.c lib/solver/tsvd.c \
@@ -114,7 +114,7 @@ UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_sh
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
-TEST_COMMON_LDADD = lib/libfrond.la $(CHECK_LIBS) $(LAPACK_LIBS) -lm
+TEST_COMMON_LDADD = lib/libfrond.la $(CHECK_LIBS) $(LAPACK_LIBS) $(OPENMP_CFLAGS) -lm
 tests_test_points_SOURCES = tests/test_points.c tests/testutil.h tests/testutil.c
 tests_test_points_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_points_LDADD = $(TEST_COMMON_LDADD)

@@ -2,6 +2,9 @@
  * across edges; NaN outside the hull and extrapolation; caller meshes. */
 #include <math.h>
 #include <pthread.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdlib.h>
 #include <string.h>
 
@@ -550,6 +553,35 @@ START_TEST(two_threads_bit_identical)
 }
 END_TEST
 
+/* The threads option of every scheme: refused out of range, results equal
+ * to the default's bit for bit, the caller's OpenMP setting untouched. */
+START_TEST(threads_option)
+{
+  const char *scheme = schemes[_i];
+  frond_points *p = sample(400, 91, 1);
+  double *q = test_random_sites(5000, 92), *a = malloc(sizeof(double) * 5000),
+         *b = malloc(sizeof(double) * 5000);
+  frond_interp *one = NULL, *dflt = fitted(scheme, p);
+  ck_assert_int_eq(frond_interp_create(&one, frond_scheme_by_name(scheme), NULL), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(one, "threads", "1025"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(one, "threads", "1"), FROND_OK);
+#ifdef _OPENMP
+  omp_set_num_threads(2);
+#endif
+  ck_assert_int_ge(frond_interp_fit(one, p), 0);
+  ck_assert_int_ge(frond_interp_eval(one, 5000, q, a, NULL), 0);
+#ifdef _OPENMP
+  ck_assert_int_eq(omp_get_max_threads(), 2);
+#endif
+  ck_assert_int_ge(frond_interp_eval(dflt, 5000, q, b, NULL), 0);
+  ck_assert_msg(!memcmp(a, b, sizeof(double) * 5000), "%s: threads=1 changed the values", scheme);
+  frond_interp_destroy(&one);
+  frond_interp_destroy(&dflt);
+  frond_points_destroy(&p);
+  free(q), free(a), free(b);
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("interp");
@@ -568,6 +600,7 @@ static Suite *suite(void)
   tcase_add_test(t, near_coincident_sites);
   tcase_add_loop_test(t, extrapolation_is_continuous, 0, NSCHEMES);
   tcase_add_loop_test(t, two_threads_bit_identical, 0, NSCHEMES);
+  tcase_add_loop_test(t, threads_option, 0, NSCHEMES);
   suite_add_tcase(s, t);
   return s;
 }

@@ -14,6 +14,9 @@
 #include <sys/file.h>
 #include <math.h>
 #include <pthread.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -1284,6 +1287,47 @@ START_TEST(two_threads_bit_identical)
 }
 END_TEST
 
+/* The threads option: in force during the run (as the progress callback
+ * sees it), the caller's setting back afterwards, the same results. */
+static void threads_seen(void *ctx, const char *step, int done, double seconds)
+{
+  (void)step, (void)done, (void)seconds;
+#ifdef _OPENMP
+  int *seen = ctx;
+  if (omp_get_max_threads() != 1) *seen = omp_get_max_threads();
+#else
+  (void)ctx;
+#endif
+}
+
+START_TEST(threads_option)
+{
+  synth a = make_synth(8, 2500, 0, 0);
+  frond_leaf *one = NULL, *dflt = NULL;
+  ck_assert_int_eq(frond_leaf_create(&one, NULL), FROND_OK);
+  ck_assert_int_eq(frond_leaf_set_option(one, "threads", "1"), FROND_OK);
+  ck_assert_int_eq(frond_leaf_set_option(one, "threads", "-1"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_leaf_set_option(one, "threads", "two"), FROND_ERR_INVALID);
+  int seen = 0;
+  frond_leaf_set_progress(one, threads_seen, &seen);
+#ifdef _OPENMP
+  omp_set_num_threads(2);
+#endif
+  ck_assert_int_ge(frond_leaf_run(one, a.n, a.xyz), 0);
+  ck_assert_msg(seen == 0, "a run with threads=1 saw %d OpenMP threads", seen);
+#ifdef _OPENMP
+  ck_assert_int_eq(omp_get_max_threads(), 2);
+#endif
+  ck_assert_int_eq(frond_leaf_create(&dflt, NULL), FROND_OK);
+  ck_assert_int_ge(frond_leaf_run(dflt, a.n, a.xyz), 0);
+  ck_assert(frond_leaf_report_of(one)->scaled_rms == frond_leaf_report_of(dflt)->scaled_rms);
+  ck_assert(frond_leaf_report_of(one)->surface_area == frond_leaf_report_of(dflt)->surface_area);
+  frond_leaf_destroy(&one);
+  frond_leaf_destroy(&dflt);
+  free_synth(&a);
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("leaf");
@@ -1292,6 +1336,7 @@ static Suite *suite(void)
   tcase_add_loop_test(t, quadratic_scan_is_reproduced, 0, 3);
   tcase_add_test(t, frame_of_a_tilted_plane);
   tcase_add_loop_test(t, two_threads_bit_identical, 0, 2);
+  tcase_add_test(t, threads_option);
   tcase_add_test(t, invariant_under_motion_and_scale);
   tcase_add_loop_test(t, closer_to_truth_than_the_noise, 0, 2);
   tcase_add_test(t, area_of_a_paraboloid_cap);

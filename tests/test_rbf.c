@@ -361,6 +361,32 @@ START_TEST(loo_errors_under_truncation)
 }
 END_TEST
 
+START_TEST(threads_setting)
+{
+  frond_index n = 300;
+  double *xy = test_random_sites(n, 61), *f = values_of(n, xy, smooth), *q = test_random_sites(2000, 62);
+  double *a = malloc(sizeof(double) * 2000), *b = malloc(sizeof(double) * 2000);
+  frond_rbf *one = NULL, *dflt = NULL;
+  for (int k = 0; k < 2; k++) {
+    frond_rbf **r = k ? &dflt : &one;
+    ck_assert_int_eq(frond_rbf_create(r, frond_kernel_mq, NULL), FROND_OK);
+    ck_assert_int_eq(frond_rbf_set_c(*r, 0.2), FROND_OK);
+    ck_assert_int_eq(frond_rbf_set_solver(*r, frond_solver_lu), FROND_OK);
+  }
+  ck_assert_int_eq(frond_rbf_set_threads(one, -1), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(one, "threads", "x"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_rbf_set_option(one, "threads", "1"), FROND_OK);
+  ck_assert_int_ge(frond_rbf_fit(one, n, xy, 1, f), 0);
+  ck_assert_int_ge(frond_rbf_fit(dflt, n, xy, 1, f), 0);
+  ck_assert_int_eq(frond_rbf_eval(one, 2000, q, a, NULL, NULL), FROND_OK);
+  ck_assert_int_eq(frond_rbf_eval(dflt, 2000, q, b, NULL, NULL), FROND_OK);
+  ck_assert(!memcmp(a, b, sizeof(double) * 2000));
+  frond_rbf_destroy(&one);
+  frond_rbf_destroy(&dflt);
+  free(xy), free(f), free(q), free(a), free(b);
+}
+END_TEST
+
 START_TEST(cholesky_rejects_indefinite_system)
 {
   double *xy = test_random_sites(20, 1), f[20] = {0};
@@ -662,6 +688,7 @@ static Suite *suite(void)
   tcase_add_test(t, several_value_sets_share_a_fit);
   tcase_add_loop_test(t, loo_errors_match_refits, 0, 3);
   tcase_add_test(t, loo_errors_under_truncation);
+  tcase_add_test(t, threads_setting);
   tcase_add_test(t, solvers_agree);
   tcase_add_test(t, cholesky_rejects_indefinite_system);
   tcase_add_test(t, duplicates_and_collinear_rejected);

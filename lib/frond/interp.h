@@ -78,7 +78,10 @@ frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, co
  * rippa.cmin, rippa.cmax, rippa.scan, density.sites), plus extrapolate (0|1), local.neighbors (1..64),
  * local.per_patch_c (0|1), local.global_c_max (nodes up to which rbf-local's c
  * comes from one global run of the shape strategy, default 1000; beyond, the
- * median over 64 patches), delaunay (incremental|qhull), element (full|reduced).
+ * median over 64 patches), delaunay (incremental|qhull), element (full|reduced),
+ * threads (0..1024: the OpenMP threads of this object's fits and evaluations,
+ * set on the calling thread for each call's duration; 0, the default, leaves
+ * the caller's).
  * An option the scheme does not read is refused (FROND_ERR_INVALID): the RBF
  * settings as above, local.* but by ct-rbf-local, element but by the CT
  * schemes, delaunay by rbf. */

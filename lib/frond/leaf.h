@@ -63,6 +63,8 @@ void frond_leaf_destroy(frond_leaf **L);
  *   scheme          any triangulated scheme name [ct-rbf-local]
  *   fold.max        largest share of folded points accepted [0.05]
  *   noise.k         neighbours of the noise-floor fit [30]
+ *   threads         OpenMP threads of a run, set on the calling thread for
+ *                   its duration; 0: the caller's setting [0]
  *   fit.KEY         passed to frond_interp_set_option (e.g. fit.local.neighbors) */
 frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *value);
 

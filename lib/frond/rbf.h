@@ -47,6 +47,13 @@ const frond_rbf_settings *frond_rbf_settings_of(const frond_rbf *r);
 
 /* The string layer shared with the CLI: the keys of frond_rbf_settings_set. */
 frond_status frond_rbf_set_option(frond_rbf *r, const char *key, const char *value);
+/* The OpenMP threads this object's fits and evaluations use (also the
+ * option "threads"): 0 (default) leaves the calling thread's setting; the
+ * count is set for the call's duration on the calling thread only, so that
+ * a caller running its own threads can keep frond to one.  The BLAS
+ * library's threads are its own process-wide setting (for OpenBLAS,
+ * OPENBLAS_NUM_THREADS). */
+frond_status frond_rbf_set_threads(frond_rbf *r, int threads);
 
 /* Fit n sites (xy interleaved) and nvalues value sets (column-major,
  * values[s*n + i]).  Chooses c by the shape strategy, assembles and factors

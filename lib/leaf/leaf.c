@@ -11,6 +11,7 @@
 
 #include "frond/qmesh.h"
 #include "leaf_impl.h"
+#include "../core/threads.h"
 
 static double now(void)
 {
@@ -187,6 +188,9 @@ frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *v
       if (st != FROND_OK) return st;
     }
     L->scheme = s;
+  } else if (!strcmp(key, "threads")) {
+    if (!frond__parse_threads(value, &L->threads))
+      return bad_value(L, key, value, "an integer in 0..1024");
   } else if (!strcmp(key, "fold.max")) {
     if (!isnum || x < 0 || x > 1) return bad_value(L, key, value, "in [0, 1]");
     L->fold_max = x;
@@ -533,7 +537,7 @@ static frond_status drop_repeats(frond_leaf *L, frond_index n, const double *xyz
   return st;
 }
 
-frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
+static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const double *xyz)
 {
   if (!L) return FROND_ERR_INVALID;
   frond_error_clear(&L->err);
@@ -763,5 +767,14 @@ done:
     return st;
   }
   return warn;
+}
+
+frond_status frond_leaf_run(frond_leaf *L, frond_index n, const double *xyz)
+{
+  if (!L) return FROND_ERR_INVALID;
+  frond__threads t = frond__threads_enter(L->threads);
+  frond_status st = frond_leaf_run_body(L, n, xyz);
+  frond__threads_leave(t);
+  return st;
 }
 #undef NOMEM

@@ -31,6 +31,7 @@ struct frond_leaf {
   int smooth_k, noise_k, stencil_k;
   const frond_scheme *scheme;
   double fold_max;
+  int threads; /* OpenMP threads of a run; 0: the caller's */
   leaf_fit_option *fit_opts;
   int nfit_opts;
   double *given;            /* given boundary points */

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "../core/internal.h"
+#include "../core/threads.h"
 #include "../core/blas.h"
 #include "rbf_impl.h"
 
@@ -209,7 +210,7 @@ static frond_status rbf_eval_compact(const frond_rbf *r, frond_index m, const do
   return nomem ? FROND_ERR_NOMEM : FROND_OK;
 }
 
-frond_status frond_rbf_eval(const frond_rbf *r, frond_index m, const double *q, double *val,
+static frond_status frond_rbf_eval_body(const frond_rbf *r, frond_index m, const double *q, double *val,
                             double *grad, double *lap)
 {
   if (!r) return FROND_ERR_INVALID;
@@ -236,6 +237,16 @@ frond_status frond_rbf_eval(const frond_rbf *r, frond_index m, const double *q, 
     free(acc);
   }
   return nomem ? FROND_ERR_NOMEM : FROND_OK;
+}
+
+frond_status frond_rbf_eval(const frond_rbf *r, frond_index m, const double *q, double *val,
+                            double *grad, double *lap)
+{
+  if (!r) return FROND_ERR_INVALID;
+  frond__threads t = frond__threads_enter(r->threads);
+  frond_status st = frond_rbf_eval_body(r, m, q, val, grad, lap);
+  frond__threads_leave(t);
+  return st;
 }
 
 frond_status frond_rbf_eval_distributed(frond_rbf *r, frond_index m, const double *q,

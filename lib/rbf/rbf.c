@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "../core/internal.h"
+#include "../core/threads.h"
 #include "rbf_impl.h"
 
 /* Dense systems above this order would need more than 80 GB. */
@@ -129,9 +130,26 @@ frond_status frond_rbf_set_solver_options(frond_rbf *r, const frond_solver_optio
   return FROND_OK;
 }
 
+frond_status frond_rbf_set_threads(frond_rbf *r, int threads)
+{
+  RBF_CHECK(r);
+  if (threads < 0 || threads > 1024)
+    return frond__fail(&r->err, FROND_ERR_INVALID, "threads must be 0..1024, got %d", threads);
+  r->threads = threads;
+  return FROND_OK;
+}
+
 frond_status frond_rbf_set_option(frond_rbf *r, const char *key, const char *value)
 {
   RBF_CHECK(r);
+  if (key && value && !strcmp(key, "threads")) {
+    int k;
+    if (!frond__parse_threads(value, &k))
+      return frond__fail(&r->err, FROND_ERR_INVALID, "threads must be an integer 0..1024, got '%s'",
+                         value);
+    r->threads = k;
+    return FROND_OK;
+  }
   frond_rbf_settings s = r->set;
   frond_status st = frond_rbf_settings_set(&s, key, value, &r->err);
   if (st < 0) return st;
@@ -284,7 +302,7 @@ static frond_status maybe_grid(frond_rbf *r, const frond_kernel *k, const frond_
   return frond__grid_create(&r->grid, r->n, r->xy, 0.5 * r->cu, &r->err);
 }
 
-frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nvalues,
+static frond_status frond_rbf_fit_body(frond_rbf *r, frond_index n, const double *xy, int nvalues,
                            const double *values)
 {
   RBF_CHECK(r);
@@ -385,6 +403,16 @@ fail:
   return st;
 }
 
+frond_status frond_rbf_fit(frond_rbf *r, frond_index n, const double *xy, int nvalues,
+                           const double *values)
+{
+  if (!r) return FROND_ERR_INVALID;
+  frond__threads t = frond__threads_enter(r->threads);
+  frond_status st = frond_rbf_fit_body(r, n, xy, nvalues, values);
+  frond__threads_leave(t);
+  return st;
+}
+
 frond_status frond_rbf_fit_points(frond_rbf *r, const frond_points *p)
 {
   RBF_CHECK(r);
@@ -395,7 +423,7 @@ frond_status frond_rbf_fit_points(frond_rbf *r, const frond_points *p)
                        frond_points_values(p));
 }
 
-frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *values)
+static frond_status frond_rbf_refit_values_body(frond_rbf *r, int nvalues, const double *values)
 {
   RBF_CHECK(r);
   frond_error_clear(&r->err);
@@ -436,6 +464,15 @@ frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *val
     r->err = keep;
     return g;
   }
+  return st;
+}
+
+frond_status frond_rbf_refit_values(frond_rbf *r, int nvalues, const double *values)
+{
+  if (!r) return FROND_ERR_INVALID;
+  frond__threads t = frond__threads_enter(r->threads);
+  frond_status st = frond_rbf_refit_values_body(r, nvalues, values);
+  frond__threads_leave(t);
   return st;
 }
 
@@ -486,7 +523,7 @@ done:
   return st;
 }
 
-frond_status frond_rbf_loo_errors(frond_rbf *r, double *E)
+static frond_status frond_rbf_loo_errors_body(frond_rbf *r, double *E)
 {
   RBF_CHECK(r);
   if (!r->fitted) return frond__fail(&r->err, FROND_ERR_STATE, "loo_errors before fit");
@@ -534,6 +571,15 @@ frond_status frond_rbf_loo_errors(frond_rbf *r, double *E)
   }
   memcpy(E, r->loo, sizeof(double) * (size_t)(n * r->nvalues));
   return FROND_OK;
+}
+
+frond_status frond_rbf_loo_errors(frond_rbf *r, double *E)
+{
+  if (!r) return FROND_ERR_INVALID;
+  frond__threads t = frond__threads_enter(r->threads);
+  frond_status st = frond_rbf_loo_errors_body(r, E);
+  frond__threads_leave(t);
+  return st;
 }
 
 double frond_rbf_c(const frond_rbf *r) { return r && r->fitted ? r->c : NAN; }

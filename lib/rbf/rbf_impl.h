@@ -17,6 +17,7 @@
 
 struct frond_rbf {
   frond_rbf_settings set; /* the configuration */
+  int threads;            /* OpenMP threads of its calls; 0: the caller's */
 
   /* the fit */
   int fitted;

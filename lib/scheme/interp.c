@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "../core/internal.h"
+#include "../core/threads.h"
 #include "frond/ct.h"
 #include "frond/interp.h"
 #include "frond/rbf.h"
@@ -32,6 +33,7 @@ struct frond_interp {
   frond_rbf_settings set; /* kernel, shape, c, degree, solver: passed on to the fit */
   frond_rbf *model;       /* rbf: the fitted RBF; ct-rbf-global: its global RBF outside */
   int extrapolate, neighbors, per_patch_c, reduced;
+  int threads;            /* OpenMP threads of its calls; 0: the caller's */
   frond_index global_c_max;
   frond_delaunay_method delaunay;
   const double *user_grad, *user_mid;
@@ -518,6 +520,14 @@ frond_status frond_interp_set_option(frond_interp *it, const char *key, const ch
 {
   if (!it) return FROND_ERR_INVALID;
   if (!key || !value) return frond__fail(&it->err, FROND_ERR_INVALID, "option key or value is NULL");
+  if (!strcmp(key, "threads")) {
+    int k;
+    if (!frond__parse_threads(value, &k))
+      return frond__fail(&it->err, FROND_ERR_INVALID, "threads must be an integer 0..1024, got '%s'",
+                         value);
+    it->threads = k;
+    return FROND_OK;
+  }
   /* options that only some schemes read are refused by the others */
   const int ct = it->scheme->estimator != NULL, local = ct && !strcmp(it->scheme->estimator, "rbf-local");
   if (!strncmp(key, "local.", 6) && !local)
@@ -670,7 +680,7 @@ static frond_status fit_common(frond_interp *it, const frond_mesh *mesh, const d
   return st;
 }
 
-frond_status frond_interp_fit(frond_interp *it, const frond_points *p)
+static frond_status frond_interp_fit_body(frond_interp *it, const frond_points *p)
 {
   if (!it) return FROND_ERR_INVALID;
   frond_error_clear(&it->err);
@@ -690,7 +700,16 @@ frond_status frond_interp_fit(frond_interp *it, const frond_points *p)
   return fit_common(it, it->mesh, frond_points_values(p));
 }
 
-frond_status frond_interp_fit_mesh(frond_interp *it, const frond_mesh *mesh, const double *f)
+frond_status frond_interp_fit(frond_interp *it, const frond_points *p)
+{
+  if (!it) return FROND_ERR_INVALID;
+  frond__threads t = frond__threads_enter(it->threads);
+  frond_status st = frond_interp_fit_body(it, p);
+  frond__threads_leave(t);
+  return st;
+}
+
+static frond_status frond_interp_fit_mesh_body(frond_interp *it, const frond_mesh *mesh, const double *f)
 {
   if (!it) return FROND_ERR_INVALID;
   frond_error_clear(&it->err);
@@ -699,7 +718,16 @@ frond_status frond_interp_fit_mesh(frond_interp *it, const frond_mesh *mesh, con
   return fit_common(it, mesh, f);
 }
 
-frond_status frond_interp_eval(const frond_interp *it, frond_index m, const double *q,
+frond_status frond_interp_fit_mesh(frond_interp *it, const frond_mesh *mesh, const double *f)
+{
+  if (!it) return FROND_ERR_INVALID;
+  frond__threads t = frond__threads_enter(it->threads);
+  frond_status st = frond_interp_fit_mesh_body(it, mesh, f);
+  frond__threads_leave(t);
+  return st;
+}
+
+static frond_status frond_interp_eval_body(const frond_interp *it, frond_index m, const double *q,
                                double *val, double *grad)
 {
   if (!it) return FROND_ERR_INVALID;
@@ -721,6 +749,16 @@ frond_status frond_interp_eval(const frond_interp *it, frond_index m, const doub
       for (frond_index i = 0; i < 2 * len; i++) g[i] = ldexp(g[i], it->k);
   }
   free(sq);
+  return st;
+}
+
+frond_status frond_interp_eval(const frond_interp *it, frond_index m, const double *q,
+                               double *val, double *grad)
+{
+  if (!it) return FROND_ERR_INVALID;
+  frond__threads t = frond__threads_enter(it->threads);
+  frond_status st = frond_interp_eval_body(it, m, q, val, grad);
+  frond__threads_leave(t);
   return st;
 }
 
