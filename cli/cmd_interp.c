@@ -363,6 +363,7 @@ static int evaluate(const void *obj, eval_fn eval, message_fn message, const fro
   const double *q = frond_points_xy(query);
   frond_index m = frond_points_count(query);
   FILE *out = stdout;
+  frond_index far = 0;
   for (frond_index start = 0; start < m; start += CHUNK) {
     frond_index len = m - start < CHUNK ? m - start : CHUNK;
     const double *qc = q + 2 * start;
@@ -372,6 +373,8 @@ static int evaluate(const void *obj, eval_fn eval, message_fn message, const fro
       cli_error(SUB, "evaluation failed: %s", msg && *msg ? msg : frond_strerror(st));
       return CLI_EXIT_FAIL;
     }
+    if (st == FROND_WARN_FAR_FIELD)
+      for (frond_index i = 0; i < len; i++) far += val[i] != val[i];
     if (cli_rank() != 0) continue; /* rank 0 writes, in query order */
     /* One write per line, numbers in the shortest form that reads back
      * exactly: the formatting, not the RBF, dominates the time for cheap
@@ -385,6 +388,10 @@ static int evaluate(const void *obj, eval_fn eval, message_fn message, const fro
     }
     if (ferror(out)) break; /* main reports it */
   }
+  if (far > 0)
+    cli_warning(SUB, "%lld of %lld queries lie so far from the sites that rounding swamps the "
+                     "value: printed as nan",
+                (long long)far, (long long)m);
   return CLI_EXIT_OK;
 }
 

@@ -387,6 +387,36 @@ START_TEST(threads_setting)
 }
 END_TEST
 
+/* Far from the sites a growing kernel's sum cancels down to rounding: such
+ * queries give NaN and FROND_WARN_FAR_FIELD (MQ printed -3.6e9 at
+ * (1e20, 1e20)); near and inside the sites nothing changes, and a decaying
+ * kernel is never flagged. */
+START_TEST(far_field_is_flagged)
+{
+  frond_index n = 100;
+  double *xy = test_random_sites(n, 71), *f = values_of(n, xy, smooth);
+  double q[8] = {0.5, 0.5, 3, -2, 1e20, 1e20, -1e30, 2}, v[4], g[8];
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_mq, NULL);
+  frond_rbf_set_c(r, 0.2);
+  frond_rbf_set_solver(r, frond_solver_lu);
+  ck_assert_int_ge(frond_rbf_fit(r, n, xy, 1, f), 0);
+  ck_assert_int_eq(frond_rbf_eval(r, 2, q, v, g, NULL), FROND_OK);
+  ck_assert(isfinite(v[0]) && isfinite(v[1]) && isfinite(g[2]));
+  ck_assert_int_eq(frond_rbf_eval(r, 4, q, v, g, NULL), FROND_WARN_FAR_FIELD);
+  ck_assert(isfinite(v[0]) && isfinite(v[1]) && isnan(v[2]) && isnan(v[3]) && isnan(g[5]));
+  frond_rbf_destroy(&r);
+  frond_rbf_create(&r, frond_kernel_gaussian, NULL);
+  frond_rbf_set_c(r, 0.3);
+  frond_rbf_set_solver(r, frond_solver_lu);
+  ck_assert_int_ge(frond_rbf_fit(r, n, xy, 1, f), 0);
+  ck_assert_int_eq(frond_rbf_eval(r, 4, q, v, NULL, NULL), FROND_OK);
+  ck_assert(fabs(v[2]) < 1e-12); /* a decaying kernel's sum vanishes far away */
+  frond_rbf_destroy(&r);
+  free(xy), free(f);
+}
+END_TEST
+
 START_TEST(cholesky_rejects_indefinite_system)
 {
   double *xy = test_random_sites(20, 1), f[20] = {0};
@@ -689,6 +719,7 @@ static Suite *suite(void)
   tcase_add_loop_test(t, loo_errors_match_refits, 0, 3);
   tcase_add_test(t, loo_errors_under_truncation);
   tcase_add_test(t, threads_setting);
+  tcase_add_test(t, far_field_is_flagged);
   tcase_add_test(t, solvers_agree);
   tcase_add_test(t, cholesky_rejects_indefinite_system);
   tcase_add_test(t, duplicates_and_collinear_rejected);

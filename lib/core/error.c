@@ -26,6 +26,7 @@ const char *frond_strerror(frond_status code)
   case FROND_WARN_ILL_CONDITIONED: return "ill-conditioned system";
   case FROND_WARN_RANK_DEFICIENT: return "rank-deficient system, truncated";
   case FROND_WARN_NOT_CONVERGED: return "iteration did not converge";
+  case FROND_WARN_FAR_FIELD: return "queries too far from the sites, rounding swamps the value";
   }
   return "unknown status code";
 }

@@ -41,7 +41,9 @@ typedef enum frond_status {
 
   FROND_WARN_ILL_CONDITIONED = 1, /* solved, but the condition estimate is poor */
   FROND_WARN_RANK_DEFICIENT = 2,  /* solved in the least-squares sense after truncation */
-  FROND_WARN_NOT_CONVERGED = 3    /* an iteration stopped at its limit */
+  FROND_WARN_NOT_CONVERGED = 3,   /* an iteration stopped at its limit */
+  FROND_WARN_FAR_FIELD = 4        /* queries so far from the sites that rounding swamps the
+                                     value: given as NaN */
 } frond_status;
 
 /* A static English description of a status code; never NULL. */

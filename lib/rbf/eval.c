@@ -9,6 +9,7 @@
  * dgemm; with one or two it is a plain dot product, which is faster at that
  * width.  No BLAS call runs threaded here, so OpenMP's and OpenBLAS's thread
  * pools never compete for the cores. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -210,6 +211,36 @@ static frond_status rbf_eval_compact(const frond_rbf *r, frond_index m, const do
   return nomem ? FROND_ERR_NOMEM : FROND_OK;
 }
 
+/* Far from the sites, the kernel sum of a growing kernel cancels (its
+ * coefficients sum to zero against the polynomials) down to rounding:
+ * about eps sqrt(n) sum |a_j| phi(R), R the query's largest distance to a
+ * site, which at (1e20, 1e20) swamped MQ's true value by nine orders.  A
+ * query whose bound passes a thousandth of the values' largest magnitude
+ * gets NaN, and the call FROND_WARN_FAR_FIELD; inside and near the sites
+ * the bound is far below (it reaches 1e-3 only at about 1e13 site
+ * extents for a well-scaled MQ fit). */
+static frond_status mask_far_field(const frond_rbf *r, frond_index m, const double *q,
+                                   double *val, double *grad, double *lap)
+{
+  const frond_kernel *k = frond_rbf_settings_kernel(&r->set);
+  const double umax = r->umax, amax = r->amax;
+  const double phi0 = fabs(k->phi(0, r->cu)), scale = 8 * DBL_EPSILON * sqrt((double)r->n) * amax;
+  frond_index far = 0;
+  for (frond_index i = 0; i < m; i++) {
+    double ux = (q[2 * i] - r->frame.cx) / r->frame.scale, uy = (q[2 * i + 1] - r->frame.cy) / r->frame.scale;
+    double R = hypot(ux, uy) + umax, noise = scale * fmax(fabs(k->phi(R, r->cu)), phi0);
+    if (!(noise > 1e-3)) continue;
+    far++;
+    for (int s = 0; s < r->nvalues; s++) {
+      frond_index o = s * m + i;
+      if (val) val[o] = NAN;
+      if (grad) grad[2 * o] = grad[2 * o + 1] = NAN;
+      if (lap) lap[o] = NAN;
+    }
+  }
+  return far ? FROND_WARN_FAR_FIELD : FROND_OK;
+}
+
 static frond_status frond_rbf_eval_body(const frond_rbf *r, frond_index m, const double *q, double *val,
                             double *grad, double *lap)
 {
@@ -236,7 +267,7 @@ static frond_status frond_rbf_eval_body(const frond_rbf *r, frond_index m, const
     free(T);
     free(acc);
   }
-  return nomem ? FROND_ERR_NOMEM : FROND_OK;
+  return nomem ? FROND_ERR_NOMEM : mask_far_field(r, m, q, val, grad, lap);
 }
 
 frond_status frond_rbf_eval(const frond_rbf *r, frond_index m, const double *q, double *val,

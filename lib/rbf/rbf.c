@@ -188,6 +188,20 @@ static frond_status rbf_choose_c(frond_rbf *r, const double *xy, const double *v
 /* The solution weights for dense gradients: grad s(q) = q' (G a) - G (a x')
  * per axis, in the normalized frame (centred on the sites, which keeps the
  * difference free of cancellation for sites far from the origin). */
+/* The far-field rounding bound's terms (eval.c): the sites' largest
+ * distance from the frame's centre and the largest sum |a_j|. */
+static void far_field_terms(frond_rbf *r)
+{
+  const frond_index n = r->n, N = n + r->npoly;
+  r->umax = 0, r->amax = 0;
+  for (frond_index j = 0; j < n; j++) r->umax = fmax(r->umax, hypot(r->xy[2 * j], r->xy[2 * j + 1]));
+  for (int s = 0; s < r->nvalues; s++) {
+    double sum = 0;
+    for (frond_index j = 0; j < n; j++) sum += fabs(r->coef[s * N + j]);
+    r->amax = fmax(r->amax, sum);
+  }
+}
+
 static frond_status make_wgrad(frond_rbf *r)
 {
   free(r->wgrad);
@@ -372,6 +386,7 @@ static frond_status frond_rbf_fit_body(frond_rbf *r, frond_index n, const double
   if (st > 0) snprintf(solve_note, sizeof solve_note, "%s", r->err.message);
   warn = frond__worse(warn, st);
   if ((st = make_wgrad(r)) < 0) goto fail;
+  far_field_terms(r);
   r->fitted = 1;
   if (warn > 0) {
     /* the factorization's verdict (rank, condition), the solve's, the
@@ -458,6 +473,7 @@ static frond_status frond_rbf_refit_values_body(frond_rbf *r, int nvalues, const
   r->fscale = fscale;
   r->nvalues = nvalues;
   frond_status g = make_wgrad(r);
+  far_field_terms(r);
   if (g < 0) {
     frond_error keep = r->err;
     rbf_clear_fit(r);

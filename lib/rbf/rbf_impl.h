@@ -34,6 +34,7 @@ struct frond_rbf {
   frond_factor *factor;
   double *loo;       /* n * nvalues once computed */
   double *vals;      /* n * nvalues: the values fitted, over fscale (leave-one-out refits) */
+  double umax, amax; /* the far-field bound's terms: max |u_j|, max over value sets of sum |a_j| */
   frond_shape_result shape_result;
   int has_shape_result;
   frond_error err;

@@ -209,6 +209,14 @@ for o in "--norm l2" "--option rippa.scan=3"; do
   check "ct-rbf-global: $o changes the fit" bash -c "! cmp -s '$OUT' '$TMP/g0.out'"
 done
 
+# ---- far from the sites: nan and one warning, not rounding noise --------------------
+printf '0.5 0.5\n1e20 1e20\n' >"$TMP/far.txt"
+if expect_ok "a query at (1e20, 1e20)" -- "$FROND" interp --scheme rbf "$TMP/wave.txt" "$TMP/far.txt"; then
+  check "  it prints nan" eval 'tail -n 1 "$OUT" | grep -qw nan'
+  check "  the query inside keeps its value" eval '! head -n 1 "$OUT" | grep -qw nan'
+  check "  one warning names it" grep -q "so far from the sites" "$ERR"
+fi
+
 # ---- duplicates merged on request --------------------------------------------------
 {
   echo "0 0 1"
