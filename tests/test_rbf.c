@@ -340,8 +340,9 @@ START_TEST(loo_errors_under_truncation)
     frond_rbf_destroy(&rk);
   }
   /* a truncated solution moves by about eps / tsvd.tol under rounding: the refits here and
-   * in the library see the same system in different frames */
-  ck_assert_msg(worst <= 1e-3 * scale, "LOO errors off refits by %g (largest %g)", worst, scale);
+   * in the library see the same system in different frames (they differed by 3e-4 to 2e-3
+   * of the largest error across builds; Rippa's formula was off by 12%) */
+  ck_assert_msg(worst <= 1e-2 * scale, "LOO errors off refits by %g (largest %g)", worst, scale);
   frond_rbf_destroy(&r);
   free(xy);
   /* beyond 300 sites: a clear refusal */
