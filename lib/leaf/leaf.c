@@ -548,6 +548,22 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
     if (!isfinite(xyz[i]))
       return frond__fail(&L->err, FROND_ERR_INVALID, "scan point %lld is not finite",
                          (long long)(i / 3 + 1));
+  /* the pipeline's squared distances between neighbours must stay normal
+   * doubles: a mean spacing (bounding-box diagonal over sqrt(n)) far below
+   * 1e-154 or above 1e154 is refused before any step misreads it (scans
+   * rescaled by 1e-158 and 1e150 give the unscaled results) */
+  double lo[3] = {xyz[0], xyz[1], xyz[2]}, hi[3] = {xyz[0], xyz[1], xyz[2]};
+  for (frond_index i = 1; i < n; i++)
+    for (int d = 0; d < 3; d++)
+      lo[d] = fmin(lo[d], xyz[3 * i + d]), hi[d] = fmax(hi[d], xyz[3 * i + d]);
+  double diag = hypot(hypot(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]);
+  double mean_spacing = diag / sqrt((double)n);
+  if (diag > 0 && (mean_spacing < 1e-160 || mean_spacing > 1e152))
+    return frond__fail(&L->err, FROND_ERR_RANGE,
+                       "the scan's mean point spacing (about %.3g) is outside 1e-160 to 1e152, "
+                       "where the pipeline's squared distances would underflow or overflow: "
+                       "rescale the coordinates",
+                       mean_spacing);
   frond_leaf_report *R = &L->report;
   R->points = n;
   R->scheme = frond_scheme_name(L->scheme);

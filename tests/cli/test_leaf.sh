@@ -66,6 +66,20 @@ check "scaled_rms unchanged by motion and scale" same_rel "$(json "$R" scaled_rm
 check "surface area scales with the square" \
   same_rel "$(awk -v a="$(json "$R" surface_area)" 'BEGIN { printf "%.17g", a * 3.7 * 3.7 }')" "$(json "$R2" surface_area)" 1e-6
 
+# the units do not matter from 1e-150 to 1e50 (the issue's range); a scan
+# whose spacing would underflow the pipeline's squares is refused up front
+for sc in 1e-150 1e50; do
+  awk -v s="$sc" '!/^#/ { printf "%.17g %.17g %.17g\n", $1 * s, $2 * s, $3 * s }' "$SCAN" >"$TMP/scaled.xyz"
+  if expect_ok "leaf on the scan times $sc" -- "$FROND" leaf "$TMP/scaled.xyz" --out "$TMP/sc"; then
+    check "  times $sc: scaled RMS $(json "$TMP/sc/report.json" scaled_rms) against $(json "$R" scaled_rms)" \
+      awk -v a="$(json "$TMP/sc/report.json" scaled_rms)" -v b="$(json "$R" scaled_rms)" \
+      'BEGIN { d = a - b; exit !(d < 1e-6 * b && d > -1e-6 * b) }'
+  fi
+done
+awk '!/^#/ { printf "%.17g %.17g %.17g\n", $1 * 1e-200, $2 * 1e-200, $3 * 1e-200 }' "$SCAN" >"$TMP/tiny.xyz"
+EXPECT_STATUS=1 expect_fail "a scan at 1e-200 is refused" "rescale the coordinates" -- \
+  "$FROND" leaf "$TMP/tiny.xyz" --out "$TMP/tn"
+
 # a scan with every point twice: the repeats are dropped, listed with the
 # removed points, and change nothing else
 awk '!/^#/ { print; print }' "$SCAN" >"$TMP/twice.xyz"
@@ -150,6 +164,12 @@ cp -r "$TMP/a" "$TMP/afrac" && awk 'NR == 1 || /^#/ { print; next } !done { $1 =
   "$TMP/a/triangles.txt" >"$TMP/afrac/triangles.txt"
 EXPECT_STATUS=1 expect_fail "droplet refuses a fractional vertex index" "is not a node index" -- \
   "$FROND" droplet "$TMP/afrac"
+cp -r "$TMP/a" "$TMP/aidx" && printf '# i j k\n0 1 2\n\n0 1 999999\n' >"$TMP/aidx/triangles.txt"
+EXPECT_STATUS=1 expect_fail "droplet names the line of a vertex index past the nodes" \
+  "triangles.txt:4: triangle 2: vertex '999999' is not a node index (0 to" -- "$FROND" droplet "$TMP/aidx"
+cp -r "$TMP/a" "$TMP/adeg" && printf '0 1 2\n0 0 1\n' >"$TMP/adeg/triangles.txt"
+EXPECT_STATUS=1 expect_fail "droplet says once that a triangle is degenerate" "triangles.txt" -- \
+  "$FROND" droplet "$TMP/adeg"
 EXPECT_STATUS=2 expect_fail "droplet with a 4th gravity component" "three finite numbers" -- \
   "$FROND" droplet "$TMP/a" --gravity 0,0,-1,5
 # ---- outputs: never over an input, never mixed, nothing stale ---------------------------------
