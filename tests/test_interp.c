@@ -147,6 +147,17 @@ START_TEST(outside_is_nan_unless_extrapolating)
 }
 END_TEST
 
+/* Boundary edge e of mesh m (an edge slot 3 t + k with no neighbour): its
+ * ends a, b in counter-clockwise order; 0 for an interior slot. */
+static int boundary_edge(const frond_mesh *m, frond_index e, const double **a, const double **b)
+{
+  if (frond_mesh_neighbors(m)[e] >= 0) return 0;
+  const frond_index *v = frond_mesh_triangles(m) + 3 * (e / 3);
+  *a = frond_mesh_xy(m) + 2 * v[(e % 3 + 1) % 3];
+  *b = frond_mesh_xy(m) + 2 * v[(e % 3 + 2) % 3];
+  return 1;
+}
+
 START_TEST(global_hybrid_extrapolates_with_its_rbf)
 {
   /* outside the hull ct-rbf-global follows its global RBF (the rbf scheme's):
@@ -165,13 +176,10 @@ START_TEST(global_hybrid_extrapolates_with_its_rbf)
   /* the largest difference of the hybrid and the RBF along the boundary,
    * sampled 1e-9 inside it at 64 points per edge, bounds the outside one */
   const frond_mesh *m = frond_interp_mesh(inner);
-  const double *xy = frond_mesh_xy(m);
-  const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
   double gap = 0;
   for (frond_index e = 0; e < 3 * frond_mesh_ntriangles(m); e++) {
-    if (nb[e] >= 0) continue;
-    const frond_index *v = tri + 3 * (e / 3);
-    const double *pa = xy + 2 * v[(e % 3 + 1) % 3], *pb = xy + 2 * v[(e % 3 + 2) % 3];
+    const double *pa, *pb;
+    if (!boundary_edge(m, e, &pa, &pb)) continue;
     double ex = pb[0] - pa[0], ey = pb[1] - pa[1], len = hypot(ex, ey);
     for (int k = 0; k <= 64; k++) {
       double t = k / 64.0, pt[2] = {pa[0] + t * ex + 1e-9 * ey / len * -1,
@@ -405,14 +413,11 @@ START_TEST(extrapolation_is_continuous)
     ck_assert_int_ge(frond_interp_fit(it, p), 0);
     plain = fitted(scheme, p);
     const frond_mesh *m = frond_interp_mesh(it);
-    const double *xy = frond_mesh_xy(m);
-    const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
     double worst = 0;
     int edges = 0;
     for (frond_index e = 0; e < 3 * frond_mesh_ntriangles(m); e++) {
-      if (nb[e] >= 0) continue;
-      const frond_index *v = tri + 3 * (e / 3);
-      const double *a = xy + 2 * v[(e % 3 + 1) % 3], *b = xy + 2 * v[(e % 3 + 2) % 3];
+      const double *a, *b;
+      if (!boundary_edge(m, e, &a, &b)) continue;
       double ex = b[0] - a[0], ey = b[1] - a[1], len = hypot(ex, ey);
       /* counter-clockwise triangles: the outward normal is (ey, -ex) */
       double nx = ey / len, ny = -ex / len, mx = 0.5 * (a[0] + b[0]), my = 0.5 * (a[1] + b[1]);
