@@ -66,7 +66,7 @@ lib_libfrond_la_SOURCES = \
 	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/eval.c \
 	lib/mesh/mesh_impl.h lib/mesh/mesh.c lib/mesh/predicates.h lib/mesh/predicates.c \
 	lib/mesh/hilbert.h lib/mesh/delaunay.c lib/mesh/qhull.c lib/mesh/locate.c \
-	lib/mesh/qmesh.c \
+	lib/mesh/qmesh.c lib/mesh/triangles_read.c \
 	lib/ct/ct_impl.h lib/ct/element.c lib/ct/surface.c lib/ct/gradient_impl.h \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
 	lib/scheme/interp.c \
@@ -212,5 +212,19 @@ EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/com
 EXTRA_DIST += tests/mpi/run.sh tests/mpi/cli.sh examples/mpi_rbf.sh
 dist_man_MANS = doc/frond.1
 
+# ---- fuzzing (not part of make check): see tests/fuzz/README.md -------------------------
+# `make fuzz` builds the targets with clang under ASan + UBSan + libFuzzer in _build-fuzz and
+# runs each: FUZZ_RUNS=N executions per target (default 2000), or FUZZ_SECONDS=S each;
+# FUZZ_TARGETS="points scan ply boundary triangles options interp" picks some.
+FUZZ_FILES = tests/fuzz/README.md tests/fuzz/run.sh tests/fuzz/fuzz_util.h \
+	tests/fuzz/fuzz_points.c tests/fuzz/fuzz_scan.c tests/fuzz/fuzz_ply.c \
+	tests/fuzz/fuzz_boundary.c tests/fuzz/fuzz_triangles.c tests/fuzz/fuzz_options.c \
+	tests/fuzz/fuzz_interp.c tests/fuzz/ply.dict tests/fuzz/options.dict tests/fuzz/corpus
+EXTRA_DIST += $(FUZZ_FILES)
+fuzz:
+	FUZZ_RUNS='$(FUZZ_RUNS)' FUZZ_SECONDS='$(FUZZ_SECONDS)' FUZZ_TARGETS='$(FUZZ_TARGETS)' \
+	  $(SHELL) '$(top_srcdir)/tests/fuzz/run.sh' '$(top_srcdir)' '$(abs_top_builddir)'
+.PHONY: fuzz
+
 clean-local:
-	rm -rf examples/leaf-output
+	rm -rf examples/leaf-output _build-fuzz

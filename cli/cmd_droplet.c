@@ -149,26 +149,14 @@ int cli_cmd_droplet(int argc, char **argv)
   if (cli_read_points(SUB, &nodes, path, FROND_READ_XYF, 0) != CLI_EXIT_OK) goto done;
   snprintf(path, sizeof path, "%s/triangles.txt", dir);
   frond_index nn = frond_points_count(nodes), ntri = 0;
-  double *rows = cli_read_rows(SUB, path, 3, &ntri, NULL, NULL);
-  if (!rows) goto done;
-  tri = malloc((size_t)(3 * ntri + 1) * sizeof *tri);
-  if (!tri) {
-    free(rows);
+  if (frond_mesh_read_triangles(path, nn, &ntri, &tri, &err) != FROND_OK) {
+    cli_error(SUB, "%s", cli_message(&err, err.code));
+    frond_error_clear(&err);
     goto done;
   }
-  for (frond_index t = 0; t < 3 * ntri; t++) {
-    /* a vertex index is a whole number naming a node, never truncated */
-    if (!(rows[t] >= 0 && rows[t] < (double)nn && rows[t] == floor(rows[t]))) {
-      cli_error(SUB, "%s: triangle %lld: vertex '%.17g' is not a node index (0 to %lld)", path,
-                (long long)(t / 3 + 1), rows[t], (long long)nn - 1);
-      free(rows);
-      goto done;
-    }
-    tri[t] = (frond_index)rows[t];
-  }
-  free(rows);
   if (frond_mesh_from_triangles(&mesh, nn, frond_points_xy(nodes), ntri, tri, &err) != FROND_OK) {
     cli_error(SUB, "%s: %s", path, err.message);
+    frond_error_clear(&err); /* said once: not again at done */
     goto done;
   }
   /* the same fit as frond leaf's */

@@ -806,8 +806,8 @@ START_TEST(surface_over_slivers)
 {
   /* a rotated lattice: its hull sites are collinear up to rounding, so the
    * Delaunay mesh holds triangles that are valid to exact predicates but flat
-   * to working precision, which no element accepts; the surface extends a
-   * neighbour's cubic over them instead of failing */
+   * to working precision, which no element accepts; the surface evaluates
+   * them along their short edges instead of failing */
   int k = 30;
   frond_index n = (frond_index)(k + 1) * (k + 1);
   double *xy = malloc(sizeof(double) * 2 * n), c = cos(0.3), sn = sin(0.3);
@@ -878,6 +878,55 @@ START_TEST(surface_over_slivers)
   frond_locator_destroy(&L);
   frond_mesh_destroy(&m);
   free(xy); free(f); free(g); free(mid);
+}
+END_TEST
+
+START_TEST(surface_takes_data_on_sliver_fans)
+{
+  /* Sites on a line and one just off it (the fuzzer's find, fuzz_interp):
+   * the fan's far triangles are slivers, and the far sites are vertices of
+   * slivers only.  The surface must still take the data there, whatever the
+   * data (it once extended the cubic of the sound triangles near the apex,
+   * which missed them by a hundred times the data). */
+  enum { K = 17 };
+  double xy[2 * (K + 1)], f[K + 1], g[2 * (K + 1)];
+  for (int i = 0; i < K; i++) xy[2 * i] = i / 16.0, xy[2 * i + 1] = 0;
+  xy[2 * K] = 1.0 / 32, xy[2 * K + 1] = ldexp(1, -46);
+  for (int i = 0; i <= K; i++) {
+    f[i] = sin(3.0 * i);
+    g[2 * i] = cos(5.0 * i);
+    g[2 * i + 1] = 1e13 * sin(7.0 * i); /* the size a gradient estimate takes across the fan */
+  }
+  frond_mesh *m = NULL;
+  frond_error err;
+  ck_assert_int_eq(frond_mesh_delaunay(&m, K + 1, xy, FROND_DELAUNAY_INCREMENTAL, &err), FROND_OK);
+  frond_ct *ct = NULL;
+  frond_locator *L = NULL;
+  ck_assert_int_eq(frond_ct_create(&ct, m, f, g, NULL, &err), FROND_OK);
+  ck_assert_int_eq(frond_locator_create(&L, m, &err), FROND_OK);
+  int slivers = 0;
+  for (frond_index t = 0; t < frond_mesh_ntriangles(m); t++) slivers += frond_ct_element_of(ct, t) == NULL;
+  ck_assert_msg(slivers > 0 && slivers < frond_mesh_ntriangles(m), "%d slivers of %lld triangles",
+                slivers, (long long)frond_mesh_ntriangles(m));
+  double v[K + 1], gr[2 * (K + 1)];
+  ck_assert_int_eq(frond_ct_eval(ct, L, K + 1, xy, v, gr, NULL), FROND_OK);
+  for (int i = 0; i <= K; i++) {
+    ck_assert_msg(fabs(v[i] - f[i]) <= 1e-12, "site %d: %.17g, data %.17g", i, v[i], f[i]);
+    ck_assert_msg(isfinite(gr[2 * i]) && isfinite(gr[2 * i + 1]), "site %d: gradient (%g %g)", i,
+                  gr[2 * i], gr[2 * i + 1]);
+  }
+  /* between the sites along the line: the edge cubic of the nearer edge */
+  for (int i = 0; i + 1 < K; i++) {
+    double q[2] = {(i + 0.5) / 16.0, 0}, w;
+    ck_assert_int_eq(frond_ct_eval(ct, L, 1, q, &w, NULL, NULL), FROND_OK);
+    double d = 1.0 / 16, c0 = f[i], c1 = f[i] + g[2 * i] * d / 3, c2 = f[i + 1] - g[2 * i + 2] * d / 3;
+    double want = (c0 + 3 * c1 + 3 * c2 + f[i + 1]) / 8;
+    ck_assert_msg(fabs(w - want) <= 1e-12, "between sites %d and %d: %.17g, the edge cubic %.17g", i,
+                  i + 1, w, want);
+  }
+  frond_locator_destroy(&L);
+  frond_ct_destroy(&ct);
+  frond_mesh_destroy(&m);
 }
 END_TEST
 
@@ -969,6 +1018,7 @@ static Suite *ct_suite(void)
   tcase_add_test(sf, surface_c1_across_mesh_edges);
   tcase_add_test(sf, surface_matches_elements);
   tcase_add_test(sf, surface_over_slivers);
+  tcase_add_test(sf, surface_takes_data_on_sliver_fans);
   tcase_add_test(sf, surface_errors);
   suite_add_tcase(s, sf);
   return s;

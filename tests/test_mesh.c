@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "frond/mesh.h"
+#include "frond/points.h"
 #include "testutil.h"
 
 #ifndef M_PI
@@ -1065,6 +1066,144 @@ START_TEST(test_locator_errors)
 }
 END_TEST
 
+START_TEST(test_locate_crack)
+{
+  /* A caller's mesh of a 4 x 4 lattice whose last triangle has lattice site
+   * 10 on its edge from 6 to 14 (the fuzzer's find, fuzz_triangles): the
+   * boundary runs 14 -> 6 -> 10, straight but back on itself, a crack that
+   * the convexity test once took for a straight boundary, so that a walk
+   * stopped at the crack said "outside" for points inside the mesh. */
+  double xy[32];
+  for (int i = 0; i < 16; i++) xy[2 * i] = i % 4, xy[2 * i + 1] = i / 4;
+  const frond_index tri[] = {0, 1, 5, 0, 5, 4, 1, 2, 6,  1, 6,  5, 2, 3, 7,  2, 7,  6,
+                             4, 5, 9, 4, 9, 8, 5, 6, 10, 5, 10, 9, 6, 7, 11, 6, 11, 14};
+  frond_index nt = (frond_index)(sizeof tri / sizeof tri[0] / 3);
+  frond_mesh *m = NULL;
+  frond_error err;
+  ck_assert_int_eq(frond_mesh_from_triangles(&m, 16, xy, nt, tri, &err), FROND_OK);
+  frond_locator *L = locator_ok(m);
+  const frond_index *mt = frond_mesh_triangles(m);
+  for (frond_index t = 0; t < nt; t++) {
+    const frond_index *v = mt + 3 * t;
+    double q[2] = {(xy[2 * v[0]] + xy[2 * v[1]] + xy[2 * v[2]]) / 3,
+                   (xy[2 * v[0] + 1] + xy[2 * v[1] + 1] + xy[2 * v[2] + 1]) / 3}, bary[3];
+    frond_index found = frond_locate(L, q[0], q[1], bary);
+    ck_assert_msg(found >= 0, "the centroid of triangle %lld is not found", (long long)t);
+    check_located(m, q, found, bary);
+  }
+  frond_locator_destroy(&L);
+  frond_mesh_destroy(&m);
+}
+END_TEST
+
+START_TEST(test_locate_flat_slivers)
+{
+  /* Sites on a line and one off it by 2^-55 of their spread (the fuzzer's
+   * find, fuzz_interp): every triangle is flat to working precision, and
+   * their sub-areas round to nothing.  Each site must still get weight 1 at
+   * itself, which the piecewise linear scheme's values at the sites are
+   * made of (they once got the mean of their triangle's three values). */
+  enum { N = 8 };
+  double xy[2 * N];
+  for (int i = 0; i < N; i++) xy[2 * i] = (i + 1) * 0.75, xy[2 * i + 1] = (i + 1) * 0.625;
+  xy[2 * (N - 1)] = ldexp(1, -55), xy[2 * (N - 1) + 1] = 0;
+  frond_mesh *m = NULL;
+  frond_locator *L = NULL;
+  frond_error err;
+  ck_assert_int_eq(frond_mesh_delaunay(&m, N, xy, FROND_DELAUNAY_INCREMENTAL, &err), FROND_OK);
+  ck_assert_int_eq(frond_locator_create(&L, m, &err), FROND_OK);
+  const frond_index *tri = frond_mesh_triangles(m);
+  for (int i = 0; i < N; i++) {
+    double b[3];
+    frond_index t = frond_locate(L, xy[2 * i], xy[2 * i + 1], b);
+    ck_assert_msg(t >= 0, "site %d not found", i);
+    for (int k = 0; k < 3; k++) {
+      double want = tri[3 * t + k] == i ? 1 : 0;
+      ck_assert_msg(b[k] == want, "site %d in triangle %lld: weight %.17g at vertex %lld", i,
+                    (long long)t, b[k], (long long)tri[3 * t + k]);
+    }
+  }
+  /* between two sites along the line: the coordinates of that segment */
+  double q[2] = {1.5 * 0.75, 1.5 * 0.625}, b[3];
+  frond_index t = frond_locate(L, q[0], q[1], b);
+  ck_assert(t >= 0);
+  double s = 0, x = 0;
+  for (int k = 0; k < 3; k++) s += b[k], x += b[k] * xy[2 * tri[3 * t + k]];
+  ck_assert_msg(fabs(s - 1) < 1e-15 && fabs(x - q[0]) < 1e-14, "sum %.17g, x %.17g for %.17g", s, x, q[0]);
+  frond_locator_destroy(&L);
+  frond_mesh_destroy(&m);
+}
+END_TEST
+
+/* A string as a read-only stream. */
+static FILE *text_stream(const char *text)
+{
+  FILE *f = tmpfile();
+  ck_assert_ptr_nonnull(f);
+  fputs(text, f);
+  rewind(f);
+  return f;
+}
+
+START_TEST(test_read_triangles)
+{
+  frond_index ntri = -1, *tri = NULL;
+  frond_error err;
+  FILE *f = text_stream("# i j k\n0 1 2\n\n2,1,3 # a comment\r\n3.0\t0  1e0\n");
+  ck_assert_int_eq(frond_mesh_read_triangles_stream(f, "t.txt", 4, &ntri, &tri, &err), FROND_OK);
+  fclose(f);
+  ck_assert_int_eq(ntri, 3);
+  const frond_index want[9] = {0, 1, 2, 2, 1, 3, 3, 0, 1};
+  for (int k = 0; k < 9; k++) ck_assert_int_eq(tri[k], want[k]);
+  free(tri);
+
+  /* every refusal is one line naming the file and line, and leaves nothing */
+  static const struct {
+    const char *text, *says;
+  } bad[] = {
+      {"0 1 2\n0 1\n", "t.txt:2: expected 3 numbers"},
+      {"0 1 2 3\n", "t.txt:1: expected 3 numbers (vertex indices i j k), found 4"},
+      {"0 1 2\n\n1 2 4\n", "t.txt:3: triangle 2: vertex '4' is not a node index (0 to 3)"},
+      {"0 1.5 2\n", "t.txt:1: triangle 1: vertex '1.5' is not a node index"},
+      {"0 -1 2\n", "is not a node index"},
+      {"0 x 2\n", "t.txt:1: not a number: 'x'"},
+      {"0 nan 2\n", "t.txt:1: non-finite vertex index 'nan'"},
+      {"0 1 2\n0\0011 2\n", "t.txt:2: binary data"},
+      {"# nothing\n\n", "t.txt: no triangles"},
+      {"", "t.txt: no triangles"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    f = text_stream(bad[i].text);
+    tri = (frond_index *)&ntri;
+    frond_status st = frond_mesh_read_triangles_stream(f, "t.txt", 4, &ntri, &tri, &err);
+    fclose(f);
+    ck_assert_msg(st == FROND_ERR_PARSE, "case %zu: status %d", i, (int)st);
+    ck_assert_msg(strstr(err.message, bad[i].says) != NULL, "case %zu: '%s'", i, err.message);
+    ck_assert(strchr(err.message, '\n') == NULL);
+    ck_assert_int_eq(ntri, 0);
+    ck_assert_ptr_null(tri);
+  }
+  /* a line past the limit */
+  char *longline = malloc(FROND_READ_LINE_MAX + 16);
+  memset(longline, ' ', FROND_READ_LINE_MAX + 8);
+  memcpy(longline, "0 1 2", 5);
+  strcpy(longline + FROND_READ_LINE_MAX + 8, "\n");
+  f = text_stream(longline);
+  free(longline);
+  ck_assert_int_eq(frond_mesh_read_triangles_stream(f, "t.txt", 4, &ntri, &tri, &err), FROND_ERR_PARSE);
+  fclose(f);
+  ck_assert_msg(strstr(err.message, "t.txt:1: line longer than") != NULL, "'%s'", err.message);
+
+  ck_assert_int_eq(frond_mesh_read_triangles_stream(NULL, "t.txt", 4, &ntri, &tri, &err), FROND_ERR_INVALID);
+  f = text_stream("0 1 2\n");
+  ck_assert_int_eq(frond_mesh_read_triangles_stream(f, NULL, 0, &ntri, &tri, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_mesh_read_triangles_stream(f, NULL, 4, NULL, &tri, &err), FROND_ERR_INVALID);
+  fclose(f);
+  ck_assert_int_eq(frond_mesh_read_triangles("/nonexistent/t.txt", 4, &ntri, &tri, &err), FROND_ERR_IO);
+  ck_assert_msg(strstr(err.message, "/nonexistent/t.txt: cannot open") != NULL, "'%s'", err.message);
+}
+END_TEST
+
 int main(void)
 {
   Suite *s = suite_create("mesh");
@@ -1096,6 +1235,7 @@ int main(void)
   tcase_add_test(tc, test_from_triangles_neighbors);
   tcase_add_test(tc, test_from_triangles_errors);
   tcase_add_test(tc, test_validate_detects);
+  tcase_add_test(tc, test_read_triangles);
   suite_add_tcase(s, tc);
 
   tc = tcase_create("locate");
@@ -1107,6 +1247,8 @@ int main(void)
   tcase_add_test(tc, test_locate_nonconvex);
   tcase_add_test(tc, test_locate_star);
   tcase_add_test(tc, test_locator_errors);
+  tcase_add_test(tc, test_locate_flat_slivers);
+  tcase_add_test(tc, test_locate_crack);
   suite_add_tcase(s, tc);
   return test_run_suite(s);
 }

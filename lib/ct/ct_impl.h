@@ -11,8 +11,9 @@ struct frond_ct {
   /* NULL when every triangle has an element.  Otherwise sliver[t] is 1 for a
    * triangle that the mesh's exact predicates accept but that is flat to
    * working precision (as on the hull of a rotated lattice), which no element
-   * accepts: a query there is evaluated with the cubic of the sound triangle
-   * nearby that comes nearest to holding it.  Slivers' element slots hold NaN. */
+   * accepts: a query there is evaluated along the sliver's short edges, with
+   * the edge cubics the sound elements take on them (surface.c, sliver_eval).
+   * A sliver's element slot holds its vertices and their values and gradients. */
   unsigned char *sliver;
   frond_index nsliver;
 };

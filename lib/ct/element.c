@@ -112,11 +112,16 @@ void frond_ct_element_eval(const frond_ct_element *e, double x, double y, double
 {
   const double *p = e->p, *b = e->b;
   double d1x = p[2] - p[0], d1y = p[3] - p[1], d2x = p[4] - p[0], d2y = p[5] - p[1];
-  double inv = 1 / (d1x * d2y - d2x * d1y);
+  /* det is written as both numerators are at the vertices, and divides them
+   * rather than multiplying by its inverse, so that a vertex gets exactly
+   * (1, 0, 0), (0, 1, 0) or (0, 0, 1): the surface then takes the data there
+   * however large the gradients beside them (a rounded 1 - 2^-53 once missed
+   * a value by 2e-10 of it next to gradients a million times the data's) */
+  double det = d1x * d2y - d1y * d2x, inv = 1 / det;
   double dx = x - p[0], dy = y - p[1];
   double l[3];
-  l[1] = (dx * d2y - dy * d2x) * inv;
-  l[2] = (d1x * dy - d1y * dx) * inv;
+  l[1] = (dx * d2y - dy * d2x) / det;
+  l[2] = (d1x * dy - d1y * dx) / det;
   l[0] = 1 - l[1] - l[2];
 
   int k = 0;

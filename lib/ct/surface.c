@@ -9,43 +9,62 @@
 /* Below this many queries the threads cost more than they save. */
 #define PARALLEL_MIN 4096
 
-/* How many slivers the search from one may cross; a hull of many nearly
- * collinear sites makes fans of them. */
-#define SLIVER_REACH 256
-
-/* Of the sound triangles bordering the slivers connected to sliver t0, the one
- * whose smallest barycentric coordinate of (x, y) is largest: the least
- * extrapolation.  -1 when there is none within reach. */
-static frond_index sliver_element(const frond_ct *ct, frond_index t0, double x, double y)
+/* A sliver is a segment to working precision, with its third vertex between
+ * the ends of its longest edge: a point in it takes the surface's own edge
+ * cubic along the short edge nearest to it (the cubic Hermite of the ends'
+ * values and tangential derivatives, which every element sharing that edge
+ * takes on it too), and a normal derivative interpolated linearly between
+ * the ends.  So the surface takes the data at every vertex, slivers' included
+ * (one whose triangles are all slivers, on a hull of nearly collinear sites,
+ * had no sound cubic that holds it), and meets the sound triangles across
+ * the short edges.  e holds the vertices in p, the values in b[0..2] and the
+ * gradients in b[3..8]. */
+static void sliver_eval(const frond_ct_element *e, double x, double y, double *val, double *grad)
 {
-  const frond_index *nb = frond_mesh_neighbors(ct->mesh);
-  frond_index queue[SLIVER_REACH], best = -1;
-  double best_min = -INFINITY;
-  int head = 0, tail = 0;
-  queue[tail++] = t0;
-  while (head < tail) {
-    frond_index t = queue[head++];
-    for (int k = 0; k < 3; k++) {
-      frond_index u = nb[3 * t + k];
-      if (u < 0) continue;
-      if (!ct->sliver[u]) {
-        const double *p = ct->el[u].p;
-        double d1x = p[2] - p[0], d1y = p[3] - p[1], d2x = p[4] - p[0], d2y = p[5] - p[1];
-        double inv = 1 / (d1x * d2y - d2x * d1y), dx = x - p[0], dy = y - p[1];
-        double l1 = (dx * d2y - dy * d2x) * inv, l2 = (d1x * dy - d1y * dx) * inv;
-        double lo = fmin(1 - l1 - l2, fmin(l1, l2));
-        if (lo > best_min) {
-          best_min = lo;
-          best = u;
-        }
-        continue;
-      }
-      int seen = 0;
-      for (int j = 0; j < tail && !seen; j++) seen = queue[j] == u;
-      if (!seen && tail < SLIVER_REACH) queue[tail++] = u;
+  const double *p = e->p, *f = e->b, *g = e->b + 3;
+  int r = 0; /* the vertex opposite the longest edge */
+  double longest = -1;
+  for (int k = 0; k < 3; k++) {
+    int a = (k + 1) % 3, b = (k + 2) % 3;
+    double dx = p[2 * b] - p[2 * a], dy = p[2 * b + 1] - p[2 * a + 1], l = fmax(fabs(dx), fabs(dy));
+    if (l > longest) longest = l, r = k;
+  }
+  int best_i = -1, best_j = -1;
+  double best_dist = INFINITY, best_u = 0, m = 1, ux = 0, uy = 0, l2 = 1;
+  for (int side = 0; side < 2; side++) {
+    int i = side ? r : (r + 1) % 3, j = side ? (r + 2) % 3 : r;
+    /* in units of the edge's larger component: no underflow or overflow */
+    double dx = p[2 * j] - p[2 * i], dy = p[2 * j + 1] - p[2 * i + 1], s = fmax(fabs(dx), fabs(dy));
+    if (!(s > 0)) continue;
+    double ex = dx / s, ey = dy / s, qx = (x - p[2 * i]) / s, qy = (y - p[2 * i + 1]) / s;
+    double el2 = ex * ex + ey * ey, u = (qx * ex + qy * ey) / el2;
+    u = u < 0 ? 0 : u > 1 ? 1 : u;
+    double dist = s * hypot(qx - u * ex, qy - u * ey);
+    if (dist < best_dist || best_i < 0) {
+      best_dist = dist, best_i = i, best_j = j, best_u = u, m = s, ux = ex, uy = ey, l2 = el2;
     }
   }
-  return best;
+  if (best_i < 0) { /* three coincident vertices: no triangle of a mesh */
+    if (val) *val = NAN;
+    if (grad) grad[0] = grad[1] = NAN;
+    return;
+  }
+  int i = best_i, j = best_j;
+  double u = best_u, v = 1 - u;
+  /* tangential derivatives times the edge vector d = m (ux, uy) */
+  double ti = m * (g[2 * i] * ux + g[2 * i + 1] * uy), tj = m * (g[2 * j] * ux + g[2 * j + 1] * uy);
+  double c0 = f[i], c1 = f[i] + ti / 3, c2 = f[j] - tj / 3, c3 = f[j];
+  if (val) *val = v * v * v * c0 + 3 * v * u * (v * c1 + u * c2) + u * u * u * c3;
+  if (grad) {
+    /* d/du of the cubic is the derivative along d; over |d|^2 it is the
+     * tangential part of the gradient per unit vector d */
+    double du = 3 * (v * v * (c1 - c0) + 2 * u * v * (c2 - c1) + u * u * (c3 - c2));
+    double tang = du / (m * m * l2);
+    double len = sqrt(l2), nx = -uy / len, ny = ux / len;
+    double gn = v * (g[2 * i] * nx + g[2 * i + 1] * ny) + u * (g[2 * j] * nx + g[2 * j + 1] * ny);
+    grad[0] = tang * m * ux + gn * nx;
+    grad[1] = tang * m * uy + gn * ny;
+  }
 }
 
 frond_status frond_ct_create(frond_ct **out, const frond_mesh *m, const double *f,
@@ -102,8 +121,9 @@ frond_status frond_ct_create(frond_ct **out, const frond_mesh *m, const double *
     }
     ct->sliver[t] = 1;
     ct->nsliver++;
-    for (int j = 0; j < 6; j++) ct->el[t].p[j] = NAN;
-    for (int j = 0; j < 19; j++) ct->el[t].b[j] = NAN;
+    /* what sliver_eval needs, in the element's slot */
+    for (int j = 0; j < 6; j++) ct->el[t].p[j] = p[j];
+    for (int j = 0; j < 19; j++) ct->el[t].b[j] = j < 3 ? fv[j] : j < 9 ? gv[j - 3] : NAN;
   }
   if (ntri > 0 && ct->nsliver == ntri) {
     frond_ct_destroy(&ct);
@@ -157,8 +177,6 @@ frond_status frond_ct_eval(const frond_ct *ct, const frond_locator *L, frond_ind
       /* a locator of another mesh must not send us out of bounds */
       t[j] = tj < ntri ? tj : -1;
       e[j] = t[j];
-      if (e[j] >= 0 && ct->sliver && ct->sliver[e[j]])
-        e[j] = sliver_element(ct, e[j], q[2 * (i0 + j)], q[2 * (i0 + j) + 1]);
 #if defined(__GNUC__)
       if (e[j] >= 0) {
         const char *c = (const char *)&el[e[j]];
@@ -174,8 +192,11 @@ frond_status frond_ct_eval(const frond_ct *ct, const frond_locator *L, frond_ind
         if (grad) grad[2 * i] = grad[2 * i + 1] = NAN;
         continue;
       }
-      frond_ct_element_eval(&el[e[j]], q[2 * i], q[2 * i + 1], &val[i],
-                            grad ? &grad[2 * i] : NULL, NULL);
+      if (ct->sliver && ct->sliver[e[j]])
+        sliver_eval(&el[e[j]], q[2 * i], q[2 * i + 1], &val[i], grad ? &grad[2 * i] : NULL);
+      else
+        frond_ct_element_eval(&el[e[j]], q[2 * i], q[2 * i + 1], &val[i],
+                              grad ? &grad[2 * i] : NULL, NULL);
     }
   }
   return FROND_OK;

@@ -13,6 +13,8 @@
 #ifndef FROND_MESH_H
 #define FROND_MESH_H
 
+#include <stdio.h>
+
 #include "core.h"
 
 #ifdef __cplusplus
@@ -48,6 +50,27 @@ frond_status frond_mesh_from_triangles(frond_mesh **out, frond_index n, const do
                                        frond_error *err);
 
 void frond_mesh_destroy(frond_mesh **m);
+
+/* Read a triangle list for frond_mesh_from_triangles: text rows "i j k" of
+ * 0-based vertex indices below nvertices (frond leaf's triangles.txt).
+ * Fields are separated by spaces, tabs or commas; '#' starts a comment;
+ * blank lines are skipped.  An index must be a whole number (3 or 3.0, not
+ * 3.5).  On success *tri is a malloc'ed array of 3 * *ntri indices the
+ * caller frees.  Every error is one line naming the file and line: binary
+ * data, a line longer than FROND_READ_LINE_MAX, a row without exactly 3
+ * numbers, an index that names no vertex ("triangle 7: vertex '12' is not a
+ * node index (0 to 9)"), no triangles.  Orientation and degeneracy are
+ * frond_mesh_from_triangles's to check.  Errors: FROND_ERR_IO,
+ * FROND_ERR_PARSE, FROND_ERR_INVALID (NULL arguments, nvertices < 1),
+ * FROND_ERR_NOMEM; *tri is NULL and *ntri 0 then. */
+frond_status frond_mesh_read_triangles(const char *path, frond_index nvertices, frond_index *ntri,
+                                       frond_index **tri, frond_error *err);
+/* The same from an open stream, read to its end and not closed; name is used
+ * in messages (NULL: "(stream)"). */
+frond_status frond_mesh_read_triangles_stream(FILE *f, const char *name, frond_index nvertices,
+                                              frond_index *ntri, frond_index **tri,
+                                              frond_error *err);
+
 
 frond_index frond_mesh_npoints(const frond_mesh *m);
 frond_index frond_mesh_ntriangles(const frond_mesh *m);

@@ -129,23 +129,71 @@ static int32_t scan(const frond_locator *L, const double *q)
   return -1;
 }
 
-/* Barycentric coordinates of q in record r, which holds q by the exact
- * predicates: each is a sub-triangle's area taken relative to q (accurate
- * where it is small), clamped at 0 where roundoff made it negative. */
-static void barycentric(const loc_tri *r, const double *q, double bary[3])
+/* The sub-areas of the triangles q makes with each edge of record r, in
+ * units of scale (1: as they come); their sum, or 0 when none survived the
+ * rounding. */
+static double sub_areas(const loc_tri *r, const double *q, double scale, double w[3])
 {
-  double w[3];
   for (int k = 0; k < 3; k++) {
     const double *a = r->p + 2 * ((k + 1) % 3), *b = r->p + 2 * ((k + 2) % 3);
-    double s = (a[0] - q[0]) * (b[1] - q[1]) - (a[1] - q[1]) * (b[0] - q[0]);
+    double ax = (a[0] - q[0]) / scale, ay = (a[1] - q[1]) / scale;
+    double bx = (b[0] - q[0]) / scale, by = (b[1] - q[1]) / scale;
+    double s = ax * by - ay * bx;
     w[k] = s > 0 ? s : 0;
   }
-  double sum = w[0] + w[1] + w[2];
+  return w[0] + w[1] + w[2];
+}
+
+/* Barycentric coordinates of q in record r, which holds q by the exact
+ * predicates: each is a sub-triangle's area taken relative to q (accurate
+ * where it is small), clamped at 0 where roundoff made it negative.  When
+ * the products under- or overflow they are taken again in units of the
+ * triangle's size.  A triangle flat to working precision (a sliver on a hull
+ * of nearly collinear sites) has sub-areas with no correct digits: it is a
+ * segment with its third vertex between the ends of its longest edge, and q
+ * gets the coordinates of its projection on the nearer of the two short
+ * edges, so that each vertex, a vertex of slivers only included, still has
+ * weight 1 at itself (it once got the mean of the three). */
+static void barycentric(const loc_tri *r, const double *q, double bary[3])
+{
+  double w[3], sum = sub_areas(r, q, 1, w);
   if (!(sum > 0) || !isfinite(sum)) {
-    bary[0] = bary[1] = bary[2] = 1.0 / 3; /* sub-areas underflowed: a tiny triangle */
+    double scale = 0;
+    for (int k = 0; k < 3; k++)
+      scale = fmax(scale, fmax(fabs(r->p[2 * k] - q[0]), fabs(r->p[2 * k + 1] - q[1])));
+    sum = scale > 0 && isfinite(scale) ? sub_areas(r, q, scale, w) : 0;
+  }
+  if (sum > 0 && isfinite(sum)) {
+    for (int k = 0; k < 3; k++) bary[k] = w[k] / sum;
     return;
   }
-  for (int k = 0; k < 3; k++) bary[k] = w[k] / sum;
+  int m = 0; /* the vertex opposite the longest edge */
+  double longest = -1;
+  for (int k = 0; k < 3; k++) {
+    const double *a = r->p + 2 * ((k + 1) % 3), *b = r->p + 2 * ((k + 2) % 3);
+    double l = fmax(fabs(b[0] - a[0]), fabs(b[1] - a[1]));
+    if (l > longest) longest = l, m = k;
+  }
+  int best = -1;
+  double best_dist = INFINITY, best_u = 0;
+  for (int side = 1; side <= 2; side++) {
+    /* the short edge from vertex m to vertex m + side, in its own units */
+    const double *a = r->p + 2 * m, *b = r->p + 2 * ((m + side) % 3);
+    double dx = b[0] - a[0], dy = b[1] - a[1], s = fmax(fabs(dx), fabs(dy));
+    if (!(s > 0) || !isfinite(s)) continue;
+    double ex = dx / s, ey = dy / s, qx = (q[0] - a[0]) / s, qy = (q[1] - a[1]) / s;
+    double u = (qx * ex + qy * ey) / (ex * ex + ey * ey);
+    u = u < 0 ? 0 : u > 1 ? 1 : u;
+    double dist = s * hypot(qx - u * ex, qy - u * ey);
+    if (best < 0 || dist < best_dist) best = side, best_dist = dist, best_u = u;
+  }
+  if (best < 0) { /* no edge of usable length: no triangle a mesh accepts */
+    bary[0] = bary[1] = bary[2] = 1.0 / 3;
+    return;
+  }
+  bary[m] = 1 - best_u;
+  bary[(m + best) % 3] = best_u;
+  bary[(m + 3 - best) % 3] = 0;
 }
 
 static inline frond_index start_cell(const frond_locator *L, double x, double y)
@@ -233,8 +281,10 @@ frond_status frond_locate_many(const frond_locator *L, frond_index m, const doub
 
 /* ---- construction ----------------------------------------------------------- */
 
-/* One boundary loop with no reflex turn: then leaving through a boundary edge
- * proves a point outside the mesh.  -1 when out of memory. */
+/* One boundary loop with no reflex turn and no turn back (a crack: collinear
+ * boundary edges that double back, as a vertex on another triangle's edge
+ * makes): then leaving through a boundary edge proves a point outside the
+ * mesh.  -1 when out of memory. */
 static int is_convex(const frond_mesh *m)
 {
   frond_index n = m->n, nbound = 0, first = -1;
@@ -255,7 +305,15 @@ static int is_convex(const frond_mesh *m)
   for (frond_index a = 0; a < n && convex; a++) {
     if (next[a] < 0) continue;
     frond_index b = next[a], c = next[b];
-    if (c < 0 || frond__orient2d(xy + 2 * a, xy + 2 * b, xy + 2 * c) < 0) convex = 0;
+    if (c < 0) {
+      convex = 0;
+      continue;
+    }
+    const double *pa = xy + 2 * a, *pb = xy + 2 * b, *pc = xy + 2 * c;
+    double turn = frond__orient2d(pa, pb, pc);
+    /* collinear edges: the products' signs agree, so the sign is exact */
+    double ahead = (pb[0] - pa[0]) * (pc[0] - pb[0]) + (pb[1] - pa[1]) * (pc[1] - pb[1]);
+    if (turn < 0 || (turn == 0 && !(ahead > 0))) convex = 0;
   }
   if (convex && first >= 0) {
     frond_index len = 0, v = first;
