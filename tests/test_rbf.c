@@ -1,5 +1,6 @@
 /* The global RBF interpolant: exactness, polynomial reproduction, derivatives
  * against finite differences for every kernel, LOOCV against refits, errors. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -418,6 +419,30 @@ START_TEST(far_field_is_flagged)
 }
 END_TEST
 
+/* The far-field mask spares the sites' own radius: an 8-site phs5 fit with
+ * rcond 2e-12, which reports no warning, once gave NaN (and
+ * FROND_WARN_FAR_FIELD) at half of its own sites (the fuzzer's find,
+ * fuzz_interp). */
+START_TEST(far_field_spares_the_sites)
+{
+  double xy[16] = {0.0006256103515625, 0, 0, 0, 0.0038909912109375, 0.375,
+                   0.843536376953125, 0.8432464599609375, 0.87249755859375, 0.7328948974609375,
+                   0.059967041015625, 0.9742889404296875, 0.070587158203125, 0.5369415283203125,
+                   0.002716064453125, 0};
+  double f[8] = {-2, -0.796875, 0.375, 0.53125, -0.5, 0.53125, 0.53125, 0.53125}, v[8];
+  frond_rbf *r = NULL;
+  frond_rbf_create(&r, frond_kernel_by_name("phs5"), NULL);
+  frond_rbf_set_degree(r, 2);
+  ck_assert_int_eq(frond_rbf_fit(r, 8, xy, 1, f), FROND_OK);
+  ck_assert_int_eq(frond_rbf_eval(r, 8, xy, v, NULL, NULL), FROND_OK);
+  /* interpolation to the fit's condition */
+  double tol = 64 * 8 * DBL_EPSILON / frond_rbf_rcond(r);
+  for (int i = 0; i < 8; i++)
+    ck_assert_msg(fabs(v[i] - f[i]) <= tol * 2, "site %d: %g, data %g", i, v[i], f[i]);
+  frond_rbf_destroy(&r);
+}
+END_TEST
+
 START_TEST(cholesky_rejects_indefinite_system)
 {
   double *xy = test_random_sites(20, 1), f[20] = {0};
@@ -721,6 +746,7 @@ static Suite *suite(void)
   tcase_add_test(t, loo_errors_under_truncation);
   tcase_add_test(t, threads_setting);
   tcase_add_test(t, far_field_is_flagged);
+  tcase_add_test(t, far_field_spares_the_sites);
   tcase_add_test(t, solvers_agree);
   tcase_add_test(t, cholesky_rejects_indefinite_system);
   tcase_add_test(t, duplicates_and_collinear_rejected);

@@ -218,7 +218,10 @@ static frond_status rbf_eval_compact(const frond_rbf *r, frond_index m, const do
  * query whose bound passes a thousandth of the values' largest magnitude
  * gets NaN, and the call FROND_WARN_FAR_FIELD; inside and near the sites
  * the bound is far below (it reaches 1e-3 only at about 1e13 site
- * extents for a well-scaled MQ fit). */
+ * extents for a well-scaled MQ fit).  Within the sites' own radius a query
+ * is never far: there the bound says how well conditioned the fit is, which
+ * the fit reports (an 8-site phs5 fit with rcond 2e-12 once gave NaN at
+ * half of its own sites). */
 static frond_status mask_far_field(const frond_rbf *r, frond_index m, const double *q,
                                    double *val, double *grad, double *lap)
 {
@@ -228,6 +231,7 @@ static frond_status mask_far_field(const frond_rbf *r, frond_index m, const doub
   frond_index far = 0;
   for (frond_index i = 0; i < m; i++) {
     double ux = (q[2 * i] - r->frame.cx) / r->frame.scale, uy = (q[2 * i + 1] - r->frame.cy) / r->frame.scale;
+    if (hypot(ux, uy) <= umax) continue;
     double R = hypot(ux, uy) + umax, noise = scale * fmax(fabs(k->phi(R, r->cu)), phi0);
     if (!(noise > 1e-3)) continue;
     far++;
