@@ -297,6 +297,27 @@ START_TEST(interpolates_vertex_data)
 }
 END_TEST
 
+START_TEST(vertex_values_exact_under_steep_gradients)
+{
+  /* The vertices' barycentric coordinates are exact, so the element takes
+   * its data there whatever the gradients: with det 49, for which 49 * (1/49)
+   * rounds to 1 - 2^-53, vertex 1 once got a weight of 1.1e-16 at vertex 0,
+   * which gradients 1e12 times the data's turned into an error of 1e-3 (the
+   * fuzzer met it next to an ill-posed patch's gradients, fuzz_interp). */
+  const double p[6] = {0, 0, 7, 0, 0, 7}, f[3] = {0.25, -0.5, 1};
+  const double g[6] = {3e12, -1e12, -2e12, 5e11, 1e12, 4e12};
+  for (int full = 0; full <= 1; full++) {
+    frond_ct_element e;
+    ck_assert_int_eq(frond_ct_element_setup(&e, p, f, g, full ? g : NULL), FROND_OK);
+    for (int i = 0; i < 3; i++) {
+      double v;
+      frond_ct_element_eval(&e, p[2 * i], p[2 * i + 1], &v, NULL, NULL);
+      ck_assert_msg(v == f[i], "vertex %d: %.17g, data %.17g", i, v, f[i]);
+    }
+  }
+}
+END_TEST
+
 START_TEST(midpoint_normal_derivative)
 {
   unsigned long long s = 211 + _i;
@@ -1002,6 +1023,7 @@ static Suite *ct_suite(void)
   tcase_add_loop_test(el, reduced_reproduces_quadratics, 0, NSHAPES);
   tcase_add_loop_test(el, reduced_misses_cubics, 0, NSHAPES);
   tcase_add_loop_test(el, interpolates_vertex_data, 0, NSHAPES);
+  tcase_add_test(el, vertex_values_exact_under_steep_gradients);
   tcase_add_loop_test(el, midpoint_normal_derivative, 0, NSHAPES);
   tcase_add_loop_test(el, c1_across_micro_edges, 0, NSHAPES);
   tcase_add_test(el, c1_across_macro_edges);
