@@ -66,15 +66,32 @@ lib_libfrond_la_SOURCES = \
 	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/eval.c \
 	lib/mesh/mesh_impl.h lib/mesh/mesh.c lib/mesh/predicates.h lib/mesh/predicates.c \
 	lib/mesh/hilbert.h lib/mesh/delaunay.c lib/mesh/qhull.c lib/mesh/locate.c \
-	lib/mesh/qmesh.c lib/mesh/triangles_read.c \
+	lib/mesh/qmesh.c lib/mesh/qmesh_impl.h lib/mesh/qmesh_wire.h lib/mesh/qmesh_spawn.c \
+	lib/mesh/triangles_read.c \
 	lib/ct/ct_impl.h lib/ct/element.c lib/ct/surface.c lib/ct/gradient_impl.h \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
 	lib/scheme/interp.c \
 	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES)
+lib_libfrond_la_CPPFLAGS = $(AM_CPPFLAGS) $(QMESH_CPPFLAGS)
 lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS) $(PETSC_CFLAGS)
 lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(CHOLMOD_LIBS) $(UMFPACK_LIBS) \
 	$(PETSC_LINKED_LIBS) $(LAPACK_LIBS) $(LIBS)
 lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
+
+# Gmsh runs in this helper, a child process per mesh (lib/mesh/qmesh_spawn.c):
+# libfrond looks for it at $FROND_QMESH, then where it is installed, then in
+# the build tree (so that uninstalled programs mesh too)
+QMESH_CPPFLAGS =
+QMESH_TESTS_ENVIRONMENT =
+if HAVE_GMSH
+pkglibexec_PROGRAMS = lib/frond-qmesh
+lib_frond_qmesh_SOURCES = lib/mesh/qmesh_helper.c lib/mesh/qmesh_wire.h
+lib_frond_qmesh_CFLAGS = $(FROND_CFLAGS)
+lib_frond_qmesh_LDADD = $(GMSH_LIBS) -lm
+QMESH_CPPFLAGS += -DFROND_QMESH_INSTALLED='"$(pkglibexecdir)/frond-qmesh"' \
+	-DFROND_QMESH_BUILT='"$(abs_top_builddir)/lib/frond-qmesh"'
+QMESH_TESTS_ENVIRONMENT += FROND_QMESH='$(abs_top_builddir)/lib/frond-qmesh'; export FROND_QMESH;
+endif
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = frond.pc
@@ -92,7 +109,8 @@ AM_TESTS_ENVIRONMENT = \
 	FROND_SRCDIR='$(abs_top_srcdir)'; export FROND_SRCDIR; \
 	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA; \
 	OPENBLAS_NUM_THREADS="$${OPENBLAS_NUM_THREADS:-1}"; export OPENBLAS_NUM_THREADS; \
-	MPIEXEC='$(MPIEXEC)'; export MPIEXEC;
+	MPIEXEC='$(MPIEXEC)'; export MPIEXEC; \
+	$(QMESH_TESTS_ENVIRONMENT)
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \

@@ -113,16 +113,15 @@ AM_CONDITIONAL([PETSC_MODULE], [test $have_petsc = yes && test "x$enable_shared"
 
 dnl ---- Gmsh (C API) ----------------------------------------------------------
 have_gmsh=no
-dnl Found at configure time but loaded with dlopen on first use (lib/mesh/qmesh.c):
-dnl linking it would cost every frond program Gmsh's ~90 libraries at start-up.
+dnl Linked only into the helper program frond-qmesh (lib/mesh/qmesh_helper.c),
+dnl which libfrond runs in a child process for each mesh: Gmsh's process-wide
+dnl state stays out of the caller's process, and programs that do not mesh do
+dnl not load Gmsh's ~90 libraries.
+GMSH_LIBS=
 AC_CHECK_HEADER([gmshc.h], [AC_CHECK_LIB([gmsh], [gmshInitialize], [have_gmsh=yes])])
 AS_IF([test $have_gmsh = yes], [
-  AC_DEFINE([FROND_HAVE_GMSH], [1], [Gmsh C API available])
-  gmsh_so=`$CC -print-file-name=libgmsh.so 2>/dev/null`
-  gmsh_soname=`objdump -p "$gmsh_so" 2>/dev/null | awk '[$]1 == "SONAME" { print [$]2 }'`
-  AS_IF([test -z "$gmsh_soname"], [gmsh_soname=libgmsh.so])
-  AC_DEFINE_UNQUOTED([FROND_GMSH_SONAME], ["$gmsh_soname"], [Gmsh's shared library, for dlopen])
-  AC_SEARCH_LIBS([dlopen], [dl])
+  AC_DEFINE([FROND_HAVE_GMSH], [1], [Gmsh C API available (the helper frond-qmesh is built)])
+  GMSH_LIBS=-lgmsh
 ])
 AC_SUBST([GMSH_LIBS])
 AM_CONDITIONAL([HAVE_GMSH], [test $have_gmsh = yes])

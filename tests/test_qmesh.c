@@ -6,7 +6,7 @@
  * on the polygon), edges are near h and angles well away from zero, the
  * boundary flags agree with geometry, a guide polyline is followed by mesh
  * edges.  Skips (77) when frond was built without Gmsh. */
-#define _POSIX_C_SOURCE 200809L /* dup, fileno, sigaction */
+#define _POSIX_C_SOURCE 200809L /* dup, fileno, sigaction, setenv, mkstemp */
 #ifdef HAVE_CONFIG_H
 #include "config.h"
 #endif
@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
@@ -675,36 +676,89 @@ END_TEST
 
 /* ---- process state and threads ------------------------------------------------------- */
 
-static int same_env(const char *a, const char *b)
+/* What the caller's process looks like, as far as Gmsh would change it. */
+typedef struct proc_state {
+  char numeric[256];
+  char path[8192], py[8192];
+  int had_path, had_py, omp;
+  struct rlimit stack;
+} proc_state;
+
+static void proc_state_get(proc_state *p)
 {
-  return (!a && !b) || (a && b && !strcmp(a, b));
+  memset(p, 0, sizeof *p);
+  snprintf(p->numeric, sizeof p->numeric, "%s", setlocale(LC_NUMERIC, NULL));
+  const char *e = getenv("PATH");
+  p->had_path = e != NULL;
+  snprintf(p->path, sizeof p->path, "%s", e ? e : "");
+  e = getenv("PYTHONPATH");
+  p->had_py = e != NULL;
+  snprintf(p->py, sizeof p->py, "%s", e ? e : "");
+  getrlimit(RLIMIT_STACK, &p->stack);
+#ifdef _OPENMP
+  p->omp = omp_get_max_threads();
+#endif
+}
+
+static int proc_state_same(const proc_state *a, const proc_state *b)
+{
+  return !strcmp(a->numeric, b->numeric) && a->had_path == b->had_path &&
+         !strcmp(a->path, b->path) && a->had_py == b->had_py && !strcmp(a->py, b->py) &&
+         a->stack.rlim_cur == b->stack.rlim_cur && a->stack.rlim_max == b->stack.rlim_max;
+}
+
+typedef struct watch {
+  const proc_state *ref;
+  volatile int stop;
+  int changed, looks;
+} watch;
+
+/* Another thread of the caller's, looking at the process while meshes run. */
+static void *watcher(void *arg)
+{
+  watch *w = arg;
+  while (!w->stop) {
+    proc_state now;
+    proc_state_get(&now);
+    w->looks++;
+    if (!proc_state_same(&now, w->ref)) w->changed++;
+  }
+  return NULL;
 }
 
 /* Gmsh changes the stack limit, LC_NUMERIC, PATH and PYTHONPATH and the
- * calling thread's OpenMP thread count; frond puts them back.  Signal
- * dispositions are left alone. */
+ * calling thread's OpenMP thread count; it runs in a child process, so the
+ * caller's process never sees any of it: not after a mesh, and not during
+ * one, from another thread.  Signal dispositions are left alone too. */
 START_TEST(test_process_state_kept)
 {
   setlocale(LC_NUMERIC, "C.UTF-8"); /* may fail: then "C" is checked */
-  char numeric[256], path[8192];
-  snprintf(numeric, sizeof numeric, "%s", setlocale(LC_NUMERIC, NULL));
-  const char *p = getenv("PATH");
-  snprintf(path, sizeof path, "%s", p ? p : "");
-  int had_path = p != NULL;
-  const char *py = getenv("PYTHONPATH");
-  char pyb[8192];
-  snprintf(pyb, sizeof pyb, "%s", py ? py : "");
-  int had_py = py != NULL;
-  struct rlimit before, after;
-  ck_assert_int_eq(getrlimit(RLIMIT_STACK, &before), 0);
-  struct sigaction sig_before[32], sig_after;
-  for (int k = 1; k < 32; k++) sigaction(k, NULL, &sig_before[k]);
+  setenv("PYTHONPATH", "/frond/test/canary", 1);
+  struct rlimit low;
+  ck_assert_int_eq(getrlimit(RLIMIT_STACK, &low), 0);
+  if (low.rlim_cur == RLIM_INFINITY || low.rlim_cur > (rlim_t)4 << 20) {
+    low.rlim_cur = (rlim_t)4 << 20; /* below what Gmsh asks for */
+    setrlimit(RLIMIT_STACK, &low);
+  }
 #ifdef _OPENMP
   omp_set_num_threads(3);
 #endif
+  proc_state before, after;
+  proc_state_get(&before);
+  struct sigaction sig_before[32], sig_after;
+  for (int k = 1; k < 32; k++) sigaction(k, NULL, &sig_before[k]);
 
-  qm m = qm_ok(6, lshape, 0.1, 0, NULL);
-  qm_free(&m);
+  watch w = {&before, 0, 0, 0};
+  pthread_t th;
+  ck_assert_int_eq(pthread_create(&th, NULL, watcher, &w), 0);
+  for (int r = 0; r < 3; r++) {
+    qm m = qm_ok(6, lshape, 0.1, 0, NULL);
+    qm_free(&m);
+  }
+  w.stop = 1;
+  pthread_join(th, NULL);
+  ck_assert_msg(w.looks > 0 && w.changed == 0,
+                "another thread saw the process change %d times in %d looks", w.changed, w.looks);
 
   for (int k = 1; k < 32; k++) {
     sigaction(k, NULL, &sig_after);
@@ -712,14 +766,86 @@ START_TEST(test_process_state_kept)
                       sig_after.sa_flags == sig_before[k].sa_flags,
                   "signal %d's disposition changed", k);
   }
+  proc_state_get(&after);
+  ck_assert(proc_state_same(&before, &after));
 #ifdef _OPENMP
   ck_assert_int_eq(omp_get_max_threads(), 3);
 #endif
-  ck_assert_int_eq(getrlimit(RLIMIT_STACK, &after), 0);
-  ck_assert(before.rlim_cur == after.rlim_cur && before.rlim_max == after.rlim_max);
-  ck_assert_str_eq(setlocale(LC_NUMERIC, NULL), numeric);
-  ck_assert(same_env(getenv("PATH"), had_path ? path : NULL));
-  ck_assert(same_env(getenv("PYTHONPATH"), had_py ? pyb : NULL));
+}
+END_TEST
+
+/* Gmsh is never loaded into the caller's process. */
+START_TEST(test_gmsh_not_loaded)
+{
+  qm m = qm_ok(6, lshape, 0.1, 0, NULL);
+  qm_free(&m);
+  FILE *f = fopen("/proc/self/maps", "r");
+  if (!f) return; /* not Linux */
+  char line[4096];
+  int found = 0;
+  while (fgets(line, sizeof line, f))
+    if (strstr(line, "libgmsh")) found = 1;
+  fclose(f);
+  ck_assert_msg(!found, "libgmsh is mapped into the process");
+}
+END_TEST
+
+/* Mesh the square with FROND_QMESH=helper and expect the status want, with
+ * a message containing text. */
+static void expect_helper_error(const char *helper, frond_index nb, const double *bd,
+                                frond_status want, const char *text)
+{
+  const char *old = getenv("FROND_QMESH");
+  char keep[4096];
+  snprintf(keep, sizeof keep, "%s", old ? old : "");
+  setenv("FROND_QMESH", helper, 1);
+  qm m;
+  frond_error err;
+  frond_status st = qm_run(&m, nb, bd, 0.1, 0, NULL, &err);
+  if (old)
+    setenv("FROND_QMESH", keep, 1);
+  else
+    unsetenv("FROND_QMESH");
+  ck_assert_msg(st == want, "helper %s: status %d, want %d (%s)", helper, st, want, err.message);
+  ck_assert_msg(strstr(err.message, text), "helper %s: message '%s' lacks '%s'", helper,
+                err.message, text);
+  ck_assert_ptr_null(m.xy);
+  ck_assert_ptr_null(m.tri);
+}
+
+/* A helper that is missing, fails, dies, or speaks something else is an
+ * error with a message, never a crash or a hang of the caller; one that
+ * quits without reading a long request is no SIGPIPE in the caller (whose
+ * SIGPIPE is at its default, fatal action here). */
+START_TEST(test_helper_failures)
+{
+  signal(SIGPIPE, SIG_DFL);
+  expect_helper_error("/nonexistent/frond-qmesh", 4, square, FROND_ERR_UNSUPPORTED,
+                      "FROND_QMESH=/nonexistent/frond-qmesh");
+  expect_helper_error("/bin/false", 4, square, FROND_ERR_INVALID, "exited with status 1");
+  expect_helper_error("/bin/cat", 4, square, FROND_ERR_INVALID, "another protocol");
+  char script[] = "/tmp/frond-qmesh-test-XXXXXX";
+  int fd = mkstemp(script);
+  ck_assert_int_ge(fd, 0);
+  const char body[] = "#!/bin/sh\nkill -SEGV $$\n";
+  ck_assert_int_eq(write(fd, body, sizeof body - 1), (int)(sizeof body - 1));
+  close(fd);
+  chmod(script, 0700);
+  expect_helper_error(script, 4, square, FROND_ERR_INVALID, "killed by signal 11");
+  unlink(script);
+  enum { NBIG = 200000 }; /* a 3.2 MB request: more than a socket buffer */
+  double *circle = malloc(2 * NBIG * sizeof *circle);
+  ck_assert_ptr_nonnull(circle);
+  for (int i = 0; i < NBIG; i++) {
+    circle[2 * i] = cos(2 * M_PI * i / NBIG);
+    circle[2 * i + 1] = sin(2 * M_PI * i / NBIG);
+  }
+  expect_helper_error("/bin/true", NBIG, circle, FROND_ERR_INVALID, "exited with status 0");
+  free(circle);
+  /* and the real helper works again */
+  qm m = qm_ok(4, square, 0.1, 0, NULL);
+  check_mesh(&m, 4, square, 0.1, 0, NULL);
+  qm_free(&m);
 }
 END_TEST
 
@@ -804,8 +930,8 @@ static void *run_job(void *arg)
   return NULL;
 }
 
-/* Concurrent callers are serialised by the lock and get what a lone caller
- * gets, bit for bit. */
+/* Concurrent callers mesh at once, each in a process of its own, and get
+ * what a lone caller gets, bit for bit. */
 START_TEST(test_threads)
 {
   double bd[2 * LEAF_N];
@@ -879,6 +1005,8 @@ int main(void)
   tc = tcase_create("process");
   tcase_set_timeout(tc, 120);
   tcase_add_test(tc, test_process_state_kept);
+  tcase_add_test(tc, test_gmsh_not_loaded);
+  tcase_add_test(tc, test_helper_failures);
   tcase_add_test(tc, test_silent);
   tcase_add_test(tc, test_threads);
   suite_add_tcase(s, tc);

@@ -1,8 +1,13 @@
 /* Quality meshing of a polygon with Gmsh (the seed's EasyMesh step).
  *
- * Gmsh's C API is process-global, so every call here holds one lock for the
- * whole Gmsh session (initialize ... finalize); frond calls are otherwise
- * reentrant.  Built only when Gmsh was found at configure time. */
+ * Gmsh's C API is process-global and changes its process's environment,
+ * locale, stack limit and OpenMP thread count, so it never runs in the
+ * caller's process: each call starts frond's helper program frond-qmesh
+ * (installed in $(libexecdir)/frond; the environment variable FROND_QMESH
+ * names another) and exchanges the polygon and the mesh with it over a
+ * socket pair.  Calls are reentrant and run in parallel from many threads;
+ * each costs a process start and Gmsh's loading (about 0.2 s).  Built only
+ * when Gmsh was found at configure time. */
 #ifndef FROND_QMESH_H
 #define FROND_QMESH_H
 
@@ -12,7 +17,8 @@
 extern "C" {
 #endif
 
-/* 1 when the Gmsh back end is built in. */
+/* 1 when the Gmsh helper is there to run (FROND_QMESH, the installed one,
+ * or the build tree's). */
 int frond_qmesh_available(void);
 
 /* Mesh the simple polygon boundary (nb >= 3 vertices, xy interleaved, either
@@ -27,8 +33,9 @@ int frond_qmesh_available(void);
  * Errors: FROND_ERR_INVALID (fewer than 3 vertices, non-finite numbers,
  * h <= 0, a self-intersecting polygon, a guide outside the polygon),
  * FROND_ERR_RANGE (h so small that more than 10^7 nodes would be made),
- * FROND_ERR_UNSUPPORTED (no Gmsh), FROND_ERR_NOMEM; a
- * Gmsh failure is FROND_ERR_INVALID with Gmsh's own message. */
+ * FROND_ERR_UNSUPPORTED (no Gmsh, or no helper to run), FROND_ERR_NOMEM; a
+ * Gmsh failure is FROND_ERR_INVALID with Gmsh's own message, and so is a
+ * helper that dies or answers nonsense (with how it ended). */
 frond_status frond_qmesh_polygon(frond_index nb, const double *boundary, double h,
                                  frond_index nguide, const double *guide, frond_index *n,
                                  double **xy, unsigned char **on_boundary, frond_index *ntri,

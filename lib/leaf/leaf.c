@@ -12,6 +12,7 @@
 #include "frond/qmesh.h"
 #include "leaf_impl.h"
 #include "../core/threads.h"
+#include "../mesh/qmesh_impl.h"
 
 static double now(void)
 {
@@ -139,8 +140,9 @@ frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *v
   } else if (!strcmp(key, "nodes")) {
     if (!strcmp(value, "auto")) L->nodes = LEAF_NODES_AUTO;
     else if (!strcmp(value, "gmsh")) {
-      if (!frond_qmesh_available())
-        return frond__fail(&L->err, FROND_ERR_UNSUPPORTED, "nodes gmsh: built without Gmsh");
+      char why[4096];
+      if (!frond__qmesh_helper(why, sizeof why))
+        return frond__fail(&L->err, FROND_ERR_UNSUPPORTED, "nodes gmsh: %s", why);
       L->nodes = LEAF_NODES_GMSH;
     } else if (!strcmp(value, "greedy")) L->nodes = LEAF_NODES_GREEDY;
     else return bad_value(L, key, value, "gmsh, greedy or auto");
