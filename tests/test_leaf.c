@@ -929,8 +929,9 @@ START_TEST(writes_every_file)
   synth s = make_synth(8, 1500, 3, 0);
   frond_leaf *L = run_opts(s.n, s.xyz, FAST);
   const frond_leaf_report *r = frond_leaf_report_of(L);
-  static const char *const files[] = {"report.json", "points.txt", "nodes.txt", "triangles.txt",
-                                      "surface.ply", "surface.vtu", "leaf.png"};
+  static const char *const files[] = {"report.json", "points.txt",  "nodes.txt",
+                                      "triangles.txt", "outline.txt", "surface.ply",
+                                      "surface.vtu", "leaf.png"};
   int pictures = frond_picture_available();
   for (int scanner = 0; scanner < 2; scanner++) {
     char dir[] = "/tmp/frond-leaf-XXXXXX";
@@ -947,13 +948,13 @@ START_TEST(writes_every_file)
     }
     closedir(d);
     ck_assert_int_eq(lock, 1);
-    ck_assert_int_eq(entries, 6 + pictures);
-    for (int k = 0; k < 7; k++) {
+    ck_assert_int_eq(entries, 7 + pictures);
+    for (int k = 0; k < 8; k++) {
       char path[512];
       struct stat st;
       snprintf(path, sizeof path, "%s/%s", dir, files[k]);
       int there = stat(path, &st) == 0 && st.st_size > 0;
-      ck_assert_msg(there == (k < 6 || pictures), "%s: %d", files[k], there);
+      ck_assert_msg(there == (k < 7 || pictures), "%s: %d", files[k], there);
     }
     /* report.json holds the report's figures, %.17g */
     char path[512], text[8192];
@@ -970,6 +971,8 @@ START_TEST(writes_every_file)
     ck_assert_int_eq(data_rows(dir, "points.txt"), s.n);
     ck_assert_int_eq(data_rows(dir, "nodes.txt"), r->triangulation_points);
     ck_assert_int_eq(data_rows(dir, "triangles.txt"), r->triangles);
+    const double *ouv;
+    ck_assert_int_eq(data_rows(dir, "outline.txt"), frond_leaf_outline(L, &ouv));
     remove_dir(dir);
   }
   ck_assert_int_eq(frond_leaf_write(L, "/nonexistent-frond-dir/x", 0), FROND_ERR_IO);

@@ -191,6 +191,24 @@ static frond_status write_mesh_text(frond_leaf *L, const char *dir, int scanner)
   return close_out(L, &o);
 }
 
+/* The outline polygon, the domain of a PDE on the leaf (frond pde --domain
+ * polygon:FILE reads it): always in the plane frame, where it is a plane
+ * polygon; in the scanner frame it would be a curve in space. */
+static frond_status write_outline(frond_leaf *L, const char *dir)
+{
+  out_file o;
+  frond_status st = open_out(L, &o, dir, "outline.txt");
+  if (st != FROND_OK) return st;
+  fputs("# u v   (plane frame: the outline polygon, counter-clockwise, not closed)\n", o.f);
+  for (frond_index i = 0; i < L->noutline; i++) {
+    put_num(o.f, L->outline[2 * i]);
+    fputc(' ', o.f);
+    put_num(o.f, L->outline[2 * i + 1]);
+    fputc('\n', o.f);
+  }
+  return close_out(L, &o);
+}
+
 /* The signed error of the nearest tested point, for colouring a display
  * vertex. */
 static frond_status nearest_errors(frond_leaf *L, frond_index nv, const double *uvw, double *err_out)
@@ -280,9 +298,9 @@ done:
   return st;
 }
 
-static const char *const output_names[] = {"report.json",  "points.txt",  "nodes.txt",
-                                           "triangles.txt", "surface.ply", "surface.vtu",
-                                           "leaf.png",      NULL};
+static const char *const output_names[] = {"report.json", "points.txt",  "nodes.txt",
+                                           "triangles.txt", "outline.txt", "surface.ply",
+                                           "surface.vtu", "leaf.png",    NULL};
 /* what an earlier run's surface gave (frond droplet), which this run's does not replace */
 static const char *const stale_names[] = {"droplets.txt", NULL};
 
@@ -339,6 +357,7 @@ frond_status frond_leaf_write(frond_leaf *L, const char *dir, int scanner)
   st = write_report(L, stage, scanner);
   if (st == FROND_OK) st = write_points(L, stage, scanner);
   if (st == FROND_OK) st = write_mesh_text(L, stage, scanner);
+  if (st == FROND_OK) st = write_outline(L, stage);
   if (st == FROND_OK) st = write_surface_and_picture(L, stage, scanner);
   if (st == FROND_OK) {
     for (int i = 0; stale_names[i]; i++) {

@@ -17,7 +17,7 @@ check "scan and truth have the same number of points" \
 
 expect_ok "leaf runs on the synthetic scan" -- \
   "$FROND" leaf "$SCAN" --truth "$TRUTH" --out "$TMP/a"
-for f in report.json points.txt nodes.txt triangles.txt surface.ply surface.vtu leaf.png; do
+for f in report.json points.txt nodes.txt triangles.txt outline.txt surface.ply surface.vtu leaf.png; do
   check "output $f written" test -s "$TMP/a/$f"
 done
 check "leaf.png is a PNG" bash -c "head -c 8 '$TMP/a/leaf.png' | od -An -tx1 | grep -q '89 50 4e 47'"
@@ -41,6 +41,10 @@ check "triangulation points equal nodes.txt's rows" \
   test "$(json "$R" triangulation_points)" -eq "$(grep -vc '^#' "$TMP/a/nodes.txt")"
 check "triangles equal triangles.txt's rows" \
   test "$(json "$R" triangles)" -eq "$(grep -vc '^#' "$TMP/a/triangles.txt")"
+check "outline.txt is a counter-clockwise polygon of 2-column rows" \
+  awk '!/^#/ { if (NF != 2) exit 1; x[n] = $1; y[n] = $2; n++ }
+       END { if (n < 3) exit 1; a = 0; for (i = 0; i < n; i++) { j = (i + 1) % n; a += x[i] * y[j] - x[j] * y[i] }
+             exit !(a > 0) }' "$TMP/a/outline.txt"
 check "at most 10% of the points are nodes" \
   awk -v m="$(json "$R" triangulation_points)" -v n="$(json "$R" points)" 'BEGIN { exit !(m <= 0.10 * n) }'
 check "the synthetic outliers are removed" test "$(json "$R" outliers_removed)" -ge 3
