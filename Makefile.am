@@ -50,7 +50,7 @@ endif
 lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c lib/core/errno_text.c lib/core/alloc.c \
 	lib/core/points_impl.h lib/core/points.c lib/core/reader.c \
-	lib/core/decimal.h lib/core/decimal.c lib/core/decimal_format.c lib/core/lines.h lib/core/lines.c lib/core/testfun.c lib/core/stats.c lib/core/near_sites.c \
+	lib/core/decimal.h lib/core/decimal.c lib/core/decimal_format.c lib/core/lines.h lib/core/lines.c lib/core/outdir.h lib/core/outdir.c lib/core/testfun.c lib/core/stats.c lib/core/near_sites.c \
 	lib/core/scan.c lib/core/ply.h lib/core/ply.c lib/core/surface_write.c \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \

@@ -5,22 +5,18 @@
 #endif
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include "frond/picture.h"
 #include "frond/scan.h"
+#include "../core/outdir.h"
 #include "leaf_impl.h"
 
 enum { DISPLAY_REFINE = 6, PICTURE_W = 1600, PICTURE_H = 800 };
-/* A directory name may take DIR_MAX bytes; paths inside it get PATH_ROOM
- * (the staging directory's suffix and a file name fit in the difference). */
-enum { DIR_MAX = 4000, PATH_ROOM = 4200 };
+enum { PATH_ROOM = FROND__PATH_ROOM };
 
 typedef struct out_file {
   FILE *f;
@@ -306,80 +302,20 @@ static const char *const stale_names[] = {"droplets.txt", NULL};
 
 const char *const *frond_leaf_output_files(void) { return output_names; }
 
-/* Remove what the staging directory holds, then the directory. */
-static void remove_staging(const char *stage)
-{
-  char path[2 * PATH_ROOM];
-  for (int i = 0; output_names[i]; i++) {
-    snprintf(path, sizeof path, "%s/%s", stage, output_names[i]);
-    remove(path);
-  }
-  rmdir(stage);
-}
-
-/* The files are written into a fresh directory inside dir and renamed into
- * place only when all of them are complete, under an exclusive lock on
- * dir/.frond-leaf.lock that a second run does not wait for: it refuses.
- * So a failed run leaves dir as it was, and two runs never mix their
- * files (each file is whole and from one run). */
+/* The files are written whole into dir, under its lock (lib/core/outdir.h): a failed run
+ * leaves dir as it was, and two runs never mix their files. */
 frond_status frond_leaf_write(frond_leaf *L, const char *dir, int scanner)
 {
   if (!L || !dir) return FROND_ERR_INVALID;
   if (!L->have_result) return frond__fail(&L->err, FROND_ERR_STATE, "no result to write");
-  if (strlen(dir) > DIR_MAX)
-    return frond__fail(&L->err, FROND_ERR_INVALID, "output directory name too long");
-  char lock[PATH_ROOM], stage[PATH_ROOM], from[2 * PATH_ROOM], to[PATH_ROOM];
-  snprintf(lock, sizeof lock, "%s/.frond-leaf.lock", dir);
-  snprintf(stage, sizeof stage, "%s/.frond-leaf.XXXXXX", dir);
-  int fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) return frond__fail(&L->err, FROND_ERR_IO, "%s: %s", lock, FROND__STRERROR(errno));
-  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    int e = errno;
-    if (e == EWOULDBLOCK) {
-      close(fd);
-      return frond__fail(&L->err, FROND_ERR_IO,
-                         "%s: in use by another frond leaf run (its lock %s is held)", dir, lock);
-    }
-    /* a file system without locks (ENOLCK, EOPNOTSUPP): the staging still
-     * keeps every file whole */
-    if (e != ENOLCK && e != EOPNOTSUPP) {
-      close(fd);
-      return frond__fail(&L->err, FROND_ERR_IO, "%s: cannot lock: %s", lock, FROND__STRERROR(e));
-    }
-  }
-  frond_status st = FROND_OK;
-  if (!mkdtemp(stage)) {
-    st = frond__fail(&L->err, FROND_ERR_IO, "%s: cannot create a staging directory: %s", dir,
-                     FROND__STRERROR(errno));
-    close(fd);
-    return st;
-  }
+  frond__outdir o;
+  frond_status st = frond__outdir_begin(&o, dir, "leaf", output_names, &L->err);
+  if (st != FROND_OK) return st;
+  const char *stage = o.stage;
   st = write_report(L, stage, scanner);
   if (st == FROND_OK) st = write_points(L, stage, scanner);
   if (st == FROND_OK) st = write_mesh_text(L, stage, scanner);
   if (st == FROND_OK) st = write_outline(L, stage);
   if (st == FROND_OK) st = write_surface_and_picture(L, stage, scanner);
-  if (st == FROND_OK) {
-    for (int i = 0; stale_names[i]; i++) {
-      snprintf(to, sizeof to, "%s/%s", dir, stale_names[i]);
-      if (remove(to) != 0 && errno != ENOENT) {
-        st = frond__fail(&L->err, FROND_ERR_IO, "%s: %s", to, FROND__STRERROR(errno));
-        break;
-      }
-    }
-  }
-  for (int i = 0; st == FROND_OK && output_names[i]; i++) {
-    snprintf(from, sizeof from, "%s/%s", stage, output_names[i]);
-    snprintf(to, sizeof to, "%s/%s", dir, output_names[i]);
-    if (access(from, F_OK) != 0) { /* leaf.png without pictures: an old one would mislead */
-      if (remove(to) != 0 && errno != ENOENT)
-        st = frond__fail(&L->err, FROND_ERR_IO, "%s: %s", to, FROND__STRERROR(errno));
-      continue;
-    }
-    if (rename(from, to) != 0)
-      st = frond__fail(&L->err, FROND_ERR_IO, "%s: %s", to, FROND__STRERROR(errno));
-  }
-  remove_staging(stage);
-  close(fd); /* releases the lock */
-  return st;
+  return frond__outdir_end(&o, st, stale_names, &L->err);
 }
