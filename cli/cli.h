@@ -177,5 +177,6 @@ int cli_cmd_compare(int argc, char **argv);
 int cli_cmd_leaf(int argc, char **argv);
 int cli_cmd_synth_leaf(int argc, char **argv);
 int cli_cmd_droplet(int argc, char **argv);
+int cli_cmd_pde(int argc, char **argv);
 
 #endif

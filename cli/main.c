@@ -19,6 +19,7 @@ static const cli_command commands[] = {
   {"leaf", "a leaf scan to a measured, pictured C1 surface", cli_cmd_leaf},
   {"synth-leaf", "a synthetic leaf scan with a known true surface", cli_cmd_synth_leaf},
   {"droplet", "droplet paths down a fitted leaf surface", cli_cmd_droplet},
+  {"pde", "a Poisson problem on scattered nodes (Kansa, RBF-FD), measured", cli_cmd_pde},
 };
 
 enum { NCOMMANDS = (int)(sizeof commands / sizeof commands[0]) };
@@ -35,7 +36,7 @@ static void usage(FILE *f)
   fprintf(f, "usage: frond SUBCOMMAND [options] ARGS...\n"
              "       frond help SUBCOMMAND | frond --help | frond --version\n"
              "\n"
-             "Scattered-data interpolation in the plane.\n"
+             "Scattered-data interpolation in the plane, and PDEs on scattered nodes.\n"
              "\n"
              "subcommands:\n");
   for (int i = 0; i < NCOMMANDS; i++)
