@@ -170,6 +170,117 @@ START_TEST(test_lap_fd)
 }
 END_TEST
 
+/* The mixed second difference of phi(|x|) at x with step h (O(h^2)), and
+ * in *bound its rounding error as in five_point. */
+static double mixed_difference(const frond_kernel *k, double c, const double x[2], double h,
+                               double *bound)
+{
+  static const double sx[4] = {1, 1, -1, -1}, sy[4] = {1, -1, 1, -1};
+  double sum = 0, b = 0;
+  for (int j = 0; j < 4; j++) {
+    double rho = hypot(x[0] + sx[j] * h, x[1] + sy[j] * h);
+    double v = k->phi(rho, c);
+    sum += sx[j] * sy[j] * v;
+    b += fabs(v) + fabs(rho * phi_prime(k, rho, c));
+  }
+  *bound = EVAL_EPS * b / (4.0 * h * h);
+  return sum / (4.0 * h * h);
+}
+
+/* d2mix against finite differences of phi itself: the Hessian's
+ * off-diagonal entry d2/dxdy phi(|x|) = d2mix(r) x y, from a Richardson-
+ * extrapolated mixed difference (O(h^4)) at points whose x y is not small
+ * against r^2, so that dividing by x y does not magnify the error. */
+START_TEST(test_d2mix_fd)
+{
+  const frond_kernel *k = kernel(_i);
+  static const double angles[] = {0.35, 1.1, 2.2, 4.0};
+  for (int ic = 0; ic < NC; ic++) {
+    for (int is = 0; is < NS; is++) {
+      double c = test_c[ic], r = test_s[is] * c;
+      if (r == 0) continue; /* test_d2mix_at_zero's */
+      for (int ia = 0; ia < 4; ia++) {
+        double x[2] = {r * cos(angles[ia]), r * sin(angles[ia])};
+        double rr = hypot(x[0], x[1]), xy = x[0] * x[1];
+        double h = 1e-2 * local_scale(k, rr, c), b1, b2;
+        double coarse = mixed_difference(k, c, x, h, &b1);
+        double fine = mixed_difference(k, c, x, 0.5 * h, &b2);
+        double got = (4.0 * fine - coarse) / 3.0 / xy;
+        double want = k->d2mix(rr, c);
+        CHECK_CLOSE(k, "d2mix", rr, c, got, want,
+                    REL_TOL * fabs(want) + (4.0 * b2 + b1) / 3.0 / fabs(xy));
+      }
+    }
+  }
+}
+END_TEST
+
+/* The Hessian d2mix x x^T + (phi'/r) I has the Laplacian as its trace, at
+ * every r including 0 (where d2mix is multiplied by r^2 = 0), and d2mix
+ * agrees with its definition (phi'' - phi'/r) / r^2 where that form is not
+ * swamped by cancellation. */
+START_TEST(test_hessian_trace)
+{
+  const frond_kernel *k = kernel(_i);
+  static const double more[] = {1e-6, 1e-3, 0.1, 0.7, 1.0, 2.0};
+  for (int ic = 0; ic < NC; ic++) {
+    for (int is = 0; is < NS + 6; is++) {
+      double c = test_c[ic], r = (is < NS ? test_s[is] : more[is - NS]) * c;
+      double d2m = k->d2mix(r, c), dor = k->dphi_over_r(r, c), lap = k->lap(r, c);
+      double trace = d2m * r * r + 2.0 * dor;
+      CHECK_CLOSE(k, "Hessian trace - lap", r, c, trace, lap,
+                  1e-13 * (fabs(d2m * r * r) + 2.0 * fabs(dor) + fabs(lap)) + DBL_MIN);
+      if (r > 0) {
+        double d2 = k->d2phi(r, c), def = (d2 - dor) / (r * r);
+        CHECK_CLOSE(k, "d2mix - (phi'' - phi'/r)/r^2", r, c, d2m, def,
+                    1e-13 * (fabs(d2) + fabs(dor)) / (r * r) + DBL_MIN);
+      }
+    }
+  }
+}
+END_TEST
+
+/* d2mix at r = 0: the limits (times c^-4, c^-3, c^-5) where they exist,
+ * reached continuously; 0 by convention for phs3, wendland-c2 and tps,
+ * where it diverges, and there the Hessian term d2mix r^2 is bounded
+ * (-> 0 for phs3 and C2, == 2 for TPS), which is what makes 0 right. */
+START_TEST(test_d2mix_at_zero)
+{
+  struct {
+    const frond_kernel *k;
+    double value;
+    int power, diverges;
+  } z[] = {
+    {frond_kernel_mq, -1, -3, 0},          {frond_kernel_imq, 3, -5, 0},
+    {frond_kernel_gaussian, 4, -4, 0},     {frond_kernel_tps, 0, 0, 1},
+    {frond_kernel_phs3, 0, 0, 1},          {frond_kernel_phs5, 0, 0, 0},
+    {frond_kernel_phs7, 0, 0, 0},          {frond_kernel_wendland_c2, 0, 0, 1},
+    {frond_kernel_wendland_c4, 1680, -4, 0}, {frond_kernel_wendland_c6, 528, -4, 0},
+  };
+  for (int i = 0; i < NKERNELS; i++) {
+    const frond_kernel *k = z[i].k;
+    for (int ic = 0; ic < NC; ic++) {
+      double c = test_c[ic], want = z[i].value * pow(c, z[i].power);
+      CHECK_CLOSE(k, "d2mix(0)", 0.0, c, k->d2mix(0.0, c), want, 1e-14 * fabs(want) + DBL_MIN);
+      double r = 1e-8 * c, near = k->d2mix(r, c);
+      if (!z[i].diverges) {
+        /* 15 r and 35 r^3 for phs5 and phs7: the limit 0, approached linearly */
+        CHECK_CLOSE(k, "d2mix near 0", r, c, near, want, 1e-6 * fabs(want) + 16.0 * r);
+      } else {
+        ck_assert_msg(fabs(near) > 1e6 * (fabs(k->dphi_over_r(c, c)) + 1.0) / (c * c),
+                      "%s: d2mix(%g) = %g should diverge", k->name, r, near);
+        double term = near * r * r;
+        if (k == frond_kernel_tps)
+          CHECK_CLOSE(k, "d2mix r^2", r, c, term, 2.0, 1e-14);
+        else
+          ck_assert_msg(fabs(term) <= 100.0 * r / (c * c * c) + 3.0 * r,
+                        "%s: d2mix r^2 = %g at r = %g", k->name, term, r);
+      }
+    }
+  }
+}
+END_TEST
+
 /* Block forms against the scalars on an array that includes 0, points on
  * and beyond a Wendland support, and an odd length for any vector tail.
  * r2 = r * r exactly, and sqrt(fl(r * r)) == r in IEEE arithmetic, so both
@@ -190,10 +301,12 @@ START_TEST(test_block_matches_scalar)
       r[i] = c * (i < nfixed ? fixed[i] : 3.0 * test_uniform(&state));
       r2[i] = r[i] * r[i];
     }
-    static const char *what[3] = {"phi block", "dphi_over_r block", "lap block"};
-    frond_kernel_block_fn block[3] = {k->phi_block, k->dphi_over_r_block, k->lap_block};
-    frond_kernel_fn scalar[3] = {k->phi, k->dphi_over_r, k->lap};
-    for (int f = 0; f < 3; f++) {
+    static const char *what[4] = {"phi block", "dphi_over_r block", "lap block",
+                                  "d2mix block"};
+    frond_kernel_block_fn block[4] = {k->phi_block, k->dphi_over_r_block, k->lap_block,
+                                      k->d2mix_block};
+    frond_kernel_fn scalar[4] = {k->phi, k->dphi_over_r, k->lap, k->d2mix};
+    for (int f = 0; f < 4; f++) {
       block[f](M, r2, c, out);
       for (int i = 0; i < M; i++) {
         double want = scalar[f](sqrt(r2[i]), c);
@@ -212,10 +325,12 @@ START_TEST(test_block_edge_cases)
   k->phi_block(0, r2, 1.0, sentinel);
   k->dphi_over_r_block(0, r2, 1.0, sentinel);
   k->lap_block(0, r2, 1.0, sentinel);
+  k->d2mix_block(0, r2, 1.0, sentinel);
   ck_assert_double_eq(sentinel[0], -7.0);
   ck_assert_double_eq(sentinel[1], -7.0);
-  frond_kernel_block_fn block[3] = {k->phi_block, k->dphi_over_r_block, k->lap_block};
-  for (int f = 0; f < 3; f++) {
+  frond_kernel_block_fn block[4] = {k->phi_block, k->dphi_over_r_block, k->lap_block,
+                                    k->d2mix_block};
+  for (int f = 0; f < 4; f++) {
     memcpy(buf, r2, sizeof buf);
     block[f](5, r2, 0.7, out);
     block[f](5, buf, 0.7, buf);
@@ -230,15 +345,17 @@ START_TEST(test_finite_at_zero)
   for (int i = 0; i < NKERNELS; i++) {
     const frond_kernel *k = kernel(i);
     for (int ic = 0; ic < (int)(sizeof cs / sizeof cs[0]); ic++) {
-      double c = cs[ic], zero = 0.0, out[3];
+      double c = cs[ic], zero = 0.0, out[4];
       ck_assert_msg(isfinite(k->phi(0, c)), "%s phi(0, %g)", k->name, c);
       ck_assert_msg(isfinite(k->dphi_over_r(0, c)), "%s dphi_over_r(0, %g)", k->name, c);
       ck_assert_msg(isfinite(k->d2phi(0, c)), "%s d2phi(0, %g)", k->name, c);
       ck_assert_msg(isfinite(k->lap(0, c)), "%s lap(0, %g)", k->name, c);
+      ck_assert_msg(isfinite(k->d2mix(0, c)), "%s d2mix(0, %g)", k->name, c);
       k->phi_block(1, &zero, c, &out[0]);
       k->dphi_over_r_block(1, &zero, c, &out[1]);
       k->lap_block(1, &zero, c, &out[2]);
-      for (int f = 0; f < 3; f++)
+      k->d2mix_block(1, &zero, c, &out[3]);
+      for (int f = 0; f < 4; f++)
         ck_assert_msg(isfinite(out[f]), "%s block %d at r2=0, c=%g", k->name, f, c);
     }
   }
@@ -348,6 +465,7 @@ START_TEST(test_c_ignored)
       ck_assert_double_eq(k->dphi_over_r(r, 0.1), k->dphi_over_r(r, 10.0));
       ck_assert_double_eq(k->d2phi(r, 0.1), k->d2phi(r, 0.0));
       ck_assert_double_eq(k->lap(r, 0.1), k->lap(r, -3.0));
+      ck_assert_double_eq(k->d2mix(r, 0.1), k->d2mix(r, 10.0));
     }
   }
 }
@@ -370,9 +488,11 @@ START_TEST(test_wendland_support)
         ck_assert_double_eq(k->dphi_over_r(r, c), 0.0);
         ck_assert_double_eq(k->d2phi(r, c), 0.0);
         ck_assert_double_eq(k->lap(r, c), 0.0);
+        ck_assert_double_eq(k->d2mix(r, c), 0.0);
       }
-      frond_kernel_block_fn block[3] = {k->phi_block, k->dphi_over_r_block, k->lap_block};
-      for (int f = 0; f < 3; f++) {
+      frond_kernel_block_fn block[4] = {k->phi_block, k->dphi_over_r_block, k->lap_block,
+                                        k->d2mix_block};
+      for (int f = 0; f < 4; f++) {
         block[f](nb, r2, c, out);
         for (int b = 0; b < nb; b++) ck_assert_double_eq(out[b], 0.0);
       }
@@ -488,8 +608,8 @@ START_TEST(test_flags)
     ck_assert_msg(k->sign == want[i].sign, "%s sign", k->name);
     ck_assert_msg((k->positive_definite != 0) == (k->min_degree == -1), "%s pd/degree", k->name);
     ck_assert_msg(k->formula && k->formula[0], "%s formula", k->name);
-    ck_assert(k->phi && k->dphi_over_r && k->d2phi && k->lap);
-    ck_assert(k->phi_block && k->dphi_over_r_block && k->lap_block);
+    ck_assert(k->phi && k->dphi_over_r && k->d2phi && k->lap && k->d2mix);
+    ck_assert(k->phi_block && k->dphi_over_r_block && k->lap_block && k->d2mix_block);
   }
 }
 END_TEST
@@ -625,6 +745,9 @@ static Suite *kernel_suite(void)
   tcase_add_loop_test(tc, test_dphi_fd, 0, NKERNELS);
   tcase_add_loop_test(tc, test_d2phi_fd, 0, NKERNELS);
   tcase_add_loop_test(tc, test_lap_fd, 0, NKERNELS);
+  tcase_add_loop_test(tc, test_d2mix_fd, 0, NKERNELS);
+  tcase_add_loop_test(tc, test_hessian_trace, 0, NKERNELS);
+  tcase_add_test(tc, test_d2mix_at_zero);
   suite_add_tcase(s, tc);
 
   tc = tcase_create("block");

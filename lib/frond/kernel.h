@@ -18,7 +18,32 @@
  * they may be called in place (out == r2).  c must be > 0 for the kernels
  * that use it.  TPS at r = 0: phi'/r is taken as 0 (it multiplies x - y = 0),
  * and phi'' and the Laplacian, which diverge like log r there, are defined
- * as 0; collocation at the centres needs a PHS kernel instead. */
+ * as 0; collocation at the centres needs a PHS kernel instead.
+ *
+ * d2mix(r) = (phi''(r) - phi'(r)/r) / r^2 completes the Hessian:
+ *   d2/dx_i dx_j phi(|x|) = d2mix(r) x_i x_j + (phi'(r)/r) delta_ij,
+ * whose trace is phi'' + phi'/r = lap.  Each kernel writes it in closed form
+ * (no difference of the two large terms), finite at r = 0 where the limit
+ * exists:
+ *   mq          -1 / q^{3/2},  q = c^2 + r^2
+ *   imq          3 / q^{5/2}
+ *   gaussian     4 exp(-(r/c)^2) / c^4
+ *   wendland-c4  1680 (1-s)^4_+ / c^4,  s = r/c
+ *   wendland-c6  528 (1-s)^6_+ (6s + 1) / c^4
+ *   phs5, phs7   15 r, 35 r^3
+ * and, where it diverges at r = 0, a convention that keeps the Hessian right:
+ *   phs3         3 / r;  wendland-c2  60 (1-s)^2_+ / (c^3 r)
+ *                The Hessian term d2mix x_i x_j is 3 x_i x_j / r (resp.
+ *                60 x_i x_j (1-s)^2 / (c^3 r)), bounded by 3 r and tending
+ *                to 0, and the true Hessian at 0 is 0 (phs3) or
+ *                -20 delta_ij / c^2 (C2, from phi'/r): d2mix(0) is defined
+ *                as 0, so that every product d2mix * x_i x_j is exact there.
+ *   tps          2 / r^2: the term 2 x_i x_j / r^2 stays bounded but has
+ *                no limit (it depends on the direction), and phi'/r =
+ *                2 log r + 1 diverges: the TPS Hessian is singular at its
+ *                centre.  d2mix(0) is defined as 0, like phi''(0), phi'/r(0)
+ *                and lap(0), only to keep matrices finite.
+ * The block form d2mix_block takes squared distances like the others. */
 #ifndef FROND_KERNEL_H
 #define FROND_KERNEL_H
 
@@ -47,9 +72,11 @@ typedef struct frond_kernel {
   frond_kernel_fn dphi_over_r; /* phi'(r)/r */
   frond_kernel_fn d2phi;       /* phi''(r) */
   frond_kernel_fn lap;         /* phi''(r) + phi'(r)/r */
+  frond_kernel_fn d2mix;       /* (phi''(r) - phi'(r)/r) / r^2: the Hessian's x_i x_j term */
   frond_kernel_block_fn phi_block;
   frond_kernel_block_fn dphi_over_r_block;
   frond_kernel_block_fn lap_block;
+  frond_kernel_block_fn d2mix_block;
 } frond_kernel;
 
 extern const frond_kernel *const frond_kernel_mq;

@@ -22,6 +22,13 @@ static inline double gaussian_core_lap(double r2, double c)
   return 4.0 * exp(-u) * (u - 1.0) / c2;
 }
 
+/* (phi'' - phi'/r) / r^2 = 4 u exp(-u) / (c^2 r^2) = 4 exp(-u) / c^4. */
+static inline double gaussian_core_d2mix(double r2, double c)
+{
+  double c2 = c * c;
+  return 4.0 * exp(-r2 / c2) / (c2 * c2);
+}
+
 FROND__KERNEL_FROM_R2(gaussian)
 
 static const frond_kernel gaussian_kernel = {

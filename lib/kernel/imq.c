@@ -22,6 +22,13 @@ static inline double imq_core_lap(double r2, double c)
   return (r2 - 2.0 * c2) / (q * q * sqrt(q));
 }
 
+/* (phi'' - phi'/r) / r^2 = 3 r^2 / (r^2 q^{5/2}) = 3 / q^{5/2}. */
+static inline double imq_core_d2mix(double r2, double c)
+{
+  double q = c * c + r2;
+  return 3.0 / (q * q * sqrt(q));
+}
+
 FROND__KERNEL_FROM_R2(imq)
 
 static const frond_kernel imq_kernel = {

@@ -12,6 +12,7 @@
  *   static inline double P_core_dphi_over_r(double x, double c);
  *   static inline double P_core_d2phi(double x, double c);
  *   static inline double P_core_lap(double x, double c);
+ *   static inline double P_core_d2mix(double x, double c);
  * where x is r^2 after FROND__KERNEL_FROM_R2(P) (kernels that never need r
  * itself: the block form then takes no square root) or r after
  * FROND__KERNEL_FROM_R(P) (odd powers of r, Wendland's (1 - r/c)).
@@ -54,9 +55,11 @@
   FROND__KERNEL_SCALAR(P, dphi_over_r, r * r)                                                  \
   FROND__KERNEL_SCALAR(P, d2phi, r * r)                                                        \
   FROND__KERNEL_SCALAR(P, lap, r * r)                                                          \
+  FROND__KERNEL_SCALAR(P, d2mix, r * r)                                                        \
   FROND__KERNEL_BLOCK(P, phi, x)                                                               \
   FROND__KERNEL_BLOCK(P, dphi_over_r, x)                                                       \
-  FROND__KERNEL_BLOCK(P, lap, x)
+  FROND__KERNEL_BLOCK(P, lap, x)                                                               \
+  FROND__KERNEL_BLOCK(P, d2mix, x)
 
 /* Cores written in x = r.  The block form takes the square root once per
  * element. */
@@ -65,14 +68,16 @@
   FROND__KERNEL_SCALAR(P, dphi_over_r, r)                                                      \
   FROND__KERNEL_SCALAR(P, d2phi, r)                                                            \
   FROND__KERNEL_SCALAR(P, lap, r)                                                              \
+  FROND__KERNEL_SCALAR(P, d2mix, r)                                                            \
   FROND__KERNEL_BLOCK(P, phi, sqrt(x))                                                         \
   FROND__KERNEL_BLOCK(P, dphi_over_r, sqrt(x))                                                 \
-  FROND__KERNEL_BLOCK(P, lap, sqrt(x))
+  FROND__KERNEL_BLOCK(P, lap, sqrt(x))                                                         \
+  FROND__KERNEL_BLOCK(P, d2mix, sqrt(x))
 
 /* The function-pointer members of a descriptor, for a designated initialiser. */
 #define FROND__KERNEL_FUNCTIONS(P)                                                              \
   .phi = P##_phi, .dphi_over_r = P##_dphi_over_r, .d2phi = P##_d2phi, .lap = P##_lap,          \
-  .phi_block = P##_phi_block, .dphi_over_r_block = P##_dphi_over_r_block,                      \
-  .lap_block = P##_lap_block
+  .d2mix = P##_d2mix, .phi_block = P##_phi_block, .dphi_over_r_block = P##_dphi_over_r_block,  \
+  .lap_block = P##_lap_block, .d2mix_block = P##_d2mix_block
 
 #endif

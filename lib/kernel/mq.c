@@ -22,6 +22,14 @@ static inline double mq_core_lap(double r2, double c)
   return (2.0 * c2 + r2) / (q * sqrt(q));
 }
 
+/* (phi'' - phi'/r) / r^2 = (c^2 - q) / (r^2 q^{3/2}) = -1 / q^{3/2}: the r^2
+ * cancels in closed form, so there is nothing to lose at r -> 0. */
+static inline double mq_core_d2mix(double r2, double c)
+{
+  double q = c * c + r2;
+  return -1.0 / (q * sqrt(q));
+}
+
 FROND__KERNEL_FROM_R2(mq)
 
 /* -MQ is conditionally positive definite of order 1, hence sign -1 and the

@@ -1,7 +1,11 @@
 /* Odd polyharmonic splines r^k, k = 3, 5, 7.
  *
  * phi'/r = k r^{k-2}, phi'' = k(k-1) r^{k-2}, lap = k^2 r^{k-2}: all
- * vanish at r = 0, so no special case is needed.  r^k is conditionally
+ * vanish at r = 0, so no special case is needed.  The Hessian's d2mix =
+ * (phi'' - phi'/r) / r^2 = k(k-2) r^{k-4} is 15 r and 35 r^3 for k = 5, 7;
+ * for k = 3 it is 3 / r, which diverges, but its Hessian term 3 x_i x_j / r
+ * is bounded by 3 r and the Hessian of r^3 at 0 is 0: d2mix(0) = 0 makes the
+ * products exact.  r^k is conditionally
  * positive definite of order ceil(k/2) with sign (-1)^ceil(k/2), which gives
  * the min_degree and sign fields below.  The scale c is ignored. */
 #include "kernel_impl.h"
@@ -10,6 +14,7 @@ static inline double phs3_core_phi(double r, double c) { return r * r * r; }
 static inline double phs3_core_dphi_over_r(double r, double c) { return 3.0 * r; }
 static inline double phs3_core_d2phi(double r, double c) { return 6.0 * r; }
 static inline double phs3_core_lap(double r, double c) { return 9.0 * r; }
+static inline double phs3_core_d2mix(double r, double c) { return r > 0.0 ? 3.0 / r : 0.0; }
 
 static inline double phs5_core_phi(double r, double c)
 {
@@ -19,6 +24,7 @@ static inline double phs5_core_phi(double r, double c)
 static inline double phs5_core_dphi_over_r(double r, double c) { return 5.0 * r * r * r; }
 static inline double phs5_core_d2phi(double r, double c) { return 20.0 * r * r * r; }
 static inline double phs5_core_lap(double r, double c) { return 25.0 * r * r * r; }
+static inline double phs5_core_d2mix(double r, double c) { return 15.0 * r; }
 
 static inline double phs7_core_phi(double r, double c)
 {
@@ -40,6 +46,7 @@ static inline double phs7_core_lap(double r, double c)
   double r2 = r * r;
   return 49.0 * r2 * r2 * r;
 }
+static inline double phs7_core_d2mix(double r, double c) { return 35.0 * r * r * r; }
 
 FROND__KERNEL_FROM_R(phs3)
 FROND__KERNEL_FROM_R(phs5)

@@ -9,7 +9,10 @@
  *   phi''(0) = 0           2 log r + 3 diverges (no finite limit);
  *   lap(0) = 0             4 log r + 4 diverges (no finite limit): the
  *                          Laplacian of the TPS is truly singular at its centre,
- *                          so 0 only keeps collocation matrices finite.
+ *                          so 0 only keeps collocation matrices finite;
+ *   d2mix(0) = 0           2 / r^2 diverges, and d2mix x_i x_j = 2 x_i x_j / r^2
+ *                          has no limit (it depends on the direction): the
+ *                          Hessian is singular at the centre like the Laplacian.
  * The scale c is ignored. */
 #include "kernel_impl.h"
 
@@ -31,6 +34,12 @@ static inline double tps_core_d2phi(double r2, double c)
 static inline double tps_core_lap(double r2, double c)
 {
   return r2 == 0.0 ? 0.0 : 2.0 * log(r2) + 4.0;
+}
+
+/* phi'' - phi'/r = 2 exactly, so d2mix = 2 / r^2; at 0 see the header. */
+static inline double tps_core_d2mix(double r2, double c)
+{
+  return r2 == 0.0 ? 0.0 : 2.0 / r2;
 }
 
 FROND__KERNEL_FROM_R2(tps)

@@ -39,6 +39,16 @@ static inline double wc2_core_lap(double r, double c)
   return -20.0 * t * t * (2.0 - 5.0 * s) / (c * c);
 }
 
+/* (phi'' - phi'/r) / r^2 = 60 s t^2 / (c^2 r^2) = 60 t^2 / (c^3 r): C2 has an
+ * s^3 term, so this diverges like PHS r^3's 3/r, while its Hessian term
+ * 60 x_i x_j t^2 / (c^3 r) tends to 0: d2mix(0) = 0 (kernel.h).  Divided in
+ * turn rather than by c^3 r, whose product can underflow. */
+static inline double wc2_core_d2mix(double r, double c)
+{
+  double s = r / c, t = wendland_t(s);
+  return r > 0.0 ? 60.0 * t * t / c / c / c / r : 0.0;
+}
+
 /* C4: (1-s)^6 (35s^2+18s+3); d/ds = -56 s (1-s)^5 (5s+1). */
 static inline double wc4_core_phi(double r, double c)
 {
@@ -64,6 +74,13 @@ static inline double wc4_core_lap(double r, double c)
   return -112.0 * t2 * t2 * ((-20.0 * s + 4.0) * s + 1.0) / (c * c);
 }
 
+/* (phi'' - phi'/r) / r^2 = 1680 s^2 t^4 / (c^2 r^2) = 1680 t^4 / c^4. */
+static inline double wc4_core_d2mix(double r, double c)
+{
+  double s = r / c, t = wendland_t(s), t2 = t * t, c2 = c * c;
+  return 1680.0 * t2 * t2 / (c2 * c2);
+}
+
 /* C6: (1-s)^8 (32s^3+25s^2+8s+1); d/ds = -22 s (1-s)^7 (16s^2+7s+1). */
 static inline double wc6_core_phi(double r, double c)
 {
@@ -87,6 +104,13 @@ static inline double wc6_core_lap(double r, double c)
 {
   double s = r / c, t = wendland_t(s), t2 = t * t;
   return -44.0 * t2 * t2 * t2 * (((-88.0 * s - 3.0) * s + 6.0) * s + 1.0) / (c * c);
+}
+
+/* (phi'' - phi'/r) / r^2 = 528 s^2 t^6 (6s + 1) / (c^2 r^2) = 528 t^6 (6s + 1) / c^4. */
+static inline double wc6_core_d2mix(double r, double c)
+{
+  double s = r / c, t = wendland_t(s), t2 = t * t, c2 = c * c;
+  return 528.0 * t2 * t2 * t2 * (6.0 * s + 1.0) / (c2 * c2);
 }
 
 FROND__KERNEL_FROM_R(wc2)
