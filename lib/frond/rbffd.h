@@ -8,7 +8,9 @@
  * A_ij = phi(|x_i - x_j|), P_ia = p_a(x_i), so that sum_j w_j u(x_j) is exact for every
  * polynomial u of degree <= p and the RBF part controls the rest.  The system is solved in the
  * stencil's own frame (centre x_0, scale the largest distance from x_0), so that the weights
- * are invariant to motion and scale: w(s x + t) = w(x) / s^order.
+ * are invariant to motion and scale: w(s x + t) = w(x) / s^order.  The shape c of MQ, IMQ,
+ * the Gaussian and Wendland is a length in the stencil's units, so it scales with them:
+ * w(s x + t; s c) = w(x; c) / s^order.
  *
  * Operators (any combination in one call; the weights come out in the order of the bits):
  *   FROND_OP_VALUE  u            (interpolation to x_0, which need not be a stencil node)
@@ -45,7 +47,11 @@ enum {
 /* The number of operators in a mask (bits past FROND_OP_ALL are not counted). */
 int frond_rbffd_op_count(unsigned ops);
 
-/* Scratch for stencils of up to m_max nodes and degree <= degree_max (<= 6). */
+/* Scratch for stencils of up to m_max nodes and degree <= degree_max (-1..6): the system,
+ * the right-hand sides and LAPACK's workspace, so that frond_rbffd_weights never allocates.
+ * FROND_ERR_INVALID for m_max < 1 or degree_max outside -1..6, FROND_ERR_RANGE when the
+ * dense system of m_max + binom(degree_max + 2, 2) unknowns is too large for LAPACK's int,
+ * FROND_ERR_NOMEM; *out is NULL after a failure.  destroy is NULL-safe and nulls *w. */
 typedef struct frond_rbffd_work frond_rbffd_work;
 frond_status frond_rbffd_work_create(frond_rbffd_work **out, frond_index m_max, int degree_max,
                                      frond_error *err);
@@ -53,27 +59,38 @@ void frond_rbffd_work_destroy(frond_rbffd_work **w);
 
 /* Weights of the stencil xy (m nodes, interleaved) at the centre (x0, y0) for kernel k with
  * shape c (ignored by kernels without one) and polynomial degree p (-1: none; at most 6).
- * normal: the unit vector of FROND_OP_DN (NULL unless DN is asked).  w receives m weights per
- * operator, operator-major: w[i*m + j] for the i-th operator set in ops.  rcond, when not
- * NULL, receives an estimate of the reciprocal condition number of the scaled system.
+ * normal: the vector n of FROND_OP_DN, used as given (n . grad u: pass a unit vector for
+ * the normal derivative); NULL unless DN is asked.  w receives m weights per operator,
+ * operator-major: w[i*m + j] for the i-th operator set in ops.  rcond, when not NULL,
+ * receives LAPACK's estimate (dsycon, 1-norm) of the reciprocal condition number of the
+ * scaled system, or 0 when the call is refused before the factorization.
+ * TPS: when x0 is a node, the second-derivative weights use the kernel's convention
+ * phi''(0) = lap(0) = d2mix(0) = 0 for the true, divergent values (frond/kernel.h); they are
+ * still exact on the polynomials, but collocation at nodes wants a PHS kernel.
  * Errors (the message says which):
  *   FROND_ERR_INVALID   NULL arguments, m < 1 or past the work's m_max, p outside -1..6 or
- *                       past the work's degree_max, ops empty, a non-finite coordinate, a
+ *                       past the work's degree_max, ops empty or with bits past
+ *                       FROND_OP_ALL, a non-finite coordinate, centre or normal, c not finite
+ *                       and > 0 for a kernel that uses it (or c / radius out of range), a
  *                       kernel without the derivatives asked for, or an operator whose order
  *                       the polynomials cannot carry: for a kernel without a shape parameter
  *                       (PHS, TPS) the degree must reach the operator's order (p >= 2 for
- *                       second derivatives), or the weights do not converge;
+ *                       second derivatives), or the weights do not converge, and the
+ *                       kernel's min_degree, or the system need not be solvable;
  *   FROND_ERR_NOT_UNISOLVENT  fewer nodes than polynomials, or the nodes are not unisolvent
  *                       for degree p (collinear nodes for p >= 1, ...);
- *   FROND_ERR_DUPLICATE two stencil nodes coincide;
- *   FROND_ERR_SINGULAR  the system is singular to working precision. */
+ *   FROND_ERR_DUPLICATE two stencil nodes coincide (exactly; nearly coincident nodes show in
+ *                       rcond);
+ *   FROND_ERR_SINGULAR  the system is singular to working precision (rcond < DBL_EPSILON);
+ *   FROND_ERR_RANGE     the weights overflow (a stencil radius below about 1e-150 for second
+ *                       derivatives). */
 frond_status frond_rbffd_weights(frond_rbffd_work *work, const frond_kernel *k, double c, int p,
                                  frond_index m, const double *xy, double x0, double y0,
                                  const double *normal, unsigned ops, double *w, double *rcond,
                                  frond_error *err);
 
 /* The smallest stencil that carries degree p with room for the RBF part: 2 binom(p + 2, 2)
- * (12, 20, 30, 42, 56 for p = 2..6), and at least 7 for p <= 1. */
+ * (12, 20, 30, 42, 56 for p = 2..6), and at least 7 for p <= 1; 0 for p outside -1..6. */
 frond_index frond_rbffd_default_stencil(int p);
 
 #ifdef __cplusplus
