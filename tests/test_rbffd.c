@@ -99,10 +99,12 @@ static void init_kernels(void)
 
 /* Every operator is exact on every monomial x^a y^b, a + b <= p, for
  * p = 0..6 (from the kernel's minimum degree up), on random stencils of the
- * default size around a centre that is a node and one that is not.  The
+ * default size around a centre that is a node and one that is not (for PHS
+ * the operators of order <= p, below the kernel's min_degree too).  The
  * residual is measured against the rounding scale of the sum,
- * sum_j |w_j u(x_j)| + |L u(x0)|, which a solve of condition 1/rcond may
- * miss by about eps / rcond. */
+ * sum_j |w_j u(x_j)| + |L u(x0)|; Bunch-Kaufman keeps it at a few eps
+ * whatever rcond (measured: 5e-15 at worst, with rcond down to 1e-9), so
+ * 1e-12 has a margin of 200 and still fails any wrong right-hand side. */
 START_TEST(test_exact_on_polynomials)
 {
   init_kernels();
@@ -110,8 +112,8 @@ START_TEST(test_exact_on_polynomials)
   const double n[2] = {0.6, -0.8};
   frond_rbffd_work *work = NULL;
   ck_assert_int_eq(frond_rbffd_work_create(&work, frond_rbffd_default_stencil(6), 6, NULL), 0);
-  double xy[2 * 56], w[NOPS * 56], want[NOPS], worst = 0;
-  for (int p = k->min_degree < 0 ? 0 : k->min_degree; p <= 6; p++) {
+  double xy[2 * 56], w[NOPS * 56], want[NOPS];
+  for (int p = 0; p <= 6; p++) {
     frond_index m = frond_rbffd_default_stencil(p);
     unsigned ops = ops_for(k, p);
     for (int centre = 0; centre < 2; centre++) {
@@ -139,8 +141,7 @@ START_TEST(test_exact_on_polynomials)
                 scale += fabs(wi[j] * u[0]);
               }
               double res = fabs(sum - want[i]) / scale;
-              worst = fmax(worst, res * rc);
-              if (!(res <= 1e-13 / rc + 1e-12))
+              if (!(res <= 1e-12))
                 ck_abort_msg("%s p=%d %s on x^%d y^%d (centre %s a node): residual %.3g "
                              "(rcond %.3g)",
                              k->name, p, op_name[i], a, b, centre ? "is" : "is not", res, rc);
@@ -150,7 +151,6 @@ START_TEST(test_exact_on_polynomials)
       }
     }
   }
-  (void)worst;
   frond_rbffd_work_destroy(&work);
   ck_assert_ptr_null(work);
 }
@@ -481,8 +481,10 @@ START_TEST(test_refusals)
           FROND_ERR_INVALID);
   REFUSED(frond_rbffd_weights(work, frond_kernel_phs3, 0, 0, m, xy, 0.1, 0, NULL, FROND_OP_DX, w, NULL, &e_),
           FROND_ERR_INVALID);
-  REFUSED(frond_rbffd_weights(work, frond_kernel_phs5, 0, 1, m, xy, 0.1, 0, NULL, FROND_OP_VALUE, w, NULL, &e_),
-          FROND_ERR_INVALID); /* below phs5's own minimum degree 2 */
+  /* below phs5's min_degree 2 but carrying DX: allowed */
+  ck_assert_int_eq(frond_rbffd_weights(work, frond_kernel_phs5, 0, 1, m, xy, 0.1, 0, NULL, FROND_OP_DX,
+                                       w, NULL, &e),
+                   0);
   ck_assert_int_eq(frond_rbffd_weights(work, frond_kernel_phs3, 0, 1, m, xy, 0.1, 0, NULL, FROND_OP_DX,
                                        w, &rc, &e),
                    0);

@@ -75,8 +75,9 @@ void frond_rbffd_work_destroy(frond_rbffd_work **w);
  *                       kernel without the derivatives asked for, or an operator whose order
  *                       the polynomials cannot carry: for a kernel without a shape parameter
  *                       (PHS, TPS) the degree must reach the operator's order (p >= 2 for
- *                       second derivatives), or the weights do not converge, and the
- *                       kernel's min_degree, or the system need not be solvable;
+ *                       second derivatives), or the weights do not converge (a degree
+ *                       below the kernel's min_degree is allowed: the condition estimate
+ *                       guards it);
  *   FROND_ERR_NOT_UNISOLVENT  fewer nodes than polynomials, or the nodes are not unisolvent
  *                       for degree p (collinear nodes for p >= 1, ...);
  *   FROND_ERR_DUPLICATE two stencil nodes coincide (exactly; nearly coincident nodes show in

@@ -185,8 +185,9 @@ static frond_status check_arguments(const frond_rbffd_work *work, const frond_ke
 
   /* Without a shape parameter the kernel cannot make the weights of an
    * order-q operator converge: the polynomials must carry it (Flyer et al.
-   * 2016), and they must reach the kernel's own order for the system to be
-   * uniquely solvable at all. */
+   * 2016).  A degree below the kernel's min_degree is allowed, as in the
+   * global RBF: unique solvability is then not guaranteed but holds on
+   * practical stencils, and the condition estimate catches the rest. */
   if (!k->uses_c) {
     int top = -1, order = 0;
     for (int i = 0; i < NOPS; i++)
@@ -199,10 +200,6 @@ static frond_status check_arguments(const frond_rbffd_work *work, const frond_ke
                          "rbffd: %s has no shape parameter: degree %d cannot carry the order-%d "
                          "operator %s (use degree >= %d)",
                          k->name, p, order, op_table[top].name, order);
-    if (p < k->min_degree)
-      return frond__fail(err, FROND_ERR_INVALID,
-                         "rbffd: %s needs polynomials of degree >= %d (got %d)", k->name,
-                         k->min_degree, p);
   }
   return FROND_OK;
 }
