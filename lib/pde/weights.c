@@ -100,8 +100,8 @@ frond_status frond_rbffd_work_create(frond_rbffd_work **out, frond_index m_max, 
     return frond__fail(err, FROND_ERR_INVALID, "rbffd: degree_max must be in -1..%d (got %d)",
                        FROND__DEGREE_MAX, degree_max);
   frond_index n = m_max + frond_poly_count(degree_max);
-  /* LAPACK takes the order and the leading dimension as int, and n^2 is
-   * one allocation: refuse what either cannot hold */
+  /* LAPACK takes the order and the leading dimension as int and indexes
+   * a(i, j) with int arithmetic, so n^2 must stay below 2^31 */
   if (!frond__fits_int(n) || n > 46340)
     return frond__fail(err, FROND_ERR_RANGE,
                        "rbffd: m_max %lld is too large for a dense stencil system",
