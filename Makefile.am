@@ -7,6 +7,10 @@ LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/fr
 	lib/leaf/outline.c lib/leaf/nodes.c lib/leaf/smooth.c lib/leaf/score.c lib/leaf/display.c \
 	lib/leaf/output.c
 
+PDE_NODES_SOURCES = lib/pde/domain_impl.h lib/pde/domain.c lib/pde/polygon_simple.h \
+	lib/pde/polygon_simple.c lib/pde/nodes_impl.h lib/pde/boundary.c lib/pde/front.c \
+	lib/pde/nodes.c lib/pde/mesh_ratio.c
+
 # ---- the library ------------------------------------------------------------
 SPARSE_SOURCES =
 PETSC_LINKED_LIBS =
@@ -41,7 +45,7 @@ frondinclude_HEADERS = \
 	lib/frond/solver.h lib/frond/settings.h lib/frond/shape.h lib/frond/rbf.h lib/frond/mesh.h \
 	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h \
 	lib/frond/scan.h lib/frond/picture.h lib/frond/qmesh.h lib/frond/synth.h lib/frond/droplet.h \
-	lib/frond/leaf.h
+	lib/frond/leaf.h lib/frond/nodes.h
 if HAVE_PETSC
 # installed only with PETSc: it includes <mpi.h>
 frondinclude_HEADERS += lib/frond/mpi.h
@@ -71,7 +75,8 @@ lib_libfrond_la_SOURCES = \
 	lib/ct/ct_impl.h lib/ct/element.c lib/ct/surface.c lib/ct/gradient_impl.h \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
 	lib/scheme/interp.c \
-	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES)
+	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES) \
+	$(PDE_NODES_SOURCES)
 lib_libfrond_la_CPPFLAGS = $(AM_CPPFLAGS) $(QMESH_CPPFLAGS)
 lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS) $(PETSC_CFLAGS)
 lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(CHOLMOD_LIBS) $(UMFPACK_LIBS) \
@@ -128,7 +133,7 @@ if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
-	tests/test_droplet tests/test_leaf tests/test_sparse
+	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -184,6 +189,9 @@ tests_test_sparse_LDADD = $(TEST_COMMON_LDADD)
 tests_test_leaf_SOURCES = tests/test_leaf.c tests/testutil.h tests/testutil.c
 tests_test_leaf_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_leaf_LDADD = $(TEST_COMMON_LDADD)
+tests_test_nodes_SOURCES = tests/test_nodes.c tests/testutil.h tests/testutil.c
+tests_test_nodes_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_nodes_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1

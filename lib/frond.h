@@ -21,5 +21,6 @@
 #include <frond/synth.h>
 #include <frond/droplet.h>
 #include <frond/leaf.h>
+#include <frond/nodes.h>
 
 #endif

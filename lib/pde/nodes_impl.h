@@ -1,0 +1,39 @@
+/* Private interfaces between the node-generation files of lib/pde: the boundary nodes
+ * (boundary.c) and the advancing front (front.c), both in the unit frame that nodes.c sets
+ * up.  Not installed. */
+#ifndef FROND_PDE_NODES_IMPL_H
+#define FROND_PDE_NODES_IMPL_H
+
+#include <stdint.h>
+
+#include "domain_impl.h"
+
+/* A growing node list: n nodes (xy interleaved) of capacity cap.  The boundary nodes come
+ * first, with their normals, parts and (vtx) the polygon vertex each stands on, -1 for none. */
+typedef struct frond__node_list {
+  frond_index n, cap, nb;
+  double *xy;
+  double *normal; /* 2 nb */
+  int *part;      /* nb */
+  frond_index *vtx; /* nb */
+} frond__node_list;
+
+/* Append room for at least extra more nodes.  FROND_ERR_NOMEM. */
+frond_status frond__node_list_reserve(frond__node_list *L, frond_index extra, frond_error *err);
+void frond__node_list_free(frond__node_list *L);
+
+/* The number of boundary nodes spacing h would put on domain t (exact, cheap: no nodes are
+ * made). */
+frond_index frond__boundary_count(const frond_domain *t, double h);
+
+/* Put the boundary nodes of domain t at spacing about h in L (empty on entry).  See nodes.h
+ * for the rules (corners, even spacing per stretch). */
+frond_status frond__boundary_nodes(const frond_domain *t, double h, frond__node_list *L,
+                                   frond_error *err);
+
+/* Grow interior nodes in t from the nodes in L by the advancing front at spacing h, with the
+ * random rotations drawn from seed.  L's nodes all take part as seeds and obstacles. */
+frond_status frond__front_fill(const frond_domain *t, double h, uint64_t seed,
+                               frond__node_list *L, frond_error *err);
+
+#endif
