@@ -96,6 +96,9 @@ frond_status frond__front_fill(const frond_domain *t, double h, uint64_t seed,
   for (frond_index k = 0; k < G.gx * G.gy; k++) G.head[k] = -1;
   for (frond_index i = 0; i < L->n; i++) grid_insert(&G, L->xy, i);
   double r2 = h * h * (1 - 2 * NEAR_TOL);
+  /* most candidates fail the nearness test; a polygon's membership test costs more than it,
+   * a square's or disk's less: the cheaper test goes first (the outcome is the same) */
+  int contains_first = t->kind != FROND__DOMAIN_POLYGON;
   uint64_t state = seed;
   frond_status st = FROND_OK;
   for (frond_index i = 0; i < L->n; i++) {
@@ -107,7 +110,9 @@ frond_status frond__front_fill(const frond_domain *t, double h, uint64_t seed,
     for (int k = 0; k < 12; k++) {
       double dx = rc * dir[k][0] - rs * dir[k][1], dy = rs * dir[k][0] + rc * dir[k][1];
       double x = px + h * dx, y = py + h * dy;
-      if (!frond_domain_contains(t, x, y) || grid_near(&G, L->xy, x, y, r2)) continue;
+      if (contains_first ? !frond_domain_contains(t, x, y) || grid_near(&G, L->xy, x, y, r2)
+                         : grid_near(&G, L->xy, x, y, r2) || !frond_domain_contains(t, x, y))
+        continue;
       if (L->n == L->cap) {
         st = frond__node_list_reserve(L, 1, err);
         if (st != FROND_OK) goto done;
