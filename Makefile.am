@@ -7,6 +7,13 @@ LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/fr
 	lib/leaf/outline.c lib/leaf/nodes.c lib/leaf/smooth.c lib/leaf/score.c lib/leaf/display.c \
 	lib/leaf/output.c
 
+# PDEs on scattered nodes: domains and node sets, RBF-FD weights, the Poisson solver
+PDE_SOURCES = lib/pde/domain_impl.h lib/pde/domain.c lib/pde/polygon_simple.h \
+	lib/pde/polygon_simple.c lib/pde/nodes_impl.h lib/pde/boundary.c lib/pde/front.c \
+	lib/pde/nodes.c lib/pde/mesh_ratio.c lib/pde/weights.c \
+	lib/pde/pde_impl.h lib/pde/exact.c lib/pde/pde.c lib/pde/kansa.c lib/pde/rbffd.c \
+	lib/pde/output.c
+
 # ---- the library ------------------------------------------------------------
 SPARSE_SOURCES =
 PETSC_LINKED_LIBS =
@@ -41,7 +48,7 @@ frondinclude_HEADERS = \
 	lib/frond/solver.h lib/frond/settings.h lib/frond/shape.h lib/frond/rbf.h lib/frond/mesh.h \
 	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h \
 	lib/frond/scan.h lib/frond/picture.h lib/frond/qmesh.h lib/frond/synth.h lib/frond/droplet.h \
-	lib/frond/leaf.h lib/frond/rbffd.h
+	lib/frond/leaf.h lib/frond/nodes.h lib/frond/rbffd.h lib/frond/pde.h
 if HAVE_PETSC
 # installed only with PETSc: it includes <mpi.h>
 frondinclude_HEADERS += lib/frond/mpi.h
@@ -71,8 +78,8 @@ lib_libfrond_la_SOURCES = \
 	lib/ct/ct_impl.h lib/ct/element.c lib/ct/surface.c lib/ct/gradient_impl.h \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
 	lib/scheme/interp.c \
-	lib/pde/weights.c \
-	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES)
+	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES) \
+	$(PDE_SOURCES)
 lib_libfrond_la_CPPFLAGS = $(AM_CPPFLAGS) $(QMESH_CPPFLAGS)
 lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS) $(PETSC_CFLAGS)
 lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(CHOLMOD_LIBS) $(UMFPACK_LIBS) \
@@ -100,7 +107,7 @@ pkgconfig_DATA = frond.pc
 # ---- the command line ----------------------------------------------------------
 bin_PROGRAMS = cli/frond
 cli_frond_SOURCES = cli/main.c cli/cli.h cli/common.c cli/cmd_interp.c cli/cmd_shape.c cli/cmd_demo.c \
-	cli/cmd_compare.c cli/cmd_synth_leaf.c cli/cmd_droplet.c cli/cmd_leaf.c
+	cli/cmd_compare.c cli/cmd_synth_leaf.c cli/cmd_droplet.c cli/cmd_leaf.c cli/cmd_pde.c
 cli_frond_LDADD = lib/libfrond.la
 cli_frond_LDFLAGS = $(AM_LDFLAGS) $(OPENMP_CFLAGS)
 
@@ -117,19 +124,26 @@ CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \
 	tests/cli/test_leaf.sh tests/cli/test_sparse.sh
 # the README's library example is built and run with the tests
-check_PROGRAMS = examples/rbf_basic examples/droplet examples/leaf
+check_PROGRAMS = examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
+	examples/pde/leaf_poisson
+examples_pde_poisson_SOURCES = examples/pde/poisson.c
+examples_pde_poisson_LDADD = lib/libfrond.la -lm
+examples_pde_leaf_poisson_SOURCES = examples/pde/leaf_poisson.c
+examples_pde_leaf_poisson_LDADD = lib/libfrond.la -lm
 examples_leaf_SOURCES = examples/leaf.c
 examples_leaf_LDADD = lib/libfrond.la -lm
 examples_droplet_SOURCES = examples/droplet.c
 examples_droplet_LDADD = lib/libfrond.la -lm
 examples_rbf_basic_SOURCES = examples/rbf_basic.c
 examples_rbf_basic_LDADD = lib/libfrond.la -lm
-TESTS = $(CLI_TESTS) examples/rbf_basic examples/droplet examples/leaf
+TESTS = $(CLI_TESTS) examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
+	examples/pde/leaf_poisson
 if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
-	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_rbffd
+	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
+	tests/test_pde
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -188,6 +202,12 @@ tests_test_leaf_LDADD = $(TEST_COMMON_LDADD)
 tests_test_rbffd_SOURCES = tests/test_rbffd.c tests/testutil.h tests/testutil.c
 tests_test_rbffd_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_rbffd_LDADD = $(TEST_COMMON_LDADD)
+tests_test_nodes_SOURCES = tests/test_nodes.c tests/testutil.h tests/testutil.c
+tests_test_nodes_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_nodes_LDADD = $(TEST_COMMON_LDADD)
+tests_test_pde_SOURCES = tests/test_pde.c tests/testutil.h tests/testutil.c
+tests_test_pde_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_pde_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
@@ -212,13 +232,15 @@ TESTS += examples/mpi_rbf.sh
 endif
 
 # ---- benchmarks (not tests) ----------------------------------------------------------
-EXTRA_PROGRAMS = bench/bench_dense bench/bench_delaunay bench/bench_ct
+EXTRA_PROGRAMS = bench/bench_dense bench/bench_delaunay bench/bench_ct bench/bench_nodes
 bench_bench_dense_SOURCES = bench/bench_dense.c
 bench_bench_dense_LDADD = lib/libfrond.la $(LAPACK_LIBS) -lm
 bench_bench_delaunay_SOURCES = bench/bench_delaunay.c
 bench_bench_delaunay_LDADD = lib/libfrond.la -lm
 bench_bench_ct_SOURCES = bench/bench_ct.c
 bench_bench_ct_LDADD = lib/libfrond.la -lm
+bench_bench_nodes_SOURCES = bench/bench_nodes.c
+bench_bench_nodes_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
@@ -249,4 +271,4 @@ fuzz:
 .PHONY: fuzz
 
 clean-local:
-	rm -rf examples/leaf-output _build-fuzz
+	rm -rf examples/leaf-output examples/pde-leaf-output _build-fuzz

@@ -21,6 +21,8 @@
 #include <frond/synth.h>
 #include <frond/droplet.h>
 #include <frond/leaf.h>
+#include <frond/nodes.h>
 #include <frond/rbffd.h>
+#include <frond/pde.h>
 
 #endif

@@ -137,6 +137,24 @@ const double *frond_pde_solution(const frond_pde *p);
 frond_status frond_pde_eval(const frond_pde *p, frond_index m, const double *xy, double *u);
 
 void frond_pde_get_info(const frond_pde *p, frond_pde_info *info);
+
+/* Write the last solution into directory dir (which must exist), whole: the files are staged
+ * and renamed into place under dir/.frond-pde.lock, so that a failed run leaves dir as it was
+ * and a concurrent run is refused.
+ *   nodes.txt     x y kind nx ny u [exact error]: every node (kind 0 interior, 1 Dirichlet,
+ *                 2 Neumann; the normal is 0 0 inside)
+ *   check.txt     x y u exact error at the m check points (when e is given and m > 0)
+ *   pde.png       the solution as a shaded surface over the domain (the nodes' Delaunay
+ *                 triangles whose centroid lies in d; all of them when d is NULL) and a map of
+ *                 the error at the check points (when pictures are built in)
+ * e (with its frame f) is the exact solution, or NULL.  Errors: FROND_ERR_STATE before a
+ * solve, FROND_ERR_IO (the message names the file), FROND_ERR_NOMEM. */
+frond_status frond_pde_write(frond_pde *p, const char *dir, const frond_domain *d,
+                             const frond_pde_exact *e, const frond_pde_frame *f, frond_index m,
+                             const double *check_xy);
+
+/* The names of the files frond_pde_write may write, NULL-terminated. */
+const char *const *frond_pde_output_files(void);
 const char *frond_pde_last_message(const frond_pde *p);
 
 #ifdef __cplusplus

@@ -18,10 +18,14 @@
 static void clear_result(frond_pde *p)
 {
   free(p->xi);
+  free(p->xy);
+  free(p->normal);
+  free(p->kind);
   free(p->u);
   free(p->coef);
   frond__grid_destroy(&p->grid);
-  p->xi = p->u = p->coef = NULL;
+  p->xi = p->u = p->coef = p->xy = p->normal = NULL;
+  p->kind = NULL;
   p->solved = 0;
   p->n = p->nb = 0;
   p->npoly = 0;
@@ -258,11 +262,22 @@ frond_status frond_pde_solve_poisson(frond_pde *p, const frond_nodes *nodes,
   frond_index n = nodes->n;
   p->xi = frond__malloc_array(2 * n, sizeof *p->xi);
   p->u = frond__malloc_array(n, sizeof *p->u);
+  p->xy = frond__malloc_array(2 * n, sizeof *p->xy);
+  p->normal = frond__calloc_array(2 * n, sizeof *p->normal);
+  p->kind = frond__calloc_array(n, sizeof *p->kind);
   double *b = frond__malloc_array(n, sizeof *b);
-  if (!p->xi || !p->u || !b) {
+  if (!p->xi || !p->u || !p->xy || !p->normal || !p->kind || !b) {
     free(b);
     clear_result(p);
     return frond__fail(&p->err, FROND_ERR_NOMEM, "out of memory for %lld nodes", (long long)n);
+  }
+  memcpy(p->xy, nodes->xy, (size_t)(2 * n) * sizeof *p->xy);
+  for (frond_index i = 0; i < nodes->nb; i++) {
+    p->kind[i] = neumann && neumann[i] ? 2 : 1;
+    if (nodes->normal) {
+      p->normal[2 * i] = nodes->normal[2 * i];
+      p->normal[2 * i + 1] = nodes->normal[2 * i + 1];
+    }
   }
   frond__pde_frame_of(n, nodes->xy, &p->frame);
   double s = p->frame.scale;

@@ -35,6 +35,9 @@ struct frond_pde {
   frond_index n, nb;
   pde_frame frame;
   double *xi;  /* 2n node coordinates in the frame */
+  double *xy;  /* 2n node coordinates as given */
+  double *normal; /* 2n: the boundary normals as given, 0 inside */
+  unsigned char *kind; /* n: 0 interior, 1 Dirichlet, 2 Neumann */
   double *u;   /* n values at the nodes */
   const frond_kernel *kernel;
   int degree;

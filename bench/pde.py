@@ -1,0 +1,320 @@
+#!/usr/bin/python3
+"""The Poisson benchmark: frond pde poisson's convergence and cost, and an RBF-FD peer in
+NumPy/SciPy on the same nodes.  Writes doc/pde.md and its pictures.
+
+  /usr/bin/python3 bench/pde.py            the full run (about half an hour; 10^6 nodes
+                                           need ~3 GB)
+  /usr/bin/python3 bench/pde.py --quick    small sizes, to check the script (writes to
+                                           OUT, default /tmp/frond-pde-quick.md)
+
+Series (Franke's function as the manufactured solution; errors at check points that are
+not nodes, printed by frond pde poisson itself):
+  kansa      the unit square, Dirichlet, MQ with the leave-one-out c, TSVD
+  rbf-fd     the disk, Dirichlet, PHS r^3 with p = 2, 4, 6 at the default stencils
+             (12, 30, 56); the square with Neumann on the left side, p = 4
+  peer       the same disk nodes (frond's nodes.txt) solved by a plain RBF-FD written
+             here with NumPy (batched dense solves for the weights, the same PHS r^3,
+             p = 4, 30-node stencils from scipy's cKDTree) and SciPy's spsolve
+             (SuperLU); its error at frond's check points (check.txt).  Timing: each
+             side's own solve (frond's seconds, the peer's weights + assembly + solve),
+             and each process's wall time and peak resident memory.
+Each measurement is its own process (bench/benchlib.py run_child: /usr/bin/time's %M).
+
+Environment: FROND (default _build/cli/frond).
+"""
+import argparse
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import benchlib  # noqa: E402
+
+ROOT = benchlib.ROOT
+
+
+# ---------------------------------------------------------------- the peer
+
+def phs3_weights_lap_value(stencils, centres, degree):
+    """RBF-FD weights of -Laplacian (or of the value, when centres are not nodes) for
+    every stencil at once: [A P; P^T 0] [w; g] = [L phi; L p], in each stencil's frame."""
+    n, k, _ = stencils.shape
+    scale = np.max(np.linalg.norm(stencils - centres[:, None, :], axis=2), axis=1)
+    scale[scale == 0] = 1
+    s = (stencils - centres[:, None, :]) / scale[:, None, None]
+    d = np.linalg.norm(s[:, :, None, :] - s[:, None, :, :], axis=3)
+    A = d ** 3
+    powers = [(i - j, j) for i in range(degree + 1) for j in range(i + 1)]
+    npoly = len(powers)
+    P = np.stack([s[:, :, 0] ** a * s[:, :, 1] ** b for a, b in powers], axis=2)
+    M = np.zeros((n, k + npoly, k + npoly))
+    M[:, :k, :k] = A
+    M[:, :k, k:] = P
+    M[:, k:, :k] = np.transpose(P, (0, 2, 1))
+    r = np.linalg.norm(s, axis=2)
+    rhs = np.zeros((n, k + npoly, 2))
+    rhs[:, :k, 0] = -9 * r                   # -Lap r^3 = -9 r
+    rhs[:, :k, 1] = r ** 3                   # the value at the centre
+    for q, (a, b) in enumerate(powers):      # -Lap and value of the monomials at 0
+        lap = 0.0
+        if (a, b) == (2, 0) or (a, b) == (0, 2):
+            lap = 2.0
+        rhs[:, k + q, 0] = -lap
+        rhs[:, k + q, 1] = 1.0 if (a, b) == (0, 0) else 0.0
+    w = np.linalg.solve(M, rhs)[:, :k, :]
+    w[:, :, 0] /= (scale ** 2)[:, None]
+    return w
+
+
+def peer_main(argv):
+    from scipy.spatial import cKDTree
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spl
+    nodes_txt, check_txt, out_path = argv
+    nodes = np.loadtxt(nodes_txt)
+    check = np.loadtxt(check_txt)
+    xy, kind = nodes[:, :2], nodes[:, 2].astype(int)
+    exact_nodes = nodes[:, 6]
+    degree, k = 4, 30
+    t0 = time.perf_counter()
+    tree = cKDTree(xy)
+    inner = np.nonzero(kind == 0)[0]
+    _, idx = tree.query(xy[inner], k=k)
+    w = np.empty((len(inner), k))
+    for b in range(0, len(inner), 20000):    # batches bound the peer's memory
+        sl = slice(b, b + 20000)
+        w[sl] = phs3_weights_lap_value(xy[idx[sl]], xy[inner[sl]], degree)[:, :, 0]
+    bnd = np.nonzero(kind != 0)[0]
+    rows = np.concatenate([np.repeat(inner, k), bnd])
+    cols = np.concatenate([idx.ravel(), bnd])
+    vals = np.concatenate([w.ravel(), np.ones(len(bnd))])
+    A = sp.csc_matrix((vals, (rows, cols)), shape=(len(xy), len(xy)))
+    rhs = np.empty(len(xy))
+    # the same data frond solved: f at interior nodes from its exact column, by the
+    # manufactured solution's Laplacian, is not in nodes.txt; rebuild it from Franke's
+    rhs[bnd] = exact_nodes[bnd]
+    rhs[inner] = -franke_lap(xy[inner], nodes_frame(xy))
+    t1 = time.perf_counter()
+    u = spl.spsolve(A, rhs)
+    t2 = time.perf_counter()
+    cxy = check[:, :2]
+    _, cidx = tree.query(cxy, k=k)
+    cw = np.empty((len(cxy), k))
+    for b in range(0, len(cxy), 20000):
+        sl = slice(b, b + 20000)
+        cw[sl] = phs3_weights_lap_value(xy[cidx[sl]], cxy[sl], degree)[:, :, 1]
+    uc = np.sum(cw * u[cidx], axis=1)
+    err = np.abs(uc - check[:, 3])
+    with open(out_path, 'w') as fh:
+        fh.write(f'max_error={err.max():.6g} rms_error={math.sqrt(np.mean(err ** 2)):.6g} '
+                 f'assembly_seconds={t1 - t0:.6g} solve_seconds={t2 - t1:.6g} '
+                 f'seconds={t2 - t0:.6g}\n')
+
+
+def nodes_frame(xy):
+    """frond_pde_frame_of: the lower-left corner of the nodes' box and its larger side."""
+    lo = xy.min(axis=0)
+    return lo[0], lo[1], max(xy[:, 0].max() - lo[0], xy[:, 1].max() - lo[1])
+
+
+FRANKE = ((0.75, 0.25, 2, 0.25, 0, 2), (0.75, 1 / 49, -1, 0, 0.1, -1),
+          (0.5, 0.25, 7, 0.25, 0, 3), (-0.2, 1, 4, 1, 0, 7))
+
+
+def franke_lap(xy, frame):
+    x0, y0, L = frame
+    x, y = (xy[:, 0] - x0) / L, (xy[:, 1] - y0) / L
+    total = np.zeros(len(xy))
+    for a, A, xc, B, C, yc in FRANKE:
+        X, Y = 9 * x - xc, 9 * y - yc
+        e = a * np.exp(-A * X * X - B * Y * Y - C * Y)
+        ex, ey = -18 * A * X, -9 * (2 * B * Y + C)
+        total += e * (ex * ex + ey * ey - 162 * (A + B))
+    return total / L / L
+
+
+# ---------------------------------------------------------------- frond runs
+
+def parse_kv(line):
+    out = {}
+    for tok in line.split():
+        if '=' in tok:
+            k, v = tok.split('=', 1)
+            try:
+                out[k] = float(v)
+            except ValueError:
+                out[k] = v
+    return out
+
+
+def run_frond(program, env, args, work, tag, timeout):
+    out = os.path.join(work, tag + '.out')
+    run = benchlib.run_child([program, 'pde', 'poisson'] + args, stdout_path=out, env=env,
+                             timeout=timeout, mem_limit=int(6e9))
+    if not run.ok:
+        benchlib.progress(f'  {tag}: failed: {benchlib.last_error(run.stderr)}')
+        return None
+    with open(out) as fh:
+        kv = parse_kv(fh.read())
+    kv['wall'], kv['mb'] = run.wall, run.mb
+    benchlib.progress(f'  {tag}: nodes {kv["nodes"]:.0f} max error {kv["max_error"]:.3g} '
+                      f'seconds {kv["seconds"]:.3g} peak {run.mb:.0f} MB')
+    return kv
+
+
+def orders(rows):
+    """Observed orders in h between consecutive rows."""
+    out = ['']
+    for a, b in zip(rows, rows[1:]):
+        out.append(f'{math.log(a["max_error"] / b["max_error"]) / math.log(a["h"] / b["h"]):.2f}')
+    return out
+
+
+def series_table(rows):
+    table = benchlib.md_table(
+        ['nodes', 'h', 'max error', 'rms error', 'order', 'c', 'seconds', 'assembly s',
+         'solve s', 'peak MB'],
+        [[f'{r["nodes"]:.0f}', f'{r["h"]:.4g}', f'{r["max_error"]:.3g}',
+          f'{r["rms_error"]:.3g}', o, f'{r["c"]:.4g}' if r['c'] == r['c'] else '-',
+          f'{r["seconds"]:.3g}', f'{r["assembly_seconds"]:.3g}', f'{r["solve_seconds"]:.3g}',
+          f'{r["mb"]:.0f}'] for r, o in zip(rows, orders(rows))])
+    return table
+
+
+def plot(series, path):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for name, rows in series.items():
+        if len(rows) < 2:
+            continue
+        h = [r['h'] for r in rows]
+        ax.loglog(h, [r['max_error'] for r in rows], 'o-', label=name)
+    ax.set_xlabel('h = sqrt(area / nodes)')
+    ax.set_ylabel('max error at check points')
+    ax.set_title('Poisson, Franke\'s function: frond pde poisson')
+    ax.grid(True, which='both', alpha=0.3)
+    ax.invert_xaxis()
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('--quick', action='store_true')
+    ap.add_argument('--out', default=None)
+    ap.add_argument('--frond', default=benchlib.default_frond())
+    args = ap.parse_args()
+    out = args.out or ('/tmp/frond-pde-quick.md' if args.quick else
+                       os.path.join(ROOT, 'doc', 'pde.md'))
+    picdir = os.path.dirname(os.path.abspath(out))
+    program, env, note = benchlib.frond_program(args.frond)
+    env = benchlib.child_env(env)
+    work = tempfile.mkdtemp(prefix='frond-pde-bench-')
+    q = args.quick
+    kansa_n = [100, 200, 400] if q else [100, 200, 400, 800, 1600]
+    fd_n = [1000, 4000] if q else [1000, 4000, 16000, 64000, 256000]
+    series = {}
+    benchlib.progress('kansa, square, Dirichlet')
+    series['kansa, MQ (loo c), square'] = [r for r in (
+        run_frond(program, env, ['--method', 'kansa', '--nodes', str(n)], work, f'kansa{n}', 1800)
+        for n in kansa_n) if r]
+    for p in (2, 4, 6):
+        benchlib.progress(f'rbf-fd p = {p}, disk, Dirichlet')
+        ns = fd_n + ([] if q or p != 4 else [1000000])
+        rows = []
+        for n in ns:
+            extra = ['--out', os.path.join(work, f'disk{n}')] if p == 4 and n <= 64000 else []
+            r = run_frond(program, env, ['--method', 'rbf-fd', '--domain', 'disk', '--degree',
+                                         str(p), '--nodes', str(n)] + extra, work,
+                          f'fd{p}-{n}', 3600)
+            if r:
+                rows.append(r)
+        series[f'rbf-fd, PHS r^3, p = {p}, disk'] = rows
+    benchlib.progress('rbf-fd p = 4, square, Neumann on the left')
+    series['rbf-fd, p = 4, square, Neumann left'] = [r for r in (
+        run_frond(program, env, ['--method', 'rbf-fd', '--bc', 'neumann-left', '--nodes',
+                                 str(n)], work, f'neu{n}', 3600) for n in fd_n) if r]
+
+    benchlib.progress('peer: NumPy/SciPy RBF-FD on the same disk nodes')
+    peer_rows = []
+    frond_p4 = {int(r['nodes']): r for r in series['rbf-fd, PHS r^3, p = 4, disk']}
+    for n in [x for x in fd_n if x <= 64000]:
+        d = os.path.join(work, f'disk{n}')
+        if not os.path.exists(os.path.join(d, 'nodes.txt')):
+            continue
+        res = os.path.join(work, f'peer{n}.txt')
+        run = benchlib.run_child([sys.executable, os.path.abspath(__file__), '--peer',
+                                  os.path.join(d, 'nodes.txt'), os.path.join(d, 'check.txt'),
+                                  res], env=benchlib.child_env(), timeout=3600,
+                                 mem_limit=int(6e9))
+        if not run.ok:
+            benchlib.progress(f'  peer {n}: failed: {benchlib.last_error(run.stderr)}')
+            continue
+        with open(res) as fh:
+            kv = parse_kv(fh.read())
+        with open(os.path.join(d, 'nodes.txt')) as fh:
+            nn = sum(1 for line in fh if not line.startswith('#'))
+        f = frond_p4.get(nn)
+        if not f:
+            continue
+        peer_rows.append([f'{nn}', f'{f["max_error"]:.3g}', f'{kv["max_error"]:.3g}',
+                          f'{f["seconds"]:.3g}', f'{kv["seconds"]:.3g}',
+                          f'{kv["seconds"] / f["seconds"]:.1f}', f'{f["mb"]:.0f}',
+                          f'{run.mb:.0f}'])
+        benchlib.progress(f'  peer {nn}: max error {kv["max_error"]:.3g} seconds '
+                          f'{kv["seconds"]:.3g} peak {run.mb:.0f} MB')
+
+    conv = os.path.join(picdir, 'pde_convergence.png')
+    plot(series, conv)
+    shown_pic = None
+    for n in (4000, 1000):
+        src = os.path.join(work, f'disk{n}', 'pde.png')
+        if os.path.exists(src):
+            shown_pic = os.path.join(picdir, 'pde_disk.png')
+            shutil.copyfile(src, shown_pic)
+            break
+
+    lines = ['# The Poisson problem on scattered nodes: convergence and cost', '',
+             f'Written by `{benchlib.command_line(__file__)}` on {benchlib.machine_line()}.',
+             benchlib.versions_line() + '; ' + note + '.', '',
+             '-Laplacian u = f with Franke\'s function (TOMS 792 test function 1) as the exact '
+             'solution; errors at check points that are not nodes (a Halton set inside the '
+             'domain), as `frond pde poisson` prints them.  h = sqrt(area / nodes).  '
+             '"seconds" is the solve (choosing c, assembly, factorization and solve); peak '
+             'memory is the whole process\'s.', '',
+             f'![convergence]({os.path.basename(conv)})', '']
+    for name, rows in series.items():
+        lines += [f'## {name}', ''] + series_table(rows) + ['']
+    lines += ['## Against a NumPy/SciPy RBF-FD on the same nodes', '',
+              'The same disk nodes and check points (frond\'s nodes.txt and check.txt), PHS '
+              'r^3, p = 4, 30-node stencils, Dirichlet; the peer computes its weights by '
+              'batched dense solves in NumPy and solves with SciPy\'s spsolve (SuperLU).  '
+              'Seconds are each side\'s own solve; the ratio is peer over frond.', '']
+    lines += benchlib.md_table(['nodes', 'frond max error', 'peer max error', 'frond s',
+                                'peer s', 'peer / frond', 'frond peak MB', 'peer peak MB'],
+                               peer_rows) + ['']
+    if shown_pic:
+        lines += ['## A solution', '', 'RBF-FD on the disk (`--out DIR` writes it as pde.png): '
+                  'the solution, and the error at the check points.', '',
+                  f'![disk]({os.path.basename(shown_pic)})', '']
+    with open(out, 'w') as fh:
+        fh.write('\n'.join(lines))
+    benchlib.progress(f'wrote {out}')
+    shutil.rmtree(work, ignore_errors=True)
+
+
+if __name__ == '__main__':
+    if len(sys.argv) > 1 and sys.argv[1] == '--peer':
+        peer_main(sys.argv[2:])
+    else:
+        main()
