@@ -245,6 +245,20 @@ static int make_dir(const char *dir)
   return CLI_EXIT_OK;
 }
 
+/* The output directory: made now, before any work, and never over the input polygon. */
+static int check_out(const pde_args *a)
+{
+  const char *poly = a->domain && !strncmp(a->domain, "polygon:", 8) ? a->domain + 8 : NULL;
+  for (int i = 0; poly && frond_pde_output_files()[i]; i++) {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", a->out, frond_pde_output_files()[i]);
+    if (cli_same_file(path, poly))
+      return cli_usage_error(SUB, "--out %s would overwrite the input %s (as %s)", a->out, poly,
+                             frond_pde_output_files()[i]);
+  }
+  return make_dir(a->out);
+}
+
 static double wall(void)
 {
   struct timespec t;
@@ -276,6 +290,7 @@ static int run(const pde_args *a)
   }
   if ((rc = configure(p, a)) != CLI_EXIT_OK) goto done;
   rc = CLI_EXIT_FAIL;
+  if (a->out && (rc = check_out(a)) != CLI_EXIT_OK) goto done;
   if ((rc = make_domain(a->domain ? a->domain : "square", &d)) != CLI_EXIT_OK) goto done;
   rc = CLI_EXIT_FAIL;
   if (a->verbose) cli_note(SUB, "generating about %d nodes", a->nodes);
@@ -337,8 +352,6 @@ static int run(const pde_args *a)
          in.assembly_seconds, in.solve_seconds, in.iterations, in.method, in.kernel, in.degree,
          (long long)in.stencil, in.c, in.rcond);
   if (a->out) {
-    if ((rc = make_dir(a->out)) != CLI_EXIT_OK) goto done;
-    rc = CLI_EXIT_FAIL;
     st = frond_pde_write(p, a->out, d, e, &fr, m, cxy);
     if (st != FROND_OK) {
       cli_error(SUB, "%s", frond_pde_last_message(p));
