@@ -245,6 +245,23 @@ static int make_dir(const char *dir)
   return CLI_EXIT_OK;
 }
 
+/* A distributed solver (petsc under mpirun): every rank makes the same nodes and computes
+ * the stencils of its own rows; rank 0 alone prints and writes. */
+static int distributed_setup(const pde_args *a)
+{
+  const frond_solver *s = a->solver ? frond_solver_by_name(a->solver) : NULL;
+  if (!s || !(s->flags & FROND_SOLVER_DISTRIBUTED)) return CLI_EXIT_OK;
+  int rank = 0, size = 1;
+  frond_error err = {0};
+  frond_status st = frond_solver_comm(s, NULL, &rank, &size, &err);
+  if (st < 0) {
+    cli_error(SUB, "%s", cli_message(&err, st));
+    return CLI_EXIT_FAIL;
+  }
+  cli_set_rank(rank, size);
+  return CLI_EXIT_OK;
+}
+
 /* The output directory: made now, before any work, and never over the input polygon. */
 static int check_out(const pde_args *a)
 {
@@ -288,9 +305,10 @@ static int run(const pde_args *a)
     cli_error(SUB, "out of memory");
     goto done;
   }
-  if ((rc = configure(p, a)) != CLI_EXIT_OK) goto done;
+  if ((rc = configure(p, a)) != CLI_EXIT_OK || (rc = distributed_setup(a)) != CLI_EXIT_OK)
+    goto done;
   rc = CLI_EXIT_FAIL;
-  if (a->out && (rc = check_out(a)) != CLI_EXIT_OK) goto done;
+  if (a->out && cli_rank() == 0 && (rc = check_out(a)) != CLI_EXIT_OK) goto done;
   if ((rc = make_domain(a->domain ? a->domain : "square", &d)) != CLI_EXIT_OK) goto done;
   rc = CLI_EXIT_FAIL;
   if (a->verbose) cli_note(SUB, "generating about %d nodes", a->nodes);
@@ -345,13 +363,14 @@ static int run(const pde_args *a)
   }
   frond_pde_info in;
   frond_pde_get_info(p, &in);
-  printf("nodes=%lld h=%.6g max_error=%.6g rms_error=%.6g seconds=%.6g assembly_seconds=%.6g "
+  if (cli_rank() == 0)
+    printf("nodes=%lld h=%.6g max_error=%.6g rms_error=%.6g seconds=%.6g assembly_seconds=%.6g "
          "solve_seconds=%.6g iterations=%d method=%s kernel=%s degree=%d stencil=%lld c=%.6g "
          "rcond=%.3g\n",
          (long long)nd.n, sqrt(frond_domain_area(d) / (double)nd.n), emax, sqrt(ess / m), seconds,
          in.assembly_seconds, in.solve_seconds, in.iterations, in.method, in.kernel, in.degree,
          (long long)in.stencil, in.c, in.rcond);
-  if (a->out) {
+  if (a->out && cli_rank() == 0) {
     st = frond_pde_write(p, a->out, d, e, &fr, m, cxy);
     if (st != FROND_OK) {
       cli_error(SUB, "%s", frond_pde_last_message(p));

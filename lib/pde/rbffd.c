@@ -13,27 +13,35 @@
 #include "frond/rbffd.h"
 #include "pde_impl.h"
 
+/* The rows of the matrix as the solver layer's callbacks (frond_matrix_rows): the serial
+ * path asks for every row and turns them into columns; a distributed back end (PETSc) asks
+ * each rank for its own rows only, so that no rank computes or holds another's stencils. */
 typedef struct rbffd_rows {
-  frond_index n, k;
-  frond_index *cols; /* n * k: row i's columns at i * k (Dirichlet rows use one) */
-  double *vals;
-  frond_index *len;  /* entries in row i */
-  double radius;     /* the largest stencil radius (the coupling distance) */
+  frond_pde *p;
+  const double *normal;
+  const unsigned char *neumann;
+  frond_index k;
+  double radius;     /* the largest stencil radius met (the coupling distance) */
+  frond_status st;   /* the first failure of a callback, with its message */
+  frond_index bad;   /* its row */
+  frond_error err;
 } rbffd_rows;
 
-/* Weights of one row.  Returns a status; err is the caller's per-row error. */
-static frond_status row_weights(const frond_pde *p, frond_rbffd_work *work, const double *normal,
-                                const unsigned char *neumann, frond_index i, rbffd_rows *R,
-                                double *stencil_xy, double *radius, frond_error *err)
+static int is_dirichlet(const rbffd_rows *R, frond_index i)
 {
-  frond_index *cols = R->cols + i * R->k;
-  double *vals = R->vals + i * R->k;
-  int dirichlet = i < p->nb && !(neumann && neumann[i]);
-  if (dirichlet) {
+  return i < R->p->nb && !(R->neumann && R->neumann[i]);
+}
+
+/* Weights of row i into cols/vals (columns ascending); *len entries. */
+static frond_status row_weights(rbffd_rows *R, frond_rbffd_work *work, frond_index i,
+                                frond_index *cols, double *vals, double *stencil_xy,
+                                double *radius, frond_error *err)
+{
+  const frond_pde *p = R->p;
+  *radius = 0;
+  if (is_dirichlet(R, i)) {
     cols[0] = i;
     vals[0] = 1;
-    R->len[i] = 1;
-    *radius = 0;
     return FROND_OK;
   }
   double x = p->xi[2 * i], y = p->xi[2 * i + 1];
@@ -46,13 +54,12 @@ static frond_status row_weights(const frond_pde *p, frond_rbffd_work *work, cons
   *radius = sqrt(d2[m - 1]);
   unsigned op = i >= p->nb ? FROND_OP_LAP : FROND_OP_DN;
   frond_status st = frond_rbffd_weights(work, p->kernel, p->c_xi, p->degree, m, stencil_xy, x, y,
-                                        op == FROND_OP_DN ? normal + 2 * i : NULL, op, vals, NULL,
-                                        err);
+                                        op == FROND_OP_DN ? R->normal + 2 * i : NULL, op, vals,
+                                        NULL, err);
   if (st < 0) return st;
   if (op == FROND_OP_LAP)
     for (int j = 0; j < m; j++) vals[j] = -vals[j];
-  /* columns ascending, for the transposition below */
-  for (int a = 1; a < m; a++) {
+  for (int a = 1; a < m; a++) { /* columns ascending: an insertion sort of k entries */
     frond_index ca = cols[a];
     double va = vals[a];
     int b = a - 1;
@@ -63,94 +70,118 @@ static frond_status row_weights(const frond_pde *p, frond_rbffd_work *work, cons
     cols[b + 1] = ca;
     vals[b + 1] = va;
   }
-  R->len[i] = m;
   return FROND_OK;
 }
 
-static frond_status assemble_rows(frond_pde *p, const double *normal, const unsigned char *neumann,
-                                  rbffd_rows *R)
+static frond_status rows_count(void *ctx, frond_index nrows, const frond_index *rows,
+                               frond_index *count)
 {
+  const rbffd_rows *R = ctx;
+  for (frond_index r = 0; r < nrows; r++) count[r] = is_dirichlet(R, rows[r]) ? 1 : R->k;
+  return FROND_OK;
+}
+
+static frond_status rows_fill(void *ctx, frond_index nrows, const frond_index *rows,
+                              const frond_index *ptr, frond_index *cols, double *vals)
+{
+  rbffd_rows *R = ctx;
   frond_status first = FROND_OK;
-  frond_index bad = -1;
-  frond_error first_err = {0};
-  double radius = 0;
 #pragma omp parallel
   {
     frond_rbffd_work *work = NULL;
     frond_error e = {0};
     double *sxy = frond__malloc_array(2 * R->k, sizeof *sxy);
-    frond_status st = sxy ? frond_rbffd_work_create(&work, R->k, p->degree, &e) : FROND_ERR_NOMEM;
+    frond_status st =
+        sxy ? frond_rbffd_work_create(&work, R->k, R->p->degree, &e) : FROND_ERR_NOMEM;
+    if (st == FROND_ERR_NOMEM && !e.message[0])
+      frond__fail(&e, st, "out of memory for the stencil workspaces");
     double rmax = 0;
+    frond_index bad = -1;
 #pragma omp for schedule(dynamic, 256)
-    for (frond_index i = 0; i < R->n; i++) {
+    for (frond_index r = 0; r < nrows; r++) {
       if (st < 0) continue;
-      double r = 0;
-      st = row_weights(p, work, normal, neumann, i, R, sxy, &r, &e);
-      if (st < 0) {
-#pragma omp critical(frond_pde_rbffd_err)
-        if (bad < 0 || i < bad) {
-          bad = i;
-          first = st;
-          first_err = e;
-        }
-      }
-      if (r > rmax) rmax = r;
+      double rad = 0;
+      st = row_weights(R, work, rows[r], cols + ptr[r], vals + ptr[r], sxy, &rad, &e);
+      if (st < 0) bad = rows[r];
+      if (rad > rmax) rmax = rad;
     }
-    if (st == FROND_ERR_NOMEM && bad < 0) {
-#pragma omp critical(frond_pde_rbffd_err)
-      {
-        first = FROND_ERR_NOMEM;
-        frond__fail(&first_err, first, "out of memory for the stencil workspaces");
+#pragma omp critical(frond_pde_rbffd_rows)
+    {
+      if (rmax > R->radius) R->radius = rmax;
+      if (st < 0 && (R->st >= 0 || (bad >= 0 && bad < R->bad))) {
+        R->st = st;
+        R->bad = bad;
+        R->err = e;
       }
+      if (st < 0) first = st;
     }
-#pragma omp critical(frond_pde_rbffd_radius)
-    if (rmax > radius) radius = rmax;
     frond_rbffd_work_destroy(&work);
     free(sxy);
   }
-  R->radius = radius;
-  if (first < 0) {
-    p->err = first_err;
-    if (bad >= 0) {
-      char where[64];
-      snprintf(where, sizeof where, "the stencil of node %lld", (long long)bad);
-      frond__error_prefix(&p->err, where);
-    }
-    return first;
-  }
-  return FROND_OK;
+  return first;
 }
 
-/* Rows to columns by a counting sort: rows are visited in order, so each column's rows come
- * out ascending. */
-static frond_status to_csc(const rbffd_rows *R, frond_index **colptr, frond_index **rowind,
-                           double **values, frond_error *err)
+/* The message of a failed stencil, named by its node. */
+static void stencil_error(frond_pde *p, const rbffd_rows *R)
 {
-  frond_index n = R->n, nnz = 0;
-  for (frond_index i = 0; i < n; i++) nnz += R->len[i];
+  p->err = R->err;
+  if (R->bad >= 0) {
+    char where[64];
+    snprintf(where, sizeof where, "the stencil of node %lld", (long long)R->bad);
+    frond__error_prefix(&p->err, where);
+  }
+}
+
+/* Every row, as compressed sparse columns: the rows are counted and filled, then turned
+ * into columns by a counting sort (rows visited in order, so each column's rows come out
+ * ascending). */
+static frond_status assemble_csc(rbffd_rows *R, frond_index **colptr, frond_index **rowind,
+                                 double **values, frond_error *err)
+{
+  frond_index n = R->p->n;
+  frond_index *all = frond__malloc_array(n, sizeof *all);
+  frond_index *rp = frond__calloc_array(n + 1, sizeof *rp);
+  if (!all || !rp) {
+    free(all);
+    free(rp);
+    return frond__fail(err, FROND_ERR_NOMEM, "out of memory for %lld rows", (long long)n);
+  }
+  for (frond_index i = 0; i < n; i++) all[i] = i;
+  rows_count(R, n, all, rp + 1);
+  for (frond_index i = 0; i < n; i++) rp[i + 1] += rp[i];
+  frond_index nnz = rp[n];
+  frond_index *ci = frond__malloc_array(nnz, sizeof *ci);
+  double *cv = frond__malloc_array(nnz, sizeof *cv);
   frond_index *cp = frond__calloc_array(n + 1, sizeof *cp);
   frond_index *ri = frond__malloc_array(nnz, sizeof *ri);
   double *v = frond__malloc_array(nnz, sizeof *v);
-  frond_index *next = frond__malloc_array(n, sizeof *next);
-  if (!cp || !ri || !v || !next) {
+  frond_status st = FROND_OK;
+  if (!ci || !cv || !cp || !ri || !v)
+    st = frond__fail(err, FROND_ERR_NOMEM, "out of memory for a sparse matrix of %lld entries",
+                     (long long)nnz);
+  if (st == FROND_OK && rows_fill(R, n, all, rp, ci, cv) < 0) st = R->st;
+  if (st == FROND_OK) {
+    for (frond_index q = 0; q < nnz; q++) cp[ci[q] + 1]++;
+    for (frond_index j = 0; j < n; j++) cp[j + 1] += cp[j];
+    frond_index *next = all; /* reused: the column cursors */
+    memcpy(next, cp, (size_t)n * sizeof *next);
+    for (frond_index i = 0; i < n; i++)
+      for (frond_index q = rp[i]; q < rp[i + 1]; q++) {
+        frond_index at = next[ci[q]]++;
+        ri[at] = i;
+        v[at] = cv[q];
+      }
+  }
+  free(all);
+  free(rp);
+  free(ci);
+  free(cv);
+  if (st != FROND_OK) {
     free(cp);
     free(ri);
     free(v);
-    free(next);
-    return frond__fail(err, FROND_ERR_NOMEM, "out of memory for a sparse matrix of %lld entries",
-                       (long long)nnz);
+    return st;
   }
-  for (frond_index i = 0; i < n; i++)
-    for (frond_index a = 0; a < R->len[i]; a++) cp[R->cols[i * R->k + a] + 1]++;
-  for (frond_index j = 0; j < n; j++) cp[j + 1] += cp[j];
-  memcpy(next, cp, (size_t)n * sizeof *next);
-  for (frond_index i = 0; i < n; i++)
-    for (frond_index a = 0; a < R->len[i]; a++) {
-      frond_index j = R->cols[i * R->k + a], at = next[j]++;
-      ri[at] = i;
-      v[at] = R->vals[i * R->k + a];
-    }
-  free(next);
   *colptr = cp;
   *rowind = ri;
   *values = v;
@@ -179,29 +210,36 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
   double t0 = frond__seconds();
   st = frond__grid_create(&p->grid, n, p->xi, 0, &p->err);
   if (st < 0) return st;
-  rbffd_rows R = {n, k, NULL, NULL, NULL, 0};
-  R.cols = frond__malloc_array(n * k, sizeof *R.cols);
-  R.vals = frond__malloc_array(n * k, sizeof *R.vals);
-  R.len = frond__malloc_array(n, sizeof *R.len);
+  rbffd_rows R = {p, normal, neumann, k, 0, FROND_OK, -1, {0}};
+  frond_matrix_rows cb = {.ctx = &R, .sparse_count = rows_count, .sparse_fill = rows_fill,
+                          .npositioned = n, .xy = p->xi};
+  frond_matrix A = {.n = n, .symmetric = 0, .npositioned = n, .xy = p->xi};
   frond_index *colptr = NULL, *rowind = NULL;
   double *values = NULL;
-  if (!R.cols || !R.vals || !R.len)
-    st = frond__fail(&p->err, FROND_ERR_NOMEM, "out of memory for %lld stencils of %lld nodes",
-                     (long long)n, (long long)k);
-  if (st >= 0) st = assemble_rows(p, normal, neumann, &R);
-  if (st >= 0) st = to_csc(&R, &colptr, &rowind, &values, &p->err);
-  free(R.cols);
-  free(R.vals);
-  free(R.len);
+  int by_rows = (p->rbf.solver->flags & FROND_SOLVER_DISTRIBUTED) &&
+                (p->rbf.solver->flags & FROND_SOLVER_ROWS);
+  if (by_rows) {
+    A.format = FROND_MATRIX_ROWS;
+    A.rows = &cb;
+  } else {
+    st = assemble_csc(&R, &colptr, &rowind, &values, &p->err);
+    if (st < 0) {
+      if (R.st < 0) stencil_error(p, &R);
+      return st;
+    }
+    A.format = FROND_MATRIX_CSC;
+    A.colptr = colptr;
+    A.rowind = rowind;
+    A.values = values;
+    A.triangle = FROND_TRIANGLE_BOTH;
+    A.coupling_radius = R.radius;
+  }
   double t1 = frond__seconds();
-  if (st < 0) return st;
 
-  frond_matrix A = {.format = FROND_MATRIX_CSC, .n = n, .symmetric = 0, .colptr = colptr,
-                    .rowind = rowind, .values = values, .triangle = FROND_TRIANGLE_BOTH,
-                    .npositioned = n, .xy = p->xi, .coupling_radius = R.radius};
   frond_factor *f = NULL;
   memcpy(p->u, rhs, (size_t)n * sizeof *p->u);
   st = frond_factor_create(&f, p->rbf.solver, &A, &p->rbf.solver_opts, &p->err);
+  if (st < 0 && R.st < 0) stencil_error(p, &R);
   if (st >= 0) {
     frond_status s2 = frond_factor_solve(f, 1, p->u, n, &p->err);
     st = s2 < 0 ? s2 : frond__worse(st, s2);
@@ -212,10 +250,12 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
   frond_factor_destroy(&f);
   p->info.stencil = k;
   p->info.unknowns = n;
-  p->info.nnz = colptr[n];
+  p->info.nnz = by_rows ? fi.nnz : colptr[n];
   p->info.rcond = fi.rcond;
   p->info.rank = fi.rank;
   p->info.iterations = fi.iterations;
+  /* With rows generated by the back end, the stencils are computed inside its analysis and
+   * count as solve time; the matrix itself is then never assembled here. */
   p->info.assembly_seconds = t1 - t0;
   p->info.solve_seconds = t2 - t1;
   free(colptr);
