@@ -227,7 +227,8 @@ START_TEST(test_polygon_refusals)
   /* a triangle, both orientations, and a polygon with a straight (180 degree) vertex */
   const double tri[6] = {0, 0, 1, 0, 0, 1}, tric[6] = {0, 0, 0, 1, 1, 0};
   const double straight[8] = {0, 0, 1, 0, 2, 0, 1, 1};
-  frond_domain *a = make_polygon(3, tri), *b = make_polygon(3, tric), *c = make_polygon(4, straight);
+  frond_domain *a = make_polygon(3, tri), *b = make_polygon(3, tric);
+  frond_domain *c = make_polygon(4, straight);
   ck_assert_double_eq(frond_domain_area(a), 0.5);
   ck_assert_double_eq(frond_domain_area(b), 0.5);
   ck_assert_double_eq(frond_domain_area(c), 1);
@@ -285,8 +286,8 @@ START_TEST(test_read_polygon)
   frond_domain *d = NULL;
   frond_error err;
   /* a closed outline: the repeated last row is dropped; commas, comments, blank lines */
-  frond_status st = read_polygon_text(path, sizeof path,
-                                      "# L-shape\n0 0\n2,0\n2\t1\n\n1 1\n1 2\n0 2\n0 0\n", &d, &err);
+  const char *text = "# L-shape\n0 0\n2,0\n2\t1\n\n1 1\n1 2\n0 2\n0 0\n";
+  frond_status st = read_polygon_text(path, sizeof path, text, &d, &err);
   ck_assert_msg(st == FROND_OK, "%s", err.message);
   ck_assert_double_eq_tol(frond_domain_area(d), 3, 1e-15);
   ck_assert_double_eq_tol(frond_domain_perimeter(d), 8, 1e-15);
@@ -342,7 +343,8 @@ static void spacings(const frond_nodes *s, double *ii, double *ib, double *bb_ne
     }
   for (frond_index i = 0; i < s->nb; i++) {
     frond_index j = (i + 1) % s->nb;
-    *bb_next = fmin(*bb_next, hypot(s->xy[2 * i] - s->xy[2 * j], s->xy[2 * i + 1] - s->xy[2 * j + 1]));
+    double dd = hypot(s->xy[2 * i] - s->xy[2 * j], s->xy[2 * i + 1] - s->xy[2 * j + 1]);
+    *bb_next = fmin(*bb_next, dd);
   }
   *ii /= s->h;
   *ib /= s->h;
@@ -461,7 +463,8 @@ START_TEST(test_polygon_boundary)
     for (frond_index i = 0; i < s.nb; i++) {
       int e = s.part[i];
       ck_assert(e >= 0 && e < nv);
-      double dist = segment_distance(vx + 2 * e, vx + 2 * ((e + 1) % nv), s.xy[2 * i], s.xy[2 * i + 1]);
+      const double *a = vx + 2 * e, *b = vx + 2 * ((e + 1) % nv);
+      double dist = segment_distance(a, b, s.xy[2 * i], s.xy[2 * i + 1]);
       ck_assert_msg(dist <= 1e-14, "%s: node %lld is %g from edge %d", domain_name[k],
                     (long long)i, dist, e);
     }
@@ -632,7 +635,8 @@ static frond_nodes lattice(int hex, double a, double lo, double hi)
   ck_assert_ptr_nonnull(s.xy);
   for (int j = 0; j < m; j++)
     for (int i = 0; i < m; i++) {
-      double x = lo + a * i + (hex && (j & 1) ? 0.5 * a : 0), y = lo + a * j * (hex ? sqrt(0.75) : 1);
+      double x = lo + a * i + (hex && (j & 1) ? 0.5 * a : 0);
+      double y = lo + a * j * (hex ? sqrt(0.75) : 1);
       if (x > hi + 1e-9 || y > hi + 1e-9) continue;
       s.xy[2 * s.n] = x;
       s.xy[2 * s.n + 1] = y;

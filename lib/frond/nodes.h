@@ -22,22 +22,31 @@ extern "C" {
 
 typedef struct frond_domain frond_domain;
 
-/* The square [x0, x0 + side] x [y0, y0 + side].  Errors: FROND_ERR_INVALID (out NULL, a
- * non-finite number, side <= 0, coordinates beyond 1e300 in magnitude), FROND_ERR_NOMEM. */
+/* The square [x0, x0 + side] x [y0, y0 + side], the far sides at x0 + side and y0 + side as
+ * rounded once.  Errors: FROND_ERR_INVALID (out NULL, a non-finite number, side <= 0,
+ * coordinates beyond 1e300 in magnitude, a side so small beside the corner that x0 + side
+ * rounds to x0), FROND_ERR_NOMEM. */
 frond_status frond_domain_square(frond_domain **out, double x0, double y0, double side,
                                  frond_error *err);
 
-/* The closed disk of centre (cx, cy) and radius > 0.  Errors as frond_domain_square. */
+/* The closed disk of centre (cx, cy) and radius > 0.  Errors as frond_domain_square (the disk
+ * must lie within 1e300 in magnitude). */
 frond_status frond_domain_disk(frond_domain **out, double cx, double cy, double radius,
                                frond_error *err);
 
 /* The simple polygon of nv >= 3 vertices (xy interleaved, copied), in either orientation, not
  * closed by repeating the first vertex.  Refused with FROND_ERR_INVALID and a message naming
- * the vertices or edges: fewer than 3 vertices, a non-finite coordinate or one beyond 1e300,
- * two consecutive vertices that coincide, edges that cross, touch or overlap other than at
- * their shared vertex (a bowtie, a vertex repeated later on, a spike folding back), zero
- * area.  FROND_ERR_NOMEM.  The check is a sweep over edge bounding boxes with exact
- * orientation predicates: O(nv log nv) for outlines. */
+ * the vertices or edges: fewer than 3 vertices ("polygon needs at least 3 vertices, got 2"),
+ * a non-finite coordinate or one beyond 1e300 ("polygon vertex 4: ..."), two consecutive
+ * vertices that coincide ("polygon has a zero-length edge: consecutive vertices 2 and 3
+ * coincide"), zero area ("polygon has zero area: its 3 vertices are collinear"), a vertex
+ * repeated later on ("polygon is not simple: vertices 2 and 5 coincide at (1, 1)"), edges
+ * that cross, touch or overlap other than at their shared vertex (a bowtie, a vertex on
+ * another edge, a spike folding back: "polygon is not simple: edges 0 (vertices 0-1) and 2
+ * (vertices 2-3) cross|touch|overlap").  FROND_ERR_NOMEM.  The check sorts the vertices (for
+ * repeats), then sweeps the edges' bounding boxes in x and tests the pairs whose boxes
+ * overlap with exact orientation predicates: O(nv log nv) for outlines (O(nv^2) at worst, for
+ * polygons of many long edges side by side). */
 frond_status frond_domain_polygon(frond_domain **out, frond_index nv, const double *xy,
                                   frond_error *err);
 
@@ -64,10 +73,11 @@ double frond_domain_perimeter(const frond_domain *d);
  * outline-like polygons (edges bucketed in horizontal strips).  Thread-safe. */
 int frond_domain_contains(const frond_domain *d, double x, double y);
 
-/* A node set: n nodes, the first nb of them on the boundary.
+/* A node set: n nodes, the first nb of them on the boundary (in order along it).
  *   xy      2n coordinates, interleaved
- *   normal  2nb outward unit normals of the boundary nodes; at a square's corner or a polygon's
- *           corner vertex the normalized bisector of the two edges' normals
+ *   normal  2nb outward unit normals of the boundary nodes; at a square's corner or at a node
+ *           on a polygon's vertex (every corner is one) the normalized bisector of the two
+ *           edges' normals
  *   part    nb labels: the square's side (0 bottom, 1 right, 2 top, 3 left; the corners belong
  *           to the bottom and top sides), 0 on the disk, the polygon's edge index (edge i runs
  *           from vertex i to vertex i+1; a vertex belongs to the edge it starts)
@@ -85,49 +95,69 @@ typedef struct frond_nodes {
 void frond_nodes_free(frond_nodes *nodes);
 
 /* Fill domain d with about n_target nodes (10 <= n_target <= 1e8) in total, boundary nodes
- * included.  The spacing h is chosen from the domain's area and perimeter (the packing
- * density of the fill was measured once: about 1.15 h^2 of area per interior node) and
- * corrected once if the count misses by more than 5%, so that the count comes within a few
- * per cent of n_target for n_target >= 100 (small targets on thin domains may miss more).
+ * included.  The spacing h is chosen from the domain's area A and perimeter P by a count
+ * model fitted once to the fill (1.146 h^2 of area per interior node, less a layer of 0.63
+ * nodes per length h along the boundary, and about one boundary node per length h:
+ * n = A / (1.146 h^2) + 0.37 P / h) and corrected once, from the measured interior density and
+ * boundary count, if the count misses by more than 2%; so the count comes within about 1% of
+ * n_target for n_target >= 100 on squares, disks, L-shapes and leaf outlines (small targets
+ * and thin domains may miss more: 10 on the unit square gives 13).
  *
  * Boundary: every polygon (and square) corner is a node, a corner being a vertex where the
  * boundary turns by more than 20 degrees; between corners (and round a disk, or round a polygon
  * with no corner, such as a finely sampled outline) nodes are spaced evenly in arc length at
- * the spacing nearest h that fits, m = round(L / h) pieces over a stretch of length L.
+ * the spacing nearest h that fits, m = round(L / h) pieces over a stretch of length L (at
+ * least 1; at least 3 round a closed stretch, which starts at vertex 0, or at angle 0 on a
+ * disk).  Boundary nodes lie in the closed domain: exactly on it at polygon vertices and on
+ * the square's sides, within a few ulps inside it elsewhere (moved inwards along the normal
+ * until frond_domain_contains holds).
  * Interior: the advancing front above, candidates at 12 evenly spaced angles with a random
- * rotation per node, seeded from the boundary nodes.  Distances: interior nodes are at least h
- * apart and at least h from every boundary node (to 1e-12 relative), so that (with boundary
- * spacing s <= 1.5 h) they keep at least h sqrt(1 - (s/2h)^2) >= 0.66 h, and for stretches
- * longer than a few h about 0.86 h, from the boundary: no separate boundary-distance test is
- * needed and boundary and interior nodes do not crowd.  Boundary nodes are at least 0.75 h
- * apart along stretches longer than h (features smaller than h, such as a notch narrower than
- * h, bring corners closer).  Deterministic: the same domain, target and seed give the same
- * nodes, on any machine with IEEE doubles.  On success *nodes owns its arrays (free them with
- * frond_nodes_free); on failure *nodes is zeroed.  Errors: FROND_ERR_INVALID (NULL
- * arguments), FROND_ERR_RANGE (n_target outside 10..1e8), FROND_ERR_NOMEM. */
+ * rotation per node (splitmix64 from seed), seeded from the boundary nodes.  Distances: interior
+ * nodes are at least h apart and at least h from every boundary node (to 1e-12 relative), so that
+ * (with boundary spacing s <= 1.5 h) they keep at least h sqrt(1 - (s/2h)^2) >= 0.66 h, and for
+ * stretches longer than a few h about 0.86 h, from the boundary: no separate boundary-distance
+ * test is needed and boundary and interior nodes do not crowd.  Boundary nodes are at least 0.75 h
+ * apart along stretches longer than h (features smaller than h, such as a notch narrower than h,
+ * bring corners closer).  Deterministic: the same domain, target and seed give the same nodes, bit
+ * for bit, from the same build; the front uses only IEEE arithmetic (no libm), so other machines
+ * agree too unless their libm's cos, sin, atan2 or hypot (disk boundary, corner test, edge
+ * lengths) differ in the last bit or the compiler contracts multiply-adds, either of which can
+ * flip a near tie and change the pattern.  Measured: 0.5 to 0.7 microseconds per node at 1e4..1e6
+ * nodes (bench/bench_nodes).  On success *nodes owns its arrays (free them with frond_nodes_free);
+ * on failure *nodes is zeroed.  Errors: FROND_ERR_INVALID (NULL arguments), FROND_ERR_RANGE
+ * (n_target outside 10..1e8), FROND_ERR_NOMEM. */
 frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, uint64_t seed,
                                   frond_nodes *nodes, frond_error *err);
 
-/* The same at a given spacing h (finite, > 0).  FROND_ERR_INVALID for a bad h, FROND_ERR_RANGE
- * when h is so small that more than about 1e8 nodes would be made. */
+/* The same at a given spacing h (finite, > 0; nodes->h is h exactly).  FROND_ERR_INVALID for a
+ * bad h, FROND_ERR_RANGE when h is so small that more than about 1e8 nodes would be made (by
+ * the count model, before anything is made). */
 frond_status frond_nodes_generate_h(const frond_domain *d, double h, uint64_t seed,
                                     frond_nodes *nodes, frond_error *err);
 
 /* The mesh ratio of a node set in domain d: the radius of the largest empty circle centred in
  * the domain (the fill distance: the largest distance from a point of the domain to its nearest
  * node) divided by the smallest distance between two nodes.  A square grid gives 0.707, a
- * hexagonal one 0.577.  The fill distance is the maximum over the candidates where it can be
- * attained: the circumcentres of the nodes' Delaunay triangles that lie in the domain (their
- * circumradii are exact up to rounding) and, on the boundary, the points equidistant from the
- * two nearest nodes (found by bisection between boundary samples spaced h/8, with the nearest
- * node of each sample from a neighbour grid, and refined recursively when a third node is
- * nearer), plus the boundary's vertices.  This is exact up to rounding and the bisection's
- * tolerance (1e-12 of the spacing) except when a node's nearest-node region meets the boundary
- * only between two samples and not at a sample or a refined point, which the recursion
- * catches for straight edges and circles; so the ratio is a lower bound, sharp in practice.
- * The smallest distance is exact (a neighbour grid).  Costs one Delaunay triangulation, about
- * 1 microsecond per node.  Errors: FROND_ERR_INVALID (NULL arguments, fewer than 3 nodes,
- * nodes all collinear), FROND_ERR_DUPLICATE (two nodes coincide), FROND_ERR_NOMEM. */
+ * hexagonal one 0.577; sets from frond_nodes_generate give 1.0 to 1.2 (the front leaves holes
+ * up to about 1.08 h, and corners bring boundary nodes closer than h).  Only nodes->n and
+ * nodes->xy are read, and nodes->h when it is finite and > 0 (else the smallest spacing stands
+ * for it); the nodes need not lie in d.  The fill distance is the maximum over the candidates
+ * where it can be attained: the circumcentres of the nodes' Delaunay triangles (lib/mesh's
+ * exact triangulation) that lie in the domain, with their circumradii; and on the boundary,
+ * samples spaced h/8 along every edge (the disk's circle), at most about 64 n + 4096 of them in
+ * all (sparser when the domain is large beside the nodes), each with its nearest node from a
+ * neighbour grid, and between two consecutive samples with different nearest nodes i and j the
+ * boundary point equidistant from i and j, found by bisection to 1e-12 of the spacing; when a
+ * third node is nearer there, both halves are searched again with it (to depth 64).  The
+ * samples (the vertices among them) count too.  On straight edges (squares, polygons) this is
+ * exact up to rounding and the bisection's tolerance: nearest-node regions are convex, so two
+ * samples with the same nearest node have it all along the segment between them.  On the
+ * disk's circle a region can meet the circle only between two samples of another node and be
+ * missed; so the ratio is a lower bound there, sharp in practice.  The smallest distance is
+ * exact (the shortest Delaunay edge).  Everything runs in the domain's unit frame, so that any
+ * scale works.  Costs one Delaunay triangulation: about 1 microsecond per node.  Errors:
+ * FROND_ERR_INVALID (NULL arguments, fewer than 3 nodes, nodes all collinear),
+ * FROND_ERR_DUPLICATE (two nodes coincide), FROND_ERR_NOMEM; *ratio is NaN on failure. */
 frond_status frond_nodes_mesh_ratio(const frond_nodes *nodes, const frond_domain *d,
                                     double *ratio, frond_error *err);
 

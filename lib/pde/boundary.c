@@ -216,7 +216,8 @@ frond_status frond__boundary_nodes(const frond_domain *t, double h, frond__node_
   } else {
     outline o = t->kind == FROND__DOMAIN_SQUARE ? square_outline(t, sq)
                                                 : (outline){t->nv, t->xy, t->orient, 0};
-    if (outline_nodes(&o, h, L) < 0) return frond__fail(err, FROND_ERR_NOMEM, "nodes: out of memory");
+    if (outline_nodes(&o, h, L) < 0)
+      return frond__fail(err, FROND_ERR_NOMEM, "nodes: out of memory");
   }
   L->nb = L->n;
   return FROND_OK;

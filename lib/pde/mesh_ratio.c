@@ -139,7 +139,8 @@ static frond_index make_pieces(const frond_domain *t, piece **out)
   } else if (t->kind == FROND__DOMAIN_SQUARE) {
     const double c[5][2] = {{t->x0, t->y0}, {t->x1, t->y0}, {t->x1, t->y1}, {t->x0, t->y1},
                             {t->x0, t->y0}};
-    for (int k = 0; k < 4; k++) p[k] = (piece){0, {c[k][0], c[k][1]}, {c[k + 1][0], c[k + 1][1]}, 0};
+    for (int k = 0; k < 4; k++)
+      p[k] = (piece){0, {c[k][0], c[k][1]}, {c[k + 1][0], c[k + 1][1]}, 0};
   } else {
     for (frond_index k = 0; k < np; k++) {
       frond_index l = k + 1 == np ? 0 : k + 1;

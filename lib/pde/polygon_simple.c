@@ -2,6 +2,7 @@
  * the exact orientation predicate, and pairs of edges that meet other than at a shared vertex
  * by a sweep over the edges' bounding boxes in x: only pairs whose boxes overlap are tested,
  * which for an outline is O(nv) pairs after the O(nv log nv) sort. */
+#include <math.h>
 #include <stdlib.h>
 
 #include "../core/internal.h"
@@ -97,7 +98,7 @@ frond_status frond__polygon_check_simple(frond_index nv, const double *v, frond_
   for (frond_index i = 0; i < nv; i++) {
     frond_index j = (i + 1) % nv;
     double ax = v[2 * i], ay = v[2 * i + 1], bx = v[2 * j], by = v[2 * j + 1];
-    e[i] = (edge_box){ax < bx ? ax : bx, ax < bx ? bx : ax, ay < by ? ay : by, ay < by ? by : ay, i};
+    e[i] = (edge_box){fmin(ax, bx), fmax(ax, bx), fmin(ay, by), fmax(ay, by), i};
   }
   qsort(e, (size_t)nv, sizeof *e, cmp_edge);
   for (frond_index s = 0; s < nv; s++)
