@@ -58,36 +58,68 @@ static frond_domain *make_polygon(frond_index nv, const double *xy)
   return d;
 }
 
-static frond_domain *make_leaf(void)
+/* A circle sampled by a polygon of nv vertices (no corners: one closed stretch); caller
+ * frees. */
+static double *circle_polygon(int nv)
 {
-  double *v = leaf_outline(1000, 1, 0, 0);
-  frond_domain *d = make_polygon(2000, v);
+  double *v = malloc(sizeof *v * 2 * (size_t)nv);
+  ck_assert_ptr_nonnull(v);
+  for (int k = 0; k < nv; k++) {
+    v[2 * k] = 0.7 * cos(2 * PI * k / nv);
+    v[2 * k + 1] = 0.7 * sin(2 * PI * k / nv);
+  }
+  return v;
+}
+
+/* The domains of the property tests, by number, and their outlines (polygons only; caller
+ * frees). */
+#define NDOMAINS 5
+static const char *domain_name[NDOMAINS] = {"square", "disk", "L-shape", "leaf", "500-gon"};
+static double *domain_outline(int k, frond_index *nv)
+{
+  double *v = NULL;
+  if (k == 2) {
+    v = malloc(sizeof L_SHAPE);
+    ck_assert_ptr_nonnull(v);
+    memcpy(v, L_SHAPE, sizeof L_SHAPE);
+    *nv = 6;
+  } else if (k == 3) {
+    v = leaf_outline(1000, 1, 0, 0);
+    *nv = 2000;
+  } else if (k == 4) {
+    v = circle_polygon(500);
+    *nv = 500;
+  }
+  return v;
+}
+
+static frond_domain *make_domain(int k)
+{
+  if (k == 0) return make_square();
+  if (k == 1) return make_disk();
+  frond_index nv;
+  double *v = domain_outline(k, &nv);
+  frond_domain *d = make_polygon(nv, v);
   free(v);
   return d;
 }
 
-/* The four domains of the property tests, by number. */
-#define NDOMAINS 4
-static const char *domain_name[NDOMAINS] = {"square", "disk", "L-shape", "leaf"};
-static frond_domain *make_domain(int k)
-{
-  switch (k) {
-  case 0: return make_square();
-  case 1: return make_disk();
-  case 2: return make_polygon(6, L_SHAPE);
-  default: return make_leaf();
-  }
-}
-
-static frond_nodes generate(const frond_domain *d, frond_index n, uint64_t seed)
+static frond_nodes generate_any(const frond_domain *d, frond_index n, uint64_t seed)
 {
   frond_nodes nodes;
   frond_error err;
   frond_status st = frond_nodes_generate(d, n, seed, &nodes, &err);
   ck_assert_msg(st == FROND_OK, "generate: %s", err.message);
   ck_assert_int_gt(nodes.nb, 0);
-  ck_assert_int_gt(nodes.n, nodes.nb);
   ck_assert(nodes.h > 0);
+  return nodes;
+}
+
+/* A set with interior nodes. */
+static frond_nodes generate(const frond_domain *d, frond_index n, uint64_t seed)
+{
+  frond_nodes nodes = generate_any(d, n, seed);
+  ck_assert_int_gt(nodes.n, nodes.nb);
   return nodes;
 }
 
@@ -455,9 +487,8 @@ START_TEST(test_polygon_boundary)
 {
   for (int k = 2; k < NDOMAINS; k++) {
     frond_domain *d = make_domain(k);
-    frond_index nv = k == 2 ? 6 : 2000;
-    double *v = k == 2 ? NULL : leaf_outline(1000, 1, 0, 0);
-    const double *vx = k == 2 ? L_SHAPE : v;
+    frond_index nv;
+    double *vx = domain_outline(k, &nv);
     frond_nodes s = generate(d, 2000, 9);
     /* every node lies on the edge its part names, and corners are nodes */
     for (frond_index i = 0; i < s.nb; i++) {
@@ -468,9 +499,18 @@ START_TEST(test_polygon_boundary)
       ck_assert_msg(dist <= 1e-14, "%s: node %lld is %g from edge %d", domain_name[k],
                     (long long)i, dist, e);
     }
-    /* the corners: all of the L-shape's vertices; the leaf's base (vertex 0) and tip (1000) */
-    frond_index corner[6] = {0, 1, 2, 3, 4, 5}, nc = k == 2 ? 6 : 2;
+    /* the corners: all of the L-shape's vertices; the leaf's base (vertex 0) and tip (1000);
+     * none on the 500-gon, whose nodes are evenly spaced from vertex 0 */
+    frond_index corner[6] = {0, 1, 2, 3, 4, 5}, nc = k == 2 ? 6 : k == 3 ? 2 : 1;
     if (k == 3) corner[1] = 1000;
+    if (k == 4) {
+      double step = frond_domain_perimeter(d) / (double)s.nb;
+      for (frond_index i = 0; i < s.nb; i++) {
+        frond_index j = (i + 1) % s.nb;
+        double dd = hypot(s.xy[2 * i] - s.xy[2 * j], s.xy[2 * i + 1] - s.xy[2 * j + 1]);
+        REQUIRE(dd <= step * (1 + 1e-12) && dd >= step * 0.999);
+      }
+    }
     for (frond_index c = 0; c < nc; c++) {
       int found = 0;
       for (frond_index i = 0; i < s.nb; i++)
@@ -480,10 +520,52 @@ START_TEST(test_polygon_boundary)
         }
       ck_assert_msg(found, "%s: corner %lld is not a node", domain_name[k], (long long)corner[c]);
     }
-    free(v);
+    free(vx);
     frond_nodes_free(&s);
     frond_domain_destroy(&d);
   }
+}
+END_TEST
+
+START_TEST(test_thin_domains)
+{
+  /* a strip 2000 times longer than wide: no interior at these counts, all boundary */
+  const double strip[8] = {0, 0, 100, 0, 100, 0.05, 0, 0.05};
+  frond_domain *d = make_polygon(4, strip);
+  const frond_index targets[2] = {300, 2000};
+  for (int t = 0; t < 2; t++) {
+    frond_nodes s = generate_any(d, targets[t], 4);
+    ck_assert_msg(fabs((double)(s.n - targets[t])) <= 0.03 * (double)targets[t],
+                  "strip, target %lld: %lld nodes", (long long)targets[t], (long long)s.n);
+    for (frond_index i = 0; i < s.n; i++)
+      REQUIRE(frond_domain_contains(d, s.xy[2 * i], s.xy[2 * i + 1]));
+    check_normals("strip", d, &s);
+    frond_nodes_free(&s);
+  }
+  frond_domain_destroy(&d);
+  /* a comb of 50 teeth 10 long and 1 wide at the base */
+  double comb[204];
+  int k = 0;
+  for (int tooth = 0; tooth < 50; tooth++) {
+    comb[k++] = tooth;
+    comb[k++] = 0;
+    comb[k++] = tooth + 0.5;
+    comb[k++] = 10;
+  }
+  comb[k++] = 50;
+  comb[k++] = -1;
+  comb[k++] = 0;
+  comb[k++] = -1;
+  d = make_polygon(102, comb);
+  frond_nodes s = generate_any(d, 3000, 4);
+  ck_assert_msg(fabs((double)(s.n - 3000)) <= 0.05 * 3000, "comb: %lld nodes", (long long)s.n);
+  double ii, ib, bb;
+  spacings(&s, &ii, &ib, &bb);
+  ck_assert(ii >= 1 - 1e-12 && ib >= 1 - 1e-12);
+  for (frond_index i = 0; i < s.n; i++)
+    REQUIRE(frond_domain_contains(d, s.xy[2 * i], s.xy[2 * i + 1]));
+  frond_nodes_free(&s);
+  frond_domain_destroy(&d);
 }
 END_TEST
 
@@ -791,6 +873,7 @@ static Suite *nodes_suite(void)
   tcase_add_test(tc, test_normals_outward);
   tcase_add_test(tc, test_square_boundary);
   tcase_add_test(tc, test_polygon_boundary);
+  tcase_add_test(tc, test_thin_domains);
   tcase_add_test(tc, test_deterministic);
   tcase_add_test(tc, test_invariant_to_scale_and_shift);
   tcase_add_test(tc, test_generate_errors);

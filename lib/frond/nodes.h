@@ -98,10 +98,12 @@ void frond_nodes_free(frond_nodes *nodes);
  * included.  The spacing h is chosen from the domain's area A and perimeter P by a count
  * model fitted once to the fill (1.146 h^2 of area per interior node, less a layer of 0.63
  * nodes per length h along the boundary, and about one boundary node per length h:
- * n = A / (1.146 h^2) + 0.37 P / h) and corrected once, from the measured interior density and
- * boundary count, if the count misses by more than 2%; so the count comes within about 1% of
- * n_target for n_target >= 100 on squares, disks, L-shapes and leaf outlines (small targets
- * and thin domains may miss more: 10 on the unit square gives 13).
+ * n = A / (1.146 h^2) + 0.37 P / h) and corrected once if the count misses by more than 2%:
+ * from the measured interior density and boundary count, or, for a domain that is mostly
+ * boundary layer (a thin strip, a comb), by scaling the measured boundary count as 1 / h and
+ * the interior's as 1 / h^2.  So the count comes within about 1% of n_target for n_target >=
+ * 100 on squares, disks, L-shapes, leaf outlines and thin strips (small targets may miss
+ * more: 10 on the unit square gives 13).
  *
  * Boundary: every polygon (and square) corner is a node, a corner being a vertex where the
  * boundary turns by more than 20 degrees; between corners (and round a disk, or round a polygon

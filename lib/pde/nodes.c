@@ -181,14 +181,23 @@ frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, u
   double N = (double)n_target;
   double h = spacing_for(N, t->area, t->perimeter, t->perimeter, 1.0);
   st = generate_unit(d, t, f, h, seed, nodes, err);
-  double hu = h;
-  double predicted = t->area / (AREA_PER_NODE * hu * hu) - BOUNDARY_LAYER * t->perimeter / hu;
-  if (st == FROND_OK && fabs((double)nodes->n - N) > COUNT_TOLERANCE * N && predicted > 0 &&
-      nodes->n > nodes->nb) {
-    /* once more, with the interior's density relative to the model and the boundary count
-     * this run measured */
-    double k = (double)(nodes->n - nodes->nb) / predicted;
-    double h2 = spacing_for(N, t->area, t->perimeter, (double)nodes->nb * hu, k);
+  double interior = (double)(nodes->n - nodes->nb), predicted =
+      t->area / (AREA_PER_NODE * h * h) - BOUNDARY_LAYER * t->perimeter / h;
+  if (st == FROND_OK && fabs((double)nodes->n - N) > COUNT_TOLERANCE * N) {
+    double h2;
+    if (interior > 0 && predicted > 0.5 * interior) {
+      /* once more, with the interior's density relative to the model and the boundary count
+       * this run measured */
+      h2 = spacing_for(N, t->area, t->perimeter, (double)nodes->nb * h, interior / predicted);
+    } else {
+      /* a domain mostly boundary layer (thin strips, combs): the model does not apply;
+       * scale the measured counts, the boundary's as 1 / h and the interior's as 1 / h^2:
+       * interior v^2 + nb v = N in v = h / h2 */
+      double nb = (double)nodes->nb;
+      double v =
+          interior > 0 ? (-nb + sqrt(nb * nb + 4 * interior * N)) / (2 * interior) : N / nb;
+      h2 = h / v;
+    }
     frond_nodes_free(nodes);
     st = generate_unit(d, t, f, h2, seed, nodes, err);
   }
