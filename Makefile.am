@@ -254,7 +254,7 @@ EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/com
 	doc/leaves/sugarbeet-20170830T140748-pot2_3.png \
 	doc/leaves/sugarbeet-20170904T033001-pot2_1.png \
 	bench/sparse_vs_scipy.py bench/solvers.py bench/benchlib.py
-EXTRA_DIST += tests/mpi/run.sh tests/mpi/cli.sh tests/mpi/pde.sh examples/mpi_rbf.sh
+EXTRA_DIST += tests/mpi/run.sh tests/mpi/common.sh tests/mpi/cli.sh tests/mpi/pde.sh examples/mpi_rbf.sh
 dist_man_MANS = doc/frond.1
 
 # ---- fuzzing (not part of make check): see tests/fuzz/README.md -------------------------

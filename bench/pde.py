@@ -37,6 +37,9 @@ sys.path.insert(0, HERE)
 import benchlib  # noqa: E402
 
 ROOT = benchlib.ROOT
+# One thread for both sides (OMP_NUM_THREADS, OPENBLAS_NUM_THREADS): the machines these run on
+# are shared, and a fair ratio needs the same cores on each side.
+THREADS = 1
 
 
 # ---------------------------------------------------------------- the peer
@@ -218,7 +221,7 @@ def main():
                        os.path.join(ROOT, 'doc', 'pde.md'))
     picdir = os.path.dirname(os.path.abspath(out))
     program, env, note = benchlib.frond_program(args.frond)
-    env = benchlib.child_env(env)
+    env = benchlib.child_env(env, threads=THREADS)
     work = tempfile.mkdtemp(prefix='frond-pde-bench-')
     q = args.quick
     kansa_n = [100, 200, 400] if q else [100, 200, 400, 800, 1600]
@@ -255,7 +258,7 @@ def main():
         res = os.path.join(work, f'peer{n}.txt')
         run = benchlib.run_child([sys.executable, os.path.abspath(__file__), '--peer',
                                   os.path.join(d, 'nodes.txt'), os.path.join(d, 'check.txt'),
-                                  res], env=benchlib.child_env(), timeout=3600,
+                                  res], env=benchlib.child_env(threads=THREADS), timeout=3600,
                                  mem_limit=int(6e9))
         if not run.ok:
             benchlib.progress(f'  peer {n}: failed: {benchlib.last_error(run.stderr)}')
@@ -291,7 +294,8 @@ def main():
              'solution; errors at check points that are not nodes (a Halton set inside the '
              'domain), as `frond pde poisson` prints them.  h = sqrt(area / nodes).  '
              '"seconds" is the solve (choosing c, assembly, factorization and solve); peak '
-             'memory is the whole process\'s.', '',
+             'memory is the whole process\'s.  Every process runs on one thread '
+             f'(OMP_NUM_THREADS={THREADS}, OPENBLAS_NUM_THREADS={THREADS}).', '',
              f'![convergence]({os.path.basename(conv)})', '']
     for name, rows in series.items():
         lines += [f'## {name}', ''] + series_table(rows) + ['']

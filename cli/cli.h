@@ -138,6 +138,10 @@ void cli_buffer_stdout(void);
 FILE *cli_open_atomic(const char *sub, const char *path, char *tmp, size_t size);
 int cli_close_atomic(const char *sub, FILE *f, const char *tmp, const char *path);
 
+/* The output directory dir, made when missing: CLI_EXIT_OK, or one line of error (dir is a
+ * file, or cannot be made) and CLI_EXIT_FAIL. */
+int cli_make_dir(const char *sub, const char *dir);
+
 /* 1 when paths a and b name the same file: the same device and inode when
  * both exist, else the same resolved directory and file name (so that
  * "s.xyz" and "./s.xyz" are one file before either is written). */

@@ -151,21 +151,6 @@ static int set_boundary(frond_leaf *L, const char *path)
   return st == FROND_OK ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }
 
-static int make_dir(const char *dir)
-{
-  struct stat sb;
-  if (stat(dir, &sb) == 0) {
-    if (S_ISDIR(sb.st_mode)) return CLI_EXIT_OK;
-    cli_error(SUB, "%s: exists and is not a directory", dir);
-    return CLI_EXIT_FAIL;
-  }
-  if (mkdir(dir, 0777) != 0) {
-    cli_error(SUB, "%s: cannot create: %s", dir, strerror(errno));
-    return CLI_EXIT_FAIL;
-  }
-  return CLI_EXIT_OK;
-}
-
 /* leaf option name for each option id that maps onto one */
 static const char *leaf_key(int id)
 {
@@ -369,7 +354,7 @@ int cli_cmd_leaf(int argc, char **argv)
     free(tp);
   }
   free(xyz);
-  if ((rc = make_dir(out)) != CLI_EXIT_OK) goto done;
+  if ((rc = cli_make_dir(SUB, out)) != CLI_EXIT_OK) goto done;
   double tw = cli_seconds();
   if (frond_leaf_write(L, out, !strcmp(frame, "scanner")) != FROND_OK) {
     cli_error(SUB, "%s", frond_leaf_last_message(L));

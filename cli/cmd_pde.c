@@ -230,21 +230,6 @@ static int configure(frond_pde *p, const pde_args *a)
   return CLI_EXIT_OK;
 }
 
-static int make_dir(const char *dir)
-{
-  struct stat sb;
-  if (stat(dir, &sb) == 0) {
-    if (S_ISDIR(sb.st_mode)) return CLI_EXIT_OK;
-    cli_error(SUB, "%s: exists and is not a directory", dir);
-    return CLI_EXIT_FAIL;
-  }
-  if (mkdir(dir, 0777) != 0) {
-    cli_error(SUB, "%s: cannot create: %s", dir, strerror(errno));
-    return CLI_EXIT_FAIL;
-  }
-  return CLI_EXIT_OK;
-}
-
 /* A distributed solver (petsc under mpirun): every rank makes the same nodes and computes
  * the stencils of its own rows; rank 0 alone prints and writes. */
 static int distributed_setup(const pde_args *a)
@@ -273,7 +258,7 @@ static int check_out(const pde_args *a)
       return cli_usage_error(SUB, "--out %s would overwrite the input %s (as %s)", a->out, poly,
                              frond_pde_output_files()[i]);
   }
-  return make_dir(a->out);
+  return cli_make_dir(SUB, a->out);
 }
 
 static double wall(void)

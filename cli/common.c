@@ -542,3 +542,18 @@ int cli_close_atomic(const char *sub, FILE *f, const char *tmp, const char *path
   }
   return CLI_EXIT_OK;
 }
+
+int cli_make_dir(const char *sub, const char *dir)
+{
+  struct stat sb;
+  if (stat(dir, &sb) == 0) {
+    if (S_ISDIR(sb.st_mode)) return CLI_EXIT_OK;
+    cli_error(sub, "%s: exists and is not a directory", dir);
+    return CLI_EXIT_FAIL;
+  }
+  if (mkdir(dir, 0777) != 0) {
+    cli_error(sub, "%s: cannot create: %s", dir, strerror(errno));
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_EXIT_OK;
+}

@@ -2,32 +2,15 @@
 # frond pde poisson with --solver petsc on two MPI ranks: each rank computes the stencils of
 # its own rows, the solution agrees with the serial UMFPACK one, rank 0 alone prints one line
 # and writes --out.  Skipped (77) without mpiexec or the petsc solver.
-. "$(dirname "$0")/../cli/common.sh"
-
-if [ -z "${MPIEXEC-}" ] || [ "$MPIEXEC" = no ] || ! command -v "$MPIEXEC" >/dev/null 2>&1; then
-  echo "SKIP: no mpiexec found by configure (MPIEXEC='${MPIEXEC-}')" >&2
-  exit 77
-fi
-if ! "$FROND" interp --help | grep -q '^ *petsc  '; then
-  echo "SKIP: the petsc solver is not built in" >&2
-  exit 77
-fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1} OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
-unset PETSC_OPTIONS
-case ${ASAN_OPTIONS:-} in
-  '' | *fast_unwind_on_malloc*) ;;
-  *) export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0:malloc_context_size=64" ;;
-esac
+. "$(dirname "$0")/common.sh"
 
 kv() { awk -v k="$1" 'NR == 1 { for (i = 1; i <= NF; i++) if (index($i, k "=") == 1) { print substr($i, length(k) + 2); exit } }' "$2"; }
 close() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t * (b < 0 ? -b : b)) }'; }
 
 if expect_ok "serial umfpack" -- "$FROND" pde poisson --domain disk --bc neumann-left --nodes 3000; then
   cp "$OUT" "$TMP/serial"
-  if expect_ok "petsc on two ranks" -- "$MPIEXEC" -n 2 --oversubscribe \
-    "$FROND" pde poisson --domain disk --bc neumann-left --nodes 3000 --solver petsc \
-    --option petsc.rtol=1e-12 --out "$TMP/out"; then
+  if expect_ok "petsc on two ranks" -- mpi2 "$FROND" pde poisson --domain disk \
+    --bc neumann-left --nodes 3000 --solver petsc --option petsc.rtol=1e-12 --out "$TMP/out"; then
     check "one line, from rank 0" eval 'test "$(count_lines "$OUT")" -eq 1'
     check "the same nodes ($(kv nodes "$OUT"))" eval 'test "$(kv nodes "$OUT")" = "$(kv nodes "$TMP/serial")"'
     check "the same error ($(kv max_error "$OUT") against $(kv max_error "$TMP/serial"))" \
