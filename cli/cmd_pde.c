@@ -51,7 +51,8 @@ static void help(FILE *f)
           "(Neumann) on the boundary, for a manufactured solution whose f and g are exact,\n"
           "and print one line:\n"
           "  nodes= h= max_error= rms_error= seconds= assembly_seconds= solve_seconds=\n"
-          "  iterations= method= kernel= degree= stencil= c= rcond=\n"
+          "  iterations= method= kernel= degree= stencil= c= rcond= backward_error=\n"
+          "  refinement_steps=\n"
           "h = sqrt(area / nodes); the errors are measured at check points that are not nodes;\n"
           "seconds is the wall time of the solve (choosing c, assembly, solve).\n"
           "\n"
@@ -351,10 +352,10 @@ static int run(const pde_args *a)
   if (cli_rank() == 0)
     printf("nodes=%lld h=%.6g max_error=%.6g rms_error=%.6g seconds=%.6g assembly_seconds=%.6g "
          "solve_seconds=%.6g iterations=%d method=%s kernel=%s degree=%d stencil=%lld c=%.6g "
-         "rcond=%.3g\n",
+         "rcond=%.3g backward_error=%.3g refinement_steps=%d\n",
          (long long)nd.n, sqrt(frond_domain_area(d) / (double)nd.n), emax, sqrt(ess / m), seconds,
          in.assembly_seconds, in.solve_seconds, in.iterations, in.method, in.kernel, in.degree,
-         (long long)in.stencil, in.c, in.rcond);
+         (long long)in.stencil, in.c, in.rcond, in.backward_error, in.refinement_steps);
   if (a->out && cli_rank() == 0) {
     st = frond_pde_write(p, a->out, d, e, &fr, m, cxy);
     if (st != FROND_OK) {

@@ -89,6 +89,9 @@ typedef struct frond_pde_info {
   double rcond;           /* reciprocal condition estimate of the system (NaN: none) */
   frond_index rank;       /* numerical rank used (tsvd may truncate) */
   int iterations;         /* Krylov iterations (0 for direct solvers) */
+  int refinement_steps;   /* rbf-fd with a direct solver: steps of iterative refinement */
+  double backward_error;  /* ... and the backward error |b - Au| / (|A| |u| + |b|) after them
+                             (inf-norms; NaN when not measured) */
   int shape_evaluations;  /* loo: cost evaluations made */
   double shape_seconds;   /* choosing c */
   double assembly_seconds; /* weights and matrix */

@@ -42,7 +42,11 @@ typedef enum frond_triangle {
 
 /* A matrix given by its rows, for back ends that assemble their own storage.
  * Every callback may be called from any rank of a distributed back end, for
- * any set of rows, and must be safe to call concurrently. */
+ * any set of rows, and must be safe to call concurrently.  The petsc back end
+ * keeps the values its analysis generated for the first numeric
+ * factorization given the same frond_matrix_rows (so that costly rows are
+ * computed once): change the rows' values in between only through another
+ * frond_matrix_rows. */
 typedef struct frond_matrix_rows {
   void *ctx;
   /* Dense: for k < nrows, row rows[k] of A into out[k + j*ld] for every

@@ -30,6 +30,7 @@ static void clear_result(frond_pde *p)
   p->n = p->nb = 0;
   p->npoly = 0;
   memset(&p->info, 0, sizeof p->info);
+  p->info.backward_error = NAN;
 }
 
 frond_status frond_pde_create(frond_pde **out, frond_error *err)

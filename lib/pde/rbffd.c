@@ -25,6 +25,8 @@ typedef struct rbffd_rows {
   frond_status st;   /* the first failure of a callback, with its message */
   frond_index bad;   /* its row */
   frond_error err;
+  double fill_seconds; /* wall time spent computing stencils (inside a back end's analysis
+                          when it asks for rows) */
 } rbffd_rows;
 
 static int is_dirichlet(const rbffd_rows *R, frond_index i)
@@ -86,6 +88,7 @@ static frond_status rows_fill(void *ctx, frond_index nrows, const frond_index *r
 {
   rbffd_rows *R = ctx;
   frond_status first = FROND_OK;
+  double t0 = frond__seconds();
 #pragma omp parallel
   {
     frond_rbffd_work *work = NULL;
@@ -118,6 +121,7 @@ static frond_status rows_fill(void *ctx, frond_index nrows, const frond_index *r
     frond_rbffd_work_destroy(&work);
     free(sxy);
   }
+  R->fill_seconds += frond__seconds() - t0;
   return first;
 }
 
@@ -188,6 +192,60 @@ static frond_status assemble_csc(rbffd_rows *R, frond_index **colptr, frond_inde
   return FROND_OK;
 }
 
+/* The backward error of the direct solve, |b - A u|_inf / (|A|_inf |u|_inf + |b|_inf), and
+ * up to three steps of iterative refinement while it exceeds 1e-12: sparse LU with the pivot
+ * tolerances that keep fill low can lose digits to element growth on RBF-FD's unsymmetric
+ * stencils without its condition estimate showing it (UMFPACK with AMD ordering left an O(1)
+ * error on 256,000 square nodes, METIS none).  A backward error still above 1e-8 is a
+ * warning. */
+static frond_status refine(frond_pde *p, frond_factor *f, const frond_matrix *A, const double *b)
+{
+  frond_index n = A->n;
+  double *r = frond__malloc_array(n, sizeof *r), *rowsum = frond__calloc_array(n, sizeof *rowsum);
+  if (!r || !rowsum) {
+    free(r);
+    free(rowsum);
+    return frond__fail(&p->err, FROND_ERR_NOMEM, "out of memory for the residual");
+  }
+  for (frond_index j = 0; j < n; j++)
+    for (frond_index q = A->colptr[j]; q < A->colptr[j + 1]; q++)
+      rowsum[A->rowind[q]] += fabs(A->values[q]);
+  double anorm = 0, bnorm = 0, berr = INFINITY;
+  for (frond_index i = 0; i < n; i++) {
+    anorm = fmax(anorm, rowsum[i]);
+    bnorm = fmax(bnorm, fabs(b[i]));
+  }
+  frond_status st = FROND_OK;
+  for (int step = 0; step <= 3; step++) {
+    memcpy(r, b, (size_t)n * sizeof *r);
+    for (frond_index j = 0; j < n; j++)
+      for (frond_index q = A->colptr[j]; q < A->colptr[j + 1]; q++)
+        r[A->rowind[q]] -= A->values[q] * p->u[j];
+    double rnorm = 0, unorm = 0;
+    for (frond_index i = 0; i < n; i++) {
+      rnorm = fmax(rnorm, fabs(r[i]));
+      unorm = fmax(unorm, fabs(p->u[i]));
+    }
+    berr = rnorm / (anorm * unorm + bnorm);
+    p->info.refinement_steps = step;
+    p->info.backward_error = berr;
+    if (!(berr > 1e-12) || step == 3) break;
+    st = frond_factor_solve(f, 1, r, n, &p->err);
+    if (st < 0) break;
+    for (frond_index i = 0; i < n; i++) p->u[i] += r[i];
+  }
+  free(r);
+  free(rowsum);
+  if (st < 0) return st;
+  if (!(berr <= 1e-8))
+    return frond__fail(&p->err, FROND_WARN_ILL_CONDITIONED,
+                       "rbf-fd: the sparse solve keeps a backward error of %.2g after %d steps of "
+                       "refinement: the solution may be inaccurate (try --option ordering=metis "
+                       "or --solver petsc)",
+                       berr, p->info.refinement_steps);
+  return FROND_OK;
+}
+
 static frond_index stencil_size(const frond_pde *p)
 {
   frond_index k = p->stencil > 0 ? p->stencil : frond_rbffd_default_stencil(p->degree);
@@ -210,7 +268,7 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
   double t0 = frond__seconds();
   st = frond__grid_create(&p->grid, n, p->xi, 0, &p->err);
   if (st < 0) return st;
-  rbffd_rows R = {p, normal, neumann, k, 0, FROND_OK, -1, {0}};
+  rbffd_rows R = {p, normal, neumann, k, 0, FROND_OK, -1, {0}, 0};
   frond_matrix_rows cb = {.ctx = &R, .sparse_count = rows_count, .sparse_fill = rows_fill,
                           .npositioned = n, .xy = p->xi};
   frond_matrix A = {.n = n, .symmetric = 0, .npositioned = n, .xy = p->xi};
@@ -232,7 +290,10 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
     A.rowind = rowind;
     A.values = values;
     A.triangle = FROND_TRIANGLE_BOTH;
-    A.coupling_radius = R.radius;
+    /* No coupling radius: the sparse back end then orders by its own choice (AMD/COLAMD for
+     * UMFPACK), which on RBF-FD's unsymmetric stencils beat the geometric nested dissection
+     * that a radius would select (6.9 s against 14.1 s for 64,000 disk nodes, p = 4). */
+    A.coupling_radius = 0;
   }
   double t1 = frond__seconds();
 
@@ -244,6 +305,7 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
     frond_status s2 = frond_factor_solve(f, 1, p->u, n, &p->err);
     st = s2 < 0 ? s2 : frond__worse(st, s2);
   }
+  if (st >= 0 && !by_rows) st = frond__worse(st, refine(p, f, &A, rhs));
   double t2 = frond__seconds();
   frond_factor_info fi;
   frond_factor_get_info(f, &fi);
@@ -254,10 +316,10 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
   p->info.rcond = fi.rcond;
   p->info.rank = fi.rank;
   p->info.iterations = fi.iterations;
-  /* With rows generated by the back end, the stencils are computed inside its analysis and
-   * count as solve time; the matrix itself is then never assembled here. */
-  p->info.assembly_seconds = t1 - t0;
-  p->info.solve_seconds = t2 - t1;
+  /* With rows generated by the back end, the stencils are computed inside its analysis: that
+   * time is assembly, the rest solve. */
+  p->info.assembly_seconds = by_rows ? t1 - t0 + R.fill_seconds : t1 - t0;
+  p->info.solve_seconds = by_rows ? t2 - t1 - R.fill_seconds : t2 - t1;
   free(colptr);
   free(rowind);
   free(values);

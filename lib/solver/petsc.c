@@ -110,8 +110,24 @@ static frond_status fill_dense(petsc_state *s, const frond_matrix *A, frond_erro
 
 static frond_status fill_sparse(petsc_state *s, const frond_matrix *A, frond_error *e)
 {
-  petsc_local_rows L;
-  frond_status st = frond__petsc_local_rows(s, A, &L, e);
+  petsc_local_rows L = {0};
+  frond_status st = FROND_OK;
+  if (s->first_cols && A->format == FROND_MATRIX_ROWS && A->rows == s->first_rows) {
+    /* the first factorization of generated rows: the values the analysis asked for */
+    L.ptr = frond__malloc_array((frond_index)s->nloc + 1, sizeof *L.ptr);
+    if (!L.ptr) return frond__fail(e, FROND_ERR_NOMEM, "petsc: out of memory for the rows");
+    memcpy(L.ptr, s->ptr, ((size_t)s->nloc + 1) * sizeof *L.ptr);
+    L.cols = s->first_cols;
+    L.vals = s->first_vals;
+    s->first_cols = NULL;
+    s->first_vals = NULL;
+  } else {
+    free(s->first_cols);
+    free(s->first_vals);
+    s->first_cols = NULL;
+    s->first_vals = NULL;
+    st = frond__petsc_local_rows(s, A, &L, e);
+  }
   if (st < 0) return st;
   for (PetscInt k = 0; k <= s->nloc; k++)
     if (L.ptr[k] != s->ptr[k]) {
@@ -328,6 +344,8 @@ static void pt_destroy(void *state)
   if (!gone && s->comm != MPI_COMM_NULL) MPI_Comm_free(&s->comm);
   free(s->perm);
   free(s->iperm);
+  free(s->first_cols);
+  free(s->first_vals);
   free(s->ptr);
   free(s);
 }
@@ -380,6 +398,13 @@ static frond_status analyze_body(petsc_state *s, const frond_matrix *A,
   ierr = create_mat(s, &L);
   s->ptr = L.ptr; /* the pattern numeric() must match */
   L.ptr = NULL;
+  if (!ierr && A->format == FROND_MATRIX_ROWS) { /* kept for the first numeric() */
+    s->first_cols = L.cols;
+    s->first_vals = L.vals;
+    s->first_rows = A->rows;
+    L.cols = NULL;
+    L.vals = NULL;
+  }
   frond__petsc_local_rows_free(&L);
   if (ierr) return frond__petsc_fail(e, ierr, "creating the matrix");
 

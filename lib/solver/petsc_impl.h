@@ -48,6 +48,10 @@ typedef struct petsc_state {
   int dense, spd;
   int kernel;             /* a kernel's interpolation matrix (frond_matrix.kernel_matrix) */
   frond_index *ptr;       /* sparse: the analysed local row pattern (nloc + 1 offsets) */
+  PetscInt *first_cols;   /* generated rows: the analysis's columns and values, kept for the */
+  double *first_vals;     /* first numeric factorization so that the callbacks that compute
+                             them (RBF-FD stencils) run once; NULL once used */
+  const frond_matrix_rows *first_rows; /* ... when numeric() is given these rows again */
   frond_index nnz;        /* global stored entries */
   PetscOptions options;
   char prefix[32];

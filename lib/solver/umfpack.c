@@ -69,7 +69,17 @@ static frond_status umf_analyze(void **state, const frond_matrix *A,
   for (frond_index p = 0; p < nnz; p++) s->ai[p] = (SuiteSparse_long)A->rowind[p];
   umfpack_dl_defaults(s->control);
   s->control[UMFPACK_PRL] = 0; /* the library never prints */
-  if (A->symmetric) s->control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
+  /* A matrix whose values are not symmetric (RBF-FD's) gets the unsymmetric strategy and a
+   * stricter partial-pivoting threshold than UMFPACK's 0.1: with 0.1, element growth left an
+   * O(1) error and a backward error of 0.016 on the RBF-FD matrix of 256,000 square nodes
+   * (p = 4), which iterative refinement could not repair; 0.5 gave a backward error of 1e-16
+   * in the same time. */
+  if (A->symmetric) {
+    s->control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
+  } else {
+    s->control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_UNSYMMETRIC;
+    s->control[UMFPACK_PIVOT_TOLERANCE] = 0.5;
+  }
   static const struct {
     const char *name;
     int code;

@@ -54,6 +54,13 @@ if expect_ok "frond synth-leaf" -- "$FROND" synth-leaf --seed 3 --out "$TMP/leaf
   fi
 fi
 
+# 256,000 nodes: UMFPACK's default pivoting threshold once left an O(1) error here
+if expect_ok "256,000 square nodes, Neumann on the left" -- \
+  "$FROND" pde poisson --bc neumann-left --nodes 256000 --check 500; then
+  check "large: max error $(kv max_error "$OUT") < 1e-5" below "$(kv max_error "$OUT")" 1e-5
+  check "large: backward error $(kv backward_error "$OUT") < 1e-12" below "$(kv backward_error "$OUT")" 1e-12
+fi
+
 # refusals: usage (2) and input (1)
 EXPECT_STATUS=2 expect_fail "no problem named" "missing the problem" -- "$FROND" pde
 EXPECT_STATUS=2 expect_fail "an unknown problem" "unknown problem 'heat'" -- "$FROND" pde heat
