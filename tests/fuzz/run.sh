@@ -96,10 +96,10 @@ for t in $targets; do
   start=$(date +%s.%N)
   # The first corpus directory receives new inputs (the build tree's); the
   # seeds in the source tree are only read.  One worker, one thread of
-  # OpenBLAS: the machine is shared.
+  # OpenBLAS (OMP_NUM_THREADS for its OpenMP build): the machine is shared.
   set +e
   # shellcheck disable=SC2086
-  OPENBLAS_NUM_THREADS=1 ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} \
+  OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} \
     UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
     nice -n "$niceness" "tests/fuzz/fuzz_$t" "${limit[@]}" "${dict[@]}" \
     -artifact_prefix="$fb/artifacts/$t-" -timeout=${FUZZ_TIMEOUT:-20} -rss_limit_mb=2048 \
