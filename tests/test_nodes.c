@@ -1,7 +1,11 @@
 /* Domains and node generation for PDEs (frond/nodes.h): the domains' geometry and refusals,
- * the generated sets' counts, spacings, boundary nodes and normals, determinism and
- * invariance to scale and shift, and the mesh ratio against lattices and brute force. */
+ * the generated sets' counts, spacings, boundary nodes and normals, determinism (also across
+ * thread counts) and invariance to scale and shift, the mesh ratio against lattices and brute
+ * force, and the mesh ratio the relaxation reaches. */
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -112,6 +116,18 @@ static frond_nodes generate_any(const frond_domain *d, frond_index n, uint64_t s
   ck_assert_msg(st == FROND_OK, "generate: %s", err.message);
   ck_assert_int_gt(nodes.nb, 0);
   ck_assert(nodes.h > 0);
+  return nodes;
+}
+
+/* The front alone (no relaxation). */
+static frond_nodes generate_front(const frond_domain *d, frond_index n, uint64_t seed)
+{
+  frond_nodes nodes;
+  frond_error err;
+  frond_nodes_options o = {0};
+  frond_status st = frond_nodes_generate_opts(d, n, seed, &o, &nodes, &err);
+  ck_assert_msg(st == FROND_OK, "generate: %s", err.message);
+  ck_assert_int_gt(nodes.n, nodes.nb);
   return nodes;
 }
 
@@ -387,17 +403,35 @@ START_TEST(test_spacing_and_inside)
 {
   for (int k = 0; k < NDOMAINS; k++) {
     frond_domain *d = make_domain(k);
+    /* relaxed (the default): interior nodes kept at least 0.8 h from boundary nodes by
+     * construction; their spacing is measured, not guaranteed (0.84 h and more in the
+     * benchmarks), and checked here at a bound with some room */
     frond_nodes s = generate(d, 3000, 42);
     double ii, ib, bb;
     spacings(&s, &ii, &ib, &bb);
-    ck_assert_msg(ii >= 1 - 1e-12, "%s: interior spacing %.15g h", domain_name[k], ii);
-    ck_assert_msg(ib >= 0.66, "%s: interior-boundary spacing %g h", domain_name[k], ib);
-    ck_assert_msg(ib >= 1 - 1e-12, "%s: interior-boundary spacing %.15g h", domain_name[k], ib);
+    ck_assert_msg(ii >= 0.8, "%s: interior spacing %g h", domain_name[k], ii);
+    ck_assert_msg(ib >= 0.8 * (1 - 1e-12), "%s: interior-boundary spacing %.15g h",
+                  domain_name[k], ib);
     ck_assert_msg(bb >= 0.75, "%s: boundary spacing %g h", domain_name[k], bb);
     for (frond_index i = 0; i < s.n; i++)
       ck_assert_msg(frond_domain_contains(d, s.xy[2 * i], s.xy[2 * i + 1]),
                     "%s: node %lld (%.17g, %.17g) outside", domain_name[k], (long long)i,
                     s.xy[2 * i], s.xy[2 * i + 1]);
+    /* the front alone keeps h exactly (to rounding), from the same boundary */
+    frond_nodes f = generate_front(d, 3000, 42);
+    double fii, fib, fbb;
+    spacings(&f, &fii, &fib, &fbb);
+    ck_assert_msg(fii >= 1 - 1e-12, "%s: front's interior spacing %.15g h", domain_name[k], fii);
+    ck_assert_msg(fib >= 1 - 1e-12, "%s: front's interior-boundary spacing %.15g h",
+                  domain_name[k], fib);
+    ck_assert_int_eq(f.n, s.n);
+    ck_assert_int_eq(f.nb, s.nb);
+    ck_assert(memcmp(f.xy, s.xy, sizeof *f.xy * 2 * (size_t)f.nb) == 0);
+    ck_assert(memcmp(f.normal, s.normal, sizeof *f.normal * 2 * (size_t)f.nb) == 0);
+    ck_assert(memcmp(f.part, s.part, sizeof *f.part * (size_t)f.nb) == 0);
+    for (frond_index i = 0; i < f.n; i++)
+      REQUIRE(frond_domain_contains(d, f.xy[2 * i], f.xy[2 * i + 1]));
+    frond_nodes_free(&f);
     frond_nodes_free(&s);
     frond_domain_destroy(&d);
   }
@@ -561,7 +595,7 @@ START_TEST(test_thin_domains)
   ck_assert_msg(fabs((double)(s.n - 3000)) <= 0.05 * 3000, "comb: %lld nodes", (long long)s.n);
   double ii, ib, bb;
   spacings(&s, &ii, &ib, &bb);
-  ck_assert(ii >= 1 - 1e-12 && ib >= 1 - 1e-12);
+  ck_assert_msg(ii >= 0.8 && ib >= 0.8 * (1 - 1e-12), "comb: spacings %g h, %g h", ii, ib);
   for (frond_index i = 0; i < s.n; i++)
     REQUIRE(frond_domain_contains(d, s.xy[2 * i], s.xy[2 * i + 1]));
   frond_nodes_free(&s);
@@ -588,6 +622,27 @@ START_TEST(test_deterministic)
     frond_nodes_free(&c);
     frond_domain_destroy(&d);
   }
+}
+END_TEST
+
+/* The relaxation's moves are computed from the old positions, so the thread count does not
+ * matter: bit for bit, above the size at which sweeps run in parallel. */
+START_TEST(test_deterministic_threads)
+{
+#ifdef _OPENMP
+  frond_domain *d = make_disk();
+  int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  frond_nodes a = generate(d, 20000, 5);
+  omp_set_num_threads(3);
+  frond_nodes b = generate(d, 20000, 5);
+  omp_set_num_threads(before);
+  ck_assert_int_eq(a.n, b.n);
+  ck_assert(memcmp(a.xy, b.xy, sizeof *a.xy * 2 * (size_t)a.n) == 0);
+  frond_nodes_free(&a);
+  frond_nodes_free(&b);
+  frond_domain_destroy(&d);
+#endif
 }
 END_TEST
 
@@ -681,6 +736,13 @@ START_TEST(test_generate_errors)
   ck_assert_int_eq(frond_nodes_generate(d, -5, 1, &s, &err), FROND_ERR_RANGE);
   ck_assert_int_eq(frond_nodes_generate(NULL, 100, 1, &s, &err), FROND_ERR_INVALID);
   ck_assert_int_eq(frond_nodes_generate(d, 100, 1, NULL, &err), FROND_ERR_INVALID);
+  frond_nodes_options o = {-1};
+  ck_assert_int_eq(frond_nodes_generate_opts(d, 100, 1, &o, &s, &err), FROND_ERR_INVALID);
+  ck_assert_msg(strstr(err.message, "relax_sweeps") != NULL, "%s", err.message);
+  o.relax_sweeps = 10001;
+  ck_assert_int_eq(frond_nodes_generate_opts(d, 100, 1, &o, &s, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_nodes_generate_opts(d, 9, 1, NULL, &s, &err), FROND_ERR_RANGE);
+  ck_assert_int_eq(frond_nodes_generate_opts(NULL, 100, 1, NULL, &s, &err), FROND_ERR_INVALID);
   ck_assert_int_eq(frond_nodes_generate_h(d, 0, 1, &s, &err), FROND_ERR_INVALID);
   ck_assert_int_eq(frond_nodes_generate_h(d, NAN, 1, &s, &err), FROND_ERR_INVALID);
   ck_assert_int_eq(frond_nodes_generate_h(d, INFINITY, 1, &s, &err), FROND_ERR_INVALID);
@@ -819,13 +881,39 @@ START_TEST(test_mesh_ratio_generated)
 {
   for (int k = 0; k < NDOMAINS; k++) {
     frond_domain *d = make_domain(k);
-    frond_nodes s = generate(d, 5000, 2);
-    double r;
+    frond_nodes s = generate(d, 5000, 2), f = generate_front(d, 5000, 2);
+    double r, rf;
     frond_error err;
     ck_assert_int_eq(frond_nodes_mesh_ratio(&s, d, &r, &err), FROND_OK);
-    /* quasi-uniform: holes hardly larger than h, spacing hardly below it */
-    ck_assert_msg(r > 0.8 && r < 1.3, "%s: mesh ratio %g", domain_name[k], r);
+    ck_assert_int_eq(frond_nodes_mesh_ratio(&f, d, &rf, &err), FROND_OK);
+    /* the front: holes hardly larger than h, spacing h; relaxed: clearly lower on every
+     * domain (0.85-0.95 measured at 5000 nodes) */
+    ck_assert_msg(rf > 0.95 && rf < 1.3, "%s: front's mesh ratio %g", domain_name[k], rf);
+    ck_assert_msg(r < 0.97 && r < rf - 0.08, "%s: mesh ratio %g relaxed, %g front only",
+                  domain_name[k], r, rf);
     frond_nodes_free(&s);
+    frond_nodes_free(&f);
+    frond_domain_destroy(&d);
+  }
+}
+END_TEST
+
+/* The relaxed mesh ratio on the square and the disk across sizes.  The goal was 0.8; the
+ * relaxation reaches 0.80-0.93 (bench/bench_nodes), so the bound checked is 0.95. */
+START_TEST(test_mesh_ratio_relaxed_sizes)
+{
+  const frond_index sizes[3] = {500, 5000, 50000};
+  for (int k = 0; k < 2; k++) {
+    frond_domain *d = make_domain(k);
+    for (int t = 0; t < 3; t++) {
+      frond_nodes s = generate(d, sizes[t], 3);
+      double r;
+      frond_error err;
+      ck_assert_int_eq(frond_nodes_mesh_ratio(&s, d, &r, &err), FROND_OK);
+      ck_assert_msg(r <= 0.95, "%s, %lld nodes: mesh ratio %g", domain_name[k],
+                    (long long)s.n, r);
+      frond_nodes_free(&s);
+    }
     frond_domain_destroy(&d);
   }
 }
@@ -875,6 +963,7 @@ static Suite *nodes_suite(void)
   tcase_add_test(tc, test_polygon_boundary);
   tcase_add_test(tc, test_thin_domains);
   tcase_add_test(tc, test_deterministic);
+  tcase_add_test(tc, test_deterministic_threads);
   tcase_add_test(tc, test_invariant_to_scale_and_shift);
   tcase_add_test(tc, test_generate_errors);
   suite_add_tcase(s, tc);
@@ -883,6 +972,7 @@ static Suite *nodes_suite(void)
   tcase_add_test(tc, test_mesh_ratio_lattices);
   tcase_add_test(tc, test_mesh_ratio_brute_force);
   tcase_add_test(tc, test_mesh_ratio_generated);
+  tcase_add_test(tc, test_mesh_ratio_relaxed_sizes);
   tcase_add_test(tc, test_mesh_ratio_errors);
   suite_add_tcase(s, tc);
   return s;

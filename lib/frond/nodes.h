@@ -131,6 +131,20 @@ void frond_nodes_free(frond_nodes *nodes);
 frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, uint64_t seed,
                                   frond_nodes *nodes, frond_error *err);
 
+/* frond_nodes_generate with options; opts NULL means the defaults.
+ *   relax_sweeps  sweeps of relaxation after the front, 0..10000 (FROND_NODES_RELAX_SWEEPS by
+ *                 default); 0 gives the front alone, with its guarantee that interior nodes
+ *                 are at least h apart and at least h from every boundary node
+ * Errors: those of frond_nodes_generate, and FROND_ERR_INVALID for relax_sweeps out of range. */
+#define FROND_NODES_RELAX_SWEEPS 60
+typedef struct frond_nodes_options {
+  int relax_sweeps;
+} frond_nodes_options;
+
+frond_status frond_nodes_generate_opts(const frond_domain *d, frond_index n_target,
+                                       uint64_t seed, const frond_nodes_options *opts,
+                                       frond_nodes *nodes, frond_error *err);
+
 /* The same at a given spacing h (finite, > 0; nodes->h is h exactly).  FROND_ERR_INVALID for a
  * bad h, FROND_ERR_RANGE when h is so small that more than about 1e8 nodes would be made (by
  * the count model, before anything is made). */

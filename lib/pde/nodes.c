@@ -1,6 +1,7 @@
-/* frond_nodes_generate and frond_nodes_generate_h: the choice of spacing from a target count,
- * the unit frame (a shift and a power-of-two scale, so that results are invariant to both),
- * and the way back to the caller's frame with boundary nodes put exactly on the boundary. */
+/* frond_nodes_generate, frond_nodes_generate_opts and frond_nodes_generate_h: the choice of
+ * spacing from a target count, the unit frame (a shift and a power-of-two scale, so that
+ * results are invariant to both), the order of the stages (boundary, front, relaxation), and
+ * the way back to the caller's frame with boundary nodes put exactly on the boundary. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,46 +83,67 @@ static void settle_boundary_node(const frond_domain *d, const frond__node_list *
   }
 }
 
-/* Generate at unit-frame spacing h in t (the unit-frame copy of d, frame f) into *nodes. */
-static frond_status generate_unit(const frond_domain *d, const frond_domain *t, frame f,
-                                  double h, uint64_t seed, frond_nodes *nodes, frond_error *err)
+/* The relaxation after the front (relax.c), tuned on squares, disks, L-shapes and leaf
+ * outlines of 1e3..1e5 nodes (bench/bench_nodes): a cutoff of 1.4 hexagonal spacings keeps the
+ * forces to nearest neighbours, so that a node beside the boundary's single row is pushed as
+ * much as one in the bulk and rows do not crowd against the boundary; the step is about the
+ * largest for which the sweeps do not oscillate. */
+static const frond__relax_params RELAX = {
+    .sweeps = FROND_NODES_RELAX_SWEEPS, .cutoff = 1.4, .step = 0.07, .max_move = 0.3,
+    .boundary_gap = 0.8};
+#define MAX_SWEEPS 10000
+
+/* Boundary nodes and the front at unit-frame spacing h in t, into L (empty on entry). */
+static frond_status front_unit(const frond_domain *t, double h, uint64_t seed,
+                               frond__node_list *L, frond_error *err)
 {
-  frond__node_list L = {0};
-  frond_status st = frond__boundary_nodes(t, h, &L, err);
-  if (st != FROND_OK) goto fail;
-  double expect = expected_count(t, h, L.nb);
-  st = frond__node_list_reserve(&L, (frond_index)(1.1 * expect) + 16 - L.n, err);
-  if (st != FROND_OK) goto fail;
-  st = frond__front_fill(t, h, seed, &L, err);
-  if (st != FROND_OK) goto fail;
+  frond_status st = frond__boundary_nodes(t, h, L, err);
+  if (st != FROND_OK) return st;
+  double expect = expected_count(t, h, L->nb);
+  st = frond__node_list_reserve(L, (frond_index)(1.1 * expect) + 16 - L->n, err);
+  if (st != FROND_OK) return st;
+  return frond__front_fill(t, h, seed, L, err);
+}
+
+/* Relax the unit-frame nodes of L (spacing h in t) by sweeps, map them back to d's frame
+ * (f) and hand them to *nodes.  L is emptied either way. */
+static frond_status finish(const frond_domain *d, const frond_domain *t, frame f, double h,
+                           int sweeps, frond__node_list *L, frond_nodes *nodes, frond_error *err)
+{
+  frond__relax_params P = RELAX;
+  P.sweeps = sweeps;
+  frond_status st = frond__relax(t, h, &P, L, err);
+  if (st != FROND_OK) {
+    frond__node_list_free(L);
+    return st;
+  }
   /* back to the caller's frame; s is a power of two, so dividing by it is exact */
   frond_index w = 0;
-  for (frond_index i = 0; i < L.n; i++) {
-    double x = L.xy[2 * i] / f.s + f.tx, y = L.xy[2 * i + 1] / f.s + f.ty;
-    if (i < L.nb) {
-      settle_boundary_node(d, &L, i, &x, &y);
+  for (frond_index i = 0; i < L->n; i++) {
+    double x = L->xy[2 * i] / f.s + f.tx, y = L->xy[2 * i + 1] / f.s + f.ty;
+    if (i < L->nb) {
+      settle_boundary_node(d, L, i, &x, &y);
     } else if (!frond_domain_contains(d, x, y)) {
-      /* interior nodes keep about 0.66 h from the boundary, so rounding in the frame change
-       * cannot move one out; this is a guard, not a path taken */
+      /* interior nodes keep at least 0.8 h from every boundary node, hence a good part of h
+       * from the boundary, so rounding in the frame change cannot move one out; this is a
+       * guard, not a path taken */
       continue;
     }
-    L.xy[2 * w] = x;
-    L.xy[2 * w + 1] = y;
+    L->xy[2 * w] = x;
+    L->xy[2 * w + 1] = y;
     w++;
   }
-  double *xy = realloc(L.xy, sizeof *xy * 2 * (size_t)w);
-  if (xy) L.xy = xy;
+  double *xy = realloc(L->xy, sizeof *xy * 2 * (size_t)w);
+  if (xy) L->xy = xy;
   nodes->n = w;
-  nodes->nb = L.nb;
-  nodes->xy = L.xy;
-  nodes->normal = L.normal;
-  nodes->part = L.part;
+  nodes->nb = L->nb;
+  nodes->xy = L->xy;
+  nodes->normal = L->normal;
+  nodes->part = L->part;
   nodes->h = h / f.s;
-  free(L.vtx);
+  free(L->vtx);
+  memset(L, 0, sizeof *L);
   return FROND_OK;
-fail:
-  frond__node_list_free(&L);
-  return st;
 }
 
 static frond_status check_args(const frond_domain *d, frond_nodes *nodes, frond_error *err)
@@ -150,7 +172,10 @@ frond_status frond_nodes_generate_h(const frond_domain *d, double h, uint64_t se
     return frond__fail(err, FROND_ERR_RANGE,
                        "nodes: spacing h = %g would make about %.3g nodes (at most 1e8)", h, guess);
   }
-  st = generate_unit(d, t, f, hu, seed, nodes, err);
+  frond__node_list L = {0};
+  st = front_unit(t, hu, seed, &L, err);
+  if (st == FROND_OK) st = finish(d, t, f, hu, RELAX.sweeps, &L, nodes, err);
+  frond__node_list_free(&L);
   frond_domain_destroy(&t);
   return st;
 }
@@ -166,11 +191,16 @@ static double spacing_for(double n, double area, double peri, double nb_len, dou
   return 1 / u;
 }
 
-frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, uint64_t seed,
-                                  frond_nodes *nodes, frond_error *err)
+frond_status frond_nodes_generate_opts(const frond_domain *d, frond_index n_target,
+                                       uint64_t seed, const frond_nodes_options *opts,
+                                       frond_nodes *nodes, frond_error *err)
 {
   frond_status st = check_args(d, nodes, err);
   if (st != FROND_OK) return st;
+  int sweeps = opts ? opts->relax_sweeps : RELAX.sweeps;
+  if (sweeps < 0 || sweeps > MAX_SWEEPS)
+    return frond__fail(err, FROND_ERR_INVALID, "nodes: relax_sweeps = %d is outside 0..%d",
+                       sweeps, MAX_SWEEPS);
   if (n_target < 10 || (double)n_target > MAX_NODES)
     return frond__fail(err, FROND_ERR_RANGE, "nodes: target %lld is outside 10..1e8",
                        (long long)n_target);
@@ -180,28 +210,37 @@ frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, u
   if (st != FROND_OK) return st;
   double N = (double)n_target;
   double h = spacing_for(N, t->area, t->perimeter, t->perimeter, 1.0);
-  st = generate_unit(d, t, f, h, seed, nodes, err);
-  double interior = (double)(nodes->n - nodes->nb), predicted =
-      t->area / (AREA_PER_NODE * h * h) - BOUNDARY_LAYER * t->perimeter / h;
-  if (st == FROND_OK && fabs((double)nodes->n - N) > COUNT_TOLERANCE * N) {
-    double h2;
+  frond__node_list L = {0};
+  st = front_unit(t, h, seed, &L, err);
+  /* the relaxation keeps the count, so the count is settled on the front alone */
+  if (st == FROND_OK && fabs((double)L.n - N) > COUNT_TOLERANCE * N) {
+    double interior = (double)(L.n - L.nb), nb = (double)L.nb, h2;
+    double predicted = t->area / (AREA_PER_NODE * h * h) - BOUNDARY_LAYER * t->perimeter / h;
     if (interior > 0 && predicted > 0.5 * interior) {
       /* once more, with the interior's density relative to the model and the boundary count
        * this run measured */
-      h2 = spacing_for(N, t->area, t->perimeter, (double)nodes->nb * h, interior / predicted);
+      h2 = spacing_for(N, t->area, t->perimeter, nb * h, interior / predicted);
     } else {
       /* a domain mostly boundary layer (thin strips, combs): the model does not apply;
        * scale the measured counts, the boundary's as 1 / h and the interior's as 1 / h^2:
        * interior v^2 + nb v = N in v = h / h2 */
-      double nb = (double)nodes->nb;
       double v =
           interior > 0 ? (-nb + sqrt(nb * nb + 4 * interior * N)) / (2 * interior) : N / nb;
       h2 = h / v;
     }
-    frond_nodes_free(nodes);
-    st = generate_unit(d, t, f, h2, seed, nodes, err);
+    frond__node_list_free(&L);
+    h = h2;
+    st = front_unit(t, h, seed, &L, err);
   }
+  if (st == FROND_OK) st = finish(d, t, f, h, sweeps, &L, nodes, err);
+  frond__node_list_free(&L);
   frond_domain_destroy(&t);
   if (st != FROND_OK) frond_nodes_free(nodes);
   return st;
+}
+
+frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, uint64_t seed,
+                                  frond_nodes *nodes, frond_error *err)
+{
+  return frond_nodes_generate_opts(d, n_target, seed, NULL, nodes, err);
 }

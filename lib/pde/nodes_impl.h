@@ -36,4 +36,18 @@ frond_status frond__boundary_nodes(const frond_domain *t, double h, frond__node_
 frond_status frond__front_fill(const frond_domain *t, double h, uint64_t seed,
                                frond__node_list *L, frond_error *err);
 
+/* The relaxation's parameters (relax.c): the number of sweeps; the force's cutoff, the step
+ * (the move is step a times the summed force) and the largest move per sweep, all in the
+ * spacing a of a hexagonal pattern of the interior's density; and the gap kept from every
+ * boundary node, in h. */
+typedef struct frond__relax_params {
+  int sweeps;
+  double cutoff, step, max_move, boundary_gap;
+} frond__relax_params;
+
+/* Move the interior nodes of L in t (boundary nodes fixed) by repulsion; see relax.c.  Every
+ * node stays in t and at least P->boundary_gap h from every boundary node.  FROND_ERR_NOMEM. */
+frond_status frond__relax(const frond_domain *t, double h, const frond__relax_params *P,
+                          frond__node_list *L, frond_error *err);
+
 #endif
