@@ -1,12 +1,13 @@
 /* bench_nodes: node generation (frond_nodes_generate) and the mesh ratio, time per node.
  *
- *   make bench/bench_nodes && bench/bench_nodes [-r REPEATS] [-q] [N ...]
+ *   make bench/bench_nodes && bench/bench_nodes [-r REPEATS] [-s SWEEPS] [-q] [N ...]
  *                                           (default N: 10000 100000 1000000)
  *
  * For each domain (the unit square, the unit disk, an L-shape, a leaf-like outline of 4000
- * vertices) and target N: the node count, boundary count, spacing h, generation time (wall
- * clock, CLOCK_MONOTONIC, the minimum of the repeats, default 3) in seconds and nanoseconds
- * per node, and (unless -q) the mesh ratio and its time.  One line of key=value pairs per
+ * vertices) and target N: the relaxation sweeps (-s, default FROND_NODES_RELAX_SWEEPS; 0 for
+ * the front alone), the node count, boundary count, spacing h, generation time (wall clock,
+ * CLOCK_MONOTONIC, the minimum of the repeats, default 3) in seconds and nanoseconds per node,
+ * and (unless -q) the mesh ratio and its time.  One line of key=value pairs per
  * run.  Machines are shared and noisy; nothing here is an assertion. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -54,10 +55,12 @@ static frond_domain *leaf(int nv)
 int main(int argc, char **argv)
 {
   int repeats = 3, ratio = 1;
+  frond_nodes_options opts = {FROND_NODES_RELAX_SWEEPS};
   long targets[16];
   int nt = 0;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "-r") && a + 1 < argc) repeats = atoi(argv[++a]);
+    else if (!strcmp(argv[a], "-s") && a + 1 < argc) opts.relax_sweeps = atoi(argv[++a]);
     else if (!strcmp(argv[a], "-q")) ratio = 0;
     else if (nt < 16) targets[nt++] = atol(argv[a]);
   }
@@ -82,13 +85,13 @@ int main(int argc, char **argv)
       for (int r = 0; r < repeats; r++) {
         frond_nodes_free(&s);
         double t0 = now();
-        if (frond_nodes_generate(dom[k], targets[t], 1, &s, &err) != FROND_OK)
+        if (frond_nodes_generate_opts(dom[k], targets[t], 1, &opts, &s, &err) != FROND_OK)
           die("generate", &err);
         best = fmin(best, now() - t0);
       }
-      printf("domain=%s target=%ld nodes=%lld boundary=%lld miss_percent=%.2f h=%.6g "
+      printf("domain=%s sweeps=%d target=%ld nodes=%lld boundary=%lld miss_percent=%.2f h=%.6g "
              "seconds=%.4f ns_per_node=%.1f",
-             name[k], targets[t], (long long)s.n, (long long)s.nb,
+             name[k], opts.relax_sweeps, targets[t], (long long)s.n, (long long)s.nb,
              100.0 * (double)(s.n - targets[t]) / (double)targets[t], s.h, best,
              1e9 * best / (double)s.n);
       if (ratio) {

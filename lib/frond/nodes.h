@@ -6,7 +6,9 @@
  * Kosec ("On generation of node distributions for meshless PDE discretizations", SIAM J. Sci.
  * Comput. 41(5), 2019): every node in turn, in the order they were made, proposes candidates
  * on a circle of radius h about itself, and a candidate is kept when it lies in the domain and
- * no node is nearer than h.  Work and memory are O(N).  Generation runs in a frame scaled by a
+ * no node is nearer than h; then a few sweeps of relaxation push the interior nodes apart
+ * towards a hexagonal pattern, which fills the holes the front leaves (its mesh ratio falls from
+ * about 1.05 to about 0.9).  Work and memory are O(N).  Generation runs in a frame scaled by a
  * power of two, so that a domain scaled by any factor (1e-100, 1e50) and shifted gives the same
  * pattern, scaled and shifted, to rounding. */
 #ifndef FROND_NODES_H
@@ -114,20 +116,37 @@ void frond_nodes_free(frond_nodes *nodes);
  * the square's sides, within a few ulps inside it elsewhere (moved inwards along the normal
  * until frond_domain_contains holds).
  * Interior: the advancing front above, candidates at 12 evenly spaced angles with a random
- * rotation per node (splitmix64 from seed), seeded from the boundary nodes.  Distances: interior
- * nodes are at least h apart and at least h from every boundary node (to 1e-12 relative), so that
- * (with boundary spacing s <= 1.5 h) they keep at least h sqrt(1 - (s/2h)^2) >= 0.66 h, and for
- * stretches longer than a few h about 0.86 h, from the boundary: no separate boundary-distance
- * test is needed and boundary and interior nodes do not crowd.  Boundary nodes are at least 0.75 h
- * apart along stretches longer than h (features smaller than h, such as a notch narrower than h,
- * bring corners closer).  Deterministic: the same domain, target and seed give the same nodes, bit
- * for bit, from the same build; the front uses only IEEE arithmetic (no libm), so other machines
- * agree too unless their libm's cos, sin, atan2 or hypot (disk boundary, corner test, edge
- * lengths) differ in the last bit or the compiler contracts multiply-adds, either of which can
- * flip a near tie and change the pattern.  Measured: 0.5 to 0.7 microseconds per node at 1e4..1e6
- * nodes (bench/bench_nodes).  On success *nodes owns its arrays (free them with frond_nodes_free);
- * on failure *nodes is zeroed.  Errors: FROND_ERR_INVALID (NULL arguments), FROND_ERR_RANGE
- * (n_target outside 10..1e8), FROND_ERR_NOMEM. */
+ * rotation per node (splitmix64 from seed), seeded from the boundary nodes; then
+ * FROND_NODES_RELAX_SWEEPS sweeps of relaxation (lib/pde/relax.c): every interior node moves by
+ * 0.07 a times the sum of repulsive forces (r/a) ((a/r)^4 - (a/rc)^4) from the nodes within
+ * rc = 1.4 a, where a is the spacing of a hexagonal pattern of the interior's density (about
+ * 1.15 h), and by at most 0.3 a per sweep; boundary nodes stay fixed; all moves of a sweep are
+ * computed from the old positions, so that neither node order nor thread count changes the
+ * result.  A move that would leave the domain is refused, and a move is shortened so that the
+ * node stays at least 0.8 h from every boundary node.  The relaxation keeps the count: the
+ * count model and its correction above are those of the front.
+ * Distances, guaranteed: interior nodes lie in the domain and at least 0.8 h from every
+ * boundary node (to 1e-12 relative), so that (with boundary spacing s <= 1.5 h) they keep at
+ * least h sqrt(0.64 - (s/2h)^2) from straight stretches of the boundary, about 0.62 h where s is
+ * near h.  Measured, not guaranteed (squares, disks, L-shapes, leaf outlines of 500..3e5
+ * nodes, two seeds): interior nodes at least 0.93 h apart, at least 0.94 h from boundary nodes,
+ * the fill distance 0.79..0.90 h and the mesh ratio 0.80..0.96 (the front alone: 1.02..1.09).
+ * With relax_sweeps = 0 (frond_nodes_generate_opts) the front's own guarantees hold instead:
+ * interior nodes at least h apart and at least h from every boundary node (to 1e-12 relative),
+ * hence at least h sqrt(1 - (s/2h)^2) >= 0.66 h, and for stretches longer than a few h about
+ * 0.86 h, from the boundary.  Either way the boundary nodes are the same, and they are at least
+ * 0.75 h apart along stretches longer than h (features smaller than h, such as a notch
+ * narrower than h, bring corners closer).  Deterministic: the same domain, target and seed give
+ * the same nodes, bit for bit, from the same build, whatever the number of threads; the front
+ * and the relaxation use only IEEE arithmetic (no libm but sqrt), so other machines agree too
+ * unless their libm's cos, sin, atan2 or hypot (disk boundary, corner test, edge lengths) differ
+ * in the last bit or the compiler contracts multiply-adds, either of which can flip a near tie
+ * and change the pattern.  Measured (bench/bench_nodes, one thread, a shared machine): about 8
+ * to 12 microseconds per node at 1e4..1e6 nodes, nearly all of it the relaxation (the front
+ * alone: 0.5 to 0.6); sweeps of 4096 interior nodes or more run in parallel under OpenMP.  On
+ * success *nodes owns its arrays (free them with frond_nodes_free); on failure *nodes is zeroed.
+ * Errors: FROND_ERR_INVALID (NULL arguments), FROND_ERR_RANGE (n_target outside 10..1e8),
+ * FROND_ERR_NOMEM. */
 frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, uint64_t seed,
                                   frond_nodes *nodes, frond_error *err);
 
@@ -145,7 +164,8 @@ frond_status frond_nodes_generate_opts(const frond_domain *d, frond_index n_targ
                                        uint64_t seed, const frond_nodes_options *opts,
                                        frond_nodes *nodes, frond_error *err);
 
-/* The same at a given spacing h (finite, > 0; nodes->h is h exactly).  FROND_ERR_INVALID for a
+/* The same at a given spacing h (finite, > 0; nodes->h is h exactly), relaxed by the default
+ * sweeps.  FROND_ERR_INVALID for a
  * bad h, FROND_ERR_RANGE when h is so small that more than about 1e8 nodes would be made (by
  * the count model, before anything is made). */
 frond_status frond_nodes_generate_h(const frond_domain *d, double h, uint64_t seed,
@@ -154,8 +174,9 @@ frond_status frond_nodes_generate_h(const frond_domain *d, double h, uint64_t se
 /* The mesh ratio of a node set in domain d: the radius of the largest empty circle centred in
  * the domain (the fill distance: the largest distance from a point of the domain to its nearest
  * node) divided by the smallest distance between two nodes.  A square grid gives 0.707, a
- * hexagonal one 0.577; sets from frond_nodes_generate give 1.0 to 1.2 (the front leaves holes
- * up to about 1.08 h, and corners bring boundary nodes closer than h).  Only nodes->n and
+ * hexagonal one 0.577; sets from frond_nodes_generate give 0.8 to 0.95, and 1.0 to 1.2 for the
+ * front alone (relax_sweeps = 0: the front leaves holes up to about 1.08 h; corners bring
+ * boundary nodes closer than h).  Only nodes->n and
  * nodes->xy are read, and nodes->h when it is finite and > 0 (else the smallest spacing stands
  * for it); the nodes need not lie in d.  The fill distance is the maximum over the candidates
  * where it can be attained: the circumcentres of the nodes' Delaunay triangles (lib/mesh's
