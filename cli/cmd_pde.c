@@ -269,6 +269,13 @@ static double wall(void)
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* "frond pde: STEP 1.23 s" on stderr after a step that took over a second (or any, with
+ * --verbose): long runs show where they are. */
+static void progress(const char *step, double seconds, int verbose)
+{
+  if (verbose || seconds > 1) cli_note(SUB, "%s %.2f s", step, seconds);
+}
+
 static int run(const pde_args *a)
 {
   frond_domain *d = NULL;
@@ -298,7 +305,9 @@ static int run(const pde_args *a)
   if ((rc = make_domain(a->domain ? a->domain : "square", &d)) != CLI_EXIT_OK) goto done;
   rc = CLI_EXIT_FAIL;
   if (a->verbose) cli_note(SUB, "generating about %d nodes", a->nodes);
+  double tn = wall();
   frond_status st = frond_nodes_generate(d, a->nodes, a->seed, &nd, &err);
+  progress("nodes", wall() - tn, a->verbose);
   if (st != FROND_OK) {
     cli_error(SUB, "%s", cli_message(&err, st));
     goto done;
@@ -318,10 +327,11 @@ static int run(const pde_args *a)
   frond_pde_frame fr;
   frond_pde_frame_of(&nd, &fr);
   frond_pde_manufacture(e, &fr, &nd, use_neumann ? neumann : NULL, rhs);
-  if (a->verbose || nd.n >= 100000) cli_note(SUB, "solving (%lld unknowns)", (long long)nd.n);
+  if (a->verbose) cli_note(SUB, "solving (%lld unknowns)", (long long)nd.n);
   double t0 = wall();
   st = frond_pde_solve_poisson(p, &nd, use_neumann ? neumann : NULL, rhs);
   double seconds = wall() - t0;
+  progress("solve", seconds, a->verbose);
   if (st < 0) {
     cli_error(SUB, "%s", frond_pde_last_message(p)[0] ? frond_pde_last_message(p)
                                                       : frond_strerror(st));
@@ -336,7 +346,9 @@ static int run(const pde_args *a)
     goto done;
   }
   if (a->verbose) cli_note(SUB, "evaluating at %d check points", m);
+  double tc = wall();
   st = frond_pde_eval(p, m, cxy, cu);
+  progress("check", wall() - tc, a->verbose);
   if (st < 0) {
     cli_error(SUB, "evaluating the solution: %s", frond_strerror(st));
     goto done;

@@ -127,4 +127,9 @@ void dgesdd_(const char *jobz, const int *m, const int *n, double *a, const int 
              double *u, const int *ldu, double *vt, const int *ldvt, double *work,
              const int *lwork, int *iwork, int *info, size_t jobz_len);
 
+/* 1 when BLAS and LAPACK may be called from several OpenMP threads at once without the
+ * threads contending for a BLAS thread pool (lib/core/blas_threads.c): loops of small solves
+ * run in parallel only then. */
+int frond__blas_concurrent_ok(void);
+
 #endif

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/blas.h"
 #include "../core/internal.h"
 #include "../solver/solver_impl.h"
 #include "frond/rbffd.h"
@@ -89,7 +90,8 @@ static frond_status rows_fill(void *ctx, frond_index nrows, const frond_index *r
   rbffd_rows *R = ctx;
   frond_status first = FROND_OK;
   double t0 = frond__seconds();
-#pragma omp parallel
+  int parallel = frond__blas_concurrent_ok();
+#pragma omp parallel if (parallel)
   {
     frond_rbffd_work *work = NULL;
     frond_error e = {0};
@@ -337,7 +339,8 @@ frond_status frond__pde_rbffd_eval(const frond_pde *p, frond_index m, const doub
 {
   frond_index k = stencil_size(p);
   frond_status first = FROND_OK;
-#pragma omp parallel
+  int parallel = frond__blas_concurrent_ok();
+#pragma omp parallel if (parallel)
   {
     frond_rbffd_work *work = NULL;
     frond_error e = {0};

@@ -54,11 +54,15 @@ if expect_ok "frond synth-leaf" -- "$FROND" synth-leaf --seed 3 --out "$TMP/leaf
   fi
 fi
 
-# 256,000 nodes: UMFPACK's default pivoting threshold once left an O(1) error here
-if expect_ok "256,000 square nodes, Neumann on the left" -- \
+# 256,000 nodes: UMFPACK's default pivoting threshold once left an O(1) error here (about
+# 30 s; FROND_TEST_LARGE=0 skips it, as the sanitizer pass of .ci/run does)
+if [ "${FROND_TEST_LARGE:-1}" = 0 ]; then
+  echo "skip - 256,000 nodes (FROND_TEST_LARGE=0)"
+elif expect_ok "256,000 square nodes, Neumann on the left" -- \
   "$FROND" pde poisson --bc neumann-left --nodes 256000 --check 500; then
   check "large: max error $(kv max_error "$OUT") < 1e-5" below "$(kv max_error "$OUT")" 1e-5
   check "large: backward error $(kv backward_error "$OUT") < 1e-12" below "$(kv backward_error "$OUT")" 1e-12
+  check "long steps show progress on stderr" grep -q "^frond pde: solve [0-9.]* s$" "$ERR"
 fi
 
 # refusals: usage (2) and input (1)
