@@ -233,7 +233,7 @@ def main():
         for n in kansa_n) if r]
     for p in (2, 4, 6):
         benchlib.progress(f'rbf-fd p = {p}, disk, Dirichlet')
-        ns = fd_n + ([] if q or p != 4 else [1000000])
+        ns = [n for n in fd_n if p < 6 or n <= 64000]  # p = 6 at 256,000 passes 6 GB
         rows = []
         for n in ns:
             extra = ['--out', os.path.join(work, f'disk{n}')] if p == 4 and n <= 64000 else []
