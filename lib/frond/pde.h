@@ -110,7 +110,8 @@ void frond_pde_destroy(frond_pde **p);
  *   stencil  rbf-fd nodes per stencil, >= the polynomial count + 1; default
  *            frond_rbffd_default_stencil(degree)
  *   solver   tsvd | lu for kansa (default tsvd); umfpack | petsc for rbf-fd (default
- *            umfpack when built, else petsc)
+ *            umfpack when built, else petsc; petsc's preconditioner defaults to hypre's
+ *            BoomerAMG for rbf-fd: petsc.pc_type names another)
  *   loo.cmin, loo.cmax  the interval of the loo search in multiples of the spacing
  *            h = sqrt(area / n) (default 0.5 and 40); loo.scan  coarse scan size (24)
  *   threads  OpenMP threads for the stencils (0: the caller's)

@@ -1,6 +1,7 @@
 /* The Poisson solver object: its options, the checks of a problem, the frame the methods work
  * in, and the accessors.  The methods themselves are in kansa.c and rbffd.c. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -207,6 +208,11 @@ static frond_status resolve(frond_pde *p)
                        s->name);
   frond_status st = frond_solver_options_check(&p->rbf.solver_opts, s, &p->err);
   if (st != FROND_OK) return st;
+  /* RBF-FD under PETSc: BoomerAMG (hypre) unless a preconditioner is named.  GMRES with GAMG,
+   * PETSc's own multigrid, took 220 iterations on 40,000 nodes and BoomerAMG 15 (17 on 10^6). */
+  if (p->method == PDE_RBFFD && (s->flags & FROND_SOLVER_DISTRIBUTED) &&
+      !p->rbf.solver_opts.pc_type[0])
+    snprintf(p->rbf.solver_opts.pc_type, sizeof p->rbf.solver_opts.pc_type, "hypre");
   p->kernel = k;
   p->degree = degree;
   p->rbf.solver = s;
