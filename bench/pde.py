@@ -25,6 +25,7 @@ Environment: FROND (default _build/cli/frond).
 import argparse
 import math
 import os
+import re
 import shutil
 import sys
 import tempfile
@@ -190,6 +191,71 @@ def series_table(rows):
     return table
 
 
+def scale_section(program, env, work, quick):
+    """RBF-FD at 10^6 nodes on two MPI ranks, end to end, and the solver's cost per unknown
+    against the 5-point finite-difference Laplacian of the same size (bench_fd_poisson)."""
+    mpiexec = shutil.which('mpiexec') or shutil.which('mpirun')
+    fdprog = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(program))), 'bench',
+                          'bench_fd_poisson')
+    fdprog, fdenv, _ = benchlib.frond_program(fdprog) if os.access(fdprog, os.X_OK) else (None, None, None)
+    if not mpiexec:
+        return ['No mpiexec: the scale runs were skipped.']
+    menv = dict(env)
+    menv.update(OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1')
+    mpi = [mpiexec, '-n', '2', '--oversubscribe']
+    sizes = [100000] if quick else [100000, 1000000]
+    rows, cost = [], []
+    for n in sizes:
+        out = os.path.join(work, f'scale{n}.out')
+        run = benchlib.run_child(mpi + [program, 'pde', 'poisson', '--solver', 'petsc', '--nodes',
+                                        str(n)], stdout_path=out, env=menv, timeout=3600,
+                                 mem_limit=int(12e9))
+        if not run.ok:
+            benchlib.progress(f'  scale {n}: failed: {benchlib.last_error(run.stderr)}')
+            continue
+        with open(out) as fh:
+            kv = parse_kv(fh.read())
+        m = re.search(r'^frond pde: nodes ([0-9.]+) s$', run.stderr, re.M)
+        gen = float(m.group(1)) if m else float('nan')
+        rows.append([f'{kv["nodes"]:.0f}', f'{gen:.3g}' if gen == gen else '< 1',
+                     f'{kv["assembly_seconds"]:.3g}', f'{kv["solve_seconds"]:.3g}',
+                     f'{kv["seconds"]:.3g}', f'{run.wall:.3g}', f'{kv["iterations"]:.0f}',
+                     f'{kv["max_error"]:.3g}', f'{run.mb:.0f}'])
+        benchlib.progress(f'  scale {n}: solve {kv["seconds"]:.3g} s, wall {run.wall:.3g} s')
+        if fdprog:
+            fout = os.path.join(work, f'fd{n}.out')
+            fenv = dict(menv)
+            fenv.update({k: v for k, v in fdenv.items() if k == 'LD_LIBRARY_PATH'})
+            frun = benchlib.run_child(mpi + [fdprog, str(n)], stdout_path=fout, env=fenv,
+                                      timeout=3600, mem_limit=int(12e9))
+            if frun.ok:
+                with open(fout) as fh:
+                    lines = [parse_kv(x) for x in fh if x.strip()]
+                by = {x.get('method'): x for x in lines}
+                if 'fd5' in by and 'rbf-fd' in by:
+                    a, b = by['rbf-fd'], by['fd5']
+                    cost.append([f'{a["unknowns"]:.0f}', f'{a["per_unknown_us"]:.3g}',
+                                 f'{a["iterations"]:.0f}', f'{b["per_unknown_us"]:.3g}',
+                                 f'{b["iterations"]:.0f}',
+                                 f'{a["per_unknown_us"] / b["per_unknown_us"]:.2f}'])
+            else:
+                benchlib.progress(f'  fd {n}: failed: {benchlib.last_error(frun.stderr)}')
+    lines = ['Two MPI ranks (`mpiexec -n 2 frond pde poisson --solver petsc --nodes N`: the unit '
+             'square, Dirichlet, PHS r^3, p = 4, GMRES with hypre\'s BoomerAMG, one thread per '
+             'rank).  Node generation, the stencils (assembly) and the solve are timed apart; '
+             'wall is the whole run, check points included; peak memory is the largest process\'s.', '']
+    lines += benchlib.md_table(['nodes', 'node generation s', 'assembly s', 'solve s',
+                                'solve total s', 'wall s', 'iterations', 'max error',
+                                'peak MB'], rows) + ['']
+    lines += ['The solver\'s cost per unknown against the 5-point finite-difference Laplacian of '
+              'the same size on the same two ranks, with the same solver and options '
+              '(`mpiexec -n 2 bench/bench_fd_poisson N`: setup and solve, RBF-FD\'s stencils not '
+              'counted).', '']
+    lines += benchlib.md_table(['unknowns', 'rbf-fd us per unknown', 'rbf-fd iterations',
+                                'fd5 us per unknown', 'fd5 iterations', 'ratio'], cost) + ['']
+    return lines
+
+
 def plot(series, path):
     import matplotlib
     matplotlib.use('Agg')
@@ -216,6 +282,8 @@ def main():
     ap.add_argument('--quick', action='store_true')
     ap.add_argument('--out', default=None)
     ap.add_argument('--frond', default=benchlib.default_frond())
+    ap.add_argument('--scale-only', action='store_true',
+                    help='rerun only the two-rank scale section of the page')
     args = ap.parse_args()
     out = args.out or ('/tmp/frond-pde-quick.md' if args.quick else
                        os.path.join(ROOT, 'doc', 'pde.md'))
@@ -224,6 +292,13 @@ def main():
     env = benchlib.child_env(env, threads=THREADS)
     work = tempfile.mkdtemp(prefix='frond-pde-bench-')
     q = args.quick
+    if args.scale_only:
+        benchlib.progress('scale: two MPI ranks')
+        benchlib.replace_section(out, 'pde-scale', '\n'.join(
+            ['## 10^6 nodes on two ranks', ''] + scale_section(program, env, work, q)))
+        benchlib.progress(f'wrote the scale section of {out}')
+        shutil.rmtree(work, ignore_errors=True)
+        return
     kansa_n = [100, 200, 400] if q else [100, 200, 400, 800, 1600]
     fd_n = [1000, 4000] if q else [1000, 4000, 16000, 64000, 256000]
     series = {}
@@ -307,6 +382,10 @@ def main():
     lines += benchlib.md_table(['nodes', 'frond max error', 'peer max error', 'frond s',
                                 'peer s', 'peer / frond', 'frond peak MB', 'peer peak MB'],
                                peer_rows) + ['']
+    benchlib.progress('scale: two MPI ranks')
+    scale = scale_section(program, env, work, q)
+    lines += ['<!-- pde-scale begin -->', '## 10^6 nodes on two ranks', ''] + scale + \
+        ['<!-- pde-scale end -->', '']
     if shown_pic:
         lines += ['## A solution', '', 'RBF-FD on the disk (`--out DIR` writes it as pde.png): '
                   'the solution, and the error at the check points.', '',

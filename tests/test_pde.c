@@ -360,25 +360,8 @@ START_TEST(writes_its_files)
 }
 END_TEST
 
-START_TEST(petsc_solves_rbffd)
-{
-  if (!frond_solver_by_name("petsc")) return;
-  problem P;
-  problem_make(&P, square(0, 0, 1), 800, "franke", 0);
-  double e_umf = solve_error("rbf-fd", NULL, &P, 0);
-  const char *kv[] = {"solver", "petsc", NULL};
-  frond_pde *p = solver("rbf-fd", kv);
-  frond_status st = frond_pde_solve_poisson(p, &P.nodes, NULL, P.rhs);
-  ck_assert_msg(st == FROND_OK, "%s", frond_pde_last_message(p));
-  frond_pde_info in;
-  frond_pde_get_info(p, &in);
-  double e = max_error(p, &P, 1000);
-  ck_assert_msg(in.iterations > 0 && fabs(e - e_umf) < 1e-3 * e_umf + 1e-9,
-                "petsc: %d iterations, error %g against umfpack's %g", in.iterations, e, e_umf);
-  frond_pde_destroy(&p);
-  problem_free(&P);
-}
-END_TEST
+/* PETSc (serially and on two MPI ranks, against UMFPACK) is tested by tests/mpi/pde.sh, where
+ * MPI's own allocations are told apart from frond's. */
 
 static Suite *suite(void)
 {
@@ -394,7 +377,6 @@ static Suite *suite(void)
   tcase_add_test(t, rbffd_solution_independent_of_node_order);
   tcase_add_test(t, refusals);
   tcase_add_test(t, writes_its_files);
-  tcase_add_test(t, petsc_solves_rbffd);
   suite_add_tcase(s, t);
   return s;
 }
