@@ -23,18 +23,10 @@ typedef struct cell_grid {
   frond_index cap;
 } cell_grid;
 
-static frond_index cell_1d(double v, double v0, double c, frond_index g)
-{
-  double t = (v - v0) / c;
-  if (!(t > 0)) return 0;
-  if (t >= (double)g) return g - 1;
-  return (frond_index)t;
-}
-
 static void grid_insert(cell_grid *G, const double *xy, frond_index i)
 {
   frond_index k =
-      cell_1d(xy[2 * i + 1], G->y0, G->c, G->gy) * G->gx + cell_1d(xy[2 * i], G->x0, G->c, G->gx);
+      frond__cell_1d(xy[2 * i + 1], G->y0, G->c, G->gy) * G->gx + frond__cell_1d(xy[2 * i], G->x0, G->c, G->gx);
   G->next[i] = G->head[k];
   G->head[k] = i;
 }
@@ -42,7 +34,7 @@ static void grid_insert(cell_grid *G, const double *xy, frond_index i)
 /* 1 when some node lies nearer than sqrt(r2) to (x, y). */
 static int grid_near(const cell_grid *G, const double *xy, double x, double y, double r2)
 {
-  frond_index cx = cell_1d(x, G->x0, G->c, G->gx), cy = cell_1d(y, G->y0, G->c, G->gy);
+  frond_index cx = frond__cell_1d(x, G->x0, G->c, G->gx), cy = frond__cell_1d(y, G->y0, G->c, G->gy);
   frond_index ylo = cy > 0 ? cy - 1 : 0, yhi = cy + 1 < G->gy ? cy + 1 : cy;
   frond_index xlo = cx > 0 ? cx - 1 : 0, xhi = cx + 1 < G->gx ? cx + 1 : cx;
   for (frond_index yy = ylo; yy <= yhi; yy++)

@@ -50,4 +50,14 @@ typedef struct frond__relax_params {
 frond_status frond__relax(const frond_domain *t, double h, const frond__relax_params *P,
                           frond__node_list *L, frond_error *err);
 
+/* The cell of coordinate v in a row of g cells of size c from v0, clamped to 0..g-1 (the
+ * front's and the relaxation's neighbour grids). */
+static inline frond_index frond__cell_1d(double v, double v0, double c, frond_index g)
+{
+  double t = (v - v0) / c;
+  if (!(t > 0)) return 0;
+  if (t >= (double)g) return g - 1;
+  return (frond_index)t;
+}
+
 #endif

@@ -28,21 +28,13 @@ typedef struct packed_grid {
   frond_index *cell_of; /* per node, scratch for the sort */
 } packed_grid;
 
-static frond_index cell_1d(double v, double v0, double c, frond_index g)
-{
-  double t = (v - v0) / c;
-  if (!(t > 0)) return 0;
-  if (t >= (double)g) return g - 1;
-  return (frond_index)t;
-}
-
 static void grid_fill(packed_grid *G, frond_index n, frond_index nb, const double *xy)
 {
   frond_index cells = G->gx * G->gy;
   for (frond_index k = 0; k <= cells; k++) G->start[k] = 0;
   for (frond_index i = 0; i < n; i++) {
-    frond_index k = cell_1d(xy[2 * i + 1], G->y0, G->c, G->gy) * G->gx +
-                    cell_1d(xy[2 * i], G->x0, G->c, G->gx);
+    frond_index k = frond__cell_1d(xy[2 * i + 1], G->y0, G->c, G->gy) * G->gx +
+                    frond__cell_1d(xy[2 * i], G->x0, G->c, G->gx);
     G->cell_of[i] = k;
     G->start[k + 1]++;
   }
@@ -71,7 +63,7 @@ static void move_node(const packed_grid *G, const frond_domain *t, const frond__
                       double a, double rc2, double floor_w, double cap, double gap, double x,
                       double y, double *out)
 {
-  frond_index cx = cell_1d(x, G->x0, G->c, G->gx), cy = cell_1d(y, G->y0, G->c, G->gy);
+  frond_index cx = frond__cell_1d(x, G->x0, G->c, G->gx), cy = frond__cell_1d(y, G->y0, G->c, G->gy);
   frond_index xlo = cx > 0 ? cx - 1 : 0, xhi = cx + 1 < G->gx ? cx + 1 : cx;
   double a2 = a * a, fx = 0, fy = 0, near_b2 = INFINITY;
   for (frond_index yy = cy > 0 ? cy - 1 : 0; yy <= cy + 1 && yy < G->gy; yy++) {
