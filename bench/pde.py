@@ -191,15 +191,17 @@ def series_table(rows):
     return table
 
 
-def scale_section(program, env, work, quick):
+def scale_section(program, env, work, quick, build):
     """RBF-FD at 10^6 nodes on two MPI ranks, end to end, and the solver's cost per unknown
     against the 5-point finite-difference Laplacian of the same size (bench_fd_poisson)."""
     mpiexec = shutil.which('mpiexec') or shutil.which('mpirun')
-    fdprog = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(program))), 'bench',
-                          'bench_fd_poisson')
+    fdprog = os.path.join(build, 'bench', 'bench_fd_poisson')  # make bench/bench_fd_poisson
+    shown_fd = benchlib.shown(fdprog)
     fdprog, fdenv, _ = benchlib.frond_program(fdprog) if os.access(fdprog, os.X_OK) else (None, None, None)
     if not mpiexec:
         return ['No mpiexec: the scale runs were skipped.']
+    if not fdprog:
+        benchlib.progress(f'  {shown_fd}: not built (make bench/bench_fd_poisson): no fd5 column')
     menv = dict(env)
     menv.update(OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1')
     mpi = [mpiexec, '-n', '2', '--oversubscribe']
@@ -289,13 +291,14 @@ def main():
                        os.path.join(ROOT, 'doc', 'pde.md'))
     picdir = os.path.dirname(os.path.abspath(out))
     program, env, note = benchlib.frond_program(args.frond)
+    build = os.path.dirname(os.path.dirname(os.path.abspath(args.frond)))
     env = benchlib.child_env(env, threads=THREADS)
     work = tempfile.mkdtemp(prefix='frond-pde-bench-')
     q = args.quick
     if args.scale_only:
         benchlib.progress('scale: two MPI ranks')
         benchlib.replace_section(out, 'pde-scale', '\n'.join(
-            ['## 10^6 nodes on two ranks', ''] + scale_section(program, env, work, q)))
+            ['## 10^6 nodes on two ranks', ''] + scale_section(program, env, work, q, build)))
         benchlib.progress(f'wrote the scale section of {out}')
         shutil.rmtree(work, ignore_errors=True)
         return
@@ -383,7 +386,7 @@ def main():
                                 'peer s', 'peer / frond', 'frond peak MB', 'peer peak MB'],
                                peer_rows) + ['']
     benchlib.progress('scale: two MPI ranks')
-    scale = scale_section(program, env, work, q)
+    scale = scale_section(program, env, work, q, build)
     lines += ['<!-- pde-scale begin -->', '## 10^6 nodes on two ranks', ''] + scale + \
         ['<!-- pde-scale end -->', '']
     if shown_pic:
