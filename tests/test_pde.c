@@ -223,6 +223,26 @@ START_TEST(rbffd_converges_on_the_disk)
 }
 END_TEST
 
+/* RBF-FD with a kernel that has a width: Hardy's c by default, or a number. */
+START_TEST(rbffd_with_mq)
+{
+  problem P;
+  problem_make(&P, disk(0.5, 0.5, 0.5), 1000, "franke", 0);
+  const char *hardy[] = {"kernel", "mq", NULL};
+  double e = solve_error("rbf-fd", hardy, &P, 0);
+  ck_assert_msg(e < 1e-2, "mq rbf-fd, hardy c: max error %g", e);
+  const char *fixed[] = {"kernel", "mq", "shape", "0.05", NULL};
+  frond_pde *p = solver("rbf-fd", fixed);
+  ck_assert(frond_pde_solve_poisson(p, &P.nodes, NULL, P.rhs) >= 0);
+  frond_pde_info in;
+  frond_pde_get_info(p, &in);
+  ck_assert_msg(fabs(in.c - 0.05) < 1e-12, "c reported %g", in.c);
+  ck_assert(max_error(p, &P, 500) < 1e-2);
+  frond_pde_destroy(&p);
+  problem_free(&P);
+}
+END_TEST
+
 START_TEST(rbffd_solution_independent_of_node_order)
 {
   problem P;
@@ -355,6 +375,14 @@ START_TEST(writes_its_files)
   snprintf(path, sizeof path, "%s/.frond-pde.lock", dir);
   remove(path);
   ck_assert_int_eq(rmdir(dir), 0); /* nothing else was left behind */
+  /* a directory that does not exist, and a write before any solve */
+  ck_assert(frond_pde_write(p, "/nonexistent/frond-pde", P.d, P.e, &P.frame, 3, check) ==
+            FROND_ERR_IO);
+  ck_assert_msg(strstr(frond_pde_last_message(p), "/nonexistent/frond-pde"), "%s",
+                frond_pde_last_message(p));
+  frond_pde *fresh = solver("kansa", NULL);
+  ck_assert(frond_pde_write(fresh, "/tmp", NULL, NULL, NULL, 0, NULL) == FROND_ERR_STATE);
+  frond_pde_destroy(&fresh);
   frond_pde_destroy(&p);
   problem_free(&P);
 }
@@ -374,6 +402,7 @@ static Suite *suite(void)
   tcase_add_test(t, invariant_to_motion_and_scale);
   tcase_add_test(t, rbffd_exact_on_quadratics);
   tcase_add_test(t, rbffd_converges_on_the_disk);
+  tcase_add_test(t, rbffd_with_mq);
   tcase_add_test(t, rbffd_solution_independent_of_node_order);
   tcase_add_test(t, refusals);
   tcase_add_test(t, writes_its_files);

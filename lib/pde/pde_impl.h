@@ -49,8 +49,8 @@ struct frond_pde {
   frond_error err;
 };
 
-/* The nodes in their frame, and h = sqrt(area / n) in it (the area from the nodes' bounding
- * box when d is unknown: the frame is the nodes'). */
+/* The frame of n points: the centre of their bounding box and a power of two at least half
+ * its larger side, so that xi lies in [-1, 1]^2 and scaling into it is exact. */
 void frond__pde_frame_of(frond_index n, const double *xy, pde_frame *f);
 
 /* c in the frame for a number or a geometric strategy (rbf-fd's default for a kernel with a

@@ -22,7 +22,6 @@ typedef struct rbffd_rows {
   const double *normal;
   const unsigned char *neumann;
   frond_index k;
-  double radius;     /* the largest stencil radius met (the coupling distance) */
   frond_status st;   /* the first failure of a callback, with its message */
   frond_index bad;   /* its row */
   frond_error err;
@@ -35,26 +34,24 @@ static int is_dirichlet(const rbffd_rows *R, frond_index i)
   return i < R->p->nb && !(R->neumann && R->neumann[i]);
 }
 
-/* Weights of row i into cols/vals (columns ascending); *len entries. */
+/* Weights of row i into cols/vals (columns ascending): one entry for a Dirichlet row, k for
+ * the others (as rows_count says). */
 static frond_status row_weights(rbffd_rows *R, frond_rbffd_work *work, frond_index i,
                                 frond_index *cols, double *vals, double *stencil_xy,
-                                double *radius, frond_error *err)
+                                frond_error *err)
 {
   const frond_pde *p = R->p;
-  *radius = 0;
   if (is_dirichlet(R, i)) {
     cols[0] = i;
     vals[0] = 1;
     return FROND_OK;
   }
   double x = p->xi[2 * i], y = p->xi[2 * i + 1];
-  double d2[FROND__KNN_MAX];
-  int m = frond__grid_knn(p->grid, x, y, (int)R->k, cols, d2);
+  int m = frond__grid_knn(p->grid, x, y, (int)R->k, cols, NULL);
   for (int j = 0; j < m; j++) {
     stencil_xy[2 * j] = p->xi[2 * cols[j]];
     stencil_xy[2 * j + 1] = p->xi[2 * cols[j] + 1];
   }
-  *radius = sqrt(d2[m - 1]);
   unsigned op = i >= p->nb ? FROND_OP_LAP : FROND_OP_DN;
   frond_status st = frond_rbffd_weights(work, p->kernel, p->c_xi, p->degree, m, stencil_xy, x, y,
                                         op == FROND_OP_DN ? R->normal + 2 * i : NULL, op, vals,
@@ -100,19 +97,15 @@ static frond_status rows_fill(void *ctx, frond_index nrows, const frond_index *r
         sxy ? frond_rbffd_work_create(&work, R->k, R->p->degree, &e) : FROND_ERR_NOMEM;
     if (st == FROND_ERR_NOMEM && !e.message[0])
       frond__fail(&e, st, "out of memory for the stencil workspaces");
-    double rmax = 0;
     frond_index bad = -1;
 #pragma omp for schedule(dynamic, 256)
     for (frond_index r = 0; r < nrows; r++) {
       if (st < 0) continue;
-      double rad = 0;
-      st = row_weights(R, work, rows[r], cols + ptr[r], vals + ptr[r], sxy, &rad, &e);
+      st = row_weights(R, work, rows[r], cols + ptr[r], vals + ptr[r], sxy, &e);
       if (st < 0) bad = rows[r];
-      if (rad > rmax) rmax = rad;
     }
 #pragma omp critical(frond_pde_rbffd_rows)
     {
-      if (rmax > R->radius) R->radius = rmax;
       if (st < 0 && (R->st >= 0 || (bad >= 0 && bad < R->bad))) {
         R->st = st;
         R->bad = bad;
@@ -270,7 +263,7 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
   double t0 = frond__seconds();
   st = frond__grid_create(&p->grid, n, p->xi, 0, &p->err);
   if (st < 0) return st;
-  rbffd_rows R = {p, normal, neumann, k, 0, FROND_OK, -1, {0}, 0};
+  rbffd_rows R = {p, normal, neumann, k, FROND_OK, -1, {0}, 0};
   frond_matrix_rows cb = {.ctx = &R, .sparse_count = rows_count, .sparse_fill = rows_fill,
                           .npositioned = n, .xy = p->xi};
   frond_matrix A = {.n = n, .symmetric = 0, .npositioned = n, .xy = p->xi};
