@@ -77,7 +77,8 @@ lib_libfrond_la_SOURCES = \
 	lib/mesh/triangles_read.c \
 	lib/ct/ct_impl.h lib/ct/element.c lib/ct/surface.c lib/ct/gradient_impl.h \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
-	lib/scheme/interp.c \
+	lib/scheme/scheme_impl.h lib/scheme/registry.c lib/scheme/interp.c lib/scheme/tri.h \
+	lib/scheme/tri.c lib/scheme/ct.c lib/scheme/linear.c lib/scheme/rbf.c \
 	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES) \
 	$(PDE_SOURCES)
 lib_libfrond_la_CPPFLAGS = $(AM_CPPFLAGS) $(QMESH_CPPFLAGS)
@@ -143,7 +144,7 @@ UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_sh
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
 	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
-	tests/test_pde
+	tests/test_pde tests/test_linear_precision
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -208,6 +209,9 @@ tests_test_nodes_LDADD = $(TEST_COMMON_LDADD)
 tests_test_pde_SOURCES = tests/test_pde.c tests/testutil.h tests/testutil.c
 tests_test_pde_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_pde_LDADD = $(TEST_COMMON_LDADD)
+tests_test_linear_precision_SOURCES = tests/test_linear_precision.c tests/testutil.h tests/testutil.c
+tests_test_linear_precision_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_linear_precision_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1

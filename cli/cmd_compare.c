@@ -40,7 +40,7 @@ static int all_rows(row_spec *rows, int max)
   int n = 0;
   for (int i = 0; frond_scheme_at(i); i++) {
     const frond_scheme *s = frond_scheme_at(i);
-    if (s == frond_scheme_ct_user) continue;
+    if (frond_scheme_flags(s) & FROND_SCHEME_USER_GRADIENTS) continue;
     if (s == frond_scheme_rbf) {
       for (int k = 0; k < NRBF_KERNELS && n < max; k++, n++) {
         snprintf(rows[n].name, sizeof rows[n].name, "%s %s", frond_scheme_name(s), rbf_kernels[k]);

@@ -165,7 +165,11 @@ START_TEST(global_hybrid_extrapolates_with_its_rbf)
    * so that outside values differ from the RBF's by what the hybrid and the
    * RBF differ by on the boundary, and gradients are the RBF's */
   frond_points *p = sample(60, 8, 4);
-  frond_interp *ct = NULL, *rbf = fitted("rbf", p), *inner = fitted("ct-rbf-global", p);
+  frond_interp *ct = NULL, *rbf = NULL, *inner = fitted("ct-rbf-global", p);
+  /* the hybrid's default MQ has a linear polynomial (linear precision) */
+  frond_interp_create(&rbf, frond_scheme_rbf, NULL);
+  frond_interp_set_option(rbf, "degree", "1");
+  ck_assert_int_ge(frond_interp_fit(rbf, p), 0);
   frond_interp_create(&ct, frond_scheme_ct_rbf_global, NULL);
   frond_interp_set_option(ct, "extrapolate", "1");
   ck_assert_int_ge(frond_interp_fit(ct, p), 0);

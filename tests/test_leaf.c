@@ -292,9 +292,14 @@ START_TEST(invariant_under_motion_and_scale)
   ck_assert_int_eq(a->triangles, b->triangles);
   ck_assert_int_eq(a->outliers_removed, b->outliers_removed);
   ck_assert_int_eq(a->outside_points, b->outside_points);
+  /* the scaled RMS to 1e-4: ct-rbf-local's c, the median of 64 patches' Rippa
+   * minima, can step to a neighbouring patch's minimum under rounding-level
+   * changes (0.9% in c with one BLAS thread, where the cost is flat: 1.5e-5
+   * in the RMS) */
+  ck_assert_msg(rel_close(a->c * 2.5, b->c, 0.02), "c %.12g %.12g", a->c, b->c);
+  ck_assert_msg(rel_close(a->scaled_rms, b->scaled_rms, 1e-4), "%.12g %.12g", a->scaled_rms, b->scaled_rms);
   /* the same mesh up to rounding: 1e-6 leaves room for the shape search and
    * Gmsh meeting rounding-level differences (1e-11 measured) */
-  ck_assert_msg(rel_close(a->scaled_rms, b->scaled_rms, 1e-6), "%.12g %.12g", a->scaled_rms, b->scaled_rms);
   ck_assert_msg(rel_close(a->noise_floor, b->noise_floor, 1e-6), "%.12g %.12g", a->noise_floor, b->noise_floor);
   ck_assert_msg(rel_close(6.25 * a->surface_area, b->surface_area, 1e-6), "%.12g %.12g", a->surface_area, b->surface_area);
   ck_assert_msg(rel_close(6.25 * a->projected_area, b->projected_area, 1e-6), "%.12g %.12g", a->projected_area, b->projected_area);

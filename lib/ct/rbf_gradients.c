@@ -122,7 +122,8 @@ static frond_status rbf_global_estimate(const frond_gradient_problem *p, double 
     free(e.slot);
     free(g);
   }
-  frond_rbf_destroy(&r);
+  if (st >= 0 && p->keep_rbf) *p->keep_rbf = r;
+  else frond_rbf_destroy(&r);
   if (st < 0) return frond__fail(err, st, "rbf-global: %s", frond_strerror(st));
   if (warn > 0) frond__fail(err, warn, "rbf-global: %s", note);
   return warn;

@@ -46,6 +46,10 @@ typedef struct frond_gradient_problem {
   const double *user_mid;  /* 6 per triangle, or NULL */
   /* output: when not NULL, the c the RBF estimators used (NaN elsewhere) */
   double *c_used;
+  /* output, rbf-global: when not NULL, receives the fitted global RBF (the
+   * caller destroys it), so that a caller who needs it again (extrapolation)
+   * does not fit it twice */
+  struct frond_rbf **keep_rbf;
 } frond_gradient_problem;
 
 /* Fill every field with its default (rbf NULL, neighbors 0, per_patch_c 0...). */

@@ -11,12 +11,16 @@
  *   ct-lsq         Clough-Tocher, local weighted quadratic least squares
  *   ct-user        Clough-Tocher, gradients given by the caller
  *   linear         piecewise linear on the Delaunay triangulation
+ *   pu-rbf         partition of unity: local RBFs on overlapping patches,
+ *                  blended by Wendland weights (10^7 sites)
  *
- * Triangulation schemes give NaN outside the convex hull of the sites unless
- * extrapolation is on ("extrapolate" option): then ct-rbf-global evaluates
- * its global RBF there, and the other schemes a local RBF on the 20 nearest
- * sites of each outside point (for ct-rbf-local, the kind of RBF its own
- * patches use). */
+ * A scheme is a descriptor: its flags (frond_scheme_flags) say what it
+ * needs and gives, and it keeps its own state and options.  The bounded
+ * schemes (the triangulated ones, pu-rbf) give NaN outside their region
+ * (the convex hull, the sites' bounding box) unless extrapolation is on
+ * ("extrapolate" option): then ct-rbf-global evaluates its global RBF there,
+ * pu-rbf its nearest patches, and the other schemes a local RBF on the
+ * nearest sites (for ct-rbf-local, the kind of RBF its own patches use). */
 #ifndef FROND_INTERP_H
 #define FROND_INTERP_H
 
@@ -44,17 +48,39 @@ extern const frond_scheme *const frond_scheme_ct_lsq;
 extern const frond_scheme *const frond_scheme_ct_user;
 extern const frond_scheme *const frond_scheme_linear;
 
+extern const frond_scheme *const frond_scheme_pu_rbf;
+
+/* What a scheme needs and gives (frond_scheme_flags). */
+enum {
+  FROND_SCHEME_MESHLESS = 1 << 0,     /* works on the sites alone, never on a mesh */
+  FROND_SCHEME_TRIANGULATED = 1 << 1, /* works on a triangulation of the sites (its own
+                                         Delaunay one, or the caller's) */
+  FROND_SCHEME_GRADIENTS = 1 << 2,    /* gives gradients */
+  FROND_SCHEME_LAPLACIANS = 1 << 3,   /* gives Laplacians (frond_interp_eval_laplacian) */
+  FROND_SCHEME_FITS_RBF = 1 << 4,     /* reads the RBF settings (kernel, shape, c, ...) */
+  FROND_SCHEME_BOUNDED = 1 << 5,      /* NaN outside its region unless extrapolating */
+  FROND_SCHEME_USER_GRADIENTS = 1 << 6 /* needs frond_interp_set_gradients */
+};
+
+/* The registered schemes: by name, by index (NULL past the end). */
 const frond_scheme *frond_scheme_by_name(const char *name);
 const frond_scheme *frond_scheme_at(int i);
 const char *frond_scheme_name(const frond_scheme *s);
 const char *frond_scheme_description(const frond_scheme *s);
-/* 1 when the scheme works on a triangulation (NaN outside unless extrapolating). */
+/* The FROND_SCHEME_* flags (0 for NULL). */
+unsigned frond_scheme_flags(const frond_scheme *s);
+/* 1 when the scheme works on a triangulation: flags & FROND_SCHEME_TRIANGULATED. */
 int frond_scheme_is_triangulated(const frond_scheme *s);
+/* 1 when key is one of the scheme's own options (local.*, element, pu.*):
+ * those frond_interp_set_option routes to the scheme's state. */
+int frond_scheme_takes_option(const frond_scheme *s, const char *key);
 
 /* Create an interpolator for scheme s (NULL: ct-rbf-local).  Defaults: kernel
  * mq, shape rippa, the kernel's minimum degree, solver tsvd, no extrapolation. */
 frond_status frond_interp_create(frond_interp **out, const frond_scheme *s, frond_error *err);
 void frond_interp_destroy(frond_interp **it);
+/* The scheme the interpolator was created with. */
+const frond_scheme *frond_interp_scheme(const frond_interp *it);
 
 /* The RBF settings, for the schemes that fit an RBF (rbf, ct-rbf-local,
  * ct-rbf-global); the others (linear, ct-nielson, ct-lsq, ct-user) refuse
@@ -97,6 +123,10 @@ frond_status frond_interp_fit_mesh(frond_interp *it, const frond_mesh *mesh, con
 /* Values (and gradients, 2 per point, when grad is not NULL) at m points. */
 frond_status frond_interp_eval(const frond_interp *it, frond_index m, const double *q,
                                double *val, double *grad);
+/* The same, with Laplacians (one per point) when lap is not NULL: schemes
+ * flagged FROND_SCHEME_LAPLACIANS; the others give FROND_ERR_UNSUPPORTED. */
+frond_status frond_interp_eval_laplacian(const frond_interp *it, frond_index m, const double *q,
+                                         double *val, double *grad, double *lap);
 
 const char *frond_interp_last_message(const frond_interp *it);
 /* The triangulation of the fit (NULL for rbf or before a fit). */

@@ -168,6 +168,12 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
   if (!isfinite(start[0]) || !isfinite(start[1]))
     return frond__fail(err, FROND_ERR_INVALID, "droplet: the start point is not finite");
 
+  const unsigned flags = frond_scheme_flags(frond_interp_scheme(it));
+  if (!(flags & FROND_SCHEME_TRIANGULATED) || !(flags & FROND_SCHEME_GRADIENTS))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "droplet: needs a triangulated scheme with gradients (the path ends at "
+                       "the mesh's edge), not %s",
+                       frond_scheme_name(frond_interp_scheme(it)));
   double v0, g0[2];
   st = frond_interp_eval(it, 1, start, &v0, g0);
   if (st == FROND_ERR_STATE)

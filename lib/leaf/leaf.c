@@ -179,7 +179,9 @@ frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *v
   } else if (!strcmp(key, "scheme")) {
     const frond_scheme *s = frond_scheme_by_name(value);
     if (!s) return frond__fail(&L->err, FROND_ERR_UNKNOWN_NAME, "scheme: no scheme '%s'", value);
-    if (!frond_scheme_is_triangulated(s) || s == frond_scheme_ct_user)
+    const unsigned flags = frond_scheme_flags(s);
+    if (!(flags & FROND_SCHEME_TRIANGULATED) || !(flags & FROND_SCHEME_GRADIENTS) ||
+        (flags & FROND_SCHEME_USER_GRADIENTS))
       return frond__fail(&L->err, FROND_ERR_INVALID,
                          "scheme %s: the leaf pipeline needs a triangulated scheme that makes "
                          "its own gradients (ct-rbf-local, ct-rbf-global, ct-nielson, ct-lsq, "
@@ -751,7 +753,7 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   if ((st = frond_interp_create(&L->interp, L->scheme, &L->err)) != FROND_OK) goto done;
   /* a global Rippa run costs n^3 per trial c: beyond a few hundred nodes
    * the patches' median keeps the pipeline within seconds */
-  if (L->scheme == frond_scheme_ct_rbf_local) /* also in output.c */
+  if (frond_scheme_takes_option(L->scheme, "local.global_c_max")) /* also in output.c */
     st = frond_interp_set_option(L->interp, "local.global_c_max", "150");
   for (int i = 0; i < L->nfit_opts && st == FROND_OK; i++)
     st = frond_interp_set_option(L->interp, L->fit_opts[i].key, L->fit_opts[i].value);

@@ -101,7 +101,7 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
   /* what frond droplet needs to refit the same surface from nodes.txt */
   fputs("  \"fit_options\": [", f);
   int nopt = 0;
-  if (L->scheme == frond_scheme_ct_rbf_local) /* as the fit step sets it */
+  if (frond_scheme_takes_option(L->scheme, "local.global_c_max")) /* as the fit step sets it */
     fprintf(f, "%s\"local.global_c_max=150\"", nopt++ ? ", " : "");
   for (int i = 0; i < L->nfit_opts; i++)
     fprintf(f, "%s\"%s=%s\"", nopt++ ? ", " : "", L->fit_opts[i].key, L->fit_opts[i].value);

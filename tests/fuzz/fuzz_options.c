@@ -7,14 +7,18 @@
  * either takes its option or refuses it with a one-line message; the
  * settings' own check and the fit either pass or refuse the same way, and
  * a fit that succeeds has a finite value inside its sites' hull (or, when
- * it warned, a NaN with a warning of the evaluation's). */
+ * it warned, a NaN with a warning of the evaluation's).  The fit is skipped
+ * when rippa.scan asks for more than SCAN_FIT_MAX trials: up to 10,000
+ * Rippa trials (per patch for ct-rbf-local) are legitimate work, seconds of
+ * it, and no path of the string layers; they held a 10^6 run to 70
+ * executions a second. */
 #include "fuzz_util.h"
 
 #include <math.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-enum { LINE_MAX_BYTES = 2048, NSITES = 12 };
+enum { LINE_MAX_BYTES = 2048, NSITES = 12, SCAN_FIT_MAX = 200 };
 
 static void check(frond_status st, const char *message)
 {
@@ -94,7 +98,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   FUZZ_REQUIRE(frond_rbf_settings_solver(&set) != NULL, "no solver in effect");
   int degree = frond_rbf_settings_degree(&set);
   FUZZ_REQUIRE(degree >= -1 && degree <= FROND_DEGREE_MAX, "degree %d in effect", degree);
-  if (fit) fit_small(it);
+  if (fit && frond_interp_settings(it)->shape_opts.scan_points <= SCAN_FIT_MAX) fit_small(it);
 
   frond_rbf_destroy(&rbf);
   frond_interp_destroy(&it);

@@ -1,0 +1,155 @@
+/* Linear precision: every registered scheme but the global rbf (whose MQ
+ * default has only a constant) reproduces a plane to rounding with default
+ * options, on random sites, on layouts whose Delaunay triangulations look
+ * degenerate (slivers between two rows, cocircular lattices, a nearly
+ * collinear row), and on a caller's fan triangulation of slivers. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "testutil.h"
+
+enum { NMAX = 400, NQ = 400 };
+
+static double plane(double x, double y) { return 3.0 - 2.0 * x + 0.5 * y; }
+
+/* Layout k: n sites in xy. */
+static frond_index layout(int k, double *xy)
+{
+  unsigned long long st = 77 + (unsigned long long)k;
+  frond_index n = 0;
+  switch (k) {
+  case 0: /* random */
+    for (n = 0; n < 300; n++) {
+      xy[2 * n] = test_uniform(&st);
+      xy[2 * n + 1] = test_uniform(&st);
+    }
+    break;
+  case 1: /* two long rows: every triangle a sliver */
+    for (int i = 0; i < 60; i++, n++) {
+      xy[2 * n] = test_uniform(&st);
+      xy[2 * n + 1] = (i % 2) * 0.02;
+    }
+    break;
+  case 2: /* a lattice: cocircular quadruples, arbitrary diagonals */
+    for (int i = 0; i < 15; i++)
+      for (int j = 0; j < 15; j++, n++) {
+        xy[2 * n] = i / 14.0;
+        xy[2 * n + 1] = j / 14.0;
+      }
+    break;
+  default: /* a nearly collinear row plus a few sites off it */
+    for (int i = 0; i < 80; i++, n++) {
+      xy[2 * n] = i / 79.0;
+      xy[2 * n + 1] = 1e-6 * sin(7.0 * i);
+    }
+    for (int i = 0; i < 5; i++, n++) {
+      xy[2 * n] = 0.1 + 0.2 * i;
+      xy[2 * n + 1] = 0.3 * (1 + (i % 2));
+    }
+    break;
+  }
+  return n;
+}
+
+/* The largest error of the values (and, in *gerr, of the gradients) at
+ * queries inside the sites' hull: convex combinations of three sites. */
+static double plane_error(const frond_interp *it, frond_index n, const double *xy, double *gerr)
+{
+  unsigned long long st = 5;
+  double q[2 * NQ], v[NQ], g[2 * NQ], worst = 0;
+  *gerr = 0;
+  for (int i = 0; i < NQ; i++) {
+    double w[3] = {test_uniform(&st), test_uniform(&st), test_uniform(&st)};
+    double s = w[0] + w[1] + w[2];
+    q[2 * i] = q[2 * i + 1] = 0;
+    for (int j = 0; j < 3; j++) {
+      frond_index a = (frond_index)(test_uniform(&st) * (double)n);
+      q[2 * i] += w[j] / s * xy[2 * a];
+      q[2 * i + 1] += w[j] / s * xy[2 * a + 1];
+    }
+  }
+  ck_assert_int_ge(frond_interp_eval(it, NQ, q, v, g), 0);
+  for (int i = 0; i < NQ; i++) {
+    if (isnan(v[i])) continue; /* on the hull's edge by rounding: outside */
+    worst = fmax(worst, fabs(v[i] - plane(q[2 * i], q[2 * i + 1])));
+    *gerr = fmax(*gerr, fmax(fabs(g[2 * i] + 2.0), fabs(g[2 * i + 1] - 0.5)));
+  }
+  return worst;
+}
+
+static frond_interp *create(const frond_scheme *s, frond_index n)
+{
+  frond_interp *it = NULL;
+  ck_assert_int_eq(frond_interp_create(&it, s, NULL), FROND_OK);
+  if (frond_scheme_flags(s) & FROND_SCHEME_USER_GRADIENTS) {
+    static double grad[2 * NMAX];
+    for (frond_index i = 0; i < n; i++) grad[2 * i] = -2.0, grad[2 * i + 1] = 0.5;
+    frond_interp_set_gradients(it, grad, NULL);
+  }
+  return it;
+}
+
+START_TEST(planes_on_every_layout)
+{
+  const frond_scheme *s = frond_scheme_at(_i);
+  if (s == frond_scheme_rbf) return;
+  for (int k = 0; k < 4; k++) {
+    double xy[2 * NMAX], f[NMAX];
+    frond_index n = layout(k, xy);
+    for (frond_index i = 0; i < n; i++) f[i] = plane(xy[2 * i], xy[2 * i + 1]);
+    frond_points *p = NULL;
+    ck_assert_int_eq(frond_points_create(&p, n, 1, xy, f, NULL), FROND_OK);
+    frond_interp *it = create(s, n);
+    frond_status st = frond_interp_fit(it, p);
+    ck_assert_msg(st >= 0, "%s layout %d: %s", frond_scheme_name(s), k,
+                  frond_interp_last_message(it));
+    double ge, e = plane_error(it, n, xy, &ge);
+    ck_assert_msg(e < 1e-9 && ge < 1e-6, "%s layout %d: a plane missed by %g (gradient %g)",
+                  frond_scheme_name(s), k, e, ge);
+    frond_interp_destroy(&it);
+    frond_points_destroy(&p);
+  }
+}
+END_TEST
+
+START_TEST(planes_on_a_fan_of_slivers)
+{
+  /* a convex 40-gon on a circle, triangulated as a fan from one vertex */
+  const frond_scheme *s = frond_scheme_at(_i);
+  if (s == frond_scheme_rbf || !frond_scheme_is_triangulated(s)) return;
+  enum { NV = 40 };
+  double xy[2 * NV], f[NV];
+  frond_index tri[3 * (NV - 2)];
+  for (int i = 0; i < NV; i++) {
+    xy[2 * i] = cos(2 * M_PI * i / NV);
+    xy[2 * i + 1] = sin(2 * M_PI * i / NV);
+    f[i] = plane(xy[2 * i], xy[2 * i + 1]);
+  }
+  for (int t = 0; t < NV - 2; t++) tri[3 * t] = 0, tri[3 * t + 1] = t + 1, tri[3 * t + 2] = t + 2;
+  frond_mesh *m = NULL;
+  ck_assert_int_eq(frond_mesh_from_triangles(&m, NV, xy, NV - 2, tri, NULL), FROND_OK);
+  frond_interp *it = create(s, NV);
+  frond_status st = frond_interp_fit_mesh(it, m, f);
+  ck_assert_msg(st >= 0, "%s: %s", frond_scheme_name(s), frond_interp_last_message(it));
+  double ge, e = plane_error(it, NV, xy, &ge);
+  ck_assert_msg(e < 1e-9 && ge < 1e-6, "%s on the fan: a plane missed by %g (gradient %g)",
+                frond_scheme_name(s), e, ge);
+  frond_interp_destroy(&it);
+  frond_mesh_destroy(&m);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+  Suite *s = suite_create("linear_precision");
+  TCase *t = tcase_create("linear_precision");
+  tcase_set_timeout(t, 120);
+  int count = 0;
+  while (frond_scheme_at(count)) count++;
+  tcase_add_loop_test(t, planes_on_every_layout, 0, count);
+  tcase_add_loop_test(t, planes_on_a_fan_of_slivers, 0, count);
+  suite_add_tcase(s, t);
+  return s;
+}
+
+int main(void) { return test_run_suite(suite()); }
