@@ -258,6 +258,65 @@ EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/com
 	doc/leaves/sugarbeet-20170904T033001-pot2_1.png \
 	bench/sparse_vs_scipy.py bench/solvers.py bench/benchlib.py
 EXTRA_DIST += tests/mpi/run.sh tests/mpi/common.sh tests/mpi/cli.sh tests/mpi/pde.sh examples/mpi_rbf.sh
+
+# ---- the Python package frond (python/frond, ctypes over libfrond) --------------------
+# Installed into $(pkgpythondir) ($(pythondir)/frond) with _config.py, which tells it
+# the installed libdir.  The build tree holds a copy of the package in python/frond
+# with _buildpath.py naming the build tree's libfrond, so that
+#   PYTHONPATH=$(abs_top_builddir)/python python3 -c 'import frond'
+# uses the library just built (_buildpath.py is never installed).
+FROND_PY_SOURCES = python/frond/__init__.py python/frond/_lib.py python/frond/_errors.py \
+	python/frond/_arrays.py python/frond/_interp.py python/frond/_tools.py \
+	python/frond/_leaf.py
+if HAVE_PYTHON
+pkgpython_PYTHON = $(FROND_PY_SOURCES)
+nodist_pkgpython_PYTHON = python/frond/_config.py
+all-local: python-build-tree
+endif
+EXTRA_DIST += $(FROND_PY_SOURCES)
+
+python/frond/_config.py: Makefile
+	$(AM_V_GEN)$(MKDIR_P) python/frond && \
+	{ echo '# Written by make: where the installed package finds libfrond.'; \
+	  echo 'LIBDIR = "$(libdir)"'; \
+	  echo 'SOVERSION = "$(FROND_SOVERSION)"'; } > $@-t && mv $@-t $@
+# libfrond.so.N: -version-info C:R:A gives N = C - A
+FROND_SOVERSION = 0
+
+# the package in the build tree: the sources (copied unless building in the
+# source tree) and _buildpath.py
+python-build-tree: python/frond/_config.py
+	@$(MKDIR_P) python/frond
+	@for f in $(FROND_PY_SOURCES); do \
+	  if test ! "$(srcdir)/$$f" -ef "$$f" && ! cmp -s "$(srcdir)/$$f" "$$f"; then \
+	    echo "  CP       $$f"; cp "$(srcdir)/$$f" "$$f" || exit 1; \
+	  fi; \
+	done
+	@echo 'LIBRARY = "$(abs_top_builddir)/lib/.libs/libfrond.so.$(FROND_SOVERSION)"' \
+	  > python/frond/_buildpath.py-t; \
+	if cmp -s python/frond/_buildpath.py-t python/frond/_buildpath.py; then \
+	  rm -f python/frond/_buildpath.py-t; \
+	else echo "  GEN      python/frond/_buildpath.py"; \
+	  mv python/frond/_buildpath.py-t python/frond/_buildpath.py; fi
+.PHONY: python-build-tree python-clean
+
+python-clean:
+	rm -f python/frond/_config.py python/frond/_buildpath.py
+	rm -rf python/frond/__pycache__
+	@if test ! "$(srcdir)/python/frond/__init__.py" -ef python/frond/__init__.py; then \
+	  for f in $(FROND_PY_SOURCES); do rm -f "$$f"; done; \
+	fi
+
+# the package's tests: the core suite and, where scipy is, the agreement with
+# scipy.interpolate (each exits 77, a visible SKIP, without Python 3 or NumPy / scipy)
+PYTHON_TESTS = tests/python/core.sh tests/python/scipy.sh
+TESTS += $(PYTHON_TESTS)
+AM_TESTS_ENVIRONMENT += \
+	FROND_PYTHON='$(PYTHON)'; export FROND_PYTHON; \
+	FROND_BUILDDIR='$(abs_top_builddir)'; export FROND_BUILDDIR;
+EXTRA_DIST += $(PYTHON_TESTS) tests/python/common.sh tests/python/util.py \
+	tests/python/test_frond.py tests/python/test_scipy.py bench/python_vs_scipy.py doc/python.md
+
 dist_man_MANS = doc/frond.1
 
 # ---- fuzzing (not part of make check): see tests/fuzz/README.md -------------------------
@@ -274,5 +333,5 @@ fuzz:
 	  $(SHELL) '$(top_srcdir)/tests/fuzz/run.sh' '$(top_srcdir)' '$(abs_top_builddir)'
 .PHONY: fuzz
 
-clean-local:
+clean-local: python-clean
 	rm -rf examples/leaf-output examples/pde-leaf-output _build-fuzz

@@ -137,6 +137,63 @@ AM_CONDITIONAL([HAVE_CAIRO], [test $have_cairo = yes])
 dnl ---- peers for bench/ (never the library) ------------------------------------
 AC_PATH_PROGS([PYTHON3], [python3], [no], [/usr/bin$PATH_SEPARATOR$PATH])
 
+dnl ---- the Python package frond (python/frond): ctypes over libfrond, NumPy -------
+dnl Pure Python, so nothing is compiled: it needs an interpreter to byte-compile
+dnl and a place to install, and a shared libfrond to load.  Without Python 3 it
+dnl is skipped with a notice, not an error.  PYTHON=... chooses the interpreter;
+dnl otherwise the first of python3 on PATH and /usr/bin/python3 that has NumPy
+dnl (a private python3 first on PATH, such as pyenv's, often lacks it, while
+dnl Debian's /usr/bin/python3 has python3-numpy).
+AC_ARG_ENABLE([python],
+  [AS_HELP_STRING([--disable-python], [do not build and install the Python package frond])],
+  [], [enable_python=auto])
+have_python=no
+have_numpy=no
+frond_python_why=
+AS_IF([test "x$enable_python" = xno], [frond_python_why="disabled (--disable-python)"],
+      [test "x$enable_shared" != xyes], [frond_python_why="needs a shared libfrond (ctypes loads it)"],
+[
+  AS_IF([test -z "$PYTHON"], [
+    AC_MSG_CHECKING([for a Python 3 with NumPy])
+    frond_py_first=
+    for frond_py in `command -v python3 2>/dev/null` /usr/bin/python3; do
+      test -x "$frond_py" || continue
+      test -n "$frond_py_first" || frond_py_first=$frond_py
+      AS_IF(["$frond_py" -c 'import numpy' >/dev/null 2>&1], [PYTHON=$frond_py; break])
+    done
+    AS_IF([test -z "$PYTHON" && test -n "$frond_py_first"], [PYTHON=$frond_py_first])
+    AC_MSG_RESULT([${PYTHON:-none}])
+  ])
+  AM_PATH_PYTHON([3.6], [], [:])
+  AS_IF([test "x$PYTHON" = x:], [frond_python_why="no Python 3 found"], [
+    have_python=yes
+    dnl Debian's python3 reads PREFIX/lib/python3.X/dist-packages, not the
+    dnl site-packages automake picks, for prefixes other than /usr: follow it.
+    frond_prefix=$prefix
+    test "x$frond_prefix" = xNONE && frond_prefix=$ac_default_prefix
+    AS_IF([test "x$pythondir" = 'x${PYTHON_PREFIX}/lib/python'"$PYTHON_VERSION"'/site-packages'], [
+      AS_IF(["$PYTHON" -c "import sys; d = '$frond_prefix/lib/python$PYTHON_VERSION/'; sys.exit(not (d + 'dist-packages' in sys.path and d + 'site-packages' not in sys.path))" >/dev/null 2>&1],
+        [pythondir='${PYTHON_PREFIX}/lib/python'"$PYTHON_VERSION"'/dist-packages'
+         AC_MSG_NOTICE([$PYTHON reads dist-packages: the Python package goes to $pythondir])])
+    ])
+    frond_pythondir=`prefix=$frond_prefix; PYTHON_PREFIX=$frond_prefix; eval echo "$pythondir"`
+    AC_MSG_CHECKING([whether $PYTHON has NumPy])
+    AS_IF(["$PYTHON" -c 'import numpy' >/dev/null 2>&1], [have_numpy=yes])
+    AC_MSG_RESULT([$have_numpy])
+  ])
+])
+AS_IF([test $have_python = no], [
+  PYTHON=:
+  AC_MSG_NOTICE([the Python package frond is skipped: $frond_python_why])
+  frond_python_summary="no ($frond_python_why)"
+], [test $have_numpy = no], [
+  AC_MSG_WARN([$PYTHON has no NumPy: the Python package frond is installed, but importing it needs NumPy (Debian: python3-numpy), and its tests will be skipped])
+  frond_python_summary="yes, $PYTHON, without NumPy (install python3-numpy), into $frond_pythondir"
+], [
+  frond_python_summary="yes, $PYTHON with NumPy, into $frond_pythondir"
+])
+AM_CONDITIONAL([HAVE_PYTHON], [test $have_python = yes])
+
 AC_CONFIG_FILES([Makefile frond.pc])
 AC_OUTPUT
 
@@ -154,4 +211,5 @@ frond $PACKAGE_VERSION configuration
   PLplot             $have_plplot
   cairo              $have_cairo
   python3 (bench)    $PYTHON3
+  Python package     $frond_python_summary
 ])

@@ -1,0 +1,398 @@
+"""frond.leaf (the leaf pipeline, frond_leaf) and frond.synth_leaf (synthetic
+scans with a known truth, frond_synth_leaf)."""
+
+import collections
+import collections.abc
+import ctypes
+import os
+import weakref
+
+import numpy as np
+
+from . import _arrays, _errors, _lib
+from ._interp import mesh_arrays
+
+L = _lib.lib
+
+# point roles (lib/frond/leaf.h)
+TESTED, NODE, OUTSIDE = 0, 1, 2
+
+_REPORT_SCALARS = [name for name, _ in _lib.LeafReport._fields_
+                   if name not in ("origin", "rotation", "scheme", "raw_values")]
+_REPORT_INTS = {"boundary_points", "points_tested", "triangulation_points", "outside_points",
+                "triangles", "points", "outliers_removed", "petiole_removed",
+                "duplicates_removed"}
+
+
+class LeafResult(collections.abc.Mapping):
+    """The result of :func:`leaf`: the report and arrays as a read-only mapping.
+
+    Keys
+    ----
+    Report (``frond_leaf_report``, the figures of report.json):
+        ``scaled_rms``, ``scaled_max`` (errors at the tested scan points over
+        the range of their heights: the seed's Table 1), ``rms``,
+        ``max_error``, ``height_range``, ``noise_floor``, ``noise_rms``,
+        ``surface_area``, ``projected_area``, ``fold_fraction``, ``edge``,
+        ``c``, ``truth_rms``, ``truth_sigma`` (floats; NaN when not
+        measured); ``boundary_points``, ``points_tested``,
+        ``triangulation_points``, ``outside_points``, ``triangles``,
+        ``points``, ``outliers_removed``, ``petiole_removed``,
+        ``duplicates_removed`` (ints); ``origin`` (3,), ``rotation`` (3, 3)
+        (``uvw = rotation @ (xyz - origin)``); ``scheme`` (str);
+        ``raw_values`` (bool).
+    Arrays (copies; plane frame u, v, w unless said otherwise):
+        ``points_uvw`` (p, 3) the scan points kept after cleaning,
+        ``points_fit`` (p,) the fitted height there (NaN outside the mesh),
+        ``points_role`` (p,) uint8 (``frond.leaf_roles``: 0 tested, 1 node,
+        2 outside), ``points_source`` (p,) each kept point's index in the scan; ``tested`` (k, 3) the tested
+        points; ``nodes`` (t, 3) the surface's vertices (u, v and the node
+        value); ``mesh_triangles`` (s, 3) its triangles (vertex indices);
+        ``outline`` (o, 2) the outline polygon; ``removed`` (r, 3) the
+        removed points (outliers, petiole) in scanner coordinates.
+
+    Methods :meth:`write`, :meth:`display` and :meth:`evaluate` use the fitted
+    pipeline, which the object keeps.
+    """
+
+    def __init__(self, handle, finalizer):
+        self._h = handle
+        self._finalizer = finalizer
+        r = L.frond_leaf_report_of(handle).contents
+        d = {}
+        for name in _REPORT_SCALARS:
+            v = getattr(r, name)
+            d[name] = int(v) if name in _REPORT_INTS else float(v)
+        d["origin"] = np.array(r.origin[:], dtype=np.float64)
+        d["rotation"] = np.array(r.rotation[:], dtype=np.float64).reshape(3, 3)
+        d["scheme"] = _lib.text(r.scheme)
+        d["raw_values"] = bool(r.raw_values)
+        p = L.frond_leaf_npoints(handle)
+        d["points_uvw"] = _arrays.copy_doubles(L.frond_leaf_points_uvw(handle), 3 * p, (p, 3))
+        d["points_fit"] = _arrays.copy_doubles(L.frond_leaf_points_fit(handle), p, (p,))
+        role = L.frond_leaf_points_role(handle)
+        d["points_role"] = (np.ctypeslib.as_array(role, shape=(p,)).copy() if p and role
+                     else np.empty(0, dtype=np.uint8))
+        d["points_source"] = _arrays.copy_indices(L.frond_leaf_points_source(handle), p, (p,))
+        d["tested"] = np.ascontiguousarray(d["points_uvw"][d["points_role"] == TESTED])
+        mesh = L.frond_leaf_mesh(handle)
+        if mesh:
+            m = mesh_arrays(mesh)
+            nv = m.vertices.shape[0]
+            nodes = np.empty((nv, 3), dtype=np.float64)
+            nodes[:, :2] = m.vertices
+            nodes[:, 2] = _arrays.copy_doubles(L.frond_leaf_node_values(handle), nv, (nv,))
+            d["nodes"] = nodes
+            d["mesh_triangles"] = m.triangles
+        uv = _lib.c_double_p()
+        no = L.frond_leaf_outline(handle, ctypes.byref(uv))
+        d["outline"] = _arrays.copy_doubles(uv, 2 * no, (no, 2))
+        nr = L.frond_leaf_nremoved(handle)
+        d["removed"] = _arrays.copy_doubles(L.frond_leaf_removed_xyz(handle), 3 * nr, (nr, 3))
+        self._d = d
+
+    def __getitem__(self, key):
+        return self._d[key]
+
+    def __iter__(self):
+        return iter(self._d)
+
+    def __len__(self):
+        return len(self._d)
+
+    def __getattr__(self, name):
+        # r.scaled_rms as well as r["scaled_rms"]
+        d = self.__dict__.get("_d")
+        if d is not None and name in d:
+            return d[name]
+        raise AttributeError(name)
+
+    def _message(self):
+        return _lib.text(L.frond_leaf_last_message(self._h))
+
+    def write(self, directory, scanner=False):
+        """Write the pipeline's outputs into an existing directory (frond_leaf_write).
+
+        Writes report.json, points.txt, nodes.txt, triangles.txt, surface.ply,
+        surface.vtu and (when pictures are built in) leaf.png, all together
+        or none (staged and renamed under a lock on the directory).
+
+        Parameters
+        ----------
+        directory : str or os.PathLike
+            An existing directory.
+        scanner : bool, optional
+            Coordinates in the scanner frame instead of the plane frame.
+
+        Raises
+        ------
+        OSError
+            The directory is missing, not writable, or locked by another run.
+        """
+        path = os.fsencode(directory)
+        _errors.check(L.frond_leaf_write(self._h, path, 1 if scanner else 0), self._message())
+
+    def display(self, refine=4):
+        """The fitted surface refined for display (frond_leaf_display).
+
+        Parameters
+        ----------
+        refine : int, optional
+            Every triangle split into refine**2 (1..64).
+
+        Returns
+        -------
+        vertices : ndarray, shape (v, 3)
+            Plane-frame points of the surface (u, v, height).
+        normals : ndarray, shape (v, 3)
+            Unit normals there.
+        triangles : ndarray, shape (t, 3)
+            Vertex indices.
+        """
+        nv = _lib.c_index()
+        nt = _lib.c_index()
+        uvw = _lib.c_double_p()
+        nor = _lib.c_double_p()
+        tri = _lib.c_index_p()
+        st = L.frond_leaf_display(self._h, int(refine), ctypes.byref(nv), ctypes.byref(uvw),
+                                  ctypes.byref(nor), ctypes.byref(nt), ctypes.byref(tri))
+        try:
+            _errors.check(st, self._message())
+            v, t = nv.value, nt.value
+            return (_arrays.copy_doubles(uvw, 3 * v, (v, 3)),
+                    _arrays.copy_doubles(nor, 3 * v, (v, 3)),
+                    _arrays.copy_indices(tri, 3 * t, (t, 3)))
+        finally:
+            for p in (uvw, nor, tri):
+                L.frond_free(ctypes.cast(p, ctypes.c_void_p))
+
+    def evaluate(self, uv, gradient=False):
+        """The fitted surface's height (and gradient) at plane-frame points.
+
+        Parameters
+        ----------
+        uv : array_like, shape (..., 2)
+            Points in the plane frame.
+        gradient : bool, optional
+            Also return (dw/du, dw/dv).
+
+        Returns
+        -------
+        heights : ndarray
+            Shape uv.shape[:-1]; NaN outside the mesh.
+        gradients : ndarray
+            With ``gradient=True``, shape uv.shape[:-1] + (2,).
+        """
+        q, shape = _arrays.queries((uv,))
+        it = L.frond_leaf_surface(self._h)
+        m = q.shape[0]
+        val = np.empty(m, dtype=np.float64)
+        grad = np.empty((m, 2), dtype=np.float64) if gradient else None
+        st = L.frond_interp_eval(it, m, _lib.dptr(q), _lib.dptr(val), _lib.dptr(grad))
+        if st != 0:
+            _errors.check(st, _lib.text(L.frond_interp_last_message(it)) if st < 0 else "")
+        if gradient:
+            return val.reshape(shape), grad.reshape(shape + (2,))
+        return val.reshape(shape)
+
+    def close(self):
+        """Free the pipeline now (it is freed with the object otherwise)."""
+        self._finalizer()
+
+    def __repr__(self):
+        return "<frond.LeafResult %s: scaled RMS %.5f over %d points, %d triangles>" % (
+            self._d["scheme"], self._d["scaled_rms"], self._d["points_tested"],
+            self._d["triangles"])
+
+
+def leaf(scan, boundary=None, truth=None, sigma=None, **options):
+    """Run the leaf pipeline on a scan: from raw points to a measured C1 surface.
+
+    The steps of ``frond leaf``: clean (outliers, petiole), least-squares
+    plane and fold test, outline, nodes, node values, fit, score.
+
+    Parameters
+    ----------
+    scan : array_like, shape (n, 3)
+        The scan points, scanner coordinates.
+    boundary : str or array_like, optional
+        ``'concave'`` (default) or ``'convex'``, or given boundary points:
+        shape (b, 3) in scanner coordinates or (b, 2) in the plane frame.
+    truth : array_like, shape (n, 3), optional
+        The noiseless point each scan point measures (NaN rows for points
+        with none), e.g. from :func:`synth_leaf`: the report then holds
+        ``truth_rms``.
+    sigma : float, optional
+        The scan's noise level, for the report's ``truth_sigma``.
+    **options
+        frond_leaf's options (``frond leaf --option``), e.g. ``scheme``,
+        ``values`` (``'smooth'``/``'raw'``), ``nodes``, ``edge``,
+        ``node_fraction``, ``petiole`` (bool), ``outliers``, ``threads``, and
+        ``fit.KEY`` for the fit: ``**{"fit.local.neighbors": 20}``.
+
+    Returns
+    -------
+    LeafResult
+        The report and arrays, a mapping; ``.write(dir)`` writes the outputs.
+
+    Raises
+    ------
+    ValueError
+        An unknown option or bad value, too few points, a curled scan that
+        folds over its plane (frond's message says how much folds).
+    RuntimeError
+        A failed fit.
+
+    Warns
+    -----
+    FrondWarning
+        Warnings of the fit.
+    """
+    xyz = _arrays.sites(scan, "scan", 3)
+    h = ctypes.c_void_p()
+    err = _errors.new_error()
+    _errors.check(L.frond_leaf_create(ctypes.byref(h), err), _errors.error_message(err))
+    holder = [h]
+
+    def destroy(hs=holder):
+        while hs:
+            L.frond_leaf_destroy(ctypes.byref(hs.pop()))
+
+    try:
+        def message():
+            return _lib.text(L.frond_leaf_last_message(h))
+
+        for key, value in options.items():
+            st = L.frond_leaf_set_option(h, key.encode(), _arrays.option_text(key, value).encode())
+            if st < 0:
+                _errors.check(st, message())
+        if boundary is not None:
+            if isinstance(boundary, str):
+                st = L.frond_leaf_set_option(h, b"boundary", boundary.encode())
+                if st < 0:
+                    _errors.check(st, message())
+            else:
+                b = _arrays.float_array(boundary, "boundary")
+                if b.ndim != 2 or b.shape[1] not in (2, 3):
+                    raise ValueError("boundary must have shape (b, 3) (scanner frame) or (b, 2) "
+                                     "(plane frame), got %s" % (b.shape,))
+                st = L.frond_leaf_set_boundary(h, b.shape[0], b.shape[1], _lib.dptr(b))
+                if st < 0:
+                    _errors.check(st, message())
+        st = L.frond_leaf_run(h, xyz.shape[0], _lib.dptr(xyz))
+        _errors.check(st, message(), stacklevel=2)
+        if truth is not None:
+            t = _arrays.sites(truth, "truth", 3)
+            rms = ctypes.c_double()
+            used = _lib.c_index()
+            s = float("nan") if sigma is None else float(sigma)
+            st = L.frond_leaf_truth_rms(h, t.shape[0], _lib.dptr(t), s, ctypes.byref(rms),
+                                        ctypes.byref(used))
+            _errors.check(st, message())
+        result = LeafResult(h, None)
+    except BaseException:
+        destroy()
+        raise
+    result._finalizer = weakref.finalize(result, destroy)
+    return result
+
+
+SyntheticScan = collections.namedtuple("SyntheticScan", ["scan", "truth", "sigma"])
+SyntheticScan.__doc__ = """A synthetic leaf scan (:func:`synth_leaf`).
+
+Attributes
+----------
+scan : ndarray, shape (n, 3)
+    The noisy scan points, scanner coordinates.
+truth : ndarray, shape (n, 3)
+    The noiseless point each scan point measures; NaN rows for the gross
+    outliers.
+sigma : float
+    The noise standard deviation in scanner units.
+"""
+
+_SYNTH_FIELDS = [name for name, _ in _lib.SynthLeafOptions._fields_]
+
+
+def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, curl=None, wave=None,
+               waves=None, undulation=None, noise=None, outliers=None, petiole=None, tilt=None):
+    """A synthetic leaf scan with its known true surface (``frond synth-leaf``).
+
+    An ovate blade with a wavy margin, folded along the midrib, curled,
+    gently undulating, sampled by a virtual line scanner, with normal noise,
+    a few gross outliers and an optional petiole, moved by a random rigid
+    motion.  The same seed gives the same scan.
+
+    Parameters
+    ----------
+    seed : int, optional
+        Random seed (default 1).
+    points : int, optional
+        Scan points on the blade, 100..10^7 (default 4000).
+    length, width : float, optional
+        Blade length and width at its widest, mm (defaults 80, 45).
+    fold : float, optional
+        Rise of the margin per unit distance from the midrib (0.12).
+    curl : float, optional
+        Curvature along the midrib, 1/mm (0.004).
+    wave : float, optional
+        Margin wave amplitude, fraction of the width (0.03).
+    waves : int, optional
+        Margin waves along each side (7).
+    undulation : float, optional
+        Amplitude of the random undulation, mm (0.6).
+    noise : float, optional
+        Noise sigma as a fraction of the height range, 0..0.2 (0.005).
+    outliers : int, optional
+        Gross outliers (3).
+    petiole : float, optional
+        Petiole length, mm (0: none).
+    tilt : float, optional
+        Tilt of the leaf plane in the scanner frame, degrees (25).
+
+    Returns
+    -------
+    SyntheticScan
+        ``(scan, truth, sigma)``.
+
+    Raises
+    ------
+    ValueError
+        An option out of range (frond's message).
+    """
+    o = _lib.SynthLeafOptions()
+    L.frond_synth_leaf_defaults(ctypes.byref(o))
+    given = dict(points=points, length=length, width=width, fold=fold, curl=curl, wave=wave,
+                 waves=waves, undulation=undulation, noise=noise, outliers=outliers,
+                 petiole=petiole, tilt=tilt, seed=seed)
+    for name, v in given.items():
+        if v is None:
+            continue
+        if name in ("points", "waves", "outliers", "seed"):
+            if isinstance(v, (bool, np.bool_)) or int(v) != v:
+                raise TypeError("%s must be an integer, got %r" % (name, v))
+            v = int(v)
+            if name == "seed" and not 0 <= v < 2 ** 64:
+                raise ValueError("seed must be an integer from 0 to 2^64 - 1, got %d" % v)
+            if name in ("points", "outliers") and not -2 ** 63 <= v < 2 ** 63:
+                raise ValueError("%s out of range: %d" % (name, v))
+            if name == "waves" and not -2 ** 31 <= v < 2 ** 31:
+                raise ValueError("waves out of range: %d" % v)
+        else:
+            v = float(v)
+        setattr(o, name, v)
+    n = _lib.c_index()
+    xyz = _lib.c_double_p()
+    truth = _lib.c_double_p()
+    sig = ctypes.c_double()
+    err = _errors.new_error()
+    st = L.frond_synth_leaf(ctypes.byref(o), ctypes.byref(n), ctypes.byref(xyz),
+                            ctypes.byref(truth), ctypes.byref(sig), err)
+    try:
+        _errors.check(st, _errors.error_message(err))
+        k = n.value
+        return SyntheticScan(_arrays.copy_doubles(xyz, 3 * k, (k, 3)),
+                             _arrays.copy_doubles(truth, 3 * k, (k, 3)), float(sig.value))
+    finally:
+        L.frond_free(ctypes.cast(xyz, ctypes.c_void_p))
+        L.frond_free(ctypes.cast(truth, ctypes.c_void_p))
