@@ -61,7 +61,7 @@ class FrondError(Exception):
         frond's message: the object's last message, or the error record's.
     """
 
-    def __init__(self, message, code):
+    def __init__(self, message, code=None):
         super().__init__(message)
         self.message = message
         self.code = code
@@ -91,7 +91,7 @@ class FrondNotImplementedError(FrondError, NotImplementedError):
 class FrondOSError(FrondError, OSError):
     """``FROND_ERR_IO``: a file or directory cannot be opened, read or written."""
 
-    def __init__(self, message, code):
+    def __init__(self, message, code=None):
         OSError.__init__(self, message)
         self.message = message
         self.code = code

@@ -205,7 +205,7 @@ class LeafResult(collections.abc.Mapping):
             self._d["triangles"])
 
 
-def leaf(scan, boundary=None, truth=None, sigma=None, **options):
+def leaf(scan, *, boundary=None, truth=None, sigma=None, **options):
     """Run the leaf pipeline on a scan: from raw points to a measured C1 surface.
 
     The steps of ``frond leaf``: clean (outliers, petiole), least-squares
@@ -280,7 +280,7 @@ def leaf(scan, boundary=None, truth=None, sigma=None, **options):
                 if st < 0:
                     _errors.check(st, message())
         st = L.frond_leaf_run(h, xyz.shape[0], _lib.dptr(xyz))
-        _errors.check(st, message(), stacklevel=2)
+        _errors.check(st, message(), stacklevel=3)
         if truth is not None:
             t = _arrays.sites(truth, "truth", 3)
             rms = ctypes.c_double()

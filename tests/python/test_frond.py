@@ -666,6 +666,24 @@ class Package(unittest.TestCase):
                                                          isinstance(member, property)):
                             self.assertTrue(member.__doc__, "%s.%s" % (name, attr))
 
+    def test_doc_example_runs(self):
+        import contextlib
+        import io
+        import re
+
+        srcdir = os.environ.get("FROND_SRCDIR") or os.path.join(
+            os.path.dirname(os.path.abspath(__file__)), "..", "..")
+        with open(os.path.join(srcdir, "doc", "python.md")) as f:
+            code = re.search(r"```python\n(.*?)```", f.read(), re.S).group(1)
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out), warnings.catch_warnings():
+            warnings.simplefilter("ignore", frond.FrondWarning)
+            exec(compile(code, "doc/python.md", "exec"), {})
+        lines = out.getvalue().splitlines()
+        self.assertEqual(len(lines), 7, out.getvalue())
+        self.assertLess(float(lines[0].split("max error ")[1].split()[0]), 1e-3)
+        self.assertEqual(lines[2], "two columns: (1, 2)")
+
     def test_lists(self):
         self.assertEqual(frond.schemes(), ["ct-rbf-local", "ct-rbf-global", "ct-nielson",
                                            "ct-lsq", "ct-user", "linear", "rbf"])
