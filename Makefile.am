@@ -275,11 +275,14 @@ all-local: python-build-tree
 endif
 EXTRA_DIST += $(FROND_PY_SOURCES)
 
-python/frond/_config.py: Makefile
-	$(AM_V_GEN)$(MKDIR_P) python/frond && \
+# rewritten (when it changes) by every make, so that `make install prefix=DIR` records DIR
+python/frond/_config.py: python-force
+	@$(MKDIR_P) python/frond && \
 	{ echo '# Written by make: where the installed package finds libfrond.'; \
 	  echo 'LIBDIR = "$(libdir)"'; \
-	  echo 'SOVERSION = "$(FROND_SOVERSION)"'; } > $@-t && mv $@-t $@
+	  echo 'SOVERSION = "$(FROND_SOVERSION)"'; } > $@-t && \
+	if cmp -s $@-t $@; then rm -f $@-t; else echo "  GEN      $@"; mv $@-t $@; fi
+python-force:
 # libfrond.so.N: -version-info C:R:A gives N = C - A
 FROND_SOVERSION = 0
 
@@ -298,7 +301,7 @@ python-build-tree: python/frond/_config.py
 	  rm -f python/frond/_buildpath.py-t; \
 	else echo "  GEN      python/frond/_buildpath.py"; \
 	  mv python/frond/_buildpath.py-t python/frond/_buildpath.py; fi
-.PHONY: python-build-tree python-clean
+.PHONY: python-build-tree python-clean python-force
 
 python-clean:
 	rm -f python/frond/_config.py python/frond/_buildpath.py
