@@ -67,7 +67,7 @@ lib_libfrond_la_SOURCES = \
 	lib/solver/options.c lib/solver/registry.c lib/solver/rcond.c lib/solver/csc.c lib/solver/nd.c \
 	lib/solver/lu.c lib/solver/ldlt.c lib/solver/saddle.c lib/solver/saddle_rfp.c lib/solver/saddle.h lib/solver/cholesky.c lib/solver/tsvd.c \
 	$(SPARSE_SOURCES) \
-	lib/basis/basis.h lib/basis/poly.c lib/basis/assemble.c lib/basis/sparse.c \
+	lib/basis/basis.h lib/basis/poly.c lib/basis/assemble.c lib/basis/sparse.c lib/basis/small_lu.c \
 	lib/shape/shape_impl.h lib/shape/registry.c lib/shape/settings.c lib/shape/franke.c \
 	lib/shape/hardy.c lib/shape/rippa.c lib/shape/density.c lib/shape/auto.c lib/shape/fixed.c \
 	lib/rbf/rbf_impl.h lib/rbf/rbf.c lib/rbf/eval.c \
@@ -79,6 +79,7 @@ lib_libfrond_la_SOURCES = \
 	lib/ct/gradient.c lib/ct/rbf_gradients.c lib/ct/nielson.c lib/ct/lsq.c \
 	lib/scheme/scheme_impl.h lib/scheme/registry.c lib/scheme/interp.c lib/scheme/tri.h \
 	lib/scheme/tri.c lib/scheme/ct.c lib/scheme/linear.c lib/scheme/rbf.c \
+	lib/scheme/pu_tree.h lib/scheme/pu_tree.c lib/scheme/pu.c \
 	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES) \
 	$(PDE_SOURCES)
 lib_libfrond_la_CPPFLAGS = $(AM_CPPFLAGS) $(QMESH_CPPFLAGS)
@@ -144,7 +145,7 @@ UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_sh
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
 	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
-	tests/test_pde tests/test_linear_precision
+	tests/test_pde tests/test_linear_precision tests/test_pu
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -212,6 +213,9 @@ tests_test_pde_LDADD = $(TEST_COMMON_LDADD)
 tests_test_linear_precision_SOURCES = tests/test_linear_precision.c tests/testutil.h tests/testutil.c
 tests_test_linear_precision_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_linear_precision_LDADD = $(TEST_COMMON_LDADD)
+tests_test_pu_SOURCES = tests/test_pu.c tests/testutil.h tests/testutil.c
+tests_test_pu_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_pu_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1

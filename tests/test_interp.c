@@ -31,7 +31,7 @@ static frond_interp *fitted(const char *scheme, const frond_points *p)
 }
 
 static const char *const schemes[] = {"ct-rbf-local", "ct-rbf-global", "ct-nielson", "ct-lsq",
-                                      "linear", "rbf"};
+                                      "linear", "rbf", "pu-rbf"};
 enum { NSCHEMES = sizeof schemes / sizeof schemes[0] };
 
 START_TEST(exact_at_sites)
@@ -305,7 +305,7 @@ START_TEST(options_and_errors)
   frond_points_destroy(&sp);
   frond_interp_destroy(&it);
   ck_assert_ptr_nonnull(frond_scheme_by_name("linear"));
-  ck_assert_ptr_null(frond_scheme_by_name("pu-rbf"));
+  ck_assert_ptr_null(frond_scheme_by_name("no-such-scheme"));
 }
 END_TEST
 
@@ -372,7 +372,7 @@ static void run_scaled(const char *scheme, double s, int extrapolate, int fixed_
 }
 
 static const char *const all_schemes[] = {"ct-rbf-local", "ct-rbf-global", "ct-nielson", "ct-lsq",
-                                          "ct-user",      "linear",        "rbf"};
+                                          "ct-user",      "linear",        "rbf",    "pu-rbf"};
 
 START_TEST(scale_invariance)
 {
@@ -408,7 +408,7 @@ END_TEST
 START_TEST(extrapolation_is_continuous)
 {
   const char *scheme = schemes[_i];
-  if (!strcmp(scheme, "rbf")) return;
+  if (!frond_scheme_is_triangulated(frond_scheme_by_name(scheme))) return; /* tests/test_pu.c */
   frond_points *p = sample(300, 21, 1);
   for (int pass = 0; pass < 2; pass++) {
     frond_interp *it = NULL, *plain = NULL;

@@ -40,6 +40,12 @@ void frond__poly_eval2(int degree, double u, double v, double *p, double *pu, do
 frond_status frond__check_unisolvent(frond_index n, const double *xy, int degree,
                                      const frond__frame *f, frond_error *err);
 
+/* LU with partial pivoting of the row-major n x n matrix A, in place
+ * (lib/basis/small_lu.c: small systems solved by many threads at once);
+ * -1 when a pivot is exactly zero.  Then the solve of A x = b, in b. */
+int frond__small_lu(int n, double *A, int *piv);
+void frond__small_lu_solve(int n, const double *LU, const int *piv, double *b);
+
 /* The index of the first coincident pair of sites, or FROND_OK. */
 frond_status frond__check_distinct(frond_index n, const double *xy, frond_error *err);
 

@@ -70,6 +70,7 @@ frond_status frond_interp_create(frond_interp **out, const frond_scheme *s, fron
   it->scheme = s ? s : frond_scheme_ct_rbf_local;
   it->delaunay = FROND_DELAUNAY_INCREMENTAL;
   it->c = NAN;
+  if (it->scheme->defaults) it->scheme->defaults(&it->set);
   frond_status st = it->scheme->create(it->scheme, &it->state, err);
   if (st < 0) {
     free(it);
@@ -299,23 +300,22 @@ static frond_status make_frame(frond_interp *it, const frond_mesh *mesh)
   return FROND_OK;
 }
 
-/* Sites nearer than this fraction of their extent: a triangle between two
- * of them has a slope of (difference of values) / (a few rounding units),
- * so the triangulated schemes refuse them as they refuse coincident ones. */
+/* Sites nearer than this fraction of their extent: a triangle (or a local
+ * fit) between two of them has a slope of (difference of values) / (a few
+ * rounding units), so the schemes in the frame (all but rbf, which warns and
+ * truncates) refuse them as they refuse coincident ones. */
 #define NEAR_SITES_REL 1e-12
 
-static frond_status check_near_sites(frond_interp *it, const frond_mesh *mesh)
+static frond_status check_near_sites(frond_interp *it, frond_index n, const double *xy)
 {
   frond_index a = -1, b = -1;
   double d = 0;
-  int near = frond__find_near_sites(frond_mesh_npoints(mesh), frond_mesh_xy(mesh),
-                                    NEAR_SITES_REL, &a, &b, &d);
+  int near = frond__find_near_sites(n, xy, NEAR_SITES_REL, &a, &b, &d);
   if (near < 0) return frond__fail(&it->err, FROND_ERR_NOMEM, "out of memory");
   if (!near) return FROND_OK;
   return frond__fail(&it->err, FROND_ERR_DUPLICATE,
                      "sites %lld and %lld nearly coincide (%.3g apart, under %g of the sites' "
-                     "extent): a triangle between them would have no meaningful slope; merge "
-                     "or drop one",
+                     "extent): a slope between them would mean nothing; merge or drop one",
                      (long long)a, (long long)b, d, NEAR_SITES_REL);
 }
 
@@ -334,7 +334,9 @@ static frond_status scheme_fit(frond_interp *it, frond_index n, const double *xy
 static frond_status fit_common(frond_interp *it, const frond_mesh *mesh, const double *f)
 {
   it->use = mesh;
-  frond_status st = frond_scheme_is_triangulated(it->scheme) ? check_near_sites(it, mesh) : 0;
+  frond_status st = it->scheme->own_frame
+                        ? FROND_OK
+                        : check_near_sites(it, frond_mesh_npoints(mesh), frond_mesh_xy(mesh));
   if (st >= 0) st = make_frame(it, mesh);
   if (st >= 0)
     st = scheme_fit(it, frond_mesh_npoints(it->wm), frond_mesh_xy(it->wm),
@@ -356,8 +358,8 @@ static frond_status fit_points(frond_interp *it, const frond_points *p)
   const double *xy = frond_points_xy(p);
   it->wset = it->set;
   it->k = it->scheme->own_frame ? 0 : frame_exponent(n, xy);
-  frond_status st = FROND_OK;
-  if (it->k != 0) {
+  frond_status st = it->scheme->own_frame ? FROND_OK : check_near_sites(it, n, xy);
+  if (st >= 0 && it->k != 0) {
     if (it->wset.c > 0) it->wset.c = ldexp(it->wset.c, it->k);
     frond_shape_options *so = &it->wset.shape_opts;
     if (so->c_min > 0) so->c_min = ldexp(so->c_min, it->k);

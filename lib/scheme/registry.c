@@ -7,7 +7,7 @@
 static const frond_scheme *const registry[] = {
     &frond__scheme_ct_rbf_local, &frond__scheme_ct_rbf_global, &frond__scheme_ct_nielson,
     &frond__scheme_ct_lsq,       &frond__scheme_ct_user,       &frond__scheme_linear,
-    &frond__scheme_rbf,
+    &frond__scheme_rbf,          &frond__scheme_pu_rbf,
 };
 enum { SCHEME_COUNT = sizeof registry / sizeof registry[0] };
 

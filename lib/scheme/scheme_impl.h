@@ -30,6 +30,8 @@ struct frond_scheme {
   int own_frame;               /* 1: the scheme normalizes its coordinates itself */
   const char *const *options;  /* its own option keys (NULL-terminated), or NULL */
   const void *variant;         /* what a shared implementation needs (the CT estimator) */
+  /* The scheme's own defaults of the RBF settings (NULL: the library's). */
+  void (*defaults)(frond_rbf_settings *s);
   /* The state: options at their defaults, no fit. */
   frond_status (*create)(const frond_scheme *s, void **state, frond_error *err);
   void (*destroy)(void *state);

@@ -1,0 +1,316 @@
+/* pu-rbf: the partition-of-unity scheme.  Continuity of values and
+ * gradients (no jumps where patches begin or end), gradients against
+ * finite differences, convergence, coverage of clustered data and of its
+ * empty corners, sites on a line, NaN outside the box and continuous
+ * extrapolation, its options, MQ with a Rippa c per patch. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static frond_interp *pu(const char *const *opts)
+{
+  frond_interp *it = NULL;
+  ck_assert_int_eq(frond_interp_create(&it, frond_scheme_pu_rbf, NULL), FROND_OK);
+  for (; opts && *opts; opts += 2)
+    ck_assert_msg(frond_interp_set_option(it, opts[0], opts[1]) == FROND_OK, "%s=%s: %s",
+                  opts[0], opts[1], frond_interp_last_message(it));
+  return it;
+}
+
+static frond_points *franke_points(frond_index n, const double *xy)
+{
+  double *f = malloc(sizeof(double) * (size_t)n);
+  for (frond_index i = 0; i < n; i++) f[i] = test_function(1, xy[2 * i], xy[2 * i + 1]);
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, n, 1, xy, f, NULL), FROND_OK);
+  free(f);
+  return p;
+}
+
+static frond_interp *fit_franke(frond_index n, unsigned long long seed, const char *const *opts)
+{
+  double *xy = test_random_sites(n, seed);
+  frond_points *p = franke_points(n, xy);
+  frond_interp *it = pu(opts);
+  frond_status st = frond_interp_fit(it, p);
+  /* MQ's systems may warn (ill-conditioned): the fit stands */
+  ck_assert_msg(st >= 0, "fit: %d %s", st, frond_interp_last_message(it));
+  frond_points_destroy(&p);
+  free(xy);
+  return it;
+}
+
+START_TEST(continuous_with_gradients)
+{
+  /* pairs of points 1e-9 apart all over the box: a patch edge inside a pair
+   * would show as a jump; the gradient against central differences */
+  frond_interp *it = fit_franke(3000, 3, NULL);
+  enum { M = 20000 };
+  double *q = test_random_sites(M, 4), *a = malloc(sizeof(double) * 2 * M),
+         *ga = malloc(sizeof(double) * 4 * M);
+  double *b = a + M, *gb = ga + 2 * M, *q2 = malloc(sizeof(double) * 2 * M);
+  for (int i = 0; i < 2 * M; i++) q[i] = 0.05 + 0.9 * q[i]; /* inside the sites' box */
+  for (int i = 0; i < M; i++) {
+    q2[2 * i] = q[2 * i] + 1e-9 * cos(i);
+    q2[2 * i + 1] = q[2 * i + 1] + 1e-9 * sin(i);
+  }
+  ck_assert_int_eq(frond_interp_eval(it, M, q, a, ga), FROND_OK);
+  ck_assert_int_eq(frond_interp_eval(it, M, q2, b, gb), FROND_OK);
+  double jump = 0, gjump = 0;
+  for (int i = 0; i < M; i++) {
+    ck_assert(isfinite(a[i]) && isfinite(ga[2 * i]) && isfinite(ga[2 * i + 1]));
+    jump = fmax(jump, fabs(a[i] - b[i]));
+    gjump = fmax(gjump, fmax(fabs(ga[2 * i] - gb[2 * i]), fabs(ga[2 * i + 1] - gb[2 * i + 1])));
+  }
+  /* |grad| <= 10 on Franke's function: 1e-8 is a slope's worth of 1e-9 */
+  ck_assert_msg(jump < 2e-8, "a jump of %g", jump);
+  ck_assert_msg(gjump < 1e-5, "a gradient jump of %g", gjump);
+  /* central differences, h = 1e-5: error h^2 |s'''| + eps |s| / h */
+  double fd = 0;
+  for (int i = 0; i < 200; i++) {
+    double h = 1e-5, p4[8] = {q[2 * i] + h, q[2 * i + 1], q[2 * i] - h, q[2 * i + 1],
+                              q[2 * i], q[2 * i + 1] + h, q[2 * i], q[2 * i + 1] - h},
+           v[4];
+    ck_assert_int_eq(frond_interp_eval(it, 4, p4, v, NULL), FROND_OK);
+    fd = fmax(fd, fabs((v[0] - v[1]) / (2 * h) - ga[2 * i]));
+    fd = fmax(fd, fabs((v[2] - v[3]) / (2 * h) - ga[2 * i + 1]));
+  }
+  ck_assert_msg(fd < 1e-5, "gradient against central differences: %g", fd);
+  frond_interp_destroy(&it);
+  free(q), free(q2), free(a), free(ga);
+}
+END_TEST
+
+static double rms_franke(const frond_interp *it)
+{
+  enum { M = 4000 };
+  double *q = test_random_sites(M, 99), v[M], s = 0;
+  for (int i = 0; i < 2 * M; i++) q[i] = 0.05 + 0.9 * q[i]; /* inside the sites' box */
+  ck_assert_int_eq(frond_interp_eval(it, M, q, v, NULL), FROND_OK);
+  for (int i = 0; i < M; i++) s += pow(v[i] - test_function(1, q[2 * i], q[2 * i + 1]), 2);
+  free(q);
+  return sqrt(s / M);
+}
+
+START_TEST(converges)
+{
+  /* h halves from n to 4n: the error falls by more than 4 (measured about 16) */
+  double e[3];
+  for (int k = 0; k < 3; k++) {
+    frond_interp *it = fit_franke(1000 << (2 * k), 10 + (unsigned long long)k, NULL);
+    e[k] = rms_franke(it);
+    frond_interp_destroy(&it);
+  }
+  ck_assert_msg(e[1] < e[0] / 4 && e[2] < e[1] / 4, "RMS %g %g %g", e[0], e[1], e[2]);
+  ck_assert_msg(e[2] < 1e-6, "RMS at 16000 sites %g", e[2]);
+}
+END_TEST
+
+START_TEST(clustered_data_is_covered)
+{
+  /* three tight clusters of 2000 sites, and 6 lonely sites in the box's
+   * corners: every query of the box is covered, every site reproduced */
+  enum { NC = 6000, N = NC + 6, G = 120 };
+  double *xy = malloc(sizeof(double) * 2 * N), f[N];
+  unsigned long long st = 8;
+  const double cx[3] = {0.2, 0.7, 0.45}, cy[3] = {0.3, 0.75, 0.5};
+  for (int i = 0; i < NC; i++) {
+    double r = 0.01 * sqrt(-2 * log(1 - test_uniform(&st))), t = 2 * M_PI * test_uniform(&st);
+    xy[2 * i] = cx[i % 3] + r * cos(t);
+    xy[2 * i + 1] = cy[i % 3] + r * sin(t);
+  }
+  const double lone[12] = {-1, -1, 2, -1, -1, 2, 2, 2, 0.5, -1, -1, 0.6};
+  memcpy(xy + 2 * NC, lone, sizeof lone);
+  for (int i = 0; i < N; i++) f[i] = sin(3 * xy[2 * i]) + xy[2 * i + 1] * xy[2 * i + 1];
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, N, 1, xy, f, NULL), FROND_OK);
+  frond_interp *it = pu(NULL);
+  ck_assert_int_ge(frond_interp_fit(it, p), 0);
+  double *q = malloc(sizeof(double) * 2 * G * G), *v = malloc(sizeof(double) * G * G);
+  for (int i = 0; i < G; i++)
+    for (int j = 0; j < G; j++) {
+      q[2 * (i * G + j)] = -1 + 3.0 * i / (G - 1);
+      q[2 * (i * G + j) + 1] = -1 + 3.0 * j / (G - 1);
+    }
+  ck_assert_int_eq(frond_interp_eval(it, G * G, q, v, NULL), FROND_OK);
+  for (int i = 0; i < G * G; i++)
+    ck_assert_msg(isfinite(v[i]), "(%g, %g) not covered", q[2 * i], q[2 * i + 1]);
+  double *vs = malloc(sizeof(double) * N), worst = 0;
+  ck_assert_int_eq(frond_interp_eval(it, N, xy, vs, NULL), FROND_OK);
+  for (int i = 0; i < N; i++) worst = fmax(worst, fabs(vs[i] - f[i]));
+  ck_assert_msg(worst < 1e-8, "a site missed by %g", worst);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  free(xy), free(q), free(v), free(vs);
+}
+END_TEST
+
+START_TEST(sites_on_a_line)
+{
+  /* on the diagonal: the box is the square around it, the values along the
+   * line follow the data, off it they are finite */
+  enum { N = 60 };
+  double xy[2 * N], f[N];
+  for (int i = 0; i < N; i++) {
+    double t = i / (N - 1.0);
+    xy[2 * i] = xy[2 * i + 1] = t;
+    f[i] = sin(3 * t);
+  }
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, N, 1, xy, f, NULL), FROND_OK);
+  frond_interp *it = pu(NULL);
+  ck_assert_int_ge(frond_interp_fit(it, p), 0);
+  double q[6] = {0.3, 0.3, 0.505, 0.505, 0.2, 0.8}, v[3], g[6];
+  ck_assert_int_ge(frond_interp_eval(it, 3, q, v, g), 0);
+  ck_assert_double_eq_tol(v[0], sin(0.9), 1e-6);
+  ck_assert_double_eq_tol(v[1], sin(1.515), 1e-5);
+  ck_assert(isfinite(v[2]) && isfinite(g[4]) && isfinite(g[5]));
+  /* the slope along the line: d/dt sin(3t) shared by x and y */
+  ck_assert_double_eq_tol(g[0] + g[1], 3 * cos(0.9), 1e-4);
+  frond_interp_destroy(&it);
+  /* on a horizontal line the box is the segment: off it NaN, unless
+   * extrapolating */
+  for (int i = 0; i < N; i++) xy[2 * i + 1] = 0.5;
+  frond_points_destroy(&p);
+  ck_assert_int_eq(frond_points_create(&p, N, 1, xy, f, NULL), FROND_OK);
+  const char *ext[] = {"extrapolate", "1", NULL};
+  for (int e = 0; e < 2; e++) {
+    it = pu(e ? ext : NULL);
+    ck_assert_int_ge(frond_interp_fit(it, p), 0);
+    double q2[4] = {0.3, 0.5, 0.3, 0.6}, v2[2];
+    ck_assert_int_ge(frond_interp_eval(it, 2, q2, v2, NULL), 0);
+    ck_assert_double_eq_tol(v2[0], sin(0.9), 1e-6);
+    ck_assert(e ? isfinite(v2[1]) : isnan(v2[1]));
+    frond_interp_destroy(&it);
+  }
+  frond_points_destroy(&p);
+}
+END_TEST
+
+START_TEST(outside_and_extrapolation)
+{
+  double *xy = test_random_sites(800, 5);
+  frond_points *p = franke_points(800, xy);
+  const char *ext[] = {"extrapolate", "1", NULL};
+  frond_interp *plain = pu(NULL), *it = pu(ext);
+  ck_assert_int_ge(frond_interp_fit(plain, p), 0);
+  ck_assert_int_ge(frond_interp_fit(it, p), 0);
+  double box[4];
+  box[0] = box[2] = INFINITY, box[1] = box[3] = -INFINITY;
+  for (int i = 0; i < 800; i++) {
+    box[0] = fmin(box[0], xy[2 * i]), box[1] = fmax(box[1], xy[2 * i]);
+    box[2] = fmin(box[2], xy[2 * i + 1]), box[3] = fmax(box[3], xy[2 * i + 1]);
+  }
+  /* across each edge of the box, 1e-9 inside and outside, at 50 places */
+  double worst = 0;
+  for (int e = 0; e < 4; e++)
+    for (int k = 0; k < 50; k++) {
+      double t = (k + 0.5) / 50, q[4], v[2], v0;
+      double x = box[0] + t * (box[1] - box[0]), y = box[2] + t * (box[3] - box[2]);
+      if (e < 2) {
+        double edge = box[e], out = e == 0 ? -1 : 1;
+        q[0] = edge - out * 1e-9, q[1] = y, q[2] = edge + out * 1e-9, q[3] = y;
+      } else {
+        double edge = box[e], out = e == 2 ? -1 : 1;
+        q[0] = x, q[1] = edge - out * 1e-9, q[2] = x, q[3] = edge + out * 1e-9;
+      }
+      ck_assert_int_eq(frond_interp_eval(it, 2, q, v, NULL), FROND_OK);
+      ck_assert_int_eq(frond_interp_eval(plain, 1, q + 2, &v0, NULL), FROND_OK);
+      ck_assert(isnan(v0));
+      ck_assert(isfinite(v[1]));
+      worst = fmax(worst, fabs(v[1] - v[0]));
+      ck_assert_int_eq(frond_interp_eval(plain, 1, q, &v0, NULL), FROND_OK);
+      ck_assert_msg(v0 == v[0], "extrapolation changed a value inside");
+    }
+  ck_assert_msg(worst < 1e-7, "a jump of %g across the box's edge", worst);
+  frond_interp_destroy(&plain);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  free(xy);
+}
+END_TEST
+
+START_TEST(options_take_effect_or_are_refused)
+{
+  frond_interp *it = pu(NULL);
+  ck_assert_int_eq(frond_interp_set_option(it, "pu.overlap", "1"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(it, "pu.leaf", "0"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(it, "pu.sites", "300"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(it, "local.neighbors", "8"), FROND_ERR_INVALID);
+  ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "ct-rbf-local only"));
+  ck_assert_int_eq(frond_interp_set_option(it, "element", "full"), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_interp_set_option(it, "delaunay", "qhull"), FROND_ERR_INVALID);
+  frond_interp_destroy(&it);
+  frond_interp *ct = NULL;
+  ck_assert_int_eq(frond_interp_create(&ct, frond_scheme_ct_nielson, NULL), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_option(ct, "pu.sites", "30"), FROND_ERR_INVALID);
+  ck_assert_ptr_nonnull(strstr(frond_interp_last_message(ct), "pu-rbf only"));
+  frond_interp_destroy(&ct);
+  /* each option changes the fit */
+  const char *sets[][5] = {{"pu.sites", "40", NULL},   {"pu.max_sites", "30", NULL},
+                           {"pu.leaf", "3", NULL},     {"pu.overlap", "2.5", NULL},
+                           {"degree", "2", NULL},      {"kernel", "phs5", NULL},
+                           {"kernel", "mq", "c", "0.2", NULL}};
+  frond_interp *base = fit_franke(500, 6, NULL);
+  double *q = test_random_sites(50, 7), v0[50], v[50];
+  ck_assert_int_eq(frond_interp_eval(base, 50, q, v0, NULL), FROND_OK);
+  for (size_t s = 0; s < sizeof sets / sizeof sets[0]; s++) {
+    frond_interp *o = fit_franke(500, 6, sets[s]);
+    ck_assert_int_eq(frond_interp_eval(o, 50, q, v, NULL), FROND_OK);
+    ck_assert_msg(memcmp(v, v0, sizeof v), "%s=%s changed nothing", sets[s][0], sets[s][1]);
+    frond_interp_destroy(&o);
+  }
+  frond_interp_destroy(&base);
+  free(q);
+}
+END_TEST
+
+START_TEST(mq_with_rippa_per_patch)
+{
+  const char *mq[] = {"kernel", "mq", NULL};
+  frond_interp *it = fit_franke(1500, 12, mq);
+  double e = rms_franke(it);
+  ck_assert_msg(e < 1e-3, "MQ, Rippa per patch: RMS %g", e);
+  frond_interp_destroy(&it);
+}
+END_TEST
+
+START_TEST(coincident_sites_refused)
+{
+  double *xy = test_random_sites(100, 13);
+  xy[2 * 40] = xy[2 * 3], xy[2 * 40 + 1] = xy[2 * 3 + 1];
+  frond_points *p = franke_points(100, xy);
+  frond_interp *it = pu(NULL);
+  frond_status st = frond_interp_fit(it, p);
+  /* frond_points may merge exact repeats with equal values; if it keeps
+   * them, the fit names them */
+  if (frond_points_count(p) == 100) {
+    ck_assert_int_eq(st, FROND_ERR_DUPLICATE);
+    ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "sites 3 and 40"));
+  }
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  free(xy);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+  Suite *s = suite_create("pu");
+  TCase *t = tcase_create("pu");
+  tcase_set_timeout(t, 120);
+  tcase_add_test(t, continuous_with_gradients);
+  tcase_add_test(t, converges);
+  tcase_add_test(t, clustered_data_is_covered);
+  tcase_add_test(t, sites_on_a_line);
+  tcase_add_test(t, outside_and_extrapolation);
+  tcase_add_test(t, options_take_effect_or_are_refused);
+  tcase_add_test(t, mq_with_rippa_per_patch);
+  tcase_add_test(t, coincident_sites_refused);
+  suite_add_tcase(s, t);
+  return s;
+}
+
+int main(void) { return test_run_suite(suite()); }
