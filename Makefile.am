@@ -234,7 +234,7 @@ endif
 
 # ---- benchmarks (not tests) ----------------------------------------------------------
 EXTRA_PROGRAMS = bench/bench_dense bench/bench_delaunay bench/bench_ct bench/bench_nodes \
-	bench/bench_fd_poisson
+	bench/bench_fd_poisson bench/bench_read
 bench_bench_dense_SOURCES = bench/bench_dense.c
 bench_bench_dense_LDADD = lib/libfrond.la $(LAPACK_LIBS) -lm
 bench_bench_delaunay_SOURCES = bench/bench_delaunay.c
@@ -245,6 +245,8 @@ bench_bench_nodes_SOURCES = bench/bench_nodes.c
 bench_bench_nodes_LDADD = lib/libfrond.la -lm
 bench_bench_fd_poisson_SOURCES = bench/bench_fd_poisson.c
 bench_bench_fd_poisson_LDADD = lib/libfrond.la -lm
+bench_bench_read_SOURCES = bench/bench_read.c
+bench_bench_read_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
