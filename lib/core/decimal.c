@@ -364,23 +364,76 @@ static double eisel_lemire(uint64_t w, int q, int negative)
 
 static int is_digit(char c) { return c >= '0' && c <= '9'; }
 
-/* [+-]digits[.digits][(e|E)[+-]digits] or [+-].digits[...] with at most 19
- * significant digits and an exponent inside the table: 1 and *v; else 0. */
-int frond__parse_decimal(const char *p, const char *end, double *v)
+/* Eight ASCII digits at once (the SWAR tests of simdjson and fast_float,
+ * Lemire): the 8 bytes at s, little-endian, are all '0'..'9' exactly when
+ * every high nibble is 3 and adding 6 to each byte carries into none. */
+static uint64_t load8(const char *s)
+{
+  uint64_t v;
+  memcpy(&v, s, sizeof v);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  v = __builtin_bswap64(v);
+#endif
+  return v;
+}
+
+static int eight_digits(uint64_t v)
+{
+  return ((v & UINT64_C(0xf0f0f0f0f0f0f0f0)) |
+          (((v + UINT64_C(0x0606060606060606)) & UINT64_C(0xf0f0f0f0f0f0f0f0)) >> 4)) ==
+         UINT64_C(0x3333333333333333);
+}
+
+/* The value of eight digits loaded by load8 (first digit in the low byte). */
+static uint64_t eight_value(uint64_t v)
+{
+  const uint64_t mask = UINT64_C(0x000000ff000000ff);
+  const uint64_t mul1 = UINT64_C(0x000f424000000064); /* 100 + (1000000 << 32) */
+  const uint64_t mul2 = UINT64_C(0x0000271000000001); /* 1 + (10000 << 32) */
+  v -= UINT64_C(0x3030303030303030);
+  v = v * 10 + (v >> 8); /* pairs of digits */
+  return (((v & mask) * mul1) + (((v >> 16) & mask) * mul2)) >> 32;
+}
+
+/* [+-]digits[.digits][(e|E)[+-]digits] or [+-].digits[...] at the start of
+ * [p, end) with at most 19 significant digits and an exponent inside the
+ * table: 1, *v and *stop (the first byte after the number); else 0.  The
+ * digits go eight at a time where eight are there: the reader's numbers are
+ * mostly 16 or 17 digits long. */
+int frond__scan_decimal(const char *p, const char *end, double *v, const char **stop)
 {
   int negative = 0, any = 0, ndig = 0;
   uint64_t w = 0;
   long q = 0;
   if (p < end && (*p == '+' || *p == '-')) negative = *p++ == '-';
   for (; p < end && *p == '0'; p++) any = 1;
+  while (end - p >= 8 && ndig <= 11) {
+    uint64_t d = load8(p);
+    if (!eight_digits(d)) break;
+    w = 100000000 * w + eight_value(d);
+    ndig += 8;
+    p += 8;
+    any = 1;
+  }
   for (; p < end && is_digit(*p); p++, any = 1) {
     if (ndig++ == 19) return 0;
     w = 10 * w + (uint64_t)(*p - '0');
   }
   if (p < end && *p == '.') {
-    for (p++; p < end && is_digit(*p); p++, any = 1) {
+    p++;
+    if (ndig == 0) /* leading zeros are not significant */
+      for (; p < end && *p == '0'; p++, any = 1) q--;
+    while (end - p >= 8 && ndig <= 11) {
+      uint64_t d = load8(p);
+      if (!eight_digits(d)) break;
+      w = 100000000 * w + eight_value(d);
+      ndig += 8;
+      q -= 8;
+      p += 8;
+      any = 1;
+    }
+    for (; p < end && is_digit(*p); p++, any = 1) {
       q--;
-      if (ndig == 0 && *p == '0') continue; /* leading zeros are not significant */
       if (ndig++ == 19) return 0;
       w = 10 * w + (uint64_t)(*p - '0');
     }
@@ -396,7 +449,7 @@ int frond__parse_decimal(const char *p, const char *end, double *v)
       if (e < 100000) e = 10 * e + (*p - '0');
     q += eneg ? -e : e;
   }
-  if (p != end) return 0;
+  *stop = p;
   if (w == 0) {
     *v = negative ? -0.0 : 0.0;
     return 1;
@@ -405,10 +458,24 @@ int frond__parse_decimal(const char *p, const char *end, double *v)
   *v = eisel_lemire(w, (int)q, negative);
   return 1;
 }
+
+int frond__parse_decimal(const char *p, const char *end, double *v)
+{
+  const char *stop;
+  double x;
+  if (!frond__scan_decimal(p, end, &x, &stop) || stop != end) return 0;
+  *v = x;
+  return 1;
+}
 #else
+int frond__scan_decimal(const char *p, const char *end, double *v, const char **stop)
+{
+  (void)p, (void)end, (void)v, (void)stop;
+  return 0; /* not IEEE binary64: every token takes the strtod path */
+}
 int frond__parse_decimal(const char *p, const char *end, double *v)
 {
   (void)p, (void)end, (void)v;
-  return 0; /* not IEEE binary64: every token takes the strtod path */
+  return 0;
 }
 #endif

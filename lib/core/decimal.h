@@ -10,6 +10,13 @@
  * strtod. */
 int frond__parse_decimal(const char *p, const char *end, double *v);
 
+/* The same for the number at the start of [p, end), which may go on: 1, *v
+ * and *stop (the first byte after the number, which the caller checks is a
+ * separator); 0 when no such number starts at p.  A token that
+ * frond__parse_decimal takes is always taken whole here, with the same
+ * value. */
+int frond__scan_decimal(const char *p, const char *end, double *v, const char **stop);
+
 #include <stddef.h>
 #include <stdint.h>
 

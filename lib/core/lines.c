@@ -17,6 +17,27 @@
  * file name and line number out of the fixed-size message. */
 #define TOKEN_SHOW 40
 
+/* Keep the unread bytes, moved to the front, and read up to a block. */
+static frond_status refill(frond__lines *r)
+{
+  size_t avail = r->end - r->start;
+  memmove(r->buf, r->buf + r->start, avail);
+  r->dropped += (long long)r->start;
+  r->start = 0;
+  r->end = avail;
+  size_t want = r->block - avail, got = fread(r->buf + avail, 1, want, r->f);
+  r->end += got;
+  if (got < want) {
+    if (ferror(r->f)) {
+      int e = errno;
+      return frond__fail(r->err, FROND_ERR_IO, "%s:%lld: read error: %s", r->name, r->line + 1,
+                         e ? FROND__STRERROR(e) : "unknown error");
+    }
+    r->eof = 1;
+  }
+  return FROND_OK;
+}
+
 int frond__lines_next(frond__lines *r, char **line, size_t *len)
 {
   for (;;) {
@@ -33,19 +54,24 @@ int frond__lines_next(frond__lines *r, char **line, size_t *len)
       r->line++;
       return 1;
     }
-    memmove(r->buf, s, avail);
-    r->start = 0;
-    r->end = avail;
-    size_t want = r->block - avail, got = fread(r->buf + avail, 1, want, r->f);
-    r->end += got;
-    if (got < want) {
-      if (ferror(r->f)) {
-        int e = errno;
-        return frond__fail(r->err, FROND_ERR_IO, "%s:%lld: read error: %s", r->name, r->line + 1,
-                           e ? FROND__STRERROR(e) : "unknown error");
-      }
-      r->eof = 1;
+    frond_status st = refill(r);
+    if (st) return st;
+  }
+}
+
+int frond__lines_span(frond__lines *r, char **p, char **end)
+{
+  for (;;) {
+    char *s = r->buf + r->start, *e = r->buf + r->end;
+    while (e > s && e[-1] != '\n') e--; /* the unfinished last line: short, as a rule */
+    if (e > s) {
+      *p = s;
+      *end = e;
+      return 1;
     }
+    if (r->eof || r->end - r->start >= r->max_line + 2) return 0;
+    frond_status st = refill(r);
+    if (st) return st;
   }
 }
 

@@ -18,12 +18,28 @@ typedef struct frond__lines {
   size_t start, end; /* the unread bytes are buf[start, end) */
   int eof;
   long long line;   /* number of the line last returned, 1-based */
+  long long dropped; /* bytes of the stream before buf[0] */
 } frond__lines;
 
 /* The next line, without its '\n'.  Returns 1 with the line (only its first
  * part, longer than max_line, when it is too long: the caller reports it),
  * 0 at end of input, or an error status (a read error, named file:line). */
 int frond__lines_next(frond__lines *r, char **line, size_t *len);
+
+/* The complete lines buffered from the current position, for callers that
+ * split lines themselves: [*p, *end), *end just past the last buffered
+ * '\n'.  The caller consumes them by advancing r->start and counts r->line
+ * itself.  Reads a block first when no complete line is buffered.  Returns
+ * 1 with a span; 0 when the next line is not complete in the buffer (the
+ * last line, without '\n', a line too long, or the end of input), which
+ * frond__lines_next then returns; or an error status (a read error). */
+int frond__lines_span(frond__lines *r, char **p, char **end);
+
+/* Bytes of the stream consumed so far (before buf[start]). */
+static inline long long frond__lines_offset(const frond__lines *r)
+{
+  return r->dropped + (long long)r->start;
+}
 
 /* Field separators: blanks, tabs, commas (and the other layout bytes). */
 static inline int frond__is_sep(char c)

@@ -234,6 +234,92 @@ frond_index frond__points_coincident(const double *xy, frond_index n, frond_inde
   return failed ? -1 : groups;
 }
 
+/* Coincident sites hash alike, so when no two 32-bit hashes are equal no two
+ * sites coincide: the hashes alone are sorted (three radix passes, 8 bytes a
+ * site), and only the sites whose hash is shared (about n^2 / 2^33 of them
+ * for distinct sites: 12,000 of 10^7) are compared by coordinates. */
+int frond__points_any_coincident(const double *xy, frond_index n)
+{
+  if (n < 2) return 0;
+  if ((uint64_t)n > UINT32_MAX) return 1;
+  uint32_t *a = frond__malloc_array(n, sizeof *a), *b = frond__malloc_array(n, sizeof *b);
+  size_t(*count)[RADIX_SIZE] = calloc(3, sizeof *count);
+  if (!a || !b || !count) {
+    free(a);
+    free(b);
+    free(count);
+    return -1;
+  }
+  for (frond_index i = 0; i < n; i++) {
+    uint32_t h = site_hash(xy[2 * i], xy[2 * i + 1]);
+    a[i] = h;
+    count[0][h & (RADIX_SIZE - 1)]++;
+    count[1][(h >> RADIX_BITS) & (RADIX_SIZE - 1)]++;
+    count[2][h >> 2 * RADIX_BITS]++;
+  }
+  for (int pass = 0; pass < 3; pass++) {
+    int shift = pass * RADIX_BITS;
+    size_t *c = count[pass], sum = 0;
+    if (c[(a[0] >> shift) & (RADIX_SIZE - 1)] == (size_t)n) continue;
+    for (int d = 0; d < RADIX_SIZE; d++) {
+      size_t t = c[d];
+      c[d] = sum;
+      sum += t;
+    }
+    for (frond_index i = 0; i < n; i++) b[c[(a[i] >> shift) & (RADIX_SIZE - 1)]++] = a[i];
+    uint32_t *t = a;
+    a = b;
+    b = t;
+  }
+  free(count);
+  /* the shared hashes, each once, in increasing order */
+  frond_index nd = 0;
+  for (frond_index k = 1; k < n; k++)
+    if (a[k] == a[k - 1] && (nd == 0 || b[nd - 1] != a[k])) b[nd++] = a[k];
+  free(a);
+  if (nd == 0) {
+    free(b);
+    return 0;
+  }
+  /* a bitmap of the shared hashes' top 23 bits passes few others to the search */
+  enum { FILTER_SHIFT = 9, FILTER_WORDS = (1 << (32 - FILTER_SHIFT)) / 64 };
+  uint64_t *filter = calloc(FILTER_WORDS, sizeof *filter);
+  frond_index m = 0, cap = 2 * nd;
+  site_key *keys = frond__malloc_array(cap, sizeof *keys);
+  int result = -1;
+  if (!filter || !keys) goto done;
+  for (frond_index k = 0; k < nd; k++)
+    filter[b[k] >> FILTER_SHIFT >> 6] |= UINT64_C(1) << (b[k] >> FILTER_SHIFT & 63);
+  for (frond_index i = 0; i < n; i++) {
+    double x = xy[2 * i], y = xy[2 * i + 1];
+    uint32_t h = site_hash(x, y);
+    if (!(filter[h >> FILTER_SHIFT >> 6] >> (h >> FILTER_SHIFT & 63) & 1)) continue;
+    frond_index lo = 0, hi = nd; /* b[lo] <= h < b[hi] */
+    while (hi - lo > 1) {
+      frond_index mid = lo + (hi - lo) / 2;
+      if (b[mid] <= h) lo = mid;
+      else hi = mid;
+    }
+    if (b[lo] != h) continue;
+    if (m == cap) {
+      site_key *t = cap < INT64_MAX / 2 ? realloc(keys, sizeof *keys * (size_t)(2 * cap)) : NULL;
+      if (!t) goto done;
+      keys = t;
+      cap *= 2;
+    }
+    keys[m++] = (site_key){x, y, i};
+  }
+  qsort(keys, (size_t)m, sizeof *keys, site_key_cmp);
+  result = 0;
+  for (frond_index k = 1; k < m && !result; k++)
+    result = keys[k].x == keys[k - 1].x && keys[k].y == keys[k - 1].y;
+done:
+  free(filter);
+  free(keys);
+  free(b);
+  return result;
+}
+
 void frond__format_double(char *buf, size_t size, double v)
 {
   if (!buf || size == 0) return;
@@ -250,7 +336,9 @@ frond_status frond_points_find_duplicate(const frond_points *p, frond_index *fir
   if (second) *second = -1;
   if (!p) return frond__fail(err, FROND_ERR_INVALID, "points_find_duplicate: points is NULL");
 
-  frond_index *rep = frond__malloc_array(p->n, sizeof *rep);
+  int some = frond__points_any_coincident(p->xy, p->n);
+  if (some == 0) return FROND_OK;
+  frond_index *rep = some > 0 ? frond__malloc_array(p->n, sizeof *rep) : NULL;
   if (!rep || frond__points_coincident(p->xy, p->n, rep) < 0) {
     free(rep);
     return frond__fail(err, FROND_ERR_NOMEM, "points_find_duplicate: out of memory for %lld sites",

@@ -27,6 +27,34 @@ frond_status frond__points_adopt(frond_points **out, frond_index n, int nvalues,
  * or -1 when scratch memory cannot be allocated. */
 frond_index frond__points_coincident(const double *xy, frond_index n, frond_index *rep);
 
+/* 0 when no two of the n sites coincide, 1 when some may (then
+ * frond__points_coincident decides), -1 when scratch memory cannot be
+ * allocated.  A third of frond__points_coincident's memory, and no random
+ * access: the readers ask this first. */
+int frond__points_any_coincident(const double *xy, frond_index n);
+
+/* Rows a reader has collected, to become a point set. */
+typedef struct frond__rows_built {
+  frond_index n;
+  int nvalues;
+  double *xy;            /* 2n numbers, malloc'ed */
+  double *vals;          /* n * nvalues numbers, row-major, malloc'ed (or NULL) */
+  frond_read_mode mode;  /* value modes check for coincident sites */
+  unsigned flags;        /* FROND_READ_MERGE_DUPLICATES */
+  const char *name;      /* the file, for messages */
+  const char *unit;      /* "lines" or "rows": where(ctx, i) numbers point i in those */
+  const char *unit_note; /* after the numbers, e.g. " (numbered from 0)" */
+  long long (*where)(const void *ctx, frond_index i);
+  const void *ctx;
+} frond__rows_built;
+
+/* The point set of b's rows, taking xy and vals (freed on failure): "no
+ * data points" for none; in the value modes coincident sites are an error
+ * ("duplicate sites at lines 3 and 7: (x, y)") or, with
+ * FROND_READ_MERGE_DUPLICATES, merged (values averaged into the first). */
+frond_status frond__points_from_rows(frond_points **out, const frond__rows_built *b,
+                                     frond_error *err);
+
 /* Format v with the fewest significant digits (15..17) that read back exactly,
  * so messages show 0.1 rather than 0.10000000000000001. */
 void frond__format_double(char *buf, size_t size, double v);
