@@ -57,6 +57,7 @@ endif
 lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c lib/core/errno_text.c lib/core/alloc.c \
 	lib/core/points_impl.h lib/core/points.c lib/core/reader.h lib/core/reader.c \
+	lib/core/npy.h lib/core/npy.c \
 	lib/core/decimal.h lib/core/decimal.c lib/core/decimal_format.c lib/core/lines.h lib/core/lines.c lib/core/outdir.h lib/core/outdir.c lib/core/testfun.c lib/core/stats.c lib/core/near_sites.c \
 	lib/core/scan.c lib/core/ply.h lib/core/ply.c lib/core/surface_write.c \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
@@ -143,7 +144,7 @@ UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_sh
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
 	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
-	tests/test_pde tests/test_reader
+	tests/test_pde tests/test_npy tests/test_reader
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -208,6 +209,9 @@ tests_test_nodes_LDADD = $(TEST_COMMON_LDADD)
 tests_test_pde_SOURCES = tests/test_pde.c tests/testutil.h tests/testutil.c
 tests_test_pde_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_pde_LDADD = $(TEST_COMMON_LDADD)
+tests_test_npy_SOURCES = tests/test_npy.c tests/testutil.h tests/testutil.c
+tests_test_npy_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_npy_LDADD = $(TEST_COMMON_LDADD)
 tests_test_reader_SOURCES = tests/test_reader.c tests/testutil.h tests/testutil.c
 tests_test_reader_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_reader_LDADD = $(TEST_COMMON_LDADD)
