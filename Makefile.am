@@ -123,7 +123,7 @@ AM_TESTS_ENVIRONMENT = \
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \
-	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh
+	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh tests/cli/test_npy.sh
 # the README's library example is built and run with the tests
 check_PROGRAMS = examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
 	examples/pde/leaf_poisson

@@ -107,9 +107,52 @@ int cli_check_tsvd_tol(const char *sub, const char *text, double *t);
 /* ---- input and output ------------------------------------------------------- */
 
 /* Read a point file; "-" is standard input.  Prints the reader's message and
- * returns CLI_EXIT_FAIL on error. */
+ * returns CLI_EXIT_FAIL on error.  A name ending in ".npy" is read as
+ * NumPy's format (2-D float64 '<f8', the columns of a text row). */
 int cli_read_points(const char *sub, frond_points **out, const char *path, frond_read_mode mode,
                     unsigned flags);
+
+/* 1 when path names a .npy file (it ends in ".npy"): read and written in
+ * NumPy's format.  Standard input and output are text. */
+int cli_is_npy(const char *path);
+
+/* Sites from a .npy file, where the columns choose as a text file's first
+ * row does for frond shape and frond compare: x y for 2, x y f ... for 3
+ * or more (frond_points_nvalues says which).  As cli_read_points. */
+int cli_read_npy_sites(const char *sub, frond_points **out, const char *path, unsigned flags);
+
+/* Rows in batches from a text or .npy file ("-": text on standard input),
+ * for inputs that need not fit in memory.  mode FROND_READ_XY (queries) or
+ * FROND_READ_XYF.  Every function prints its one line of error. */
+typedef struct cli_rows cli_rows;
+int cli_rows_open(const char *sub, cli_rows **out, const char *path, frond_read_mode mode);
+/* The next rows, at most max, into rows (row by row): *got, 0 at the end. */
+int cli_rows_next(cli_rows *r, frond_index max, double *rows, frond_index *got);
+/* The number of rows when the format says it (.npy), else -1. */
+frond_index cli_rows_total(const cli_rows *r);
+/* The share of a regular file's bytes read so far (0..1), or -1. */
+double cli_rows_fraction(const cli_rows *r);
+const char *cli_rows_name(const cli_rows *r);
+void cli_rows_close(cli_rows **r);
+
+/* Rows of cols numbers written as text lines (standard output when path
+ * is NULL or "-"; each row as cli_put_row) or, for a path ending in ".npy",
+ * as a .npy array.  A file is written beside its name and renamed over it
+ * by cli_out_close(&o, 1) (cli_open_atomic), so that a failed run leaves
+ * no partial file; the .npy header's row count is set at the end, so the
+ * count need not be known up front.  Each prints its one line of error. */
+typedef struct cli_out cli_out;
+int cli_out_open(const char *sub, cli_out **out, const char *path, int cols);
+int cli_out_rows(cli_out *o, frond_index m, const double *rows);
+/* Finish (ok != 0: the header, the rename) or discard (ok == 0: the
+ * temporary file removed); NULL-safe.  CLI_EXIT_OK or CLI_EXIT_FAIL. */
+int cli_out_close(cli_out **o, int ok);
+
+/* A progress line on stderr, rewritten in place ("\rfrond SUB: text");
+ * cli_progress_end ends it with a newline.  Any other message ends it
+ * first.  Callers decide when (a terminal, a long run, no --quiet). */
+void cli_progress(const char *sub, const char *fmt, ...) CLI_PRINTF(2, 3);
+void cli_progress_end(void);
 
 /* Rows of at least ncols numbers, nan allowed, from one of frond's own output
  * files (points.txt, triangles.txt, a synthetic truth): blanks, tabs or commas

@@ -435,9 +435,15 @@ static int parse_args(int argc, char **argv, compare_args *a)
 
 
 /* --function: DATA as x y or x y f... (values to be replaced). */
+static int distinct_sites(const char *name, frond_points **out);
+
 static int read_sites(const char *path, frond_points **out)
 {
   const char *name = strcmp(path, "-") == 0 ? "<stdin>" : path;
+  if (cli_is_npy(path)) { /* the columns choose, as a text file's first row does */
+    int rc = cli_read_npy_sites(SUB, out, path, 0);
+    return rc || frond_points_nvalues(*out) > 0 ? rc : distinct_sites(name, out);
+  }
   FILE *f = NULL;
   if (strcmp(path, "-") == 0) {
     /* standard input cannot be read twice: keep a copy to look at first */
@@ -475,7 +481,12 @@ static int read_sites(const char *path, frond_points **out)
     }
   }
   if (rc != CLI_EXIT_OK || mode != FROND_READ_XY) return rc;
-  /* the x y reader keeps repeated points (query files); sites must differ */
+  return distinct_sites(name, out);
+}
+
+/* The x y reader keeps repeated points (query files); sites must differ. */
+static int distinct_sites(const char *name, frond_points **out)
+{
   frond_error err;
   frond_error_clear(&err);
   frond_index i, j;

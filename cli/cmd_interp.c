@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -28,6 +29,8 @@ enum {
   OPT_MERGE,
   OPT_OPTION,
   OPT_VERBOSE,
+  OPT_OUTPUT,
+  OPT_QUIET,
   OPT_HELP
 };
 
@@ -45,6 +48,8 @@ static const cli_option options[] = {
   {"merge-duplicates", 0, 0, OPT_MERGE},
   {"option", 0, 1, OPT_OPTION},
   {"verbose", 'v', 0, OPT_VERBOSE},
+  {"output", 'o', 1, OPT_OUTPUT},
+  {"quiet", 'q', 0, OPT_QUIET},
   {"help", 'h', 0, OPT_HELP},
   {NULL, 0, 0, 0},
 };
@@ -58,7 +63,10 @@ static void help(FILE *f)
           "ct-user) and print one line per row of QUERY\n"
           "(rows x y), in query order: x y value [dfdx dfdy] [laplacian].  Fields are\n"
           "separated by spaces, tabs or commas; '#' starts a comment; blank lines are\n"
-          "skipped.  Either file may be '-' for standard input.\n"
+          "skipped.  Either file may be '-' for standard input.  A file named *.npy is\n"
+          "NumPy's format instead: a 2-D float64 array ('<f8') of those columns.\n"
+          "Queries are read, evaluated and written in batches, so that their number\n"
+          "is not bounded by memory.\n"
           "\n"
           "options:\n"
           "  --scheme NAME       interpolation scheme (default " DEFAULT_SCHEME "):\n");
@@ -102,6 +110,12 @@ static void help(FILE *f)
           "                      petsc.restart, petsc.overlap, petsc.block, petsc.prefix;\n"
           "                      triangulation schemes also local.neighbors, local.per_patch_c,\n"
           "                      delaunay (incremental|qhull), element (full|reduced)\n"
+          "  -o, --output FILE   write the results to FILE instead of standard output:\n"
+          "                      text lines, or a .npy array (rows x y value [dfdx dfdy]\n"
+          "                      [laplacian]) when FILE ends in .npy; written under a\n"
+          "                      temporary name and renamed when complete, never over\n"
+          "                      DATA or QUERY\n"
+          "  -q, --quiet         no progress line (shown on a terminal for long runs)\n"
           "  -v, --verbose       report c, degree, rank, condition and the solver's costs\n"
           "  -h, --help          print this help\n"
           "  -- ARGS             PETSc options for --solver petsc, prefixed -frond_ (e.g.\n"
@@ -121,7 +135,8 @@ typedef struct interp_args {
   const char *degree;
   const char *tsvd_tol;
   const char *norm;
-  int gradient, laplacian, extrapolate, merge, verbose;
+  int gradient, laplacian, extrapolate, merge, verbose, quiet;
+  const char *output; /* --output, or NULL: standard output */
   const char **keyvals; /* --option arguments, in order */
   int nkeyvals;
   const char *positional[2];
@@ -166,6 +181,8 @@ static int parse_args(int argc, char **argv, interp_args *a)
     case OPT_MERGE: a->merge = 1; break;
     case OPT_OPTION: a->keyvals[a->nkeyvals++] = v; break;
     case OPT_VERBOSE: a->verbose = 1; break;
+    case OPT_OUTPUT: a->output = v; break;
+    case OPT_QUIET: a->quiet = 1; break;
     case OPT_HELP: help(stdout); return CLI_EXIT_OK;
     default: return cli_usage_error(SUB, "internal error: option id %d", id);
     }
@@ -174,6 +191,11 @@ static int parse_args(int argc, char **argv, interp_args *a)
   if (a->npositional == 1) return cli_usage_error(SUB, "missing QUERY argument");
   if (strcmp(a->positional[0], "-") == 0 && strcmp(a->positional[1], "-") == 0)
     return cli_usage_error(SUB, "DATA and QUERY cannot both be standard input");
+  /* the inputs by whatever name they are given */
+  for (int i = 0; i < 2 && a->output && strcmp(a->output, "-") != 0; i++)
+    if (strcmp(a->positional[i], "-") != 0 && cli_same_file(a->positional[i], a->output))
+      return cli_usage_error(SUB, "--output %s would overwrite the input %s", a->output,
+                             a->positional[i]);
   return -1;
 }
 
@@ -336,6 +358,12 @@ static void report_fit(const frond_rbf *r, double seconds)
 /* Queries per evaluation call: large enough for BLAS to pay off, small
  * enough that 10^7 queries need no 10^7-sized scratch. */
 #define CHUNK 4096
+/* Queries read, evaluated and written at a time (FROND_INTERP_BATCH sets
+ * another, for tests): a multiple of CHUNK, so that the evaluation calls
+ * are those of one batch holding every query, and so are the results. */
+#define BATCH (16 * CHUNK)
+/* Batches from which a terminal shows progress. */
+#define PROGRESS_BATCHES 4
 
 typedef frond_status (*eval_fn)(const void *obj, frond_index m, const double *q, double *val,
                                 double *grad, double *lap);
@@ -355,43 +383,85 @@ static frond_status interp_eval(const void *o, frond_index m, const double *q, d
   return frond_interp_eval(o, m, q, val, grad);
 }
 
-static int evaluate(const void *obj, eval_fn eval, message_fn message, const frond_points *query,
+/* The queries as they stream through: the batch in hand, where the results go. */
+typedef struct query_stream {
+  cli_rows *rows;
+  frond_index batch; /* rows per batch */
+  double *q;         /* batch x 2 */
+  frond_index m;     /* rows in q */
+  cli_out *out;      /* rank 0 only */
+  int cols;          /* x y value [dfdx dfdy] [laplacian] */
+  double *res;       /* batch x cols, rank 0 only */
+  int progress;      /* a terminal may show progress */
+} query_stream;
+
+static void show_progress(const query_stream *s, frond_index done, int batches, int last,
+                          double *shown_at)
+{
+  frond_index total = cli_rows_total(s->rows);
+  if (!s->progress || (total >= 0 ? total <= PROGRESS_BATCHES * s->batch
+                                  : batches < PROGRESS_BATCHES && !*shown_at))
+    return;
+  double t = cli_seconds();
+  if (!last && t - *shown_at < 0.2) return;
+  *shown_at = t;
+  double frac = cli_rows_fraction(s->rows);
+  if (total > 0)
+    cli_progress(SUB, "evaluated %lld of %lld queries (%d%%)", (long long)done,
+                 (long long)total, (int)(100.0 * (double)done / (double)total));
+  else if (frac >= 0)
+    cli_progress(SUB, "evaluated %lld queries (%d%% of %s)", (long long)done, (int)(100 * frac),
+                 cli_rows_name(s->rows));
+  else
+    cli_progress(SUB, "evaluated %lld queries", (long long)done);
+  if (last) cli_progress_end();
+}
+
+static int evaluate(const void *obj, eval_fn eval, message_fn message, query_stream *s,
                     int gradient, int laplacian)
 {
   /* Static rather than 128 KiB of stack; the command is single-threaded. */
   static double val[CHUNK], grad[2 * CHUNK], lap[CHUNK];
-  const double *q = frond_points_xy(query);
-  frond_index m = frond_points_count(query);
-  FILE *out = stdout;
-  frond_index far = 0;
-  for (frond_index start = 0; start < m; start += CHUNK) {
-    frond_index len = m - start < CHUNK ? m - start : CHUNK;
-    const double *qc = q + 2 * start;
-    frond_status st = eval(obj, len, qc, val, gradient ? grad : NULL, laplacian ? lap : NULL);
-    if (st < 0) {
-      const char *msg = message(obj);
-      cli_error(SUB, "evaluation failed: %s", msg && *msg ? msg : frond_strerror(st));
-      return CLI_EXIT_FAIL;
+  frond_index far = 0, done = 0;
+  int batches = 0, k = s->cols;
+  double shown_at = 0;
+  while (s->m > 0) {
+    frond_index m = s->m;
+    for (frond_index start = 0; start < m; start += CHUNK) {
+      frond_index len = m - start < CHUNK ? m - start : CHUNK;
+      const double *qc = s->q + 2 * start;
+      frond_status st = eval(obj, len, qc, val, gradient ? grad : NULL, laplacian ? lap : NULL);
+      if (st < 0) {
+        const char *msg = message(obj);
+        cli_error(SUB, "evaluation failed: %s", msg && *msg ? msg : frond_strerror(st));
+        return CLI_EXIT_FAIL;
+      }
+      if (st == FROND_WARN_FAR_FIELD)
+        for (frond_index i = 0; i < len; i++) far += val[i] != val[i];
+      if (cli_rank() != 0) continue; /* rank 0 writes, in query order */
+      double *row = s->res + (size_t)start * (size_t)k;
+      for (frond_index i = 0; i < len; i++, row += k) {
+        int c = 0;
+        row[c++] = qc[2 * i], row[c++] = qc[2 * i + 1], row[c++] = val[i];
+        if (gradient) row[c++] = grad[2 * i], row[c++] = grad[2 * i + 1];
+        if (laplacian) row[c++] = lap[i];
+      }
     }
-    if (st == FROND_WARN_FAR_FIELD)
-      for (frond_index i = 0; i < len; i++) far += val[i] != val[i];
-    if (cli_rank() != 0) continue; /* rank 0 writes, in query order */
-    /* One write per line, numbers in the shortest form that reads back
-     * exactly: the formatting, not the RBF, dominates the time for cheap
-     * kernels and many queries. */
-    for (frond_index i = 0; i < len; i++) {
-      double row[6] = {qc[2 * i], qc[2 * i + 1], val[i]};
-      int k = 3;
-      if (gradient) row[k++] = grad[2 * i], row[k++] = grad[2 * i + 1];
-      if (laplacian) row[k++] = lap[i];
-      cli_put_row(out, k, row);
-    }
-    if (ferror(out)) break; /* main reports it */
+    /* Numbers in the shortest form that reads back exactly (text), or the
+     * doubles themselves (.npy): the formatting, not the RBF, dominates the
+     * time for cheap kernels and many queries. */
+    if (cli_rank() == 0 && cli_out_rows(s->out, m, s->res) != CLI_EXIT_OK)
+      return CLI_EXIT_FAIL; /* a write error: said, or said by main for stdout */
+    done += m;
+    batches++;
+    show_progress(s, done, batches, 0, &shown_at);
+    if (cli_rows_next(s->rows, s->batch, s->q, &s->m) != CLI_EXIT_OK) return CLI_EXIT_FAIL;
   }
+  if (shown_at) show_progress(s, done, batches, 1, &shown_at);
   if (far > 0)
     cli_warning(SUB, "%lld of %lld queries lie so far from the sites that rounding swamps the "
                      "value: printed as nan",
-                (long long)far, (long long)m);
+                (long long)far, (long long)done);
   return CLI_EXIT_OK;
 }
 
@@ -410,7 +480,7 @@ static int report_status(frond_status st, const char *msg, const char *data_name
 
 /* Fit with the rbf scheme (frond_rbf: Laplacians, fit diagnostics). */
 static int run_rbf(const interp_args *a, const frond_kernel *kernel, const frond_points *data,
-                   const frond_points *query, const char *data_name)
+                   query_stream *query, const char *data_name)
 {
   frond_rbf *r = NULL;
   frond_error err;
@@ -441,7 +511,7 @@ static int run_rbf(const interp_args *a, const frond_kernel *kernel, const frond
 
 /* Fit with a triangulation scheme through frond_interp. */
 static int run_interp(const interp_args *a, const frond_scheme *scheme, const frond_points *data,
-                      const frond_points *query, const char *data_name)
+                      query_stream *query, const char *data_name)
 {
   frond_interp *it = NULL;
   frond_error err;
@@ -521,13 +591,30 @@ static int distributed_setup(const interp_args *a)
   return CLI_EXIT_OK;
 }
 
+/* Queries per batch: BATCH, or FROND_INTERP_BATCH rounded up to a multiple
+ * of CHUNK; 0 after an error line. */
+static frond_index batch_size(void)
+{
+  const char *env = getenv("FROND_INTERP_BATCH");
+  if (!env || !*env) return BATCH;
+  int v;
+  if (cli_parse_int(env, &v) != 0 || v < 1) {
+    cli_bad_value(SUB, "FROND_INTERP_BATCH must be a positive integer, got '%s'", env);
+    return 0;
+  }
+  return ((frond_index)v + CHUNK - 1) / CHUNK * CHUNK;
+}
+
 static int run(const interp_args *a)
 {
   const frond_kernel *kernel = NULL;
   const frond_scheme *scheme = NULL;
-  frond_points *data = NULL, *query = NULL;
+  frond_points *data = NULL;
+  query_stream qs;
+  memset(&qs, 0, sizeof qs);
   int rc = validate(a, &kernel, &scheme);
   if (rc != CLI_EXIT_OK) return rc;
+  if (!(qs.batch = batch_size())) return CLI_EXIT_USAGE;
   if ((rc = distributed_setup(a)) != CLI_EXIT_OK) return rc;
   const char *data_path = a->positional[0], *query_path = a->positional[1];
   unsigned flags = a->merge ? FROND_READ_MERGE_DUPLICATES : 0;
@@ -539,12 +626,36 @@ static int run(const interp_args *a)
               2 + frond_points_nvalues(data));
     rc = CLI_EXIT_FAIL;
   }
-  if (!rc && !(rc = cli_read_points(SUB, &query, query_path, FROND_READ_XY, 0))) {
-    const char *data_name = strcmp(data_path, "-") == 0 ? "<stdin>" : data_path;
-    rc = scheme == frond_scheme_rbf ? run_rbf(a, kernel, data, query, data_name)
-                                    : run_interp(a, scheme, data, query, data_name);
+  /* The first batch before the fit, so that a bad query file (of up to a
+   * batch, which is most) costs no fit and writes nothing. */
+  qs.cols = 3 + 2 * (a->gradient != 0) + (a->laplacian != 0);
+  if (!rc) rc = cli_rows_open(SUB, &qs.rows, query_path, FROND_READ_XY);
+  if (!rc && !(qs.q = malloc(sizeof *qs.q * 2 * (size_t)qs.batch))) {
+    cli_error(SUB, "out of memory");
+    rc = CLI_EXIT_FAIL;
   }
-  frond_points_destroy(&query);
+  if (!rc) rc = cli_rows_next(qs.rows, qs.batch, qs.q, &qs.m);
+  if (!rc && cli_rank() == 0) {
+    if (!(qs.res = malloc(sizeof *qs.res * (size_t)qs.cols * (size_t)qs.batch))) {
+      cli_error(SUB, "out of memory");
+      rc = CLI_EXIT_FAIL;
+    }
+    if (!rc) rc = cli_out_open(SUB, &qs.out, a->output, qs.cols);
+  }
+  /* progress on a terminal, unless the results go to that terminal too */
+  int to_tty = (!a->output || !strcmp(a->output, "-")) && isatty(fileno(stdout));
+  qs.progress = !a->quiet && !to_tty && isatty(fileno(stderr));
+  if (!rc) {
+    const char *data_name = strcmp(data_path, "-") == 0 ? "<stdin>" : data_path;
+    rc = scheme == frond_scheme_rbf ? run_rbf(a, kernel, data, &qs, data_name)
+                                    : run_interp(a, scheme, data, &qs, data_name);
+  }
+  int closed = cli_out_close(&qs.out, rc == CLI_EXIT_OK);
+  if (!rc) rc = closed;
+  cli_progress_end();
+  cli_rows_close(&qs.rows);
+  free(qs.q);
+  free(qs.res);
   frond_points_destroy(&data);
   return rc;
 }

@@ -214,6 +214,7 @@ static int validate(const shape_args *a, shape_setup *s)
  * files both make sense, so the first data line decides the reader mode. */
 static int read_sites(const char *path, unsigned flags, frond_points **out)
 {
+  if (cli_is_npy(path)) return cli_read_npy_sites(SUB, out, path, flags); /* by its columns */
   int is_stdin = strcmp(path, "-") == 0;
   const char *name = is_stdin ? "<stdin>" : path;
   FILE *f = is_stdin ? stdin : fopen(path, "rb");

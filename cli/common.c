@@ -14,6 +14,11 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+/* The .npy format and the batch reader are libfrond's private modules,
+ * linked from the same build: the command is their only user outside the
+ * library. */
+#include "core/npy.h"
+#include "core/reader.h"
 
 /* ---- option parsing ------------------------------------------------------ */
 
@@ -100,8 +105,22 @@ int cli_next(cli_parser *p, const cli_option *opts, const char **value)
 /* Write "frond SUB: TAG TEXT SUFFIX" as one printable line: a message may
  * quote bytes of a corrupt file or argument, and scripts rely on "one line
  * per error". */
+/* A progress line is open on stderr (no newline yet): program state of the
+ * command, like the rank below. */
+static int progress_open = 0, progress_len = 0;
+
+void cli_progress_end(void)
+{
+  if (!progress_open) return;
+  fputc('\n', stderr);
+  fflush(stderr);
+  progress_open = 0;
+  progress_len = 0;
+}
+
 static void emit_text(const char *sub, const char *tag, const char *suffix, char *text)
 {
+  cli_progress_end(); /* a message never lands inside a progress line */
   for (char *s = text; *s; s++) {
     unsigned char ch = (unsigned char)*s;
     if (ch == '\t' || ch == '\n' || ch == '\r')
@@ -179,6 +198,22 @@ void cli_warning(const char *sub, const char *fmt, ...)
   const size_t wlen = sizeof word - 1;
   while ((hit = strstr(buf, word)) != NULL) memmove(hit, hit + wlen, strlen(hit + wlen) + 1);
   emit_text(sub, "warning: ", NULL, buf);
+}
+
+void cli_progress(const char *sub, const char *fmt, ...)
+{
+  if (mpi_rank != 0) return;
+  char buf[256];
+  va_list ap;
+  va_start(ap, fmt);
+  format_text(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  int len = fprintf(stderr, "\rfrond %s: %s", sub, buf);
+  /* blanks over the rest of a longer line before */
+  if (len > 0 && len < progress_len) fprintf(stderr, "%*s", progress_len - len, "");
+  fflush(stderr);
+  if (len > progress_len) progress_len = len;
+  progress_open = 1;
 }
 
 int cli_usage_error(const char *sub, const char *fmt, ...)
@@ -305,6 +340,56 @@ int cli_check_tsvd_tol(const char *sub, const char *text, double *t)
 
 /* ---- input and output ------------------------------------------------------- */
 
+/* A reader's failure as one line, which names the file. */
+static int read_failed(const char *sub, const char *name, const frond_error *err, frond_status st)
+{
+  const char *msg = cli_message(err, st);
+  /* The reader names the file in its messages; make sure of it, since the
+   * user may have given two. */
+  if (strstr(msg, name))
+    cli_error(sub, "%s", msg);
+  else
+    cli_error(sub, "%s: %s", name, msg);
+  return CLI_EXIT_FAIL;
+}
+
+int cli_is_npy(const char *path)
+{
+  size_t n = path ? strlen(path) : 0;
+  return n > 4 && strcmp(path + n - 4, ".npy") == 0;
+}
+
+/* path opened for reading, or NULL with the reader's message in err. */
+static FILE *open_input(const char *path, frond_error *err)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    int e = errno;
+    snprintf(err->message, sizeof err->message, "%s: cannot open: %s", path,
+             e ? strerror(e) : "unknown error");
+    err->code = FROND_ERR_IO;
+  }
+  return f;
+}
+
+static int read_npy_points(const char *sub, frond_points **out, const char *path,
+                           frond_read_mode mode, unsigned flags)
+{
+  frond_error err;
+  frond_error_clear(&err);
+  *out = NULL;
+  FILE *f = open_input(path, &err);
+  frond_status st = f ? frond__npy_read_points(out, f, path, mode, flags, &err) : FROND_ERR_IO;
+  if (f) fclose(f);
+  if (st < 0) return read_failed(sub, path, &err, st);
+  return CLI_EXIT_OK;
+}
+
+int cli_read_npy_sites(const char *sub, frond_points **out, const char *path, unsigned flags)
+{
+  return read_npy_points(sub, out, path, FROND__NPY_SITES, flags);
+}
+
 int cli_read_points(const char *sub, frond_points **out, const char *path, frond_read_mode mode,
                     unsigned flags)
 {
@@ -315,6 +400,8 @@ int cli_read_points(const char *sub, frond_points **out, const char *path, frond
   if (strcmp(path, "-") == 0) {
     name = "<stdin>";
     st = frond_points_read_stream(out, stdin, name, mode, flags, &err);
+  } else if (cli_is_npy(path)) {
+    return read_npy_points(sub, out, path, mode, flags);
   } else {
     st = frond_points_read(out, path, mode, flags, &err);
   }
@@ -322,14 +409,176 @@ int cli_read_points(const char *sub, frond_points **out, const char *path, frond
     if (st > 0) cli_warning(sub, "%s", cli_message(&err, st));
     return CLI_EXIT_OK;
   }
-  const char *msg = cli_message(&err, st);
-  /* The reader names the file in its messages; make sure of it, since the
-   * user may have given two. */
-  if (strstr(msg, name))
-    cli_error(sub, "%s", msg);
-  else
-    cli_error(sub, "%s: %s", name, msg);
-  return CLI_EXIT_FAIL;
+  return read_failed(sub, name, &err, st);
+}
+
+struct cli_rows {
+  const char *sub, *name;
+  FILE *f; /* NULL: standard input */
+  frond__text_rows *text;
+  frond__npy_in *npy;
+  long long size; /* a regular file's bytes, else 0 */
+  long long npy_rows_done;
+};
+
+int cli_rows_open(const char *sub, cli_rows **out, const char *path, frond_read_mode mode)
+{
+  *out = NULL;
+  cli_rows *r = calloc(1, sizeof *r);
+  if (!r) {
+    cli_error(sub, "out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  r->sub = sub;
+  int is_stdin = strcmp(path, "-") == 0;
+  r->name = is_stdin ? "<stdin>" : path;
+  frond_error err;
+  frond_error_clear(&err);
+  FILE *f = is_stdin ? stdin : open_input(path, &err);
+  frond_status st = FROND_ERR_IO;
+  if (f) {
+    r->f = is_stdin ? NULL : f;
+    struct stat sb;
+    if (fstat(fileno(f), &sb) == 0 && S_ISREG(sb.st_mode)) r->size = (long long)sb.st_size;
+    st = !is_stdin && cli_is_npy(path) ? frond__npy_open(&r->npy, f, r->name, mode, &err)
+                                       : frond__text_rows_open(&r->text, f, r->name, mode, &err);
+  }
+  if (st < 0) {
+    read_failed(sub, r->name, &err, st);
+    cli_rows_close(&r);
+    return CLI_EXIT_FAIL;
+  }
+  *out = r;
+  return CLI_EXIT_OK;
+}
+
+int cli_rows_next(cli_rows *r, frond_index max, double *rows, frond_index *got)
+{
+  frond_error err;
+  frond_error_clear(&err);
+  frond_status st = r->npy ? frond__npy_next(r->npy, max, rows, got, &err)
+                           : frond__text_rows_next(r->text, max, rows, got, &err);
+  if (st < 0) return read_failed(r->sub, r->name, &err, st);
+  r->npy_rows_done += *got;
+  return CLI_EXIT_OK;
+}
+
+frond_index cli_rows_total(const cli_rows *r) { return r->npy ? frond__npy_rows(r->npy) : -1; }
+
+double cli_rows_fraction(const cli_rows *r)
+{
+  if (r->npy) {
+    frond_index n = frond__npy_rows(r->npy);
+    return n > 0 ? (double)r->npy_rows_done / (double)n : -1;
+  }
+  if (r->size <= 0) return -1;
+  double f = (double)frond__text_rows_offset(r->text) / (double)r->size;
+  return f < 1 ? f : 1;
+}
+
+const char *cli_rows_name(const cli_rows *r) { return r->name; }
+
+void cli_rows_close(cli_rows **r)
+{
+  if (!r || !*r) return;
+  frond__text_rows_close(&(*r)->text);
+  frond__npy_close(&(*r)->npy);
+  if ((*r)->f) fclose((*r)->f);
+  free(*r);
+  *r = NULL;
+}
+
+struct cli_out {
+  const char *sub, *path, *name;
+  FILE *f;
+  int npy, cols;
+  frond_index rows;
+  char tmp[4200];
+};
+
+int cli_out_open(const char *sub, cli_out **out, const char *path, int cols)
+{
+  *out = NULL;
+  cli_out *o = calloc(1, sizeof *o);
+  if (!o) {
+    cli_error(sub, "out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  o->sub = sub;
+  o->cols = cols;
+  if (!path || strcmp(path, "-") == 0) {
+    o->f = stdout; /* main flushes it and reports a write error */
+    o->name = "standard output";
+    *out = o;
+    return CLI_EXIT_OK;
+  }
+  o->path = o->name = path;
+  o->npy = cli_is_npy(path);
+  o->f = cli_open_atomic(sub, path, o->tmp, sizeof o->tmp);
+  if (!o->f) {
+    free(o);
+    return CLI_EXIT_FAIL;
+  }
+  setvbuf(o->f, NULL, _IOFBF, 1 << 20);
+  frond_error err;
+  frond_error_clear(&err);
+  /* the row count comes at the end (cli_out_close) */
+  if (o->npy && frond__npy_write_header(o->f, path, 0, cols, &err) < 0) {
+    cli_error(sub, "%s", cli_message(&err, err.code));
+    cli_out_close(&o, 0);
+    return CLI_EXIT_FAIL;
+  }
+  *out = o;
+  return CLI_EXIT_OK;
+}
+
+int cli_out_rows(cli_out *o, frond_index m, const double *rows)
+{
+  if (o->npy) {
+    frond_error err;
+    frond_error_clear(&err);
+    if (frond__npy_write_rows(o->f, o->name, m, o->cols, rows, &err) < 0) {
+      cli_error(o->sub, "%s", cli_message(&err, err.code));
+      return CLI_EXIT_FAIL;
+    }
+  } else {
+    for (frond_index i = 0; i < m; i++) cli_put_row(o->f, o->cols, rows + (size_t)i * (size_t)o->cols);
+  }
+  o->rows += m;
+  if (o->f == stdout) return ferror(stdout) ? CLI_EXIT_FAIL : CLI_EXIT_OK; /* main reports it */
+  if (ferror(o->f)) {
+    cli_error(o->sub, "write error on %s: %s", o->name, errno ? strerror(errno) : "unknown error");
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_EXIT_OK;
+}
+
+int cli_out_close(cli_out **po, int ok)
+{
+  if (!po || !*po) return CLI_EXIT_OK;
+  cli_out *o = *po;
+  *po = NULL;
+  int rc = CLI_EXIT_OK;
+  if (o->f != stdout) {
+    if (ok && o->npy) {
+      frond_error err;
+      frond_error_clear(&err);
+      if (frond__npy_set_rows(o->f, o->name, o->rows, o->cols, &err) < 0) {
+        cli_error(o->sub, "%s", cli_message(&err, err.code));
+        ok = 0;
+        rc = CLI_EXIT_FAIL;
+      }
+    }
+    if (ok) {
+      rc = cli_close_atomic(o->sub, o->f, o->tmp, o->path);
+    } else {
+      fclose(o->f);
+      remove(o->tmp);
+      if (rc == CLI_EXIT_OK) rc = CLI_EXIT_FAIL;
+    }
+  }
+  free(o);
+  return rc;
 }
 
 void cli_buffer_stdout(void)
