@@ -12,6 +12,8 @@
  *   read2   read(2) of the whole file into a 1 MiB buffer: what the disk or cache delivers
  *   wc      `wc -l FILE`, a line splitter with no number parsing
  *   frond   frond_points_read(FILE, FROND_READ_XYF): parsing, the duplicate check, the point set
+ *   npy     the same points from FILE.npy (written first when absent: the n x 3 array in
+ *           NumPy's format), through the .npy reader (lib/core/npy.c)
  *
  * each as one line of key=value pairs: seconds, MB/s (10^6 bytes of text per second),
  * ns_per_line, and for frond the peak memory (VmHWM of a child process that only reads, in
@@ -32,6 +34,8 @@
 #include <unistd.h>
 
 #include <frond.h>
+
+#include "core/npy.h" /* libfrond's private .npy module, from the same build */
 
 static double now(void)
 {
@@ -162,6 +166,48 @@ static int job_frond(const char *path, double *seconds)
   return 0;
 }
 
+static char npy_path[4300];
+
+static int job_npy(const char *path, double *seconds)
+{
+  (void)path;
+  frond_points *p = NULL;
+  frond_error err;
+  double t0 = now();
+  FILE *f = fopen(npy_path, "rb");
+  frond_status st = f ? frond__npy_read_points(&p, f, npy_path, FROND_READ_XYF, 0, &err) : -1;
+  if (f) fclose(f);
+  *seconds = now() - t0;
+  if (st < 0) {
+    fprintf(stderr, "bench_read: %s\n", f ? err.message : npy_path);
+    return -1;
+  }
+  frond_points_destroy(&p);
+  return 0;
+}
+
+/* FILE.npy from the points of FILE. */
+static int write_npy(const char *path)
+{
+  frond_points *p = NULL;
+  frond_error err;
+  if (frond_points_read(&p, path, FROND_READ_XYF, 0, &err) < 0) return -1;
+  frond_index n = frond_points_count(p);
+  const double *xy = frond_points_xy(p), *v = frond_points_values(p);
+  char tmp[4400];
+  snprintf(tmp, sizeof tmp, "%s.part", npy_path);
+  FILE *f = fopen(tmp, "wb");
+  int rc = f && frond__npy_write_header(f, tmp, n, 3, &err) == FROND_OK ? 0 : -1;
+  for (frond_index i = 0; rc == 0 && i < n; i++) {
+    double row[3] = {xy[2 * i], xy[2 * i + 1], v[i]};
+    if (frond__npy_write_rows(f, tmp, 1, 3, row, &err) != FROND_OK) rc = -1;
+  }
+  if (f && fclose(f) != 0) rc = -1;
+  if (rc == 0 && rename(tmp, npy_path) != 0) rc = -1;
+  frond_points_destroy(&p);
+  return rc;
+}
+
 int main(int argc, char **argv)
 {
   long lines = 10000000;
@@ -190,6 +236,13 @@ int main(int argc, char **argv)
            (long long)sb.st_size, now() - t0);
   }
   double bytes = (double)sb.st_size;
+  snprintf(npy_path, sizeof npy_path, "%s.npy", path);
+  struct stat nb;
+  if (stat(npy_path, &nb) != 0 && write_npy(path) != 0) {
+    fprintf(stderr, "bench_read: cannot write %s\n", npy_path);
+    return 1;
+  }
+  double npy_bytes = stat(npy_path, &nb) == 0 ? (double)nb.st_size : 0;
 
   /* the line count, and the file into the page cache */
   double warm;
@@ -206,9 +259,9 @@ int main(int argc, char **argv)
     fclose(f);
   }
 
-  const char *names[3] = {"read2", "wc", "frond"};
-  job_fn jobs[3] = {job_read2, job_wc, job_frond};
-  for (int j = 0; j < 3; j++) {
+  const char *names[4] = {"read2", "wc", "frond", "npy"};
+  job_fn jobs[4] = {job_read2, job_wc, job_frond, job_npy};
+  for (int j = 0; j < 4; j++) {
     double best = INFINITY;
     long peak = 0;
     for (int r = 0; r < repeats; r++) {
@@ -220,9 +273,10 @@ int main(int argc, char **argv)
       if (s < best) best = s;
       if (kb > peak) peak = kb;
     }
+    double b = jobs[j] == job_npy ? npy_bytes : bytes;
     printf("%-6s lines=%ld MB=%.1f seconds=%.3f MBps=%.0f ns_per_line=%.1f", names[j], nlines,
-           bytes / 1e6, best, bytes / 1e6 / best, 1e9 * best / (double)(nlines ? nlines : 1));
-    if (jobs[j] == job_frond)
+           b / 1e6, best, b / 1e6 / best, 1e9 * best / (double)(nlines ? nlines : 1));
+    if (jobs[j] == job_frond || jobs[j] == job_npy)
       printf(" peak_MiB=%.1f baseline_MiB=%.1f points_MiB=%.1f", peak / 1024.0, base_kb / 1024.0,
              24.0 * (double)nlines / (1024.0 * 1024.0));
     printf("\n");
