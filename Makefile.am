@@ -56,7 +56,8 @@ endif
 
 lib_libfrond_la_SOURCES = \
 	lib/core/internal.h lib/core/error.c lib/core/errno_text.c lib/core/alloc.c \
-	lib/core/points_impl.h lib/core/points.c lib/core/reader.c \
+	lib/core/points_impl.h lib/core/points.c lib/core/reader.h lib/core/reader.c \
+	lib/core/npy.h lib/core/npy.c \
 	lib/core/decimal.h lib/core/decimal.c lib/core/decimal_format.c lib/core/lines.h lib/core/lines.c lib/core/outdir.h lib/core/outdir.c lib/core/testfun.c lib/core/stats.c lib/core/near_sites.c \
 	lib/core/scan.c lib/core/ply.h lib/core/ply.c lib/core/surface_write.c \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
@@ -124,7 +125,7 @@ AM_TESTS_ENVIRONMENT = \
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \
-	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh
+	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh tests/cli/test_npy.sh
 # the README's library example is built and run with the tests
 check_PROGRAMS = examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
 	examples/pde/leaf_poisson
@@ -145,7 +146,7 @@ UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_sh
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
 	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
-	tests/test_pde tests/test_linear_precision tests/test_pu
+	tests/test_pde tests/test_linear_precision tests/test_pu tests/test_npy tests/test_reader
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -216,6 +217,12 @@ tests_test_linear_precision_LDADD = $(TEST_COMMON_LDADD)
 tests_test_pu_SOURCES = tests/test_pu.c tests/testutil.h tests/testutil.c
 tests_test_pu_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_pu_LDADD = $(TEST_COMMON_LDADD)
+tests_test_npy_SOURCES = tests/test_npy.c tests/testutil.h tests/testutil.c
+tests_test_npy_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_npy_LDADD = $(TEST_COMMON_LDADD)
+tests_test_reader_SOURCES = tests/test_reader.c tests/testutil.h tests/testutil.c
+tests_test_reader_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_reader_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
@@ -242,7 +249,7 @@ endif
 
 # ---- benchmarks (not tests) ----------------------------------------------------------
 EXTRA_PROGRAMS = bench/bench_dense bench/bench_delaunay bench/bench_ct bench/bench_nodes \
-	bench/bench_fd_poisson
+	bench/bench_fd_poisson bench/bench_read
 bench_bench_dense_SOURCES = bench/bench_dense.c
 bench_bench_dense_LDADD = lib/libfrond.la $(LAPACK_LIBS) -lm
 bench_bench_delaunay_SOURCES = bench/bench_delaunay.c
@@ -253,6 +260,8 @@ bench_bench_nodes_SOURCES = bench/bench_nodes.c
 bench_bench_nodes_LDADD = lib/libfrond.la -lm
 bench_bench_fd_poisson_SOURCES = bench/bench_fd_poisson.c
 bench_bench_fd_poisson_LDADD = lib/libfrond.la -lm
+bench_bench_read_SOURCES = bench/bench_read.c
+bench_bench_read_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
 EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
