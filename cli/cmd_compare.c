@@ -208,10 +208,23 @@ static void run_row(const row_spec *row, const frond_points *fit, const test_set
   }
 
   /* Which test points count: all for rbf; for a triangulation those inside
-   * it (the convex hull of the fitted sites), where the scheme is defined
-   * without extrapolation.  Located independently of the values, so that a
-   * NaN inside the hull shows as a failure, not as a point left out. */
+   * it (the convex hull of the fitted sites), for pu-rbf those inside the
+   * sites' bounding box: where the scheme is defined without extrapolation.
+   * Located independently of the values, so that a NaN inside shows as a
+   * failure, not as a point left out. */
   for (frond_index i = 0; i < ts->m; i++) inside[i] = 1;
+  if (!tri && (frond_scheme_flags(row->scheme) & FROND_SCHEME_BOUNDED)) {
+    double box[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY};
+    const double *xy = frond_points_xy(fit);
+    for (frond_index i = 0; i < frond_points_count(fit); i++) {
+      box[0] = fmin(box[0], xy[2 * i]), box[1] = fmax(box[1], xy[2 * i]);
+      box[2] = fmin(box[2], xy[2 * i + 1]), box[3] = fmax(box[3], xy[2 * i + 1]);
+    }
+    for (frond_index i = 0; i < ts->m; i++) {
+      const double x = ts->q[2 * i], y = ts->q[2 * i + 1];
+      inside[i] = x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3];
+    }
+  }
   if (tri) {
     frond_locator *loc = NULL;
     st = frond_locator_create(&loc, frond_interp_mesh(it), &err);
@@ -240,7 +253,7 @@ static void run_row(const row_spec *row, const frond_points *fit, const test_set
     mean += (ts->t[i] - mean) / (double)n;
   }
   if (n == 0) {
-    row_fail(res, "%s", "no test point inside the convex hull of the fitted sites");
+    row_fail(res, "%s", "no test point inside the region of the fitted sites");
     return;
   }
   for (frond_index i = 0; i < ts->m; i++) {
@@ -659,10 +672,10 @@ static int run(const compare_args *a)
     FILE *out = stdout;
     if (a->markdown)
       fprintf(out, "frond compare: %s (triangulated schemes: at the points inside the convex "
-                   "hull of the fitted sites).\n\n", what);
+                   "hull of the fitted sites; pu-rbf: inside their bounding box).\n\n", what);
     else
       fprintf(out, "# frond compare: %s (triangulated schemes: at the points inside the convex "
-                   "hull of the fitted sites)\n", what);
+                   "hull of the fitted sites; pu-rbf: inside their bounding box)\n", what);
     print_header(out, a->markdown);
     fflush(out);
     int ran = 0;

@@ -9,10 +9,7 @@
 
 static const char *const SUB = "interp";
 
-/* Schemes come from the library's registry; these names are reserved for
- * schemes of later releases, so that scripts get "not yet", not "unknown". */
-static const char *const reserved_schemes[] = {"pu-rbf"};
-enum { NRESERVED = (int)(sizeof reserved_schemes / sizeof reserved_schemes[0]) };
+/* Schemes come from the library's registry. */
 #define DEFAULT_SCHEME "ct-rbf-local"
 
 enum {
@@ -73,10 +70,7 @@ static void help(FILE *f)
   for (int i = 0; frond_scheme_at(i); i++)
     fprintf(f, "                        %-14s %s\n", frond_scheme_name(frond_scheme_at(i)),
             frond_scheme_description(frond_scheme_at(i)));
-  fprintf(f, "                      reserved, not available yet:");
-  for (int i = 0; i < NRESERVED; i++) fprintf(f, " %s", reserved_schemes[i]);
-  fputc('\n', f);
-  fprintf(f, "  --kernel NAME       radial kernel (default mq):\n");
+  fprintf(f, "  --kernel NAME       radial kernel (default mq; phs3 for pu-rbf):\n");
   for (int i = 0; frond_kernel_at(i); i++) {
     const frond_kernel *k = frond_kernel_at(i);
     fprintf(f, "                        %-14s %s\n", k->name, k->formula ? k->formula : "");
@@ -92,11 +86,13 @@ static void help(FILE *f)
             frond_solver_at(i)->description);
   fprintf(f,
           "  --degree D          polynomial augmentation degree, -1..6 (default: the\n"
-          "                      kernel's minimum)\n"
+          "                      kernel's minimum; at least 1 for the ct-rbf schemes and\n"
+          "                      pu-rbf, 3 for pu-rbf's PHS)\n"
           "  --gradient          also print df/dx df/dy\n"
           "  --laplacian         also print the Laplacian (last column; scheme rbf)\n"
           "  --extrapolate       outside the triangulation, evaluate a local RBF on the\n"
-          "                      nearest sites instead of printing nan (rbf always\n"
+          "                      nearest sites instead of printing nan (pu-rbf: outside\n"
+          "                      the sites' box, its nearest patches; rbf always\n"
           "                      extrapolates)\n"
           "  --tsvd-tol X        tsvd: drop singular values below X times the largest\n"
           "  --norm l1|l2        rippa: norm of the leave-one-out errors (default l1)\n"
@@ -109,7 +105,11 @@ static void help(FILE *f)
           "                      petsc.pc_type, petsc.rtol, petsc.atol, petsc.max_it,\n"
           "                      petsc.restart, petsc.overlap, petsc.block, petsc.prefix;\n"
           "                      triangulation schemes also local.neighbors, local.per_patch_c,\n"
-          "                      delaunay (incremental|qhull), element (full|reduced)\n"
+          "                      delaunay (incremental|qhull), element (full|reduced);\n"
+          "                      pu-rbf also pu.leaf (sites per cell, 8), pu.overlap\n"
+          "                      (patch radius over the cell's half-diagonal, 1.5),\n"
+          "                      pu.sites (fewest sites per patch; 0: 3 per monomial,\n"
+          "                      at least 24), pu.max_sites (0: 4 x pu.sites)\n"
           "  -o, --output FILE   write the results to FILE instead of standard output:\n"
           "                      text lines, or a .npy array (rows x y value [dfdx dfdy]\n"
           "                      [laplacian]) when FILE ends in .npy; written under a\n"
@@ -206,17 +206,12 @@ static int validate(const interp_args *a, const frond_kernel **kernel, const fro
   const char *sname = a->scheme ? a->scheme : DEFAULT_SCHEME;
   *scheme = frond_scheme_by_name(sname);
   if (!*scheme) {
-    for (int i = 0; i < NRESERVED; i++)
-      if (strcmp(sname, reserved_schemes[i]) == 0) {
-        cli_error(SUB, "scheme '%s' is not available yet", sname);
-        return CLI_EXIT_FAIL;
-      }
     char names[256] = "";
     for (int i = 0; frond_scheme_at(i); i++)
       cli_list_append(names, sizeof names, frond_scheme_name(frond_scheme_at(i)));
     return cli_bad_value(SUB, "unknown scheme '%s' (valid: %s)", sname, names);
   }
-  if (a->laplacian && *scheme != frond_scheme_rbf)
+  if (a->laplacian && !(frond_scheme_flags(*scheme) & FROND_SCHEME_LAPLACIANS))
     return cli_usage_error(SUB, "--laplacian needs --scheme rbf");
 
   if ((rc = cli_find_kernel(SUB, a->kernel ? a->kernel : "mq", kernel)) != CLI_EXIT_OK) return rc;

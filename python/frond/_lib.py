@@ -152,6 +152,7 @@ _PROTOTYPES = {
     "frond_scheme_name": (ctypes.c_char_p, [ctypes.c_void_p]),
     "frond_scheme_description": (ctypes.c_char_p, [ctypes.c_void_p]),
     "frond_scheme_is_triangulated": (ctypes.c_int, [ctypes.c_void_p]),
+    "frond_scheme_flags": (ctypes.c_uint, [ctypes.c_void_p]),
     # settings
     "frond_rbf_settings_default": (None, [ctypes.c_void_p]),
     "frond_rbf_settings_set": (c_status, [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_char_p,

@@ -9,6 +9,8 @@ import numpy as np
 
 from . import _arrays, _errors, _lib
 
+SCHEME_BOUNDED = 1 << 5  # FROND_SCHEME_BOUNDED (lib/frond/interp.h)
+
 L = _lib.lib
 
 # ``frond shape --curve`` keeps this many samples of the cost curve
@@ -285,6 +287,7 @@ def _run_row(row, xy, f, q, t):
             if st < 0:
                 return failed(_lib.text(L.frond_interp_last_message(it)) or _errors.strerror(st))
         tri = bool(L.frond_scheme_is_triangulated(sch))
+        bounded = not tri and bool(L.frond_scheme_flags(sch) & SCHEME_BOUNDED)
         pts = _arrays.make_points(xy, f)
         t0 = time.perf_counter()
         st = L.frond_interp_fit(it, pts)
@@ -303,6 +306,9 @@ def _run_row(row, xy, f, q, t):
             msg = _lib.text(L.frond_interp_last_message(it)) or _errors.strerror(st)
             return failed("evaluation: " + msg)
         inside = np.ones(m, dtype=bool)
+        if bounded:  # pu-rbf: the sites' bounding box
+            lo, hi = xy.min(axis=0), xy.max(axis=0)
+            inside = np.all((q >= lo) & (q <= hi), axis=1)
         if tri:
             st = L.frond_locator_create(ctypes.byref(loc), L.frond_interp_mesh(it), err)
             if st < 0:
@@ -326,7 +332,7 @@ def _run_row(row, xy, f, q, t):
     tin = t[inside]
     ntested = int(tin.size)
     if ntested == 0:
-        return failed("no test point inside the convex hull of the fitted sites")
+        return failed("no test point inside the region of the fitted sites")
     mean = 0.0
     for k, ti in enumerate(tin.tolist(), 1):  # the CLI's running mean, step for step
         mean += (ti - mean) / k

@@ -99,8 +99,8 @@ expect_fail "a missing DATA file" "nosuch.txt" -- "$FROND" interp "$D/nosuch.txt
 expect_fail "a missing QUERY file" "noquery.txt" -- "$FROND" interp "$D/good.txt" "$D/noquery.txt"
 expect_fail "a directory as DATA" "$D" -- "$FROND" interp "$D" "$D/q.txt"
 
-expect_fail "a scheme that is not available yet" "scheme 'pu-rbf' is not available yet" -- \
-  "$FROND" interp --scheme pu-rbf "$D/good.txt" "$D/q.txt"
+EXPECT_STATUS=2 expect_fail "an unknown scheme" "unknown scheme 'pu-rbff'" -- \
+  "$FROND" interp --scheme pu-rbff "$D/good.txt" "$D/q.txt"
 # The optional back ends: listed by --help when built, else refused by name.
 for s in cholmod umfpack petsc; do
   if "$FROND" interp --help | grep -q "^ *$s  "; then

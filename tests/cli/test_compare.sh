@@ -6,7 +6,7 @@
 . "$(dirname "$0")/common.sh"
 
 ROWS="ct-rbf-local ct-rbf-global ct-nielson ct-lsq linear rbf_mq rbf_tps rbf_phs3"
-NROWS=8
+NROWS=9
 
 random_sites 100 4242 >"$TMP/sites.txt"
 with_values 'sin(3*x) + cos(2*y) + x*y' <"$TMP/sites.txt" >"$TMP/xyf.txt"

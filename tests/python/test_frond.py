@@ -80,6 +80,9 @@ class CliAgreement(unittest.TestCase):
         ("linear", {}, []),
         ("linear", {"extrapolate": True}, ["--extrapolate"]),
         ("ct-user", {}, []),
+        ("pu-rbf", {}, []),
+        ("pu-rbf", {"extrapolate": True, "pu.sites": 40}, ["--extrapolate", "--option", "pu.sites=40"]),
+        ("pu-rbf", {"kernel": "mq"}, ["--kernel", "mq"]),
     ]
 
     def test_every_scheme_against_cli(self):
@@ -101,7 +104,7 @@ class CliAgreement(unittest.TestCase):
                 assert_same(self, g, want_g, "%s gradients" % scheme)
                 self.assertEqual(it.scheme, scheme)
                 if scheme != "rbf" and not kw.get("extrapolate"):
-                    # NaN exactly outside the triangulation's hull
+                    # NaN exactly outside the triangulation's hull (pu-rbf: the box)
                     self.assertTrue(np.isnan(v).any() and np.isfinite(v).any())
         self.assertEqual(seen, set(frond.schemes()), "a scheme is not tested")
 
@@ -267,10 +270,10 @@ class OtherCommands(unittest.TestCase):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", frond.FrondWarning)
             table = frond.compare(fit_xy, fit_f, q, t)
-        self.check_compare(table, out, 8)
+        self.check_compare(table, out, 9)
         self.assertEqual(list(table["scheme"]), ["ct-rbf-local", "ct-rbf-global", "ct-nielson",
                                                  "ct-lsq", "linear", "rbf mq", "rbf tps",
-                                                 "rbf phs3"])
+                                                 "rbf phs3", "pu-rbf"])
 
     def test_compare_function_against_cli(self):
         unit = np.random.default_rng(8).random((90, 2))
@@ -290,7 +293,7 @@ class OtherCommands(unittest.TestCase):
         xy = np.array([[0, 0], [1, 0], [0, 1], [1, 1.0]])
         table = frond.compare(xy, xy[:, 0], [[5.0, 5.0]], [5.0], schemes=["linear", "rbf mq"])
         self.assertEqual(list(table["message"]),
-                         ["no test point inside the convex hull of the fitted sites", ""])
+                         ["no test point inside the region of the fitted sites", ""])
         self.assertTrue(np.isnan(table["max error"][0]))
         self.assertEqual(table["points tested"][0], 0)
         with self.assertRaises(ValueError) as cm:
@@ -686,7 +689,7 @@ class Package(unittest.TestCase):
 
     def test_lists(self):
         self.assertEqual(frond.schemes(), ["ct-rbf-local", "ct-rbf-global", "ct-nielson",
-                                           "ct-lsq", "ct-user", "linear", "rbf"])
+                                           "ct-lsq", "ct-user", "linear", "rbf", "pu-rbf"])
         self.assertIn("tps", frond.kernels())
         self.assertIn("tsvd", frond.solvers())
         self.assertEqual(frond.test_function(1, 0.5, 0.5),
