@@ -346,7 +346,7 @@ dist_man_MANS = doc/frond.1
 FUZZ_FILES = tests/fuzz/README.md tests/fuzz/run.sh tests/fuzz/fuzz_util.h \
 	tests/fuzz/fuzz_points.c tests/fuzz/fuzz_scan.c tests/fuzz/fuzz_ply.c \
 	tests/fuzz/fuzz_boundary.c tests/fuzz/fuzz_triangles.c tests/fuzz/fuzz_options.c \
-	tests/fuzz/fuzz_interp.c tests/fuzz/ply.dict tests/fuzz/options.dict tests/fuzz/corpus
+	tests/fuzz/fuzz_interp.c tests/fuzz/fuzz_npy.c tests/fuzz/ply.dict tests/fuzz/options.dict tests/fuzz/corpus
 EXTRA_DIST += $(FUZZ_FILES)
 fuzz:
 	FUZZ_RUNS='$(FUZZ_RUNS)' FUZZ_SECONDS='$(FUZZ_SECONDS)' FUZZ_TARGETS='$(FUZZ_TARGETS)' \

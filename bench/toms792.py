@@ -45,6 +45,7 @@ FROND_RUNS = [
     ("frond ct-nielson", ["--scheme", "ct-nielson"], True),
     ("frond ct-lsq", ["--scheme", "ct-lsq"], True),
     ("frond linear", ["--scheme", "linear"], True),
+    ("frond pu-rbf (extrapolating)", ["--scheme", "pu-rbf", "--extrapolate"], False),
 ]
 SCIPY_RUNS = [
     ("scipy RBFInterpolator (TPS)", lambda nodes, f: RBFInterpolator(nodes, f), False),

@@ -115,7 +115,8 @@ static void help(FILE *f)
           "                      [laplacian]) when FILE ends in .npy; written under a\n"
           "                      temporary name and renamed when complete, never over\n"
           "                      DATA or QUERY\n"
-          "  -q, --quiet         no progress line (shown on a terminal for long runs)\n"
+          "  -q, --quiet         no progress lines (shown on a terminal for long fits and\n"
+          "                      evaluations)\n"
           "  -v, --verbose       report c, degree, rank, condition and the solver's costs\n"
           "  -h, --help          print this help\n"
           "  -- ARGS             PETSc options for --solver petsc, prefixed -frond_ (e.g.\n"
@@ -504,7 +505,19 @@ static int run_rbf(const interp_args *a, const frond_kernel *kernel, const frond
   return rc;
 }
 
-/* Fit with a triangulation scheme through frond_interp. */
+/* The fit's progress on a terminal. */
+static void fit_progress(void *user, double done, double total)
+{
+  const char *scheme = user;
+  if (done >= total) {
+    cli_progress_end();
+    return;
+  }
+  cli_progress(SUB, "%s: fitted %.0f of %.0f patches (%d%%)", scheme, done, total,
+               (int)(100 * done / total));
+}
+
+/* Fit with a scheme through frond_interp. */
 static int run_interp(const interp_args *a, const frond_scheme *scheme, const frond_points *data,
                       query_stream *query, const char *data_name)
 {
@@ -539,15 +552,21 @@ static int run_interp(const interp_args *a, const frond_scheme *scheme, const fr
       }
     }
   }
+  if (!rc && !a->quiet && isatty(fileno(stderr)))
+    frond_interp_set_progress(it, fit_progress, (void *)frond_scheme_name(scheme));
   double t0 = cli_seconds();
   st = rc ? FROND_OK : frond_interp_fit(it, data);
   free(grad); /* copied by the fit */
   if (!rc) rc = report_status(st, frond_interp_last_message(it), data_name);
   if (!rc && a->verbose) {
     const frond_mesh *m = frond_interp_mesh(it);
-    cli_note(SUB, "%s: %lld sites, %lld triangles, fit %.3f s", frond_scheme_name(scheme),
-             (long long)frond_mesh_npoints(m), (long long)frond_mesh_ntriangles(m),
-             cli_seconds() - t0);
+    if (m)
+      cli_note(SUB, "%s: %lld sites, %lld triangles, fit %.3f s", frond_scheme_name(scheme),
+               (long long)frond_mesh_npoints(m), (long long)frond_mesh_ntriangles(m),
+               cli_seconds() - t0);
+    else
+      cli_note(SUB, "%s: %lld sites, fit %.3f s", frond_scheme_name(scheme),
+               (long long)frond_points_count(data), cli_seconds() - t0);
   }
   if (!rc) rc = evaluate(it, interp_eval, interp_msg, query, a->gradient, 0);
   frond_interp_destroy(&it);

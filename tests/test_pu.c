@@ -296,6 +296,44 @@ START_TEST(coincident_sites_refused)
 }
 END_TEST
 
+typedef struct progress_log {
+  int calls;
+  double last_done, last_total, max_done;
+} progress_log;
+
+static void log_progress(void *user, double done, double total)
+{
+  progress_log *l = user;
+  l->calls++;
+  ck_assert(done <= total && done >= l->max_done);
+  l->max_done = done;
+  l->last_done = done;
+  l->last_total = total;
+}
+
+START_TEST(fit_progress)
+{
+  /* reported from the calling thread, in order, ending at done == total;
+   * the fit is the same with and without it */
+  double *xy = test_random_sites(20000, 14), *q = test_random_sites(100, 15), a[100], b[100];
+  frond_points *p = franke_points(20000, xy);
+  frond_interp *it = pu(NULL), *plain = pu(NULL);
+  progress_log log = {0, 0, 0, 0};
+  ck_assert_int_eq(frond_interp_set_progress(it, log_progress, &log), FROND_OK);
+  ck_assert_int_ge(frond_interp_fit(it, p), 0);
+  ck_assert_int_ge(frond_interp_fit(plain, p), 0);
+  ck_assert_int_gt(log.calls, 1);
+  ck_assert(log.last_done == log.last_total && log.last_total > 1000);
+  ck_assert_int_ge(frond_interp_eval(it, 100, q, a, NULL), 0);
+  ck_assert_int_ge(frond_interp_eval(plain, 100, q, b, NULL), 0);
+  ck_assert(!memcmp(a, b, sizeof a));
+  frond_interp_destroy(&it);
+  frond_interp_destroy(&plain);
+  frond_points_destroy(&p);
+  free(xy), free(q);
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("pu");
@@ -309,6 +347,7 @@ static Suite *suite(void)
   tcase_add_test(t, options_take_effect_or_are_refused);
   tcase_add_test(t, mq_with_rippa_per_patch);
   tcase_add_test(t, coincident_sites_refused);
+  tcase_add_test(t, fit_progress);
   suite_add_tcase(s, t);
   return s;
 }

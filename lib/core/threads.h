@@ -51,4 +51,15 @@ static inline void frond__threads_leave(frond__threads t)
 #endif
 }
 
+/* 1 on the thread that entered the current parallel region (the caller's),
+ * or outside one. */
+static inline int frond__thread_is_caller(void)
+{
+#ifdef _OPENMP
+  return omp_get_thread_num() == 0;
+#else
+  return 1;
+#endif
+}
+
 #endif

@@ -76,7 +76,8 @@ int frond_scheme_is_triangulated(const frond_scheme *s);
 int frond_scheme_takes_option(const frond_scheme *s, const char *key);
 
 /* Create an interpolator for scheme s (NULL: ct-rbf-local).  Defaults: kernel
- * mq, shape rippa, the kernel's minimum degree, solver tsvd, no extrapolation. */
+ * mq (pu-rbf: phs3), shape auto (rippa), the default degree (see the string
+ * layer below), solver tsvd, no extrapolation. */
 frond_status frond_interp_create(frond_interp **out, const frond_scheme *s, frond_error *err);
 void frond_interp_destroy(frond_interp **it);
 /* The scheme the interpolator was created with. */
@@ -105,13 +106,26 @@ frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, co
  * local.per_patch_c (0|1), local.global_c_max (nodes up to which rbf-local's c
  * comes from one global run of the shape strategy, default 1000; beyond, the
  * median over 64 patches), delaunay (incremental|qhull), element (full|reduced),
- * threads (0..1024: the OpenMP threads of this object's fits and evaluations,
- * set on the calling thread for each call's duration; 0, the default, leaves
- * the caller's).
+ * pu.leaf (1..64: sites per cell, 8), pu.overlap ((1, 16]: a patch's radius
+ * over its cell's half-diagonal, 1.5), pu.sites (0 or 1..256: the fewest
+ * sites a patch holds; 0: 3 per monomial, at least 24), pu.max_sites (0 or
+ * 1..256; 0: 4 x pu.sites), threads (0..1024: the OpenMP threads of this
+ * object's fits and evaluations, set on the calling thread for each call's
+ * duration; 0, the default, leaves the caller's).
  * An option the scheme does not read is refused (FROND_ERR_INVALID): the RBF
- * settings as above, local.* but by ct-rbf-local, element but by the CT
- * schemes, delaunay by rbf. */
+ * settings by the schemes that fit no RBF, a scheme's own options
+ * (frond_scheme_takes_option: local.*, element, pu.*) by the others,
+ * delaunay by the meshless ones.  Defaults of the RBF settings are the
+ * library's (frond_rbf_settings_default), but for pu-rbf's kernel (phs3);
+ * with the default degree, ct-rbf-local and ct-rbf-global use at least a
+ * linear polynomial, pu-rbf cubics for the polyharmonic kernels. */
 frond_status frond_interp_set_option(frond_interp *it, const char *key, const char *value);
+
+/* Progress of long fits (pu-rbf's patches): fn(user, done, total) is called
+ * now and then from the calling thread during frond_interp_fit, and once
+ * with done == total at the end; NULL stops it.  The library never prints. */
+typedef void (*frond_progress_fn)(void *user, double done, double total);
+frond_status frond_interp_set_progress(frond_interp *it, frond_progress_fn fn, void *user);
 
 /* Fit the sites and the first value set of p.  Triangulation schemes build
  * the Delaunay triangulation of the sites. */

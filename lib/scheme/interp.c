@@ -29,6 +29,8 @@ struct frond_interp {
   int threads;            /* OpenMP threads of its calls; 0: the caller's */
   frond_delaunay_method delaunay;
   const double *user_grad, *user_mid;
+  frond_progress_fn progress;
+  void *progress_user;
   /* the fit */
   int fitted;
   frond_mesh *mesh;       /* owned when made by the fit */
@@ -185,6 +187,14 @@ frond_status frond_interp_set_settings(frond_interp *it, const frond_rbf_setting
   return FROND_OK;
 }
 
+frond_status frond_interp_set_progress(frond_interp *it, frond_progress_fn fn, void *user)
+{
+  if (!it) return FROND_ERR_INVALID;
+  it->progress = fn;
+  it->progress_user = user;
+  return FROND_OK;
+}
+
 const frond_rbf_settings *frond_interp_settings(const frond_interp *it)
 {
   return it ? &it->set : NULL;
@@ -276,7 +286,29 @@ static frond_status scaled_copy(const double *v, frond_index count, int e, doubl
   return FROND_OK;
 }
 
-/* The families' frame for mesh: the scaled mesh, settings and gradients. */
+/* The settings' lengths (a fixed c, Rippa's interval) times 2^k. */
+static void scale_lengths(frond_rbf_settings *s, int k)
+{
+  if (s->c > 0) s->c = ldexp(s->c, k);
+  frond_shape_options *so = &s->shape_opts;
+  if (so->c_min > 0) so->c_min = ldexp(so->c_min, k);
+  if (so->c_max > 0) so->c_max = ldexp(so->c_max, k);
+}
+
+/* A fit's end: kept, or cleared with its message. */
+static frond_status fit_done(frond_interp *it, frond_status st)
+{
+  if (st < 0) {
+    frond_error keep = it->err;
+    clear_fit(it);
+    it->err = keep;
+    return st;
+  }
+  it->fitted = 1;
+  return st;
+}
+
+/* The scheme's frame for mesh: the scaled mesh, settings and gradients. */
 static frond_status make_frame(frond_interp *it, const frond_mesh *mesh)
 {
   const frond_index n = frond_mesh_npoints(mesh), nt = frond_mesh_ntriangles(mesh);
@@ -287,10 +319,7 @@ static frond_status make_frame(frond_interp *it, const frond_mesh *mesh)
   frond_status st = scaled_copy(it->user_grad, 2 * n, -k, &it->wgrad, &it->err);
   if (st >= 0) st = scaled_copy(it->user_mid, 6 * nt, -k, &it->wmid, &it->err);
   if (st < 0 || k == 0) return st;
-  if (it->wset.c > 0) it->wset.c = ldexp(it->wset.c, k);
-  frond_shape_options *so = &it->wset.shape_opts;
-  if (so->c_min > 0) so->c_min = ldexp(so->c_min, k);
-  if (so->c_max > 0) so->c_max = ldexp(so->c_max, k);
+  scale_lengths(&it->wset, k);
   double *sxy = NULL;
   if ((st = scaled_copy(frond_mesh_xy(mesh), 2 * n, k, &sxy, &it->err)) < 0) return st;
   st = frond_mesh_from_triangles(&it->scaled, n, sxy, nt, frond_mesh_triangles(mesh), &it->err);
@@ -323,8 +352,8 @@ static frond_status check_near_sites(frond_interp *it, frond_index n, const doub
 static frond_status scheme_fit(frond_interp *it, frond_index n, const double *xy,
                                const frond_mesh *mesh, const double *f)
 {
-  frond__fit_input in = {n,          xy,           f,           mesh, &it->wset,
-                         it->wgrad,  it->wmid,     it->extrapolate};
+  frond__fit_input in = {n,         xy,       f,               mesh,         &it->wset,
+                         it->wgrad, it->wmid, it->extrapolate, it->progress, it->progress_user};
   double c = NAN;
   frond_status st = it->scheme->fit(it->state, &in, &c, &it->err);
   if (st >= 0) it->c = c;
@@ -341,14 +370,7 @@ static frond_status fit_common(frond_interp *it, const frond_mesh *mesh, const d
   if (st >= 0)
     st = scheme_fit(it, frond_mesh_npoints(it->wm), frond_mesh_xy(it->wm),
                     frond_scheme_is_triangulated(it->scheme) ? it->wm : NULL, f);
-  if (st < 0) {
-    frond_error keep = it->err;
-    clear_fit(it);
-    it->err = keep;
-    return st;
-  }
-  it->fitted = 1;
-  return st;
+  return fit_done(it, st);
 }
 
 /* A meshless fit: the sites in the frame. */
@@ -360,22 +382,12 @@ static frond_status fit_points(frond_interp *it, const frond_points *p)
   it->k = it->scheme->own_frame ? 0 : frame_exponent(n, xy);
   frond_status st = it->scheme->own_frame ? FROND_OK : check_near_sites(it, n, xy);
   if (st >= 0 && it->k != 0) {
-    if (it->wset.c > 0) it->wset.c = ldexp(it->wset.c, it->k);
-    frond_shape_options *so = &it->wset.shape_opts;
-    if (so->c_min > 0) so->c_min = ldexp(so->c_min, it->k);
-    if (so->c_max > 0) so->c_max = ldexp(so->c_max, it->k);
+    scale_lengths(&it->wset, it->k);
     st = scaled_copy(xy, 2 * n, it->k, &it->wxy, &it->err);
     xy = it->wxy;
   }
   if (st >= 0) st = scheme_fit(it, n, xy, NULL, frond_points_values(p));
-  if (st < 0) {
-    frond_error keep = it->err;
-    clear_fit(it);
-    it->err = keep;
-    return st;
-  }
-  it->fitted = 1;
-  return st;
+  return fit_done(it, st);
 }
 
 static frond_status frond_interp_fit_body(frond_interp *it, const frond_points *p)
@@ -428,7 +440,7 @@ static frond_status frond_interp_eval_body(const frond_interp *it, frond_index m
   if (lap && !(it->scheme->flags & FROND_SCHEME_LAPLACIANS)) return FROND_ERR_UNSUPPORTED;
   if (m == 0) return FROND_OK;
   if (it->k == 0) return it->scheme->eval(it->state, m, q, val, grad, lap);
-  /* in the families' frame, a block of queries at a time */
+  /* in the scheme's frame, a block of queries at a time */
   enum { BLOCK = 65536 };
   double *sq = frond__malloc_array(2 * (m < BLOCK ? m : BLOCK), sizeof(double));
   if (!sq) return FROND_ERR_NOMEM;

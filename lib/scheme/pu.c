@@ -29,6 +29,7 @@
 #include "../basis/basis.h"
 #include "../core/blas.h"
 #include "../core/internal.h"
+#include "../core/threads.h"
 #include "frond/shape.h"
 #include "pu_tree.h"
 #include "scheme_impl.h"
@@ -344,6 +345,12 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
   if (p->kernel->uses_c && !set->shape && !(set->c > 0))
     return frond__fail(err, FROND_ERR_INVALID, "pu-rbf: kernel %s needs c > 0 or a shape strategy",
                        p->kernel->name);
+  const frond_solver *sv = frond_rbf_settings_solver(set);
+  if (!(sv->flags & FROND_SOLVER_DENSE) || (sv->flags & FROND_SOLVER_DISTRIBUTED))
+    return frond__fail(err, FROND_ERR_UNSUPPORTED,
+                       "pu-rbf solves small dense patch systems (and runs the shape strategy's "
+                       "trials on them), which solver %s does not take",
+                       sv->name);
   p->npoly = p->degree >= 0 ? frond_poly_count(p->degree) : 0;
   int kmin = p->sites > 0 ? p->sites : (3 * p->npoly > 24 ? 3 * p->npoly : 24);
   int kmax = p->max_sites > 0 ? p->max_sites : 4 * kmin;
@@ -408,7 +415,8 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
    * parallel only where that does not contend (lib/core/blas.h) */
   const int lapack = p->kernel->uses_c && set->shape != NULL;
   const int parallel = !lapack || frond__blas_concurrent_ok();
-  frond_index ill = 0;
+  frond_index ill = 0, done = 0;
+  const frond_index report_every = np / 100 > 64 ? np / 100 : 64;
   frond_error first_err;
   frond_error_clear(&first_err);
   frond_status bad = FROND_OK;
@@ -431,6 +439,12 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
       frond_status s = fit_patch(p, set, pt, p->idx + pt->first, p->coef + pt->cfirst, &w,
                                  &is_ill, &e);
       ill += is_ill;
+      frond_index now;
+#pragma omp atomic capture
+      now = ++done;
+      /* the calling thread reports, now and then */
+      if (in->progress && now % report_every == 0 && frond__thread_is_caller())
+        in->progress(in->progress_user, (double)now, (double)np);
       if (s < 0) {
 #pragma omp critical(frond_pu_fit)
         if (bad == FROND_OK) {
@@ -448,6 +462,7 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
     return bad;
   }
   if (failed) return frond__fail(err, FROND_ERR_NOMEM, "out of memory for pu-rbf's patches");
+  if (in->progress) in->progress(in->progress_user, (double)np, (double)np);
   for (int32_t j = 0; j < np; j++) {
     const patch *pt = &p->patches[j];
     double *sup = p->tree.nodes[p->tree.leaf_node[j]].sup;

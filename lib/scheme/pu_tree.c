@@ -55,6 +55,25 @@ static void select_kth(frond__pu_tree *t, frond_index begin, frond_index end, fr
   }
 }
 
+/* Node `node` split at s on dim, its sites begin..mid to the left child and
+ * mid..end to the right one (both appended, room checked by the caller):
+ * the left child's index. */
+static int32_t split_node(frond__pu_tree *t, int32_t node, int dim, double s, frond_index mid)
+{
+  int32_t left = t->nnodes++, right = t->nnodes++;
+  frond__pu_node *nd = &t->nodes[node];
+  nd->split = s;
+  nd->dim = dim;
+  nd->left = left;
+  nd->right = right;
+  t->nodes[left].begin = nd->begin;
+  t->nodes[left].end = mid;
+  t->nodes[right].begin = mid;
+  t->nodes[right].end = nd->end;
+  t->nodes[left].right = t->nodes[right].right = -1;
+  return left;
+}
+
 typedef struct frame {
   int32_t node, depth;
   double cell[4];
@@ -131,16 +150,7 @@ frond_status frond__pu_tree_build(frond__pu_tree *t, frond_index n, const double
       if (!(s > lo[dim])) s = nextafter(lo[dim], INFINITY);
       mid = partition(t, b, e, dim, s);
     }
-    nd->split = s;
-    nd->dim = dim;
-    int32_t left = t->nnodes++, right = t->nnodes++;
-    nd = &t->nodes[f.node];
-    nd->left = left;
-    nd->right = right;
-    t->nodes[left].begin = b;
-    t->nodes[left].end = mid;
-    t->nodes[right].begin = mid;
-    t->nodes[right].end = e;
+    int32_t left = split_node(t, f.node, dim, s, mid), right = left + 1;
     frame fr = f, fl = f;
     fl.cell[2 * dim + 1] = s;
     fr.cell[2 * dim] = s;
@@ -351,17 +361,7 @@ static frond_status refine(frond__pu_tree *t, double overlap, int kmax, frond_er
     double s = 0.5 * (cell[2 * dim] + cell[2 * dim + 1]);
     frond_index b = t->nodes[node].begin, e = t->nodes[node].end;
     frond_index mid = b < e ? partition(t, b, e, dim, s) : b;
-    int32_t left = t->nnodes++, right = t->nnodes++;
-    frond__pu_node *nd = &t->nodes[node];
-    nd->split = s;
-    nd->dim = dim;
-    nd->left = left;
-    nd->right = right;
-    t->nodes[left].begin = b;
-    t->nodes[left].end = mid;
-    t->nodes[right].begin = mid;
-    t->nodes[right].end = e;
-    t->nodes[left].right = t->nodes[right].right = -1;
+    int32_t left = split_node(t, node, dim, s, mid), right = left + 1;
     memcpy(t->nodes[left].sup, cell, sizeof cell);
     memcpy(t->nodes[right].sup, cell, sizeof cell);
     t->nodes[left].sup[2 * dim + 1] = s;

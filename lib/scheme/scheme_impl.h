@@ -21,6 +21,8 @@ typedef struct frond__fit_input {
   const double *user_grad;      /* ct-user: 2 per site */
   const double *user_mid;       /* ct-user: 6 per triangle, or NULL */
   int extrapolate;              /* bounded schemes: give values outside the region */
+  frond_progress_fn progress;   /* NULL, or called now and then from the calling thread */
+  void *progress_user;
 } frond__fit_input;
 
 struct frond_scheme {

@@ -1,5 +1,5 @@
 /* Fuzz the interpolation entry point, frond_interp, for the schemes linear,
- * ct-nielson, ct-lsq, ct-rbf-local and rbf on small site sets decoded from
+ * ct-nielson, ct-lsq, ct-rbf-local, rbf and pu-rbf on small site sets decoded from
  * the input: 3..40 sites, generic, exactly or nearly collinear, with
  * repeated sites, or on a lattice; all coordinates times 2^e with e in
  * [-1000, 990]; values from a plane a + b x + c y, from the input, constant
@@ -41,7 +41,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 enum { NMIN = 3, NMAX = 40, QMAX = 2 * 3 * NMAX };
 
-static const char *const schemes[] = {"linear", "ct-nielson", "ct-lsq", "ct-rbf-local", "rbf"};
+static const char *const schemes[] = {"linear", "ct-nielson", "ct-lsq", "ct-rbf-local", "rbf",
+                                      "pu-rbf"};
+enum { SCHEME_RBF = 4, SCHEME_PU = 5 };
 static const char *const kernels[] = {"mq", "imq", "gaussian", "tps", "phs3", "phs5", "wendland-c2"};
 static const char *const solvers[] = {"tsvd", "lu", "ldlt"};
 #define COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
@@ -179,7 +181,8 @@ static double amplification(const double *xy, const frond_index *t)
 }
 
 /* Query points inside the hull (and their unscaled positions): centroids of
- * the fit's triangles, or for rbf midpoints and centroids of the sites.
+ * the fit's triangles, or for rbf and pu-rbf midpoints and centroids of the
+ * sites (for pu-rbf kept inside the sites' box).
  * kappa[i]: the amplification of query i's triangle (0 for rbf). */
 static frond_index queries(const frond_interp *it, const problem *p, double *q, double *quv,
                            double *kappa)
@@ -212,6 +215,19 @@ static frond_index queries(const frond_interp *it, const problem *p, double *q, 
     }
     kappa[m] = kappa[m + 1] = 0;
     m += 2;
+  }
+  if (p->scheme == SCHEME_PU) {
+    /* pu-rbf's region is the sites' bounding box, closed: a centroid of
+     * three equal coordinates can round an ulp past it */
+    double lo[2] = {p->xy[0], p->xy[1]}, hi[2] = {p->xy[0], p->xy[1]};
+    for (frond_index i = 1; i < p->n; i++)
+      for (int d = 0; d < 2; d++)
+        lo[d] = fmin(lo[d], p->xy[2 * i + d]), hi[d] = fmax(hi[d], p->xy[2 * i + d]);
+    for (frond_index i = 0; i < m; i++)
+      for (int d = 0; d < 2; d++) {
+        q[2 * i + d] = fmin(fmax(q[2 * i + d], lo[d]), hi[d]);
+        quv[2 * i + d] = ldexp(q[2 * i + d], -p->e);
+      }
   }
   return m;
 }
@@ -411,7 +427,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   double vscale = 0;
   for (frond_index i = 0; i < p.n; i++) vscale = fmax(vscale, fabs(p.f[i]));
   if (vscale == 0) vscale = DBL_MIN;
-  int triangulated = p.scheme != 4;
+  int triangulated = p.scheme < SCHEME_RBF;
   int degree = frond_rbf_settings_degree(frond_interp_settings(it));
 
   /* at the sites */
@@ -421,7 +437,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   /* the global RBF solves to its condition: refit with frond_rbf (the same
    * settings give the same fit) to read the condition estimate */
   double rbf_tol = 0;
-  if (!triangulated) {
+  if (p.scheme == SCHEME_RBF) {
     frond_rbf *r = NULL;
     FUZZ_REQUIRE(frond_rbf_create(&r, NULL, &err) == FROND_OK, "%s", err.message);
     FUZZ_REQUIRE(frond_rbf_set_settings(r, frond_interp_settings(it)) == FROND_OK, "%s",
@@ -433,7 +449,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rbf_tol = 1e-12 + 64 * (double)p.n * DBL_EPSILON / (rc > 0 ? rc : DBL_MIN);
     frond_rbf_destroy(&r);
   }
-  double site_tol = triangulated ? 1e-10 : rbf_tol;
+  /* pu-rbf: each patch holding a site interpolates it, to its pivots' say
+   * (a fit whose patches' pivots span more than 1e13 warns) */
+  double site_tol = triangulated ? 1e-10 : p.scheme == SCHEME_PU ? 1e-6 : rbf_tol;
   int check_sites = triangulated || fit_st == 0;
   for (frond_index i = 0; i < p.n && check_sites; i++)
     FUZZ_REQUIRE(fabs(val[i] - p.f[i]) <= site_tol * vscale,
@@ -462,7 +480,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int claims = p.scheme == 0 ||
                  (fit_st == 0 && ((p.scheme == 1 && mq.nielson > 1e-9) || (p.scheme == 2 && mq.lsq > 1e-9) ||
                                   (p.scheme == 3 && degree >= 1 && mq.local > 1e-9) ||
-                                  (p.scheme == 4 && degree >= 1)));
+                                  (p.scheme == SCHEME_RBF && degree >= 1) ||
+                                  (p.scheme == SCHEME_PU &&
+                                   (degree >= 1 ||
+                                    frond_interp_settings(it)->degree == FROND_DEGREE_DEFAULT))));
     for (frond_index i = 0; claims && i < m; i++) {
       /* rounding, amplified: for linear by the query's own triangle; for
        * the CT schemes by the worst triangle (their vertex gradients come
@@ -475,6 +496,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
       case 1: tol = 1e-12 + 64 * DBL_EPSILON * (mq.height + 1 / mq.nielson); break;
       case 2: tol = 1e-12 + 64 * DBL_EPSILON * (mq.height + 1e4 + 1 / mq.lsq); break;
       case 3: tol = 1e-6; break;
+      case SCHEME_PU: tol = 1e-6; break;
       default: tol = rbf_tol; break;
       }
       double want = plane_or_quadratic(&p, quv[2 * i], quv[2 * i + 1]);

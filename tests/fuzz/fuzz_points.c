@@ -24,15 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_REQUIRE(p == NULL, "a refused read left a point set");
     return 0;
   }
-  FUZZ_REQUIRE(p != NULL, "no point set after FROND_OK");
-  frond_index n = frond_points_count(p);
-  int nv = frond_points_nvalues(p);
-  FUZZ_REQUIRE(n >= 1, "%lld points", (long long)n);
-  FUZZ_REQUIRE(mode == FROND_READ_XY ? nv == 0 : mode == FROND_READ_XYF ? nv == 1 : nv >= 1,
-               "mode %d gave %d value columns", (int)mode, nv);
-  const double *xy = frond_points_xy(p), *v = frond_points_values(p);
-  for (frond_index i = 0; i < 2 * n; i++) FUZZ_REQUIRE(isfinite(xy[i]), "coordinate %lld", (long long)i);
-  for (frond_index i = 0; i < n * nv; i++) FUZZ_REQUIRE(isfinite(v[i]), "value %lld", (long long)i);
+  fuzz_check_points(p, mode);
   if (mode != FROND_READ_XY) {
     frond_index a = 0, b = 0;
     frond_status d = frond_points_find_duplicate(p, &a, &b, &err);

@@ -4,6 +4,7 @@
 #ifndef FROND_FUZZ_UTIL_H
 #define FROND_FUZZ_UTIL_H
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -59,6 +60,22 @@ static inline unsigned fuzz_u16(fuzz_bytes *b)
 {
   unsigned lo = fuzz_byte(b);
   return lo | fuzz_byte(b) << 8;
+}
+
+/* What a point read in mode promises: at least one site, the mode's value
+ * columns, every number finite. */
+static inline void fuzz_check_points(const frond_points *p, frond_read_mode mode)
+{
+  FUZZ_REQUIRE(p != NULL, "no point set after FROND_OK");
+  frond_index n = frond_points_count(p);
+  int nv = frond_points_nvalues(p);
+  FUZZ_REQUIRE(n >= 1, "%lld points", (long long)n);
+  FUZZ_REQUIRE(mode == FROND_READ_XY ? nv == 0 : mode == FROND_READ_XYF ? nv == 1 : nv >= 1,
+               "mode %d gave %d value columns", (int)mode, nv);
+  const double *xy = frond_points_xy(p), *v = frond_points_values(p);
+  for (frond_index i = 0; i < 2 * n; i++)
+    FUZZ_REQUIRE(isfinite(xy[i]), "coordinate %lld", (long long)i);
+  for (frond_index i = 0; i < n * nv; i++) FUZZ_REQUIRE(isfinite(v[i]), "value %lld", (long long)i);
 }
 
 #endif

@@ -25,7 +25,7 @@ set -euo pipefail
 src=$(cd "${1:?usage: run.sh SRCDIR BUILDDIR}" && pwd)
 build=$(cd "${2:?usage: run.sh SRCDIR BUILDDIR}" && pwd)
 fb=$build/_build-fuzz
-all_targets="points scan ply boundary triangles options interp"
+all_targets="points scan ply boundary triangles npy options interp"
 targets=${FUZZ_TARGETS:-$all_targets}
 runs=${FUZZ_RUNS:-2000}
 seconds=${FUZZ_SECONDS:-}
