@@ -37,7 +37,8 @@
 enum { LEAF_DEFAULT = 8, SITES_MAX = FROND__PU_KNN_MAX };
 #define OVERLAP_DEFAULT 1.5
 #define RANK_TOL 1e-10 /* a monomial whose residual falls below this (times sqrt(k)) is dropped */
-#define RCOND_WARN 1e-13 /* pivot ratio below which a patch counts as ill-conditioned */
+#define SITE_ERR_WARN 1e-9 /* a patch whose values at its sites may be off by more than this
+                              share of its data counts as ill-conditioned */
 
 typedef struct patch {
   double cx, cy, R;  /* the centre and the support radius, in the frame */
@@ -139,7 +140,7 @@ static frond_status pu_set_option(void *state, const char *key, const char *valu
 /* Per-thread room for one patch's system. */
 typedef struct work {
   frond_index *idx;
-  double *d2, *u, *f, *A, *P, *T, *rhs;
+  double *d2, *u, *f, *A, *A0, *P, *T, *rhs;
   int *piv;
 } work;
 
@@ -151,11 +152,12 @@ static int work_alloc(work *w, int kmax, int npoly)
   w->u = malloc(sizeof(double) * 2 * (size_t)kmax);
   w->f = malloc(sizeof(double) * (size_t)kmax);
   w->A = malloc(sizeof(double) * (size_t)nn * (size_t)nn);
+  w->A0 = malloc(sizeof(double) * (size_t)nn * (size_t)nn);
   w->P = malloc(sizeof(double) * (size_t)kmax * (size_t)(npoly > 0 ? npoly : 1));
   w->T = malloc(sizeof(double) * (size_t)(npoly > 0 ? npoly * npoly : 1));
   w->rhs = malloc(sizeof(double) * (size_t)nn);
   w->piv = malloc(sizeof(int) * (size_t)nn);
-  return w->idx && w->d2 && w->u && w->f && w->A && w->P && w->T && w->rhs && w->piv;
+  return w->idx && w->d2 && w->u && w->f && w->A && w->A0 && w->P && w->T && w->rhs && w->piv;
 }
 
 static void work_free(work *w)
@@ -165,6 +167,7 @@ static void work_free(work *w)
   free(w->u);
   free(w->f);
   free(w->A);
+  free(w->A0);
   free(w->P);
   free(w->T);
   free(w->rhs);
@@ -261,9 +264,11 @@ static frond_status patch_c(const pu_state *p, const frond_rbf_settings *set, in
 }
 
 /* Fit patch pt on its sites: its coefficients into coef (count + kept
- * monomials).  *ill is set when the pivots say ill-conditioned. */
+ * monomials).  *site_err: how far its values at its sites are from the
+ * data, as a share of their largest, computed as evaluation forms them. */
 static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, patch *pt,
-                              int32_t *idx, double *coef, work *w, int *ill, frond_error *err)
+                              int32_t *idx, double *coef, work *w, double *site_err,
+                              frond_error *err)
 {
   const int k = pt->count;
   double fbig = 0;
@@ -296,16 +301,11 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
   for (int a = k; a < nn; a++)
     for (int b = k; b < nn; b++) A[a * nn + b] = 0;
   for (int i = 0; i < nn; i++) w->rhs[i] = i < k ? w->f[i] : 0;
+  memcpy(w->A0, A, sizeof(double) * (size_t)nn * (size_t)nn);
   if (frond__small_lu(nn, A, w->piv) < 0)
     return frond__fail(err, FROND_ERR_SINGULAR,
                        "pu-rbf: the system of the patch at (%g, %g) with %d sites is singular",
                        pt->cx, pt->cy, k);
-  double umin = INFINITY, umax = 0;
-  for (int i = 0; i < nn; i++) {
-    umin = fmin(umin, fabs(A[i * nn + i]));
-    umax = fmax(umax, fabs(A[i * nn + i]));
-  }
-  *ill = !(umin > RCOND_WARN * umax);
   frond__small_lu_solve(nn, A, w->piv, w->rhs);
   /* the polynomial part from the basis Q back to the monomials: T^-1 */
   double *bq = w->rhs + k;
@@ -314,6 +314,20 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
     for (int c = r + 1; c < m; c++) v -= w->T[c * p->npoly + r] * bq[c];
     bq[r] = v / w->T[r * p->npoly + r];
   }
+  /* the values at the sites as evaluation forms them (kernel terms, then
+   * monomials), against the data */
+  double worst = 0;
+  for (int i = 0; i < k; i++) {
+    double s = 0, mono[FROND__POLY_MAX];
+    for (int j = 0; j < k; j++) s += w->A0[i * nn + j] * w->rhs[j];
+    if (m > 0) {
+      frond__poly_eval(p->degree, w->u[2 * i], w->u[2 * i + 1], mono, NULL, NULL, NULL);
+      for (int a = 0, col = k; a < p->npoly; a++)
+        if (pt->mono & (1u << a)) s += mono[a] * w->rhs[col++];
+    }
+    worst = fmax(worst, fabs(s - w->f[i]));
+  }
+  *site_err = isfinite(worst) ? worst : INFINITY;
   memcpy(coef, w->rhs, sizeof(double) * (size_t)nn);
   return FROND_OK;
 }
@@ -416,11 +430,12 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
   const int lapack = p->kernel->uses_c && set->shape != NULL;
   const int parallel = !lapack || frond__blas_concurrent_ok();
   frond_index ill = 0, done = 0;
+  double worst = 0;
   const frond_index report_every = np / 100 > 64 ? np / 100 : 64;
   frond_error first_err;
   frond_error_clear(&first_err);
   frond_status bad = FROND_OK;
-#pragma omp parallel if (parallel) reduction(+ : ill)
+#pragma omp parallel if (parallel) reduction(+ : ill) reduction(max : worst)
   {
     work w;
     int ok = work_alloc(&w, kmax, p->npoly);
@@ -434,11 +449,12 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
       patch *pt = &p->patches[j];
       int got = gather(p, pt, kmax, &w);
       pt->count = got < pt->count ? got : pt->count;
-      int is_ill = 0;
+      double site_err = 0;
       frond_error e;
       frond_status s = fit_patch(p, set, pt, p->idx + pt->first, p->coef + pt->cfirst, &w,
-                                 &is_ill, &e);
-      ill += is_ill;
+                                 &site_err, &e);
+      ill += site_err > SITE_ERR_WARN;
+      worst = fmax(worst, site_err);
       frond_index now;
 #pragma omp atomic capture
       now = ++done;
@@ -474,9 +490,9 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
   frond__pu_tree_supports(&p->tree);
   if (ill > 0)
     return frond__fail(err, FROND_WARN_ILL_CONDITIONED,
-                       "pu-rbf: %lld of %d patch systems are ill-conditioned (pivot ratio "
-                       "under %g); their fits may be inaccurate",
-                       (long long)ill, np, RCOND_WARN);
+                       "pu-rbf: %lld of %d patch systems are ill-conditioned: their values at "
+                       "their sites are off by up to %.1e of the data",
+                       (long long)ill, np, worst);
   return FROND_OK;
 }
 
