@@ -396,6 +396,18 @@ static mesh_quality quality(const frond_interp *it)
   return q;
 }
 
+/* pu-rbf promises planes to rounding with a polynomial of degree >= 1 (its
+ * default) and a kernel without a length scale (PHS, TPS: its default
+ * phs3 among them): their patch systems are well conditioned.  With a c
+ * (a Gaussian at Franke's c, say) a patch may be conditioned to 1e-12 and
+ * still meet its sites, off them by 1e-4: no promise there. */
+static int pu_claims_planes(const frond_interp *it, int degree)
+{
+  const frond_rbf_settings *s = frond_interp_settings(it);
+  return (degree >= 1 || s->degree == FROND_DEGREE_DEFAULT) &&
+         !frond_rbf_settings_kernel(s)->uses_c;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
   fuzz_bytes in = {data, size};
@@ -481,9 +493,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                  (fit_st == 0 && ((p.scheme == 1 && mq.nielson > 1e-9) || (p.scheme == 2 && mq.lsq > 1e-9) ||
                                   (p.scheme == 3 && degree >= 1 && mq.local > 1e-9) ||
                                   (p.scheme == SCHEME_RBF && degree >= 1) ||
-                                  (p.scheme == SCHEME_PU &&
-                                   (degree >= 1 ||
-                                    frond_interp_settings(it)->degree == FROND_DEGREE_DEFAULT))));
+                                  (p.scheme == SCHEME_PU && pu_claims_planes(it, degree))));
     for (frond_index i = 0; claims && i < m; i++) {
       /* rounding, amplified: for linear by the query's own triangle; for
        * the CT schemes by the worst triangle (their vertex gradients come
