@@ -445,7 +445,10 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
     }
 #pragma omp for schedule(dynamic, 64)
     for (int32_t j = 0; j < np; j++) {
-      if (!ok || failed) continue;
+      int stop;
+#pragma omp atomic read
+      stop = failed;
+      if (!ok || stop) continue;
       patch *pt = &p->patches[j];
       int got = gather(p, pt, kmax, &w);
       pt->count = got < pt->count ? got : pt->count;
