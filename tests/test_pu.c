@@ -334,6 +334,40 @@ START_TEST(fit_progress)
 }
 END_TEST
 
+START_TEST(plane_on_a_row_and_one_far_site)
+{
+  /* an exactly collinear dyadic row and one site far off it: every patch
+   * whose disc reaches that site must fit it (the disc of the k-th nearest
+   * site once rounded it out, and those patches, knowing nothing across the
+   * row, missed the plane by 2%) */
+  enum { N = 28 };
+  static const double row[N - 1] = {0.25,    0.3125,  0.65625, 0.75,    0.90625, 1.25,    1.375,
+                                    1.40625, 1.4375,  1.875,   2.09375, 2.65625, 3.125,   3.34375,
+                                    3.4375,  3.59375, 3.8125,  4.125,   4.65625, 4.6875,  4.96875,
+                                    5.3125,  5.53125, 5.875,   6.40625, 6.46875, 6.9375};
+  double xy[2 * N], f[N];
+  for (int i = 0; i < N - 1; i++) xy[2 * i] = xy[2 * i + 1] = row[i];
+  xy[2 * (N - 1)] = 7.59375, xy[2 * (N - 1) + 1] = 7.09375;
+  for (int i = 0; i < N; i++) f[i] = 0.3 - 1.1 * xy[2 * i] + 0.7 * xy[2 * i + 1];
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, N, 1, xy, f, NULL), FROND_OK);
+  frond_interp *it = pu(NULL);
+  ck_assert_int_ge(frond_interp_fit(it, p), 0);
+  double worst = 0;
+  for (int i = 0; i < N; i++) {
+    int j = (i + 1) % N, k = (i + 2) % N;
+    double q[2] = {(xy[2 * i] + xy[2 * j] + xy[2 * k]) / 3,
+                   (xy[2 * i + 1] + xy[2 * j + 1] + xy[2 * k + 1]) / 3},
+           v;
+    ck_assert_int_eq(frond_interp_eval(it, 1, q, &v, NULL), FROND_OK);
+    worst = fmax(worst, fabs(v - (0.3 - 1.1 * q[0] + 0.7 * q[1])));
+  }
+  ck_assert_msg(worst < 1e-12, "the plane missed by %g", worst);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("pu");
@@ -348,6 +382,7 @@ static Suite *suite(void)
   tcase_add_test(t, mq_with_rippa_per_patch);
   tcase_add_test(t, coincident_sites_refused);
   tcase_add_test(t, fit_progress);
+  tcase_add_test(t, plane_on_a_row_and_one_far_site);
   suite_add_tcase(s, t);
   return s;
 }

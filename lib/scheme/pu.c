@@ -407,7 +407,8 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
       pt->cy = 0.5 * (cell[2] + cell[3]);
       double hd = 0.5 * hypot(cell[1] - cell[0], cell[3] - cell[2]);
       int got = frond__pu_tree_knn(&p->tree, pt->cx, pt->cy, kmin, kidx, kd2);
-      double R = fmax(p->overlap * hd, sqrt(kd2[got - 1]));
+      /* the k-th site inside the disc: sqrt then squaring may round it out */
+      double R = fmax(p->overlap * hd, sqrt(kd2[got - 1]) * (1 + 1e-12));
       /* one distinct site: any radius covers the (point) box */
       pt->R = R > 0 ? R : 1;
       frond_index count = frond__pu_tree_radius(&p->tree, pt->cx, pt->cy, pt->R, 0, NULL, NULL);

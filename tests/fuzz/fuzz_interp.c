@@ -398,9 +398,9 @@ static mesh_quality quality(const frond_interp *it)
 
 /* pu-rbf promises planes to rounding with a polynomial of degree >= 1 (its
  * default) and a kernel without a length scale (PHS, TPS: its default
- * phs3 among them): their patch systems are well conditioned.  With a c
- * (a Gaussian at Franke's c, say) a patch may be conditioned to 1e-12 and
- * still meet its sites, off them by 1e-4: no promise there. */
+ * phs3 among them).  With a c (a Gaussian at Franke's c, say) a patch may
+ * be conditioned to 1e-12 and still meet its sites, off them by 1e-4: no
+ * promise there. */
 static int pu_claims_planes(const frond_interp *it, int degree)
 {
   const frond_rbf_settings *s = frond_interp_settings(it);
