@@ -368,6 +368,31 @@ START_TEST(plane_on_a_row_and_one_far_site)
 }
 END_TEST
 
+START_TEST(fit_refusals)
+{
+  /* what only the fit can refuse: a sparse solver, pu.sites above
+   * pu.max_sites, a degree under the kernel's minimum */
+  double *xy = test_random_sites(200, 16);
+  frond_points *p = franke_points(200, xy);
+  const char *cases[][5] = {{"pu.sites", "100", "pu.max_sites", "50", NULL},
+                            {"kernel", "phs5", "degree", "1", NULL}};
+  for (int c = 0; c < 2; c++) {
+    frond_interp *it = pu(cases[c]);
+    ck_assert_int_eq(frond_interp_fit(it, p), FROND_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "pu-rbf"));
+    frond_interp_destroy(&it);
+  }
+  frond_interp *it = pu(NULL);
+  if (frond_interp_set_option(it, "solver", "umfpack") == FROND_OK) {
+    ck_assert_int_eq(frond_interp_fit(it, p), FROND_ERR_UNSUPPORTED);
+    ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "small dense patch systems"));
+  }
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  free(xy);
+}
+END_TEST
+
 static Suite *suite(void)
 {
   Suite *s = suite_create("pu");
@@ -383,6 +408,7 @@ static Suite *suite(void)
   tcase_add_test(t, coincident_sites_refused);
   tcase_add_test(t, fit_progress);
   tcase_add_test(t, plane_on_a_row_and_one_far_site);
+  tcase_add_test(t, fit_refusals);
   suite_add_tcase(s, t);
   return s;
 }
