@@ -9,8 +9,11 @@
  * lies just beyond the k-th distance; the gradient is (a, b).  The fit is exact
  * for quadratics.  Where the stencil cannot tell the quadratic terms apart
  * (neighbours nearly on a line or a conic through p_i, as on two rows of a thin
- * strip) it falls back to the linear fit, and where even that is undetermined
- * it keeps the component of the gradient that the stencil sees.
+ * strip) it falls back to the linear fit.  Where even that is undetermined
+ * (every neighbour on one line through p_i, as beside a row of collinear
+ * sites) the nearest vertex adjacent to p_i off that line joins the linear
+ * fit: some triangle at p_i is not flat, so one exists, and the fit then
+ * reproduces planes whatever the triangulation.
  *
  * Neighbours are found by a best-first search of the vertex adjacency: in a
  * Delaunay triangulation the (j+1)-th nearest neighbour of a site is adjacent
@@ -87,10 +90,11 @@ static int workspace_alloc(workspace *w, frond_index n, int k)
   w->cand = frond__malloc_array(w->cap, sizeof *w->cand);
   w->cd2 = frond__malloc_array(w->cap, sizeof *w->cd2);
   w->heap = frond__malloc_array(w->cap, sizeof *w->heap);
-  w->nbr = frond__malloc_array(k, sizeof *w->nbr);
-  w->dist = frond__malloc_array(k, sizeof *w->dist);
-  w->a = frond__malloc_array((frond_index)k * NCOEF, sizeof *w->a);
-  w->rhs = frond__malloc_array(k, sizeof *w->rhs);
+  w->nbr = frond__malloc_array(k + 1, sizeof *w->nbr);
+  w->dist = frond__malloc_array(k + 1, sizeof *w->dist);
+  /* room for one more neighbour: the linear fit's vertex off a line */
+  w->a = frond__malloc_array((frond_index)(k + 1) * NCOEF, sizeof *w->a);
+  w->rhs = frond__malloc_array(k + 1, sizeof *w->rhs);
   return w->seen && w->cand && w->cd2 && w->heap && w->nbr && w->dist && w->a && w->rhs;
 }
 
@@ -242,9 +246,10 @@ static double qr_solve(double *A, double *b, int m, int p, double rcond_min, dou
 }
 
 /* The linear weighted fit from the 2x2 normal equations (scaled coordinates
- * keep them well conditioned); rank one keeps only the seen direction. */
-static void linear_fit(const double *du, const double *dv, const double *sw, const double *df,
-                       int m, double g[2])
+ * keep them well conditioned); rank one keeps only the seen direction,
+ * (dir[0], dir[1]) when dir is not NULL.  Returns the rank: 2, 1 or 0. */
+static int linear_fit(const double *du, const double *dv, const double *sw, const double *df,
+                      int m, double g[2], double dir[2])
 {
   double q0 = 0, q1 = 0, q2 = 0, r0 = 0, r1 = 0;
   for (int j = 0; j < m; j++) {
@@ -259,11 +264,15 @@ static void linear_fit(const double *du, const double *dv, const double *sw, con
   double rad = sqrt(dd * dd + q1 * q1), lmax = half_tr + rad, lmin = half_tr - rad;
   if (!(lmax > 0)) {
     g[0] = g[1] = 0;
-  } else if (lmin > RANK_TOL * lmax) {
+    return 0;
+  }
+  if (lmin > RANK_TOL * lmax) {
     double det = q0 * q2 - q1 * q1;
     g[0] = (q2 * r0 - q1 * r1) / det;
     g[1] = (q0 * r1 - q1 * r0) / det;
-  } else {
+    return 2;
+  }
+  {
     double vx = q1, vy = lmax - q0, wx = lmax - q2, wy = q1;
     if (wx * wx + wy * wy > vx * vx + vy * vy) {
       vx = wx;
@@ -272,18 +281,41 @@ static void linear_fit(const double *du, const double *dv, const double *sw, con
     double s = (vx * r0 + vy * r1) / (lmax * (vx * vx + vy * vy));
     g[0] = vx * s;
     g[1] = vy * s;
+    if (dir) {
+      double len = sqrt(vx * vx + vy * vy);
+      dir[0] = vx / len, dir[1] = vy / len;
+    }
   }
+  return 1;
 }
 
-/* The gradient at vertex i from its stencil of m neighbours in w. */
-static void fit_vertex(workspace *w, const double *xy, const double *f, frond_index i, int m,
-                       double g[2])
+/* The vertex adjacent to i nearest to it among those off the line through
+ * p_i along the unit vector dir (farther from it than a rounding-level
+ * fraction of their distance), or -1. */
+static frond_index off_line_neighbor(const double *xy, const frond_index *start,
+                                     const frond_index *adj, frond_index i, const double dir[2])
+{
+  frond_index best = -1;
+  double best_d2 = INFINITY, x = xy[2 * i], y = xy[2 * i + 1];
+  for (frond_index a = start[i]; a < start[i + 1]; a++) {
+    frond_index j = adj[a];
+    double dx = xy[2 * j] - x, dy = xy[2 * j + 1] - y, d2 = dx * dx + dy * dy;
+    double across = dx * dir[1] - dy * dir[0];
+    if (d2 > 0 && across * across > 1e-20 * d2 && d2 < best_d2) best = j, best_d2 = d2;
+  }
+  return best;
+}
+
+/* The gradient at vertex i from its stencil of m neighbours in w (and,
+ * when they lie on one line through p_i, a vertex adjacent to i off it). */
+static void fit_vertex(workspace *w, const double *xy, const double *f, const frond_index *start,
+                       const frond_index *adj, frond_index i, int m, double g[2])
 {
   g[0] = g[1] = 0;
   if (m == 0) return; /* a vertex in no triangle: nothing to fit */
   /* lengths in units of the stencil radius, so every column is O(1) */
   double h = w->dist[m - 1], x = xy[2 * i], y = xy[2 * i + 1];
-  double *du = w->a, *dv = w->a + m, *sw = w->a + 2 * m, *df = w->a + 3 * m;
+  double *du, *dv, *sw, *df;
   double *A = w->a, *b = w->rhs;
   if (m >= MIN_NEIGHBORS) {
     for (int j = 0; j < m; j++) {
@@ -304,16 +336,29 @@ static void fit_vertex(workspace *w, const double *xy, const double *f, frond_in
       return;
     }
   }
-  /* the QR overwrote A: rebuild the linear data in its columns */
-  for (int j = 0; j < m; j++) {
-    frond_index v = w->nbr[j];
-    double rho = w->dist[j] / h;
-    du[j] = (xy[2 * v] - x) / h;
-    dv[j] = (xy[2 * v + 1] - y) / h;
-    sw[j] = (RADIUS_FACTOR - rho) / (RADIUS_FACTOR * rho);
-    df[j] = f[v] - f[i];
+  /* the QR overwrote A: rebuild the linear data in its columns, which
+   * have room for m + 1 rows */
+  du = w->a, dv = w->a + (m + 1), sw = w->a + 2 * (m + 1), df = w->a + 3 * (m + 1);
+  double dir[2];
+  for (int pass = 0; pass < 2; pass++) {
+    for (int j = 0; j < m; j++) {
+      frond_index v = w->nbr[j];
+      double rho = w->dist[j] / h;
+      du[j] = (xy[2 * v] - x) / h;
+      dv[j] = (xy[2 * v + 1] - y) / h;
+      sw[j] = (RADIUS_FACTOR - rho) / (RADIUS_FACTOR * rho);
+      df[j] = f[v] - f[i];
+    }
+    if (linear_fit(du, dv, sw, df, m, g, dir) != 1 || pass == 1) break;
+    frond_index v = off_line_neighbor(xy, start, adj, i, dir);
+    if (v < 0) break;
+    /* the stencil's radius reaches the new vertex, which takes the
+     * weight of the last neighbour */
+    w->nbr[m] = v;
+    w->dist[m] = hypot(xy[2 * v] - x, xy[2 * v + 1] - y);
+    if (w->dist[m] > h) h = w->dist[m];
+    m++;
   }
-  linear_fit(du, dv, sw, df, m, g);
   g[0] /= h;
   g[1] /= h;
 }
@@ -409,7 +454,7 @@ static frond_status lsq_estimate(const frond_gradient_problem *p, double *grad, 
         g[0] = g[1] = NAN;
         continue;
       }
-      fit_vertex(w, xs, fs, r, found, g);
+      fit_vertex(w, xs, fs, start, adj, r, found, g);
     }
   }
   for (int t = 0; ws && t < nthreads; t++) workspace_free(&ws[t]);

@@ -47,6 +47,7 @@ typedef struct patch {
   frond_index first; /* its sites in idx[first ..], its coefficients in coef[cfirst ..] */
   frond_index cfirst;
   int32_t count;
+  int32_t extra;     /* -1, or the site off the line of a collinear patch (see across_line) */
   uint32_t mono;     /* the monomials kept, as bits of frond__poly_eval's order */
 } patch;
 
@@ -263,6 +264,60 @@ static frond_status patch_c(const pu_state *p, const frond_rbf_settings *set, in
   return FROND_OK;
 }
 
+/* A patch whose k sites lie on one line L knows its data along L only; the
+ * fit there keeps the monomials the line determines, and extends across L
+ * as the kernel does.  The nearest site off L, x_e, sets the slope across:
+ * with sigma the signed distance from L, l(t) the least-squares line of
+ * the data along L (t the position on it) and g the gradient of the fit's
+ * linear monomials,
+ *   s(x) <- s(x) + beta sigma(x),   beta = (f_e - l(t(x_e))) / sigma(x_e) - g . n,
+ * which leaves the values at the sites as they were (sigma vanishes there)
+ * and gives back any plane l(t) + b sigma exactly: the fit to it is l(t) +
+ * (g . n) sigma (its kernel terms vanish, and are even across L anyway).  l comes
+ * from the data, not from the fit, whose cubic and kernel terms would be
+ * evaluated at x_e, far outside the patch, and amplify rounding there.
+ * The linear correction goes into the coefficients of 1, u and v (full:
+ * every monomial's coefficient, in frond__poly_eval's order).  Returns 0,
+ * changing nothing, when the sites are not collinear after all. */
+static int across_line(const pu_state *p, const patch *pt, int k, const work *w, double *full)
+{
+  int32_t la, lb;
+  if (p->npoly < 3 || !frond__pu_tree_line_of(&p->tree, w->idx, k, &la, &lb) || la == lb)
+    return 0;
+  const double *xy = p->tree.xy;
+  /* patch coordinates; the line through a along the unit d, normal nrm */
+  double ax = (xy[2 * la] - pt->cx) / pt->R, ay = (xy[2 * la + 1] - pt->cy) / pt->R;
+  double dx = (xy[2 * lb] - xy[2 * la]) / pt->R, dy = (xy[2 * lb + 1] - xy[2 * la + 1]) / pt->R;
+  double len = hypot(dx, dy);
+  dx /= len, dy /= len;
+  const double nx = -dy, ny = dx;
+  double st = 0, sf = 0;
+  for (int i = 0; i < k; i++) {
+    st += (w->u[2 * i] - ax) * dx + (w->u[2 * i + 1] - ay) * dy;
+    sf += w->f[i];
+  }
+  const double tbar = st / k, fbar = sf / k;
+  double stt = 0, stf = 0;
+  for (int i = 0; i < k; i++) {
+    double t = (w->u[2 * i] - ax) * dx + (w->u[2 * i + 1] - ay) * dy - tbar;
+    stt += t * t;
+    stf += t * (w->f[i] - fbar);
+  }
+  const double slope = stt > 0 ? stf / stt : 0;
+  const frond_index e = pt->extra;
+  double ex = (xy[2 * e] - pt->cx) / pt->R, ey = (xy[2 * e + 1] - pt->cy) / pt->R;
+  double te = (ex - ax) * dx + (ey - ay) * dy, se = (ex - ax) * nx + (ey - ay) * ny;
+  /* less the slope across L that the fit's linear monomials already have */
+  double beta = (p->f[e] / pt->fscale - (fbar + slope * (te - tbar))) / se -
+                (full[1] * nx + full[2] * ny);
+  if (!isfinite(beta)) return 0;
+  /* beta sigma(u) = beta (nx u + ny v - (nx ax + ny ay)) */
+  full[0] -= beta * (nx * ax + ny * ay);
+  full[1] += beta * nx;
+  full[2] += beta * ny;
+  return 1;
+}
+
 /* Fit patch pt on its sites: its coefficients into coef (count + kept
  * monomials).  *site_err: how far its values at its sites are from the
  * data, as a share of their largest, computed as evaluation forms them. */
@@ -282,7 +337,8 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
   pt->fscale = fbig > 0 ? fbig : 1;
   for (int i = 0; i < k; i++) w->f[i] = p->f[w->idx[i]] / pt->fscale;
   pt->mono = p->degree >= 0 ? monomials(k, w->u, p->degree, w->P, w->T) : 0;
-  const int m = popcount32(pt->mono), nn = k + m;
+  const int m = popcount32(pt->mono);
+  int nn = k + m;
   frond_status st = patch_c(p, set, k, w->u, w->f, pt->R, p->degree, &pt->c, err);
   if (st < 0) return st;
   double *A = w->A;
@@ -328,6 +384,18 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
     worst = fmax(worst, fabs(s - w->f[i]));
   }
   *site_err = isfinite(worst) ? worst : INFINITY;
+  if (pt->extra >= 0) {
+    double full[FROND__POLY_MAX] = {0};
+    for (int a = 0, col = k; a < p->npoly; a++)
+      if (pt->mono & (1u << a)) full[a] = w->rhs[col++];
+    if (across_line(p, pt, k, w, full)) {
+      pt->mono |= 7u;
+      int col = k;
+      for (int a = 0; a < p->npoly; a++)
+        if (pt->mono & (1u << a)) w->rhs[col++] = full[a];
+      nn = col;
+    }
+  }
   memcpy(coef, w->rhs, sizeof(double) * (size_t)nn);
   return FROND_OK;
 }
@@ -411,6 +479,13 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
       double R = fmax(p->overlap * hd, sqrt(kd2[got - 1]) * (1 + 1e-12));
       /* one distinct site: any radius covers the (point) box */
       pt->R = R > 0 ? R : 1;
+      /* sites on one line determine no plane: the nearest site off it
+       * gives the patch its slope across the line (see across_line), so
+       * that planes, and linear precision, are kept beside a collinear row */
+      int32_t la, lb;
+      pt->extra = -1;
+      if (got > 1 && frond__pu_tree_line_of(&p->tree, kidx, got, &la, &lb) && la != lb)
+        pt->extra = (int32_t)frond__pu_tree_off_line(&p->tree, pt->cx, pt->cy, la, lb);
       frond_index count = frond__pu_tree_radius(&p->tree, pt->cx, pt->cy, pt->R, 0, NULL, NULL);
       pt->count = (int32_t)(count < kmax ? count : kmax);
     }

@@ -80,6 +80,7 @@ typedef struct frame {
 } frame;
 
 static frond_status refine(frond__pu_tree *t, double overlap, int kmax, frond_error *err);
+static void node_lines(frond__pu_tree *t);
 
 frond_status frond__pu_tree_build(frond__pu_tree *t, frond_index n, const double *xy, int leaf,
                                   double overlap, int kmax, frond_error *err)
@@ -180,7 +181,110 @@ frond_status frond__pu_tree_build(frond__pu_tree *t, frond_index n, const double
       t->leaf_node[j] = i;
       memcpy(t->cell + 4 * j, t->nodes[i].sup, 4 * sizeof(double));
     }
+  t->line_tol = 1e-13 * hypot(t->box[1] - t->box[0], t->box[3] - t->box[2]);
+  node_lines(t);
   return FROND_OK;
+}
+
+/* ---- collinear subtrees ----------------------------------------------------------- */
+
+int frond__pu_tree_on_line(const frond__pu_tree *t, frond_index a, frond_index b, frond_index p)
+{
+  const double *xa = t->xy + 2 * a, *xb = t->xy + 2 * b, *xp = t->xy + 2 * p;
+  double ux = xb[0] - xa[0], uy = xb[1] - xa[1], len = hypot(ux, uy);
+  double px = xp[0] - xa[0], py = xp[1] - xa[1];
+  if (len == 0) return hypot(px, py) <= t->line_tol;
+  return fabs(ux * py - uy * px) <= t->line_tol * len;
+}
+
+int frond__pu_tree_line_of(const frond__pu_tree *t, const frond_index *s, int k, int32_t *la,
+                           int32_t *lb)
+{
+  frond_index a = s[0], b = s[0];
+  if (k < 1) return 0;
+  for (int pass = 0; pass < 2; pass++) {
+    double far = -1;
+    frond_index from = pass == 0 ? s[0] : b;
+    for (int i = 0; i < k; i++) {
+      double d = hypot(t->xy[2 * s[i]] - t->xy[2 * from], t->xy[2 * s[i] + 1] - t->xy[2 * from + 1]);
+      if (d > far) far = d, (pass == 0 ? (b = s[i]) : (a = s[i]));
+    }
+  }
+  for (int i = 0; i < k; i++)
+    if (!frond__pu_tree_on_line(t, a, b, s[i])) {
+      *la = *lb = -1;
+      return 0;
+    }
+  *la = (int32_t)a, *lb = (int32_t)b;
+  return 1;
+}
+
+/* Each node's line, leaves first (children have larger indices). */
+static void node_lines(frond__pu_tree *t)
+{
+  for (int32_t i = t->nnodes - 1; i >= 0; i--) {
+    frond__pu_node *nd = &t->nodes[i];
+    if (nd->right < 0) {
+      if (nd->end == nd->begin) {
+        nd->la = nd->lb = -2;
+        continue;
+      }
+      nd->la = (int32_t)nd->begin, nd->lb = (int32_t)nd->begin;
+      for (frond_index p = nd->begin + 1; p < nd->end && nd->la >= 0; p++) {
+        if (nd->la == nd->lb) { /* so far one point: p makes the line, or coincides */
+          if (!frond__pu_tree_on_line(t, nd->la, nd->la, p)) nd->lb = (int32_t)p;
+        } else if (!frond__pu_tree_on_line(t, nd->la, nd->lb, p)) {
+          nd->la = nd->lb = -1;
+        }
+      }
+      continue;
+    }
+    const frond__pu_node *l = &t->nodes[nd->left], *r = &t->nodes[nd->right];
+    if (l->la == -1 || r->la == -1) {
+      nd->la = nd->lb = -1;
+    } else if (l->la == -2 || r->la == -2) {
+      nd->la = l->la == -2 ? r->la : l->la;
+      nd->lb = l->la == -2 ? r->lb : l->lb;
+    } else {
+      frond_index s[4] = {l->la, l->lb, r->la, r->lb};
+      frond__pu_tree_line_of(t, s, 4, &nd->la, &nd->lb);
+    }
+  }
+}
+
+typedef struct off_line {
+  frond_index a, b, best;
+  double best_d2;
+} off_line;
+
+static void off_line_node(const frond__pu_tree *t, int32_t node, double x, double y, double gap2,
+                          off_line *o)
+{
+  if (gap2 > o->best_d2) return;
+  const frond__pu_node *nd = &t->nodes[node];
+  if (nd->la == -2) return;
+  if (nd->la >= 0 && frond__pu_tree_on_line(t, o->a, o->b, nd->la) &&
+      frond__pu_tree_on_line(t, o->a, o->b, nd->lb))
+    return; /* the whole subtree is on the line */
+  if (nd->right < 0) {
+    for (frond_index i = nd->begin; i < nd->end; i++) {
+      double dx = t->xy[2 * i] - x, dy = t->xy[2 * i + 1] - y, d = dx * dx + dy * dy;
+      if (d < o->best_d2 && !frond__pu_tree_on_line(t, o->a, o->b, i)) o->best = i, o->best_d2 = d;
+    }
+    return;
+  }
+  double off = (nd->dim == 0 ? x : y) - nd->split;
+  int32_t near = off < 0 ? nd->left : nd->right, far = off < 0 ? nd->right : nd->left;
+  off_line_node(t, near, x, y, gap2, o);
+  off_line_node(t, far, x, y, off * off > gap2 ? off * off : gap2, o);
+}
+
+frond_index frond__pu_tree_off_line(const frond__pu_tree *t, double x, double y, frond_index a,
+                                    frond_index b)
+{
+  off_line o = {a, b, -1, INFINITY};
+  off_line_node(t, 0, x, y, 0, &o);
+  return o.best;
 }
 
 void frond__pu_tree_free(frond__pu_tree *t)

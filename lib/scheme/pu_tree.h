@@ -17,6 +17,9 @@ typedef struct frond__pu_node {
   int32_t left, right;  /* internal: the children (larger indices than the node); right -1: leaf */
   int32_t dim;          /* internal: 0 splits x, 1 splits y; leaf: its patch */
   frond_index begin, end; /* the sites below, in tree order */
+  /* every site below lies on the line through sites la and lb (la = lb:
+   * they coincide), or la = -1 (not collinear), -2 (no sites) */
+  int32_t la, lb;
 } frond__pu_node;
 
 typedef struct frond__pu_tree {
@@ -28,6 +31,7 @@ typedef struct frond__pu_tree {
   int32_t nnodes, nleaves, capacity;
   int32_t *leaf_node;   /* leaf j's node */
   double *cell;         /* leaf j's cell: x0, x1, y0, y1 (4 per leaf) */
+  double line_tol;      /* a site within this of a line lies on it (the box's diagonal x 1e-13) */
 } frond__pu_tree;
 
 /* Build over n sites (copied) with at most leaf sites per cell, and cells
@@ -48,6 +52,23 @@ int frond__pu_tree_knn(const frond__pu_tree *t, double x, double y, int k, frond
  * them (idx and d2 may be NULL when cap is 0); returns how many there are. */
 frond_index frond__pu_tree_radius(const frond__pu_tree *t, double x, double y, double r,
                                   frond_index cap, frond_index *idx, double *d2);
+
+/* 1 when site p lies on the line through sites a and b (tree indices;
+ * a = b: p coincides with it), to the tree's line_tol. */
+int frond__pu_tree_on_line(const frond__pu_tree *t, frond_index a, frond_index b, frond_index p);
+
+/* When every one of the k sites s[] (tree indices) lies on one line, the
+ * two farthest apart in *la, *lb (equal when they all coincide) and 1;
+ * else -1 in both and 0. */
+int frond__pu_tree_line_of(const frond__pu_tree *t, const frond_index *s, int k, int32_t *la,
+                           int32_t *lb);
+
+/* The site nearest to (x, y) that is off the line through sites a and b
+ * (a != b), or -1 when every site is on it.  Subtrees wholly on the line
+ * are skipped, so that a long collinear row costs O(log n), not its
+ * length.  Thread-safe. */
+frond_index frond__pu_tree_off_line(const frond__pu_tree *t, double x, double y, frond_index a,
+                                    frond_index b);
 
 /* After the patches are set, each node's support box from its leaves':
  * sup of leaf j's node must be set first. */

@@ -179,8 +179,9 @@ frond_status frond__saddle_to_frame(const frond__saddle *s, int nrhs, double *B,
   return apply_q(s, 'L', back, s->n, nrhs, B, ldb, err);
 }
 
-frond_status frond__saddle_solve_chol(const frond__saddle *s, int nrhs, double *B, int ldb,
-                                      frond_error *err)
+frond_status frond__saddle_solve(const frond__saddle *s, int nrhs, double *B, int ldb,
+                                 frond__saddle_solve22_fn solve22, const void *ctx,
+                                 frond_error *err)
 {
   const int n = s->n, m = s->m, k = n - m, lt = s->ldtop;
   const double *top = s->top;
@@ -196,18 +197,8 @@ frond_status frond__saddle_solve_chol(const frond__saddle *s, int nrhs, double *
     dsymm_("L", "U", &m, &nrhs, &minus, top, &lt, g, &ldb, &one, f1, &ldb, 1, 1);
   }
   if (k > 0) {
-    /* y2 = K22^-1 f2 = sign * S^-1 f2 */
-    int info = 0;
-    if (s->rfp)
-      dpftrs_("N", "U", &k, &nrhs, s->S, f2, &ldb, &info, 1, 1);
-    else
-      dpotrs_("U", &k, &nrhs, s->S, &s->lds, f2, &ldb, &info, 1);
-    if (info != 0)
-      return frond__fail(err, FROND_ERR_LAPACK, "ldlt: %s: argument %d is invalid",
-                         s->rfp ? "dpftrs" : "dpotrs", -info);
-    if (s->sign < 0)
-      for (int c = 0; c < nrhs; c++)
-        for (int i = 0; i < k; i++) f2[i + (size_t)c * ldb] = -f2[i + (size_t)c * ldb];
+    frond_status st = solve22(ctx, k, nrhs, f2, ldb, err); /* y2 = K22^-1 f2 */
+    if (st < 0) return st;
   }
   if (m > 0) {
     /* b = R^-1 (f1 - K12 y2); then (y1, y2, b) in the frame's order */
@@ -223,6 +214,31 @@ frond_status frond__saddle_solve_chol(const frond__saddle *s, int nrhs, double *
       }
   }
   return FROND_OK;
+}
+
+/* K22^-1 = sign * S^-1 from the Cholesky factor of S. */
+static frond_status chol_solve22(const void *ctx, int k, int nrhs, double *f2, int ldb,
+                                 frond_error *err)
+{
+  const frond__saddle *s = ctx;
+  int info = 0;
+  if (s->rfp)
+    dpftrs_("N", "U", &k, &nrhs, s->S, f2, &ldb, &info, 1, 1);
+  else
+    dpotrs_("U", &k, &nrhs, s->S, &s->lds, f2, &ldb, &info, 1);
+  if (info != 0)
+    return frond__fail(err, FROND_ERR_LAPACK, "ldlt: %s: argument %d is invalid",
+                       s->rfp ? "dpftrs" : "dpotrs", -info);
+  if (s->sign < 0)
+    for (int c = 0; c < nrhs; c++)
+      for (int i = 0; i < k; i++) f2[i + (size_t)c * ldb] = -f2[i + (size_t)c * ldb];
+  return FROND_OK;
+}
+
+frond_status frond__saddle_solve_chol(const frond__saddle *s, int nrhs, double *B, int ldb,
+                                      frond_error *err)
+{
+  return frond__saddle_solve(s, nrhs, B, ldb, chol_solve22, s, err);
 }
 
 frond_status frond__saddle_inverse_diag_chol(const frond__saddle *s, double *d, frond_error *err)

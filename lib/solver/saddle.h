@@ -11,7 +11,8 @@
  * block), S = sign * K22 = U^T U is SPD: M x = f is solved by one Cholesky
  * of order n - m and triangular solves with R (Beatson, Light and Billings
  * 2000, among others).  That is half the flops of Bunch-Kaufman's LDL^T,
- * and LAPACK's dpotrf runs at a higher rate than dsytrf.  Private to ldlt.
+ * and LAPACK's dpotrf runs at a higher rate than dsytrf.  Private to ldlt
+ * and tsvd (which truncates K22's spectrum in the same frame).
  * Not installed. */
 #ifndef FROND_SOLVER_SADDLE_H
 #define FROND_SOLVER_SADDLE_H
@@ -72,6 +73,18 @@ frond_status frond__saddle_z(const frond__saddle *s, const double *V, double *W,
  * frame (Q^T) or back (Q). */
 frond_status frond__saddle_to_frame(const frond__saddle *s, int nrhs, double *B, int ldb,
                                     int back, frond_error *err);
+
+/* Solve M' y = g in the frame (right-hand sides mapped by
+ * frond__saddle_to_frame), given a solve with K22 of order k = n - m that
+ * overwrites f2 (k x nrhs, leading dimension ldb) with K22^-1 f2 (or a
+ * pseudo-inverse's product): the constraints and R's triangular solves
+ * are exact, so polynomial data gives its polynomial whatever K22's
+ * solve does.  s->top must hold M'(0:m, 0:n). */
+typedef frond_status (*frond__saddle_solve22_fn)(const void *ctx, int k, int nrhs, double *f2,
+                                                 int ldb, frond_error *err);
+frond_status frond__saddle_solve(const frond__saddle *s, int nrhs, double *B, int ldb,
+                                 frond__saddle_solve22_fn solve22, const void *ctx,
+                                 frond_error *err);
 
 /* Solve M' y = g in the frame with the Cholesky factor (s->chol = 1). */
 frond_status frond__saddle_solve_chol(const frond__saddle *s, int nrhs, double *B, int ldb,
