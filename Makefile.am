@@ -353,5 +353,21 @@ fuzz:
 	  $(SHELL) '$(top_srcdir)/tests/fuzz/run.sh' '$(top_srcdir)' '$(abs_top_builddir)'
 .PHONY: fuzz
 
-clean-local: python-clean
+clean-local: python-clean doc-clean
 	rm -rf examples/leaf-output examples/pde-leaf-output _build-fuzz
+
+# ---- the API reference: make doc ---------------------------------------------------------
+# doxygen over the public headers (lib/frond.h, lib/frond/*.h) with doc/Doxyfile, which
+# configure writes from doc/Doxyfile.in, into the build tree's doc/api (HTML).  Every
+# entity and parameter must be documented: any warning fails the target.
+doc: doc/Doxyfile
+	@if test -z '$(DOXYGEN)'; then \
+	  echo "make doc: doxygen was not found by configure; install it (Debian: apt-get install doxygen) and run configure again" >&2; \
+	  exit 1; \
+	fi
+	rm -rf doc/api
+	$(DOXYGEN) doc/Doxyfile
+	@echo "make doc: the API reference is in $(abs_top_builddir)/doc/api/index.html"
+doc-clean:
+	rm -rf doc/api
+.PHONY: doc doc-clean

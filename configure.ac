@@ -194,6 +194,11 @@ AS_IF([test $have_python = no], [
 ])
 AM_CONDITIONAL([HAVE_PYTHON], [test $have_python = yes])
 
+dnl ---- the API reference (make doc): Doxygen over the public headers -----------
+dnl Optional: without doxygen everything builds and `make doc` says what to install.
+AC_CHECK_PROGS([DOXYGEN], [doxygen])
+AC_CONFIG_FILES([doc/Doxyfile])
+
 AC_CONFIG_FILES([Makefile frond.pc])
 AC_OUTPUT
 
@@ -212,4 +217,5 @@ frond $PACKAGE_VERSION configuration
   cairo              $have_cairo
   python3 (bench)    $PYTHON3
   Python package     $frond_python_summary
+  Doxygen (make doc) ${DOXYGEN:-no (install doxygen for the API reference)}
 ])
