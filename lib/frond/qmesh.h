@@ -8,6 +8,20 @@
  * socket pair.  Calls are reentrant and run in parallel from many threads;
  * each costs a process start and Gmsh's loading (about 0.2 s).  Built only
  * when Gmsh was found at configure time. */
+/**
+ * @file frond/qmesh.h
+ * @brief Quality meshing of a polygon with Gmsh (the seed's EasyMesh step),
+ *        run in a helper process.
+ *
+ * Gmsh's C API is process-global and changes its process's environment,
+ * locale, stack limit and OpenMP thread count, so it never runs in the
+ * caller's process: each call starts frond's helper program frond-qmesh
+ * (installed in $(libexecdir)/frond; the environment variable FROND_QMESH
+ * names another) and exchanges the polygon and the mesh with it over a
+ * socket pair.  Calls are reentrant and run in parallel from many threads;
+ * each costs a process start and Gmsh's loading (about 0.2 s).  Built only
+ * when Gmsh was found at configure time.
+ */
 #ifndef FROND_QMESH_H
 #define FROND_QMESH_H
 
@@ -17,25 +31,41 @@
 extern "C" {
 #endif
 
-/* 1 when the Gmsh helper is there to run (FROND_QMESH, the installed one,
- * or the build tree's). */
+/**
+ * @brief Whether the Gmsh helper is there to run.
+ * @return 1 when a helper is found (FROND_QMESH, the installed one, or the
+ *         build tree's), else 0
+ */
 int frond_qmesh_available(void);
 
-/* Mesh the simple polygon boundary (nb >= 3 vertices, xy interleaved, either
- * orientation, not closed by repeating the first vertex) with triangles of
- * target edge length h > 0, keeping the polygon's vertices as nodes.  An
- * optional guide polyline (nguide >= 2 vertices, strictly inside the polygon,
- * or nguide = 0 and guide NULL) is embedded so that mesh edges follow it, as
- * the seed's vertical line does.  On success *xy is an array of
- * 2 * *n node coordinates and *on_boundary an array of *n flags (1:
- * the node lies on the polygon), both the caller's to frond_free; *tri (may be NULL
- * to skip) receives 3 * *ntri 0-based vertex indices of Gmsh's triangles.
- * Errors: FROND_ERR_INVALID (fewer than 3 vertices, non-finite numbers,
- * h <= 0, a self-intersecting polygon, a guide outside the polygon),
- * FROND_ERR_RANGE (h so small that more than 10^7 nodes would be made),
- * FROND_ERR_UNSUPPORTED (no Gmsh, or no helper to run), FROND_ERR_NOMEM; a
- * Gmsh failure is FROND_ERR_INVALID with Gmsh's own message, and so is a
- * helper that dies or answers nonsense (with how it ended). */
+/**
+ * @brief Mesh a simple polygon with triangles of a target edge length,
+ *        keeping the polygon's vertices as nodes.
+ *
+ * @param nb the number of polygon vertices, at least 3 (either
+ *        orientation, not closed by repeating the first vertex)
+ * @param boundary 2nb coordinates, interleaved
+ * @param h the target edge length, > 0
+ * @param nguide the number of vertices of an optional guide polyline,
+ *        >= 2, strictly inside the polygon, which mesh edges follow (as the
+ *        seed's vertical line does); 0 for none
+ * @param guide 2 * nguide coordinates, or NULL when nguide is 0
+ * @param n receives the number of nodes
+ * @param xy receives 2 * *n node coordinates, the caller's to frond_free()
+ * @param on_boundary receives *n flags (1: the node lies on the polygon),
+ *        the caller's to frond_free()
+ * @param ntri receives the number of triangles (may be NULL with @p tri)
+ * @param tri receives 3 * *ntri 0-based vertex indices of Gmsh's triangles,
+ *        the caller's to frond_free(); may be NULL to skip
+ * @param err receives the message on failure (may be NULL)
+ * @return #FROND_OK; #FROND_ERR_INVALID (fewer than 3 vertices, non-finite
+ *         numbers, h <= 0, a self-intersecting polygon, a guide outside the
+ *         polygon, NULL outputs; also a Gmsh failure, with Gmsh's own
+ *         message, and a helper that dies or answers nonsense, with how it
+ *         ended); #FROND_ERR_RANGE (h so small that more than 10^7 nodes
+ *         would be made); #FROND_ERR_UNSUPPORTED (no Gmsh, or no helper to
+ *         run); #FROND_ERR_NOMEM
+ */
 frond_status frond_qmesh_polygon(frond_index nb, const double *boundary, double h,
                                  frond_index nguide, const double *guide, frond_index *n,
                                  double **xy, unsigned char **on_boundary, frond_index *ntri,

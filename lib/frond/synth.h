@@ -11,6 +11,23 @@
  * global state; the coordinates go through libm, so another C library may
  * change their last bit).  The formulas and constants are written out at the
  * top of lib/leaf/synth.c. */
+/**
+ * @file frond/synth.h
+ * @brief Synthetic leaf scans with a known true surface (what `frond
+ *        synth-leaf` writes).
+ *
+ * A virtual leaf in its own frame (x along the midrib from the petiole to
+ * the tip, y across, z up): an ovate outline with a wavy margin, a V-shaped
+ * fold along the midrib, a curl of the blade towards the tip and across, a
+ * gentle random undulation, sampled by a virtual line scanner (parallel scan
+ * lines with jitter along them), given normal noise along z, a few gross
+ * outliers, an optional petiole, and finally moved by a rigid motion into
+ * "scanner" coordinates.  Every random choice comes from the seed, so a seed
+ * reproduces a scan on every machine (private xoshiro256** streams, no
+ * global state; the coordinates go through libm, so another C library may
+ * change their last bit).  The formulas and constants are written out at the
+ * top of lib/leaf/synth.c.
+ */
 #ifndef FROND_SYNTH_H
 #define FROND_SYNTH_H
 
@@ -20,33 +37,48 @@
 extern "C" {
 #endif
 
+/** @brief The virtual leaf and scanner; start from frond_synth_leaf_defaults(). */
 typedef struct frond_synth_leaf_options {
-  frond_index points;   /* scan points on the blade (default 4000) */
-  double length;        /* blade length, mm (default 80) */
-  double width;         /* blade width at its widest, mm (default 45) */
-  double fold;          /* midrib fold: rise of the margin per unit |y|, (default 0.12) */
-  double curl;          /* curvature of the blade along the midrib, 1/mm (default 0.004) */
-  double wave;          /* margin wave amplitude as a fraction of the width (default 0.03) */
-  int waves;            /* number of margin waves along each side (default 7) */
-  double undulation;    /* amplitude of the random surface undulation, mm (default 0.6) */
-  double noise;         /* noise sigma as a fraction of the height range (default 0.005) */
-  frond_index outliers; /* gross outliers (default 3) */
-  double petiole;       /* petiole length, mm (0: none, default 0) */
-  double tilt;          /* tilt of the leaf plane in the scanner frame, degrees (default 25) */
-  uint64_t seed;        /* random seed (default 1) */
+  frond_index points;   /**< scan points on the blade, 100..10^7 (default 4000) */
+  double length;        /**< blade length, mm, in (0, 1e6] (default 80) */
+  double width;         /**< blade width at its widest, mm, in (0, 1e6] (default 45) */
+  double fold;          /**< midrib fold: rise of the margin per unit |y| (default 0.12) */
+  double curl;          /**< curvature of the blade along the midrib, 1/mm (default 0.004) */
+  double wave;          /**< margin wave amplitude relative to the local half-width, in
+                             [0, 0.5] (default 0.03) */
+  int waves;            /**< number of margin waves along each side, 0..1000 (default 7) */
+  double undulation;    /**< amplitude of the random surface undulation, mm (default 0.6) */
+  double noise;         /**< noise sigma as a fraction of the height range, in [0, 0.2]
+                             (default 0.005) */
+  frond_index outliers; /**< gross outliers, 0..10^7 (default 3) */
+  double petiole;       /**< petiole length, mm, in [0, 10 x length] (0: none, the default) */
+  double tilt;          /**< tilt of the leaf plane in the scanner frame, degrees, in
+                             [-90, 90] (default 25) */
+  uint64_t seed;        /**< random seed (default 1) */
 } frond_synth_leaf_options;
 
-/* Fill o with the defaults above. */
+/**
+ * @brief Fill synthetic-leaf options with the defaults.
+ * @param o the options; NULL does nothing
+ */
 void frond_synth_leaf_defaults(frond_synth_leaf_options *o);
 
-/* Make a scan.  *xyz (3 * *n, scanner coordinates) are the noisy points;
- * *truth (3 * *n) the noiseless points they were made from (the true surface
- * point each scan point measures), NaN for the gross outliers; *sigma the
- * noise standard deviation in scanner units.  Both arrays are the caller's
- * to frond_free.  Errors: FROND_ERR_INVALID (an option out of range:
- * points < 100 or > 10^7, non-positive sizes, noise < 0 or > 0.2, fold or
- * curl so large the leaf is not a height field over its own plane),
- * FROND_ERR_NOMEM. */
+/**
+ * @brief Make a scan.
+ * @param o the options
+ * @param n receives the number of points (the blade's, the petiole's and
+ *        the outliers)
+ * @param xyz receives 3 * *n noisy points, scanner coordinates, the
+ *        caller's to frond_free()
+ * @param truth receives 3 * *n noiseless points they were made from (the
+ *        true surface point each scan point measures), NaN for the gross
+ *        outliers; the caller's to frond_free()
+ * @param sigma receives the noise standard deviation in scanner units
+ * @param err receives the message on failure (may be NULL)
+ * @return #FROND_OK; #FROND_ERR_INVALID (NULL arguments, an option out of
+ *         range, fold, curl or undulation so large the leaf is not a height
+ *         field over its own plane); #FROND_ERR_NOMEM
+ */
 frond_status frond_synth_leaf(const frond_synth_leaf_options *o, frond_index *n, double **xyz,
                               double **truth, double *sigma, frond_error *err);
 
