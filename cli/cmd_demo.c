@@ -44,7 +44,11 @@ static void demo_help(void)
          "Fit Franke's function at N Halton sites (default 100) with every kernel\n"
          "(the global RBF interpolant, TSVD solver) and with every Clough-Tocher\n"
          "scheme, and print the errors on a 33 x 33 grid of the unit square.\n"
-         "Needs no files.\n");
+         "Needs no files.\n"
+         "\n"
+         "options:\n"
+         "  -n, --sites N   Halton sites, 10..5000 [100]\n"
+         "  -h, --help      print this help\n");
 }
 
 int cli_cmd_demo(int argc, char **argv)
