@@ -126,6 +126,8 @@ AM_TESTS_ENVIRONMENT = \
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \
 	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh tests/cli/test_npy.sh
+# the man page against every subcommand's --help and option table, and its rendering
+CLI_TESTS += tests/cli/test_manpage.sh
 # the README's library example is built and run with the tests
 check_PROGRAMS = examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
 	examples/pde/leaf_poisson
@@ -336,6 +338,13 @@ AM_TESTS_ENVIRONMENT += \
 	FROND_BUILDDIR='$(abs_top_builddir)'; export FROND_BUILDDIR;
 EXTRA_DIST += $(PYTHON_TESTS) tests/python/common.sh tests/python/util.py \
 	tests/python/test_frond.py tests/python/test_scipy.py bench/python_vs_scipy.py doc/python.md
+
+# doc/tutorial.md's three walk-throughs, run as written against the build tree and checked
+# where the text states a result (tests/doc/tutorial.sh; each skips visibly what cannot run)
+DOC_TESTS = tests/doc/test_tutorial_compare.sh tests/doc/test_tutorial_leaf.sh \
+	tests/doc/test_tutorial_c.sh
+TESTS += $(DOC_TESTS)
+EXTRA_DIST += $(DOC_TESTS) tests/doc/tutorial.sh doc/tutorial.md
 
 dist_man_MANS = doc/frond.1
 

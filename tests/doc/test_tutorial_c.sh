@@ -1,0 +1,4 @@
+#!/bin/sh
+# doc/tutorial.md, walk-through 3: calling the library from C with pkg-config; run and
+# checked by tests/doc/tutorial.sh.
+exec "$(dirname "$0")/tutorial.sh" 3

@@ -1,0 +1,4 @@
+#!/bin/sh
+# doc/tutorial.md, walk-through 2: fitting a leaf scan, its report and pictures; run and
+# checked by tests/doc/tutorial.sh.
+exec "$(dirname "$0")/tutorial.sh" 2
