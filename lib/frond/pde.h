@@ -29,10 +29,17 @@
  * -Laplacian u = f at the interior nodes, u = g at Dirichlet boundary
  * nodes, du/dn = g at Neumann boundary nodes (n the outward unit normal).
  *
- * | method | |
- * |--------|-|
- * | kansa  | Kansa's global unsymmetric collocation: u = sum_j a_j phi(|x - x_j|) plus a polynomial, one dense system of the node count, solved by TSVD (default) or LU; spectrally accurate for smooth problems and smooth kernels; for up to a few thousand nodes |
- * | rbf-fd | RBF-generated finite differences: at each node the weights of the operator on its k nearest nodes, from a polyharmonic spline (PHS r^3 by default) augmented with polynomials of degree p (default 4), assembled into a sparse matrix with 64-bit indices and solved by UMFPACK (default) or PETSc; accuracy of order about p - 1 in h; scales to millions of nodes |
+ * Two methods:
+ * - **kansa**: Kansa's global unsymmetric collocation: u = sum_j a_j
+ *   phi(‖x - x_j‖) plus a polynomial, one dense system of the node count,
+ *   solved by TSVD (default) or LU; spectrally accurate for smooth problems
+ *   and smooth kernels; for up to a few thousand nodes.
+ * - **rbf-fd**: RBF-generated finite differences: at each node the weights
+ *   of the operator on its k nearest nodes, from a polyharmonic spline (PHS
+ *   r^3 by default) augmented with polynomials of degree p (default 4),
+ *   assembled into a sparse matrix with 64-bit indices and solved by UMFPACK
+ *   (default) or PETSc; accuracy of order about p - 1 in h; scales to
+ *   millions of nodes.
  *
  * Both work in the nodes' own frame (centre of the bounding box, scale a
  * power of two), so a problem moved or scaled by any factor gives the same
