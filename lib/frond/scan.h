@@ -55,7 +55,7 @@ frond_status frond_scan_read(const char *path, frond_index *n, double **xyz, fro
  * @brief frond_scan_read() from an open stream (standard input, a pipe),
  *        read to its end and not closed.
  * @param f the stream
- * @param name the stream's name in messages
+ * @param name the stream's name in messages (NULL: "<stream>")
  * @param n receives the number of points
  * @param xyz receives 3 * *n coordinates, the caller's to frond_free()
  * @param err receives the message on failure (may be NULL)
