@@ -66,7 +66,7 @@ lib_libfrond_la_SOURCES = \
 	lib/core/blas.h lib/core/blas_threads.c lib/core/threads.h lib/neighbor/grid.h lib/neighbor/grid.c \
 	lib/solver/solver_impl.h lib/solver/dense.h lib/solver/dense.c lib/solver/factor.c \
 	lib/solver/options.c lib/solver/registry.c lib/solver/rcond.c lib/solver/csc.c lib/solver/nd.c \
-	lib/solver/lu.c lib/solver/ldlt.c lib/solver/saddle.c lib/solver/saddle_rfp.c lib/solver/saddle.h lib/solver/cholesky.c lib/solver/tsvd.c \
+	lib/solver/lu.c lib/solver/ldlt.c lib/solver/saddle.c lib/solver/saddle_rfp.c lib/solver/saddle.h lib/solver/cholesky.c lib/solver/tsvd.c lib/solver/auto.c \
 	$(SPARSE_SOURCES) \
 	lib/basis/basis.h lib/basis/poly.c lib/basis/assemble.c lib/basis/sparse.c lib/basis/small_lu.c \
 	lib/shape/shape_impl.h lib/shape/registry.c lib/shape/settings.c lib/shape/franke.c \

@@ -11,7 +11,9 @@
           C is fixed for both, Franke's rule 1.25 D / sqrt(n) (frond.shape(...,
           strategy="franke")), not Rippa's search, which scipy has no peer for.
           S = lu is like with like (scipy solves the same saddle system by LU);
-          ldlt (frond's symmetric solver) and tsvd (frond's default) are shown too.
+          frond's default (auto: ldlt's null-space Cholesky where tsvd would
+          truncate nothing, else tsvd), ldlt and tsvd (the seed's solver) are
+          shown too.
   CT      frond.Interpolator(xy, f, scheme="ct-nielson") against
           scipy.interpolate.CloughTocher2DInterpolator(xy, f): Clough-Tocher on the
           Delaunay triangulation with Nielson's gradients (the elements' edge
@@ -49,7 +51,8 @@ CASES = {
     "scipy-rbf": ("mq", "scipy RBFInterpolator(kernel='multiquadric', epsilon=1/C, degree=0)"),
     "frond-rbf-lu": ("mq", "frond.RBF(kernel='mq', c=C, degree=0, solver='lu')"),
     "frond-rbf-ldlt": ("mq", "frond.RBF(kernel='mq', c=C, degree=0, solver='ldlt')"),
-    "frond-rbf-tsvd": ("mq", "frond.RBF(kernel='mq', c=C, degree=0) (solver tsvd, the default)"),
+    "frond-rbf-default": ("mq", "frond.RBF(kernel='mq', c=C, degree=0) (frond's default solver, auto)"),
+    "frond-rbf-tsvd": ("mq", "frond.RBF(kernel='mq', c=C, degree=0, solver='tsvd')"),
     "scipy-ct": ("ct", "scipy CloughTocher2DInterpolator"),
     "frond-ct-nielson": ("ct", "frond.Interpolator(scheme='ct-nielson')"),
 }
@@ -93,7 +96,8 @@ def child(case, n, m, c, profile):
             obj = RBFInterpolator(xy, f, kernel="multiquadric", epsilon=1.0 / c, degree=0)
         elif case.startswith("frond-rbf"):
             solver = case.split("-")[-1]
-            obj = frond.RBF(xy, f, kernel="mq", c=c, degree=0, solver=solver)
+            given = {} if solver == "default" else {"solver": solver}
+            obj = frond.RBF(xy, f, kernel="mq", c=c, degree=0, **given)
         elif case == "scipy-ct":
             obj = CloughTocher2DInterpolator(xy, f)
         else:
@@ -136,8 +140,10 @@ def profile_frond(frond, obj, xy, f, q, c, case):
         err = _lib.Error()
         t0 = time.perf_counter()
         L.frond_rbf_create(ctypes.byref(r), None, err)
-        for k, v in (("kernel", "mq"), ("c", repr(c)), ("degree", "0"),
-                     ("solver", case.split("-")[-1])):
+        opts = [("kernel", "mq"), ("c", repr(c)), ("degree", "0")]
+        if case.split("-")[-1] != "default":
+            opts.append(("solver", case.split("-")[-1]))
+        for k, v in opts:
             L.frond_rbf_set_option(r, k.encode(), v.encode())
         L.frond_rbf_fit(r, xy.shape[0], _lib.dptr(xy), 1, _lib.dptr(f))
         res["fit_c"] = time.perf_counter() - t0

@@ -385,7 +385,7 @@ static void help(FILE *f)
           "\n"
           "Triangulated schemes (all but rbf) are measured only at the test points inside\n"
           "the convex hull of the fitted sites ('points tested' counts them); rbf at all.\n"
-          "Defaults as in frond interp: kernel mq, c by Rippa, solver tsvd.\n"
+          "Defaults as in frond interp: kernel mq, c by Rippa, solver auto.\n"
           "\n"
           "Exit status: 0 when at least one scheme ran, 1 bad input or every scheme\n"
           "failed, 2 wrong command line.\n");

@@ -80,7 +80,7 @@ static void help(FILE *f)
           "                      density for a compact kernel on a sparse solver), rippa,\n"
           "                      franke, hardy, density, or a positive number (Wendland:\n"
           "                      the support radius)\n"
-          "  --solver NAME       linear solver (default tsvd), those built in:\n");
+          "  --solver NAME       linear solver (default auto), those built in:\n");
   for (int i = 0; frond_solver_at(i); i++)
     fprintf(f, "                        %-14s %s\n", frond_solver_at(i)->name,
             frond_solver_at(i)->description);

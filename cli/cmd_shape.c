@@ -67,7 +67,7 @@ static void help(FILE *f)
              "what auto picks):\n"
              "  --kernel NAME    kernel whose c is chosen (default mq)\n"
              "  --degree D       polynomial degree, -1..6 (default: the kernel's minimum)\n"
-             "  --solver NAME    solver of the fit (default tsvd); rippa's trials use it when\n"
+             "  --solver NAME    solver of the fit (default auto); rippa's trials use it when\n"
              "                   it is dense, else lu\n"
              "  --tsvd-tol X     tsvd truncation, relative to the largest singular value\n"
              "  --norm l1|l2     norm of the leave-one-out errors (default l1)\n"

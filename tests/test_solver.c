@@ -9,11 +9,11 @@
 
 #include "testutil.h"
 
-#define ALL_DENSE 4
+#define ALL_DENSE 5
 static const frond_solver *dense_solver(int i)
 {
   const frond_solver *s[ALL_DENSE] = {frond_solver_lu, frond_solver_cholesky, frond_solver_tsvd,
-                                      frond_solver_ldlt};
+                                      frond_solver_ldlt, frond_solver_auto};
   return s[i];
 }
 
@@ -888,16 +888,16 @@ END_TEST
 
 /* ---- LDL^T, owned buffers, refactorization, options ----------------------------------------- */
 
-/* A symmetric indefinite saddle-point matrix [A P; P^T 0] of MQ on random
- * sites with linear polynomials, n sites + 3. */
-static double *saddle(int n, unsigned long long seed, int *order)
+/* A symmetric indefinite saddle-point matrix [A P; P^T 0] of MQ
+ * sqrt(c2 + r^2) on random sites with linear polynomials, n sites + 3. */
+static double *saddle_c(int n, unsigned long long seed, double c2, int *order)
 {
   int N = n + 3;
   double *xy = random_vector(2 * n, seed), *a = alloc_d((frond_index)N * N);
   for (int j = 0; j < n; j++) {
     for (int i = 0; i < n; i++) {
       double dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1];
-      a[i + j * N] = sqrt(0.25 + dx * dx + dy * dy);
+      a[i + j * N] = sqrt(c2 + dx * dx + dy * dy);
     }
     double p[3] = {1, xy[2 * j], xy[2 * j + 1]};
     for (int k = 0; k < 3; k++) a[j + (n + k) * N] = a[(n + k) + j * N] = p[k];
@@ -906,6 +906,134 @@ static double *saddle(int n, unsigned long long seed, int *order)
   *order = N;
   return a;
 }
+
+static double *saddle(int n, unsigned long long seed, int *order)
+{
+  return saddle_c(n, seed, 0.25, order);
+}
+
+/* The right-hand side of the plane 0.3 - 1.1 x + 0.7 y at the sites of
+ * saddle_c(n, seed, ...), with zero constraints. */
+static double *plane_rhs(int n, unsigned long long seed)
+{
+  double *xy = random_vector(2 * n, seed), *b = alloc_d(n + 3);
+  for (int i = 0; i < n; i++) b[i] = 0.3 - 1.1 * xy[2 * i] + 0.7 * xy[2 * i + 1];
+  b[n] = b[n + 1] = b[n + 2] = 0;
+  free(xy);
+  return b;
+}
+
+/* How far the MQ interpolant with coefficients x (of saddle_c(n, seed,
+ * c2)) is from plane_rhs's plane, at 50 random points. */
+static double plane_miss(int n, unsigned long long seed, double c2, const double *x)
+{
+  double *xy = random_vector(2 * n, seed), *z = random_vector(100, seed + 1), worst = 0;
+  for (int q = 0; q < 50; q++) {
+    double zx = z[2 * q], zy = z[2 * q + 1], s = x[n] + x[n + 1] * zx + x[n + 2] * zy;
+    for (int j = 0; j < n; j++) {
+      double dx = zx - xy[2 * j], dy = zy - xy[2 * j + 1];
+      s += x[j] * sqrt(c2 + dx * dx + dy * dy);
+    }
+    worst = fmax(worst, fabs(s - (0.3 - 1.1 * zx + 0.7 * zy)));
+  }
+  free(xy), free(z);
+  return worst;
+}
+
+/* tsvd truncates a marked saddle matrix in the polynomials' null space: a
+ * flat MQ (rank far below the order) still gives a plane its plane, which
+ * the whole-matrix truncation keeps only by luck (test_linear_precision's
+ * truncated row); and the frame's inverse diagonal is lu's where nothing
+ * is truncated. */
+START_TEST(test_tsvd_saddle_frame)
+{
+  const int n = 60;
+  int N;
+  double *a = saddle_c(n, 91, 1e6, &N), *b = plane_rhs(n, 91), *x = alloc_d(N);
+  frond_matrix A = dense(N, a, N, 1);
+  A.nconstraint = 3;
+  A.definite_sign = -1;
+  frond_factor *f = NULL;
+  ck_assert_int_ge(factor_solve(frond_solver_tsvd, &A, NULL, b, x, &f), 0);
+  ck_assert_int_lt(frond_factor_rank(f), N - 10);
+  ck_assert_msg(plane_miss(n, 91, 1e6, x) < 1e-10, "missed by %g", plane_miss(n, 91, 1e6, x));
+  frond_factor_info info;
+  frond_factor_get_info(f, &info);
+  ck_assert_ptr_nonnull(strstr(info.method, "null-space"));
+  frond_factor_destroy(&f);
+  free(a);
+  /* well conditioned: the same diagonal of the inverse as lu */
+  a = saddle(n, 93, &N);
+  A = dense(N, a, N, 1);
+  A.nconstraint = 3;
+  A.definite_sign = -1;
+  frond_factor *fu = NULL;
+  double *dt = alloc_d(N), *du = alloc_d(N), *y = alloc_d(N);
+  ck_assert_int_ge(factor_solve(frond_solver_tsvd, &A, NULL, b, x, &f), 0);
+  ck_assert_int_ge(factor_solve(frond_solver_lu, &A, NULL, b, y, &fu), 0);
+  ck_assert_int_eq(frond_factor_rank(f), N);
+  ck_assert_int_eq(frond_factor_inverse_diag(f, dt, NULL), FROND_OK);
+  ck_assert_int_eq(frond_factor_inverse_diag(fu, du, NULL), FROND_OK);
+  double tol = 100 * 2.2e-16 / frond_factor_rcond(fu), dmax = 0, ymax = 0;
+  for (int i = 0; i < N; i++) dmax = fmax(dmax, fabs(du[i])), ymax = fmax(ymax, fabs(y[i]));
+  for (int i = 0; i < N; i++) {
+    REQUIRE(fabs(dt[i] - du[i]) <= tol * dmax);
+    REQUIRE(fabs(x[i] - y[i]) <= tol * ymax);
+  }
+  frond_factor_destroy(&f);
+  frond_factor_destroy(&fu);
+  free(a), free(b), free(x), free(y), free(dt), free(du);
+}
+END_TEST
+
+/* auto: ldlt's null-space Cholesky on a well-conditioned marked saddle
+ * matrix (tsvd's answer to rounding), tsvd itself on a flat one (its
+ * answer exactly), and tsvd on an unmarked matrix. */
+START_TEST(test_auto_chooses)
+{
+  const int n = 60;
+  int N;
+  const double c2[2] = {0.25, 1e6};
+  for (int k = 0; k < 2; k++) {
+    double *a = saddle_c(n, 91, c2[k], &N), *b = plane_rhs(n, 91), *x = alloc_d(N),
+           *y = alloc_d(N);
+    b[3] += 1; /* not a plane, so that the kernel part counts */
+    frond_matrix A = dense(N, a, N, 1);
+    A.nconstraint = 3;
+    A.definite_sign = -1;
+    frond_factor *fa = NULL, *ft = NULL;
+    ck_assert_int_ge(factor_solve(frond_solver_auto, &A, NULL, b, x, &fa), 0);
+    ck_assert_int_ge(factor_solve(frond_solver_tsvd, &A, NULL, b, y, &ft), 0);
+    frond_factor_info info;
+    frond_factor_get_info(fa, &info);
+    if (k == 0) {
+      ck_assert_msg(strstr(info.method, "Cholesky") != NULL, "method %s", info.method);
+      ck_assert_int_eq(frond_factor_rank(ft), N);
+      double tol = 100 * 2.2e-16 / frond_factor_rcond(fa), ymax = 0;
+      for (int i = 0; i < N; i++) ymax = fmax(ymax, fabs(y[i]));
+      for (int i = 0; i < N; i++) REQUIRE(fabs(x[i] - y[i]) <= tol * ymax);
+    } else {
+      ck_assert_msg(strstr(info.method, "dsyevd") != NULL, "method %s", info.method);
+      ck_assert_int_eq(frond_factor_rank(fa), frond_factor_rank(ft));
+      ck_assert_int_lt(frond_factor_rank(fa), N);
+      for (int i = 0; i < N; i++) REQUIRE(x[i] == y[i]);
+    }
+    frond_factor_destroy(&fa);
+    frond_factor_destroy(&ft);
+    free(a), free(b), free(x), free(y);
+  }
+  /* unmarked: tsvd */
+  double *p = random_spd(30, 5);
+  frond_matrix P = dense(30, p, 30, 1);
+  frond_factor *f = NULL;
+  ck_assert_int_eq(frond_factor_create(&f, frond_solver_auto, &P, NULL, NULL), FROND_OK);
+  frond_factor_info info;
+  frond_factor_get_info(f, &info);
+  ck_assert_msg(strstr(info.method, "auto: LAPACK dsyevd") != NULL, "method %s", info.method);
+  frond_factor_destroy(&f);
+  free(p);
+}
+END_TEST
 
 START_TEST(test_ldlt_matches_lu_on_saddle)
 {
@@ -1332,6 +1460,8 @@ static Suite *solver_suite(void)
   tcase_add_test(tc, test_tsvd_equals_lu_gaussian_rbf);
   tcase_add_test(tc, test_many_rhs_ldb);
   tcase_add_test(tc, test_inverse_diag);
+  tcase_add_test(tc, test_tsvd_saddle_frame);
+  tcase_add_test(tc, test_auto_chooses);
   tcase_add_test(tc, test_rank3_symmetric);
   tcase_add_test(tc, test_exactly_singular);
   tcase_add_test(tc, test_zero_matrix_tsvd);

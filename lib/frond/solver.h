@@ -345,9 +345,15 @@ extern const frond_solver *const frond_solver_lu;
 extern const frond_solver *const frond_solver_ldlt;
 /** @brief Dense Cholesky (LAPACK dpotrf); SPD matrices only. */
 extern const frond_solver *const frond_solver_cholesky;
-/** @brief Truncated eigen/singular value decomposition: rank-revealing, the
- *         default of the RBF fits. */
+/** @brief Truncated eigen/singular value decomposition: rank-revealing
+ *         (the seed's solver).  A symmetric saddle matrix with a polynomial
+ *         block of full rank is truncated in the polynomials' null space, so
+ *         that the polynomial part is never cut. */
 extern const frond_solver *const frond_solver_tsvd;
+/** @brief The default of the RBF fits: ldlt's null-space Cholesky where the
+ *         estimated reciprocal condition is at least 1e3 times tsvd.tol (where
+ *         tsvd would truncate nothing), else tsvd; rank-revealing. */
+extern const frond_solver *const frond_solver_auto;
 
 /**
  * @brief The solver registered under a name.

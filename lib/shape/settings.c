@@ -22,7 +22,7 @@ void frond_rbf_settings_default(frond_rbf_settings *s)
   s->shape = frond_shape_auto;
   s->c = NAN;
   s->degree = FROND_DEGREE_DEFAULT;
-  s->solver = frond_solver_tsvd;
+  s->solver = frond_solver_auto;
   frond_solver_options_default(&s->solver_opts);
   s->shape_opts.norm = 1;
 }
@@ -34,7 +34,7 @@ const frond_kernel *frond_rbf_settings_kernel(const frond_rbf_settings *s)
 
 const frond_solver *frond_rbf_settings_solver(const frond_rbf_settings *s)
 {
-  return s && s->solver ? s->solver : frond_solver_tsvd;
+  return s && s->solver ? s->solver : frond_solver_auto;
 }
 
 int frond_rbf_settings_degree(const frond_rbf_settings *s)

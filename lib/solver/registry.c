@@ -14,6 +14,7 @@ static const frond_solver *const *const builtin[] = {
   &frond_solver_ldlt,
   &frond_solver_cholesky,
   &frond_solver_tsvd,
+  &frond_solver_auto,
 #ifdef FROND_HAVE_CHOLMOD
   &frond__solver_cholmod,
 #endif

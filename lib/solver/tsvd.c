@@ -39,9 +39,10 @@ typedef struct tsvd_state {
   double *vt;     /* n x n, V^T from dgesdd: the first k rows are kept; NULL if symmetric */
   double *inv;    /* k reciprocals 1/lam_j or 1/s_j */
   double rcond;   /* min|lam| / max|lam| over all of them, before truncation (framed:
-                   * times P's (min|R_jj| / max|R_jj|)^2) */
+                   * K22's, with max|lam| at least ||K||) */
   double tol;     /* the relative truncation threshold */
   int framed;     /* 1: u, inv decompose K22 in the frame sd */
+  double scale;   /* framed: ||K||_2 (estimate), the scale of the truncation */
   frond__saddle sd;
 } tsvd_state;
 
@@ -125,6 +126,7 @@ static frond_status factor_symmetric(tsvd_state *s, double *a, double tol, frond
     if (v > amax) amax = v;
     if (v < amin) amin = v;
   }
+  if (s->framed && s->scale > amax) amax = s->scale;
   s->rcond = amax > 0 ? amin / amax : 0.0;
 
   /* Eigenvalues come in ascending order, so the dropped ones (near zero) sit in
@@ -238,8 +240,43 @@ static double rcond_r(const frond__saddle *sd)
   return rmax > 0 ? rmin / rmax : 0.0;
 }
 
+/* ||K||_2 of the symmetric n x n block at a (leading dimension lda), by a
+ * few power iterations from a positive vector (an estimate from below,
+ * within a few per cent for the kernel matrices, whose top eigenvalue
+ * stands apart).  Returns 0 when out of memory. */
+static double norm2_estimate(int n, const double *a, int lda)
+{
+  double *x = frond__malloc_array(n, sizeof *x), *y = frond__malloc_array(n, sizeof *y);
+  double lam = 0;
+  if (x && y) {
+    const int one = 1;
+    const double d1 = 1, d0 = 0;
+    for (int i = 0; i < n; i++) x[i] = 1.0 + (double)(i % 7) / 7;
+    for (int it = 0; it < 30; it++) {
+      double nx = dnrm2_(&n, x, &one);
+      if (!(nx > 0)) break;
+      for (int i = 0; i < n; i++) x[i] /= nx;
+      dsymv_("L", &n, &d1, a, &lda, x, &one, &d0, y, &one, 1);
+      double ny = dnrm2_(&n, y, &one);
+      if (it > 0 && fabs(ny - lam) <= 1e-3 * ny) {
+        lam = ny;
+        break;
+      }
+      lam = ny;
+      double *t = x;
+      x = y, y = t;
+    }
+  }
+  free(x), free(y);
+  return lam;
+}
+
 /* The saddle matrix (order N = n + m at a) in the null-space frame, K22
- * truncated.  Returns 0 (with nothing kept) when P is rank-deficient: the
+ * truncated.  The truncation is relative to ||K||, not to K22's largest
+ * eigenvalue: K22 = Z^T K Z is formed from K, so its rounding is eps ||K||,
+ * which for a flat kernel (K nearly c 1 1^T, which the frame removes)
+ * lies far above eps ||K22||; cutting at tol ||K|| drops that noise as the
+ * whole-matrix truncation does.  Returns 0 (with nothing kept) when P is rank-deficient: the
  * caller then decomposes the whole matrix, whose least-norm solution is
  * the best one can do when the sites do not determine the polynomials. */
 static frond_status factor_framed(tsvd_state *s, double *a, int m, int *done, frond_error *err)
@@ -253,6 +290,7 @@ static frond_status factor_framed(tsvd_state *s, double *a, int m, int *done, fr
   const int full = rr > 1e-10;
   frond__saddle_free(&s->sd);
   if (!full) return st;
+  const double knorm = norm2_estimate(n, a, N);
   if ((st = frond__saddle_factor(&s->sd, N, m, 1, a, 0, err)) < 0) return st;
   /* M'(0:m, 0:n), K11's upper triangle and K12, before K22 moves over it */
   double *top = frond__malloc_array((frond_index)m * n, sizeof *top);
@@ -270,15 +308,13 @@ static frond_status factor_framed(tsvd_state *s, double *a, int m, int *done, fr
     for (int i = j + 1; i < k; i++) a[i + (size_t)j * k] = a[j + (size_t)i * k];
   s->order = k;
   s->framed = 1;
+  s->scale = knorm;
   st = factor_symmetric(s, a, s->tol, err);
   if (st < 0) {
     s->framed = 0;
     frond__saddle_free(&s->sd);
     return st;
   }
-  /* what the frame's solve amplifies: K22's conditioning, and P's twice
-   * (R^-T into the frame, R^-1 back out) */
-  s->rcond *= rr * rr;
   *done = 1;
   return FROND_OK;
 }

@@ -147,7 +147,7 @@ class Interpolator:
     degree : int, optional
         Polynomial augmentation degree, -1..6 (default: the kernel's minimum).
     solver : str, optional
-        Linear solver (``'tsvd'`` by default; see :func:`frond.solvers`).
+        Linear solver (``'auto'`` by default: ldlt where tsvd would truncate nothing, else tsvd; see :func:`frond.solvers`).
     extrapolate : bool, optional
         Outside the convex hull of the sites, evaluate a local RBF (the
         global one for ct-rbf-global) instead of giving NaN.  The rbf
@@ -408,7 +408,7 @@ class RBF:
     degree : int, optional
         Polynomial degree -1..6 (default: the kernel's minimum).
     solver : str, optional
-        ``'tsvd'`` (default), ``'lu'``, ``'ldlt'``, ``'cholesky'``, and the
+        ``'auto'`` (default), ``'tsvd'``, ``'lu'``, ``'ldlt'``, ``'cholesky'``, and the
         sparse back ends built in (:func:`frond.solvers`).
     **options
         frond's RBF options: ``tsvd.tol``, ``rcond.warn``, ``rippa.norm``,

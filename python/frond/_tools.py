@@ -113,7 +113,7 @@ def shape(points, values=None, strategy="rippa", kernel="mq", degree=None, solve
     degree : int, optional
         Polynomial degree of rippa's fits (default: the kernel's minimum).
     solver : str, optional
-        Solver of rippa's fits (default ``'tsvd'``).
+        Solver of rippa's fits (default ``'auto'``).
     **options
         ``rippa.norm`` (1 or 2), ``rippa.cmin``, ``rippa.cmax``, ``rippa.scan``,
         ``density.sites``, ``tsvd.tol``: as ``frond interp --option``.
@@ -349,7 +349,7 @@ def compare(points, values, queries, truth, schemes=None):
     """Every interpolation scheme on one data set: the table ``frond compare`` prints.
 
     Each row fits ``points``/``values`` with one scheme (rbf once per kernel
-    mq, tps and phs3, with frond's defaults: c by Rippa, solver tsvd),
+    mq, tps and phs3, with frond's defaults: c by Rippa, solver auto),
     evaluates at ``queries`` and measures the errors against ``truth``.
     Triangulated schemes are measured only at the queries inside the
     triangulation (the convex hull of the sites).
