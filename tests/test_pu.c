@@ -371,18 +371,25 @@ END_TEST
 START_TEST(fit_refusals)
 {
   /* what only the fit can refuse: a sparse solver, pu.sites above
-   * pu.max_sites, a degree under the kernel's minimum */
+   * pu.max_sites, a degree under the kernel's minimum, a dense solver where
+   * no shape strategy runs (it would be ignored) */
   double *xy = test_random_sites(200, 16);
   frond_points *p = franke_points(200, xy);
-  const char *cases[][5] = {{"pu.sites", "100", "pu.max_sites", "50", NULL},
-                            {"kernel", "phs5", "degree", "1", NULL}};
-  for (int c = 0; c < 2; c++) {
+  const char *cases[][7] = {{"pu.sites", "100", "pu.max_sites", "50", NULL},
+                            {"kernel", "phs5", "degree", "1", NULL},
+                            {"solver", "lu", NULL},
+                            {"kernel", "mq", "c", "0.1", "solver", "lu", NULL}};
+  for (int c = 0; c < 4; c++) {
     frond_interp *it = pu(cases[c]);
     ck_assert_int_eq(frond_interp_fit(it, p), FROND_ERR_INVALID);
     ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "pu-rbf"));
     frond_interp_destroy(&it);
   }
-  frond_interp *it = pu(NULL);
+  /* ... but a solver runs Rippa's trials with MQ */
+  frond_interp *it = pu((const char *[]){"kernel", "mq", "solver", "lu", NULL});
+  ck_assert_int_ge(frond_interp_fit(it, p), 0);
+  frond_interp_destroy(&it);
+  it = pu(NULL);
   if (frond_interp_set_option(it, "solver", "umfpack") == FROND_OK) {
     ck_assert_int_eq(frond_interp_fit(it, p), FROND_ERR_UNSUPPORTED);
     ck_assert_ptr_nonnull(strstr(frond_interp_last_message(it), "small dense patch systems"));

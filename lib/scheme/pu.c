@@ -433,6 +433,13 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
                        "pu-rbf solves small dense patch systems (and runs the shape strategy's "
                        "trials on them), which solver %s does not take",
                        sv->name);
+  /* the patches are solved by small_lu; a solver only runs a per-patch
+   * shape strategy's trials, and would otherwise be ignored */
+  if (sv != frond_solver_auto && !(p->kernel->uses_c && set->shape))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "pu-rbf solves its patches itself; solver %s would only run the trials "
+                       "of a shape strategy choosing c per patch, and kernel %s has %s",
+                       sv->name, p->kernel->name, p->kernel->uses_c ? "c given" : "no c");
   p->npoly = p->degree >= 0 ? frond_poly_count(p->degree) : 0;
   int kmin = p->sites > 0 ? p->sites : (3 * p->npoly > 24 ? 3 * p->npoly : 24);
   int kmax = p->max_sites > 0 ? p->max_sites : 4 * kmin;
