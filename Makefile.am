@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 ACLOCAL_AMFLAGS = -I m4
 AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)
 AM_CFLAGS = $(FROND_CFLAGS) $(OPENMP_CFLAGS)
@@ -264,7 +265,10 @@ bench_bench_read_SOURCES = bench/bench_read.c
 bench_bench_read_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
-EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
+# the licence travels with binaries too
+dist_doc_DATA = README.md COPYING AUTHORS
+
+EXTRA_DIST = README.md COPYING AUTHORS quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
 	bench/run_bench.sh bench/rbf_vs_scipy.py bench/ct_vs_scipy.py bench/toms792.py bench/leaves.py \
 	doc/manual.md doc/accuracy.md doc/benchmarks.md doc/leaves.md \
 	doc/leaves/soybean-20190508T043118-pot1_1.png \

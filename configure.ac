@@ -1,3 +1,4 @@
+dnl SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 AC_PREREQ([2.69])
 AC_INIT([frond], [0.1.0], [], [frond])
 AC_CONFIG_SRCDIR([lib/frond.h])
@@ -74,15 +75,43 @@ AM_CONDITIONAL([HAVE_QHULL], [test "x$have_qhull" = xyes])
 dnl ---- SuiteSparse: Debian 12 ships no .pc files ---------------------------
 dnl frond_index is 64-bit: the 64-bit entry points (cholmod_l_*, umfpack_dl_*) are what
 dnl the back ends call, so those are what is checked.
+dnl UMFPACK and CHOLMOD's Supernodal module are GPL-2.0-or-later: a libfrond that
+dnl links either is covered by the GPL as a whole, so each can be left out
+dnl (--without-umfpack, --without-cholmod) to keep the build BSD-3-Clause.
+AC_ARG_WITH([cholmod],
+  [AS_HELP_STRING([--with-cholmod=auto|yes|no],
+    [build the CHOLMOD sparse Cholesky back end (GPL: SuiteSparse's Supernodal module; default auto)])],
+  [], [with_cholmod=auto])
+AC_ARG_WITH([umfpack],
+  [AS_HELP_STRING([--with-umfpack=auto|yes|no],
+    [build the UMFPACK sparse LU back end (GPL; default auto)])],
+  [], [with_umfpack=auto])
 have_cholmod=no; have_umfpack=no
-AC_CHECK_HEADER([suitesparse/cholmod.h], [
-  AC_CHECK_LIB([cholmod], [cholmod_l_start], [have_cholmod=yes; CHOLMOD_LIBS="-lcholmod -lsuitesparseconfig"], [], [$LAPACK_LIBS])])
-AC_CHECK_HEADER([suitesparse/umfpack.h], [
-  AC_CHECK_LIB([umfpack], [umfpack_dl_symbolic], [have_umfpack=yes; UMFPACK_LIBS="-lumfpack -lsuitesparseconfig"], [], [$LAPACK_LIBS])])
+AS_IF([test "x$with_cholmod" != xno], [
+  AC_CHECK_HEADER([suitesparse/cholmod.h], [
+    AC_CHECK_LIB([cholmod], [cholmod_l_start], [have_cholmod=yes; CHOLMOD_LIBS="-lcholmod -lsuitesparseconfig"], [], [$LAPACK_LIBS])])
+  AS_IF([test $have_cholmod = no && test "x$with_cholmod" = xyes],
+    [AC_MSG_ERROR([--with-cholmod=yes but CHOLMOD was not found (Debian: libsuitesparse-dev)])])
+])
+AS_IF([test "x$with_umfpack" != xno], [
+  AC_CHECK_HEADER([suitesparse/umfpack.h], [
+    AC_CHECK_LIB([umfpack], [umfpack_dl_symbolic], [have_umfpack=yes; UMFPACK_LIBS="-lumfpack -lsuitesparseconfig"], [], [$LAPACK_LIBS])])
+  AS_IF([test $have_umfpack = no && test "x$with_umfpack" = xyes],
+    [AC_MSG_ERROR([--with-umfpack=yes but UMFPACK was not found (Debian: libsuitesparse-dev)])])
+])
+frond_cholmod_summary=$have_cholmod; frond_umfpack_summary=$have_umfpack
+frond_gpl_parts=
 AS_IF([test $have_cholmod = yes], [AC_DEFINE([FROND_HAVE_CHOLMOD], [1], [CHOLMOD available])
-  frond_cholmod_licence=" (links CHOLMOD's Supernodal module: GPL; libfrond is then GPL as a whole)"])
+  frond_cholmod_summary="yes (GPL: SuiteSparse's Supernodal module; --without-cholmod leaves it out)"
+  frond_gpl_parts="CHOLMOD"])
 AS_IF([test $have_umfpack = yes], [AC_DEFINE([FROND_HAVE_UMFPACK], [1], [UMFPACK available])
-  frond_umfpack_licence=" (GPL; libfrond is then GPL as a whole)"])
+  frond_umfpack_summary="yes (GPL; --without-umfpack leaves it out)"
+  frond_gpl_parts="${frond_gpl_parts:+$frond_gpl_parts and }UMFPACK"])
+AS_IF([test $have_cholmod = no && test "x$with_cholmod" = xno], [frond_cholmod_summary="no (--without-cholmod)"])
+AS_IF([test $have_umfpack = no && test "x$with_umfpack" = xno], [frond_umfpack_summary="no (--without-umfpack)"])
+AS_IF([test -n "$frond_gpl_parts"],
+  [frond_licence="GPL-2.0-or-later as a whole (frond's code is BSD-3-Clause; libfrond links $frond_gpl_parts, GPL-2.0-or-later: see README, Licence)"],
+  [frond_licence="BSD-3-Clause (no GPL part linked into libfrond)"])
 AC_SUBST([CHOLMOD_LIBS])
 AC_SUBST([UMFPACK_LIBS])
 AM_CONDITIONAL([HAVE_CHOLMOD], [test $have_cholmod = yes])
@@ -111,18 +140,29 @@ AC_SUBST([MPIEXEC])
 AM_CONDITIONAL([HAVE_PETSC], [test $have_petsc = yes])
 AM_CONDITIONAL([PETSC_MODULE], [test $have_petsc = yes && test "x$enable_shared" = xyes])
 
-dnl ---- Gmsh (C API) ----------------------------------------------------------
-have_gmsh=no
+dnl ---- Gmsh (C API): --with-gmsh=auto|yes|no ---------------------------------
 dnl Linked only into the helper program frond-qmesh (lib/mesh/qmesh_helper.c),
 dnl which libfrond runs in a child process for each mesh: Gmsh's process-wide
 dnl state stays out of the caller's process, and programs that do not mesh do
-dnl not load Gmsh's ~90 libraries.
+dnl not load Gmsh's ~90 libraries.  Gmsh is GPL-2.0-or-later, so the helper is
+dnl too; libfrond itself does not link it.
+AC_ARG_WITH([gmsh],
+  [AS_HELP_STRING([--with-gmsh=auto|yes|no],
+    [build the Gmsh meshing helper frond-qmesh (GPL; default auto)])],
+  [], [with_gmsh=auto])
+have_gmsh=no
 GMSH_LIBS=
-AC_CHECK_HEADER([gmshc.h], [AC_CHECK_LIB([gmsh], [gmshInitialize], [have_gmsh=yes])])
+AS_IF([test "x$with_gmsh" != xno], [
+  AC_CHECK_HEADER([gmshc.h], [AC_CHECK_LIB([gmsh], [gmshInitialize], [have_gmsh=yes])])
+  AS_IF([test $have_gmsh = no && test "x$with_gmsh" = xyes],
+    [AC_MSG_ERROR([--with-gmsh=yes but Gmsh's C API was not found (Debian: libgmsh-dev)])])
+])
+frond_gmsh_summary=$have_gmsh
 AS_IF([test $have_gmsh = yes], [
   AC_DEFINE([FROND_HAVE_GMSH], [1], [Gmsh C API available (the helper frond-qmesh is built)])
   GMSH_LIBS=-lgmsh
-])
+  frond_gmsh_summary="yes (only in the helper frond-qmesh, which is then GPL; --without-gmsh leaves it out)"
+], [test "x$with_gmsh" = xno], [frond_gmsh_summary="no (--without-gmsh)"])
 AC_SUBST([GMSH_LIBS])
 AM_CONDITIONAL([HAVE_GMSH], [test $have_gmsh = yes])
 
@@ -204,12 +244,13 @@ frond $PACKAGE_VERSION configuration
   LAPACK/BLAS        $LAPACK_LIBS
   Check (tests)      $have_check
   Qhull (qhull_r)    $have_qhull
-  CHOLMOD            $have_cholmod$frond_cholmod_licence
-  UMFPACK            $have_umfpack$frond_umfpack_licence
+  CHOLMOD            $frond_cholmod_summary
+  UMFPACK            $frond_umfpack_summary
   PETSc              $have_petsc
-  Gmsh               $have_gmsh
+  Gmsh               $frond_gmsh_summary
   PLplot             $have_plplot
   cairo              $have_cairo
   python3 (bench)    $PYTHON3
   Python package     $frond_python_summary
+  licence            $frond_licence
 ])

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* bench_ct: how frond's Clough-Tocher interpolation scales with n, through
  * the library API.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* bench_delaunay: frond's incremental Delaunay triangulation against Qhull's,
  * and point location on the result.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* bench_dense: frond's dense global MQ fit against LAPACK's dgetrf alone, the
  * LDL^T and truncated-eigen fits beside it, and the throughput of
  * frond_rbf_eval.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The solver cost of RBF-FD against the classic 5-point finite-difference Laplacian: both
  * Poisson problems on the unit square with about N unknowns (Franke's function, Dirichlet),
  * solved by the same frond solver with the same options (default: petsc, GMRES with hypre's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* bench_nodes: node generation (frond_nodes_generate) and the mesh ratio, time per node.
  *
  *   make bench/bench_nodes && bench/bench_nodes [-r REPEATS] [-s SWEEPS] [-q] [N ...]

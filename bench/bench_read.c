@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* bench_read: the point-file reader against the disk (page-cache) throughput.
  *
  *   make -C _build bench/bench_read && _build/bench/bench_read [-n LINES] [-r REPEATS] [FILE]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """frond's triangulation schemes against scipy's CloughTocher2DInterpolator, same data, one run.
 
 n pseudo-random sites uniform in the unit square (default 100,000; fixed seed)

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """Run frond leaf on every shared leaf scan and write doc/leaves.md.
 
 For each scan: frond's default pipeline (smooth node values, ct-rbf-local)

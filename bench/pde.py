@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """The Poisson benchmark: frond pde poisson's convergence and cost, and an RBF-FD peer in
 NumPy/SciPy on the same nodes.  Writes doc/pde.md and its pictures.
 

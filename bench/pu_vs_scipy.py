@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """Large N: frond's pu-rbf, ct-rbf-local and ct-nielson against scipy's
 RBFInterpolator(neighbors=30, thin-plate) and CloughTocher2DInterpolator.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """The Python package frond against scipy.interpolate, in-process, same data.
 
   data    n = 3,000 pseudo-random sites in the unit square (fixed seed) with

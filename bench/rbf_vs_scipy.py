@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """frond's global MQ RBF interpolant against scipy's RBFInterpolator, same data, one run.
 
 For each n: n pseudo-random sites in the unit square (fixed seed) carrying

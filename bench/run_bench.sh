@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # Run frond's benchmarks and write doc/benchmarks.md.
 #
 #   bench/run_bench.sh            the full run (about a quarter of an hour; n = 8000

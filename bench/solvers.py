@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """Time and peak memory of frond's linear solvers against n, beside scipy, and a log-log plot.
 
 One frond interp process per (method, n) through the CLI, with -v (its

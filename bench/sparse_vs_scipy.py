@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """frond's sparse solvers against scipy on one compactly supported RBF system.
 
 Data: N sites uniform in [0,1]^2 (fixed seed), f = sin(3x) cos(2y) + 0.3 x^2,

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """Renka & Brown's TOMS 792 test suite: every frond scheme beside scipy and CSHEP2D.
 
 For each of the five node sets in ../shared/data/toms792, three sets of 100

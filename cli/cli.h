@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Shared pieces of the frond command: option parsing, strict number parsing,
  * one-line diagnostics, buffered output.  Private to cli/. */
 #ifndef FROND_CLI_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond compare: every scheme on one data set, one table row each: the errors
  * against a known truth (a test function on a grid, or held-out data), the
  * number of points they were measured at, and the fit and evaluation times. */

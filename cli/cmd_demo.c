@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond demo: a built-in accuracy table that needs no files.  Franke's test
  * function sampled at a Halton set of sites, fitted by every kernel with
  * its strategy for c, and measured on a 33 x 33 grid of the unit square. */

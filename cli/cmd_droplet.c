@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond droplet: droplet paths down a leaf surface fitted by frond leaf. */
 #include <errno.h>
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond interp: fit DATA (x y f) and evaluate at QUERY (x y), one output line
  * per query in query order. */
 #include <stdio.h>

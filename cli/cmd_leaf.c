@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond leaf: a leaf scan to a measured, pictured C1 surface. */
 #include <errno.h>
 #include <stdio.h>

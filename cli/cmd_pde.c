@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond pde poisson: a Poisson problem with a manufactured solution on a generated node set,
  * solved by Kansa's collocation or RBF-FD, measured at check points that are not nodes, and
  * reported as one line of key=value pairs. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond shape: run one shape-parameter strategy on DATA and print the chosen
  * c as the last token of one line. */
 #include <errno.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond synth-leaf: write a synthetic leaf scan (x y z lines) and, on
  * request, the noiseless points it was made from. */
 #ifdef HAVE_CONFIG_H

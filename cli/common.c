@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Helpers shared by the frond subcommands. */
 #define _GNU_SOURCE /* RTLD_DEFAULT */
 #include <errno.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond: the command-line front end.  Subcommands live in a table so that
  * adding one is one file and one line here. */
 #include <stdio.h>

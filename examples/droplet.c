@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Droplet paths on a fitted leaf, through the library API: the seed's
  * motivating application.  A synthetic scan (known surface) goes through the
  * leaf pipeline; droplets start at a few points across the blade and run

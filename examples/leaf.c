@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The seed's leaf reconstruction through the library API.
  *
  *   examples/leaf [SCAN [OUTDIR]]

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* A global RBF fitted across MPI ranks with frond's petsc solver: the way a
  * program that already uses MPI (or PETSc) calls frond.
  *

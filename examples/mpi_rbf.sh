@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # Runs the MPI example (examples/mpi_rbf.c) on two ranks for `make check`.
 # MPIEXEC comes from configure through the test environment; without it the
 # test is skipped (exit 77).  MPI_RBF overrides the program's path.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The smallest complete use of libfrond: fit scattered values with a
  * multiquadric RBF whose c is chosen by Rippa's leave-one-out method, then
  * evaluate values and gradients.  Built and run by `make check`. */

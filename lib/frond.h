@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond: scattered-data interpolation and PDEs on scattered nodes.
  * The umbrella header: include this one. */
 #ifndef FROND_H

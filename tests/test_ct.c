@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Clough-Tocher element and surface: polynomial reproduction (cubics by
  * the full element, quadratics only by the reduced one), interpolation of the
  * vertex and midpoint data, C1 across the inner micro-edges and across macro

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Droplet paths on fitted surfaces: straight lines down planes (under any
  * gravity), into the hollow of a bowl, limits, points on the surface, unit
  * 3-D speed, argument errors. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The nielson and lsq gradient estimators, called through their descriptors:
  * polynomial reproduction (linear for nielson, quadratic for lsq), finite
  * results on lattices and thin strips, convergence, agreement of nielson with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond_interp: every scheme behind one interface; C1 of the CT schemes
  * across edges; NaN outside the hull and extrapolation; caller meshes. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Check suite for the RBF kernels and their registry.
  *
  * Derivatives are checked against finite differences rather than against a

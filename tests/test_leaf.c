@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The leaf pipeline (frond/leaf.h): exact on noiseless quadratic scans,
  * the plane frame, invariance under rigid motion and scaling, accuracy
  * against the synthetic leaf's truth, areas, outlines, outliers, the petiole

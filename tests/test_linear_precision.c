@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Linear precision: every registered scheme but the global rbf (whose MQ
  * default has only a constant) reproduces a plane to rounding with default
  * options, on random sites, on layouts whose Delaunay triangulations look

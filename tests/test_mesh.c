@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Check suite for the triangulation module: exact predicates, incremental
  * and Qhull Delaunay triangulations, caller meshes, point location.
  *

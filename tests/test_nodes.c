@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Domains and node generation for PDEs (frond/nodes.h): the domains' geometry and refusals,
  * the generated sets' counts, spacings, boundary nodes and normals, determinism (also across
  * thread counts) and invariance to scale and shift, the mesh ratio against lattices and brute

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The .npy reader and writer (lib/core/npy.c): bit-exact round trips, C and
  * Fortran order, files and pipes, and one message naming the file and the
  * reason for every malformed file. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Poisson solver: manufactured solutions against finite differences, Kansa and RBF-FD
  * accuracy and convergence on generated nodes, exactness on quadratics, invariance to motion,
  * scale and node order, Neumann conditions, the refusals, and the output files. */

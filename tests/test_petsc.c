@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The PETSc back end, serially and under MPI (tests/mpi/run.sh runs this
  * suite on one rank, on two, and with a host that initialized PETSc or MPI
  * itself).  Check runs without fork (fork under MPI is unsafe); every rank

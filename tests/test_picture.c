@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Leaf pictures: a PNG of the right size whose panels are drawn, shaded and
  * seamless; every argument error is reported, and an unwritable file is an
  * I/O error that names it.  Skips (77) when frond was built without cairo. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Point sets and the text reader: every error path names the file and line. */
 #include <math.h>
 #include <stdio.h>

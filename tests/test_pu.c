@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* pu-rbf: the partition-of-unity scheme.  Continuity of values and
  * gradients (no jumps where patches begin or end), gradients against
  * finite differences, convergence, coverage of clustered data and of its

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Check suite for quality meshing of polygons with Gmsh (frond_qmesh_polygon).
  *
  * The meshes are judged by properties, not golden numbers: the polygon's

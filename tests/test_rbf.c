@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The global RBF interpolant: exactness, polynomial reproduction, derivatives
  * against finite differences for every kernel, LOOCV against refits, errors. */
 #include <float.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Check suite for the RBF-FD weights (frond/rbffd.h).
  *
  * The weights are tested through what they must do rather than against

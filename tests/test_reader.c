@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The text reader's two ways (the fast one for plain rows, the careful one
  * for the rest) give strtod's values to the bit, wherever the blocks end,
  * and the batch reader (lib/core/reader.h) gives the whole-file reader's

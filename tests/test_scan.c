@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Scan reader (text and PLY) and surface writers (PLY, VTU): every error names the file. */
 #include <float.h>
 #include <math.h>

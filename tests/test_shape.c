@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Shape-parameter strategies: Franke's and Hardy's c on sets with known
  * answers and against brute force; Rippa's cost against refits and a grid. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Check suite for the dense linear solvers (lu, cholesky, tsvd), the factor
  * interface and the solver registry.  Reference answers come from closed
  * forms or from an independent Gauss-Jordan inverse written here, never from

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Check suite for the sparse side: the radius search, compressed-column
  * assembly of compactly supported kernels, the CHOLMOD and UMFPACK back
  * ends against dense Cholesky and LU on the same systems, evaluation over

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Synthetic leaf scans: determinism, counts, the true surface (recovered
  * frame-free from scans that differ in one shape option only), the noise
  * level, the outliers, rigidity of the motion, option validation. */

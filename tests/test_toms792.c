@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Renka & Brown's TOMS 792 suite: global MQ with Rippa's c and TSVD on the
  * published node sets, errors on the 33 x 33 grid (needs ../shared/data;
  * skipped, visibly, when it is absent). */

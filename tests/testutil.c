@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Shared helpers for frond's Check suites. */
 #ifndef FROND_TESTUTIL_H
 #define FROND_TESTUTIL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* A Poisson problem on a leaf: the outline frond leaf writes (outline.txt) is the domain,
  * filled with quasi-uniform nodes and solved by RBF-FD, with Franke's function put on the
  * outline's bounding box as the manufactured solution.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Poisson problem -Laplacian u = f on scattered nodes through the library API: Kansa's
  * collocation on the unit square and RBF-FD on the disk, each at three node counts, with
  * Franke's function as the manufactured solution; prints the errors and the observed orders.

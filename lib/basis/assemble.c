@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Dense assembly of the augmented RBF system [A P; P^T 0]. */
 #include <math.h>
 #include <stdlib.h>

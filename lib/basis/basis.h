@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The RBF system's building blocks, below every method that assembles one
  * (the global RBF, Rippa's strategy, the local patches of the CT estimators,
  * later the PDE collocation): the frame of the polynomial coordinates, the

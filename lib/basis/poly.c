@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The polynomial part of the RBF system: frame, monomials, unisolvency. */
 #include <math.h>
 #include <stdlib.h>

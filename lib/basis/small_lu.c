@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* LU with partial pivoting for the small dense systems that many OpenMP
  * threads solve at once (pu-rbf's patches, up to a few hundred unknowns).
  * Written here rather than called from LAPACK: Debian's default OpenBLAS

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Sparse and generated forms of the RBF system for compactly supported
  * kernels: compressed columns straight from a radius search, and rows on
  * demand for back ends that assemble their own storage. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Checked allocation (and the bounding box, a helper every module needs).  Large arrays (dense systems of thousands of sites)
  * are aligned to 2 MiB and marked for transparent huge pages on Linux: first
  * touching 70 MB in 4 KiB pages costs a fault per page, which on a virtual

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Prototypes of the Fortran BLAS and LAPACK routines libfrond calls: the shim
  * any module may include.  Not installed.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Whether BLAS may be called from several OpenMP threads at once without harm.  OpenBLAS's
  * pthreads build (Debian's default) runs its own thread pool behind every call; OpenMP
  * threads that each call it for small systems then fight over that pool (the RBF-FD stencils

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Decimal text to double without strtod, for the point reader. */
 #include <float.h>
 #include <limits.h>

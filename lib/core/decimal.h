@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fast, correctly rounded decimal conversion for the point reader, and
  * shortest round-trip output; private. */
 #ifndef FROND_DECIMAL_H

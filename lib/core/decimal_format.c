@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Decimal output: the shortest digits (15 to 17 significant) that read
  * back as the same double, without snprintf's cost, for the surface
  * writers and every number frond prints. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* A thread-safe strerror: the library reports I/O errors from any thread. */
 #include <stdio.h>
 #include <string.h>

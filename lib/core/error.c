@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Status codes and error records. */
 #include <stdio.h>
 #include <stdlib.h>

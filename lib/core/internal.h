@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private helpers shared by libfrond's modules; not installed. */
 #ifndef FROND_INTERNAL_H
 #define FROND_INTERNAL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Buffered text lines and number tokens for the readers. */
 #ifdef HAVE_CONFIG_H
 #include "config.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Buffered text lines and number tokens, shared by the point-file reader and
  * the scan reader.  Private to libfrond. */
 #ifndef FROND_LINES_H

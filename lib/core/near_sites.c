@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Pairs of sites closer than a fraction of their extent (see internal.h).
  * Sites are binned in square cells of that size and sorted by cell, so that
  * each site is compared with the sites of its own and its neighbouring cells

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* NumPy .npy files of 2-D float64 arrays: the header, batches of rows,
  * whole point files, and the writer.  The format: the magic "\x93NUMPY",
  * a version byte pair, the header length (2 bytes little-endian in 1.0, 4

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* NumPy's .npy format for 2-D float64 arrays: point files, query batches
  * and result files.  Private to libfrond and the frond command.
  *

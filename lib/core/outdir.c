@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Output directories written whole, under a lock, through a staging directory (see
  * outdir.h). */
 #include "outdir.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* An output directory written as a whole: the files go into a fresh staging directory inside
  * it and are renamed into place only when every one is complete, under an exclusive lock on
  * DIR/.frond-TOOL.lock that a second run does not wait for: it refuses.  So a failed run

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* PLY reader for scans: the vertex element's x, y, z, whatever else the file holds.
  *
  * Elements are read in order up to and including the vertex element; what

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The PLY reader behind frond_scan_read.  Private to libfrond. */
 #ifndef FROND_PLY_H
 #define FROND_PLY_H

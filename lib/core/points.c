@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Point sets: creation, accessors, coincident-site detection. */
 #include <math.h>
 #include <stdint.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private layout of frond_points and helpers shared by points.c and reader.c; not installed. */
 #ifndef FROND_POINTS_IMPL_H
 #define FROND_POINTS_IMPL_H

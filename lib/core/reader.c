@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Text reader for point files: rows "x y [f ...]", whole or in batches. */
 #define _POSIX_C_SOURCE 200809L /* fileno, fstat */
 #include <errno.h>

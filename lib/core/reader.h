@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The text reader in batches, for inputs too large to hold: rows of a fixed
  * column count by the point reader's rules and messages.  Private to
  * libfrond and the frond command. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Scan reader: dispatch on the PLY magic line, and the x y z text reader. */
 #ifdef HAVE_CONFIG_H
 #include "config.h"

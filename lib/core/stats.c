@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Order statistics for the robust tests (medians, MADs, percentiles). */
 #ifdef HAVE_CONFIG_H
 #include "config.h"

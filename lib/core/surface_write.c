@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Surface writers: binary PLY for MeshLab, VTK XML .vtu for ParaView. */
 #ifdef HAVE_CONFIG_H
 #include "config.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The ten test functions of R. J. Renka and R. Brown, "Algorithm 792:
  * Accuracy tests of ACM algorithms for interpolation of scattered data in the
  * plane", ACM TOMS 25 (1999) 78-94 (see <frond/testfun.h>); bench/toms792.py

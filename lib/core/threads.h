@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Per-object thread counts without process-wide state: OpenMP's thread count
  * (nthreads-var) belongs to the calling thread, so an entry point that sets
  * it for the duration of one call and puts it back leaves every other thread

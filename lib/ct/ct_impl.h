@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private state of Clough-Tocher surfaces. */
 #ifndef FROND_CT_IMPL_H
 #define FROND_CT_IMPL_H

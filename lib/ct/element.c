@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Clough-Tocher macro-element in Bernstein-Bezier form.
  *
  * Construction after G. Farin, "Triangular Bernstein-Bezier patches", CAGD 3

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The registry of gradient estimators, problem defaults, and the "user"
  * estimator (gradients given by the caller). */
 #include <math.h>

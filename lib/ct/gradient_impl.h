@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private declarations of the gradient estimators. */
 #ifndef FROND_GRADIENT_IMPL_H
 #define FROND_GRADIENT_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Vertex gradients by local weighted least squares, after R. J. Renka, "Multivariate
  * interpolation of large sets of scattered data", ACM TOMS 14 (1988) 139-148
  * (QSHEP2D's nodal functions): at vertex i the quadratic

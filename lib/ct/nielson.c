@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Vertex gradients by the global minimum-norm network of G. M. Nielson, "A
  * method for interpolating scattered data based upon a minimum norm network",
  * Math. Comp. 40 (1983) 253-271; the estimator behind scipy's

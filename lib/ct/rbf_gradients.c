@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* RBF gradient estimators for the Clough-Tocher schemes.
  *
  * rbf-global: one RBF through every node; vertex and edge-midpoint gradients

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Clough-Tocher surfaces: one macro-element per triangle of a mesh. */
 #include <math.h>
 #include <stdlib.h>

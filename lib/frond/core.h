@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond core: index type, status codes, error records.
  *
  * Every fallible call returns a frond_status: 0 is success, negative values

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond Clough-Tocher surfaces: C1 piecewise cubics on a triangulation.
  *
  * Each macro-triangle is split at its centroid into three micro-triangles,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Droplet paths: steepest descent under gravity on a fitted C1 surface.
  *
  * The surface is w(u, v) over its plane frame, given by a triangulated

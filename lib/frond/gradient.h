@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond gradient estimators: the pluggable axis of the Clough-Tocher schemes.
  *
  * An estimator takes a triangulation with values at its vertices and gives

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond_interp: one interface over every interpolation scheme.
  *
  *   rbf            the global RBF interpolant (frond_rbf)

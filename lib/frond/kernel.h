@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond RBF kernels: one constant descriptor table per kernel.
  *
  * A kernel is phi(r; c) with r >= 0 the distance and c a length scale

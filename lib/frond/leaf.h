@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The leaf pipeline: from a raw scan to a measured C1 leaf surface.
  *
  * The seed's Steps 1-5 plus what a plant-phenotyping user needs around them:

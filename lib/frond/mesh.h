@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond triangulations and point location.
  *
  * A frond_mesh holds n sites (copied), triangles as vertex triples in

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond and MPI: the communicator of the distributed solver (petsc).
  *
  * frond's other headers do not include <mpi.h> (most programs never use

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Domains and node sets for PDEs on scattered nodes (strong-form collocation, RBF-FD).
  *
  * A frond_domain is a closed region of the plane: a square, a disk or a simple polygon.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Poisson problem on scattered nodes, by strong-form collocation:
  *     -Laplacian u = f   at the interior nodes,
  *     u = g              at Dirichlet boundary nodes,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Pictures of a fitted leaf (PNG through cairo).
  *
  * The left panel shows the surface: its triangles drawn back to front in an

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond point sets: n sites in the plane with zero or more value columns.
  *
  * Sites are stored interleaved (x0 y0 x1 y1 ...).  Values are stored column

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Quality meshing of a polygon with Gmsh (the seed's EasyMesh step).
  *
  * Gmsh's C API is process-global and changes its process's environment,

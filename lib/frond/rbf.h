@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond global RBF interpolant
  *
  *   s(x) = sum_j a_j phi(|x - x_j|; c) + sum_k b_k p_k(x)

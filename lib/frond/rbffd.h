@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* RBF-FD weights: the finite-difference weights of a linear differential operator on a
  * scattered stencil, from a radial kernel augmented with the bivariate polynomials of total
  * degree <= p (Flyer, Fornberg, Bayona, Barnett: "On the role of polynomials in RBF-FD

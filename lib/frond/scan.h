@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Scan point clouds in, display surfaces out.
  *
  * Scanners and CloudCompare write PLY; most other tools write x y z text.

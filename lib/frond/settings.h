@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond_rbf_settings: everything that says how an RBF is fitted (kernel,
  * how c is chosen, polynomial degree, solver and its options), as one
  * value.  The global RBF keeps one, the schemes and gradient estimators pass

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond shape-parameter strategies: how the kernel length scale c is chosen.
  *
  *   auto     rippa where the RBF system is dense; for a compactly supported

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond linear solvers: analyse a pattern once, factor its values (again and
  * again), solve many right-hand sides.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Synthetic leaf scans with a known true surface.
  *
  * A virtual leaf in its own frame (x along the midrib from the petiole to

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond's reference test functions: Renka & Brown's ten bivariate functions
  * on the unit square (ACM TOMS Algorithm 792, 1999), the standard suite for
  * comparing scattered-data interpolants. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Gaussian exp(-(r/c)^2), positive definite in every dimension.  It depends
  * on r only through u = r^2 / c^2, so the cores take r^2. */
 #include "kernel_impl.h"

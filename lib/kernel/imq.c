@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Inverse multiquadric 1 / sqrt(c^2 + r^2), positive definite in every
  * dimension.  Like MQ, the derivatives are powers of q = c^2 + r^2. */
 #include "kernel_impl.h"

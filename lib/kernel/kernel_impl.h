@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private helpers shared by the kernel files; not installed.
  *
  * Each kernel file writes its four functions once, as static inline "core"

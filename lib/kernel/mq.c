@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Hardy's multiquadric sqrt(c^2 + r^2).
  *
  * With q = c^2 + r^2 every derivative is a rational function of q, so the

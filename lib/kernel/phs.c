@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Odd polyharmonic splines r^k, k = 3, 5, 7.
  *
  * phi'/r = k r^{k-2}, phi'' = k(k-1) r^{k-2}, lap = k^2 r^{k-2}: all

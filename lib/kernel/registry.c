@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The kernel registry: the one table the CLI and the option layer search by
  * name.  Adding a kernel is one line here plus its file.
  *

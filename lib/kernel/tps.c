@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Duchon's thin-plate spline r^2 log r, written as (r^2/2) log(r^2) so that
  * the block form works on squared distances without a square root.
  *

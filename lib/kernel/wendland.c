@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Wendland's compactly supported functions phi_{3,k}, k = 1, 2, 3 (C2, C4,
  * C6), with support radius c and s = r/c; positive definite in up to three
  * dimensions.  The polynomials are the standard unnormalised ones

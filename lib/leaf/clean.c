@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Cleaning a scan: gross outliers and the petiole. */
 #ifdef HAVE_CONFIG_H
 #include "config.h"

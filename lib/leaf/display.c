@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The fitted surface refined for display: each triangle cut into refine^2
  * similar ones, vertices shared along edges, heights and normals from the
  * fit. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Droplet paths: steepest descent under gravity on a fitted surface
  * (frond/droplet.h).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The leaf's reference plane and the tests made in its frame: spacing and
  * folds. */
 #ifdef HAVE_CONFIG_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The leaf pipeline object: options, the run, the results. */
 #ifdef HAVE_CONFIG_H
 #include "config.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The leaf pipeline's private state and the steps' internal interfaces. */
 #ifndef FROND_LEAF_IMPL_H
 #define FROND_LEAF_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Triangulation nodes: the seed's quality-mesh route (Gmsh, snapped to scan
  * points) or greedy error-driven insertion, then the tail problem. */
 #ifdef HAVE_CONFIG_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The leaf's outline: the convex hull or a concave outline of the scan in
  * its plane, as a loop of scan points. */
 #ifdef HAVE_CONFIG_H

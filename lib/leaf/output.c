@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The leaf pipeline's files: report.json, points.txt, nodes.txt,
  * triangles.txt, surface.ply, surface.vtu and leaf.png. */
 #ifdef HAVE_CONFIG_H

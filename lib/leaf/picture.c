@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Pictures of a fitted leaf: one PNG drawn with cairo (see frond/picture.h).
  *
  * The surface triangles do not go through cairo's path API.  Filling tens of

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Scoring and measuring the fitted leaf: the seed's Table 1 figures, the
  * noise floor, the surface and projected areas. */
 #ifdef HAVE_CONFIG_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Local polynomial fits of the scan: smoothed node values and the noise
  * floor.  The 6x6 normal equations are solved here by hand: one LAPACK call
  * per tiny system costs more than the solve, and in scaled local

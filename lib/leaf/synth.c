@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Synthetic leaf scans with a known true surface (frond/synth.h).
  *
  * The leaf frame: x along the midrib (0 at the base, L = length at the tip),

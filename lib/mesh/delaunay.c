@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Incremental Delaunay triangulation (Bowyer-Watson) with exact predicates.
  *
  * The hull is exact because the triangulation is closed into a sphere with a

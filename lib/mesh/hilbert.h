@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Hilbert-curve indices on a 2^16 x 2^16 grid, for spatially coherent orders
  * (insertion order of the triangulation, record order of the locator).
  * Not installed. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Point location: a bucket grid of start triangles and a walk.
  *
  * The locator keeps its own copy of the triangles, one 64-byte record each

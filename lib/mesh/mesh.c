@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The mesh object: construction from a caller's triangles, neighbours,
  * accessors and the structural / Delaunay check. */
 #include <math.h>

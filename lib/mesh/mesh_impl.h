@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private layout of frond_mesh and helpers shared by lib/mesh; not installed. */
 #ifndef FROND_MESH_IMPL_H
 #define FROND_MESH_IMPL_H

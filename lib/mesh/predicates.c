@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Adaptive exact orientation and in-circle predicates, after J. R. Shewchuk,
  * "Adaptive Precision Floating-Point Arithmetic and Fast Robust Geometric
  * Predicates", Discrete Comput. Geom. 18 (1997).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Exact geometric predicates: the floating-point filter (stage A of Shewchuk's
  * adaptive scheme) inline, so that the triangulation's hot loops pay a call
  * only for the rare near-degenerate case.  Not installed. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Delaunay triangulation by Qhull's reentrant library (qhull_r), kept as
  * the reference for frond's own.  Qhull lifts the sites onto the paraboloid
  * ('d'), and the lower facets of the 3-d hull are the Delaunay triangles.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Quality meshing of a simple polygon with Gmsh's built-in geometry kernel and
  * its Frontal-Delaunay 2-D algorithm: the seed's EasyMesh step.
  *

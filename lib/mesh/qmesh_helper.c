@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond-qmesh: the Gmsh session behind frond_qmesh_polygon, as a program of
  * its own.  libfrond starts it for each mesh (lib/mesh/qmesh_spawn.c) and
  * talks to it over its standard input and output (lib/mesh/qmesh_wire.h), so

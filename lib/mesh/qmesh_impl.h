@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The library's side of the Gmsh helper (lib/mesh/qmesh_spawn.c). */
 #ifndef FROND_QMESH_IMPL_H
 #define FROND_QMESH_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Meshing in a child process: libfrond starts its Gmsh helper, frond-qmesh,
  * for each mesh and talks to it over a socket pair (lib/mesh/qmesh_wire.h).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The protocol between libfrond and its Gmsh helper, frond-qmesh
  * (lib/mesh/qmesh_helper.c).  Gmsh's API is a process-wide singleton that
  * also changes the environment, LC_NUMERIC, the stack limit and the OpenMP

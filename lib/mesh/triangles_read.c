@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Text reader for triangle lists: rows "i j k" of 0-based vertex indices
  * (frond leaf's triangles.txt). */
 #ifdef HAVE_CONFIG_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The bucket grid of neighbour searches: sites counting-sorted by cell.
  * kNN: rings of cells searched outwards until the k-th distance found is
  * within reach, O(k) expected per query for reasonably spread sites.

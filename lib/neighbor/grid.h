@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Neighbour search over a fixed point set: a bucket grid, searched in
  * growing square rings for the k nearest sites, or over the cells a disc
  * covers for every site within a radius (the supports of compactly

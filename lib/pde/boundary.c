@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Boundary nodes of a domain in the unit frame: every corner of a polygon (or square) is a
  * node, and between corners nodes are spaced evenly in arc length, m = round(L / h) pieces
  * over a stretch of length L; round a disk (or a polygon without corners) m = round(P / h)

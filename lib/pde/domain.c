@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Domains for PDEs: the square, the disk and the simple polygon (built, read from a file,
  * measured, transformed), and the exact membership test.  The polygon's simplicity check is in
  * polygon_simple.c. */

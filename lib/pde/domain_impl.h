@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The private layout of frond_domain, shared by the domain, node-generation and mesh-ratio
  * files of lib/pde.  Not installed. */
 #ifndef FROND_PDE_DOMAIN_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Manufactured solutions of the Poisson problem: closed forms with their exact gradients and
  * Laplacians, the frame that puts them on a domain, and the right-hand sides they give. */
 #include <math.h>

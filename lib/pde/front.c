@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The advancing front of Slak and Kosec: every node in turn, in the order they were made,
  * proposes 12 candidates on the circle of radius h about itself (evenly spaced, rotated by a
  * random angle per node), and a candidate is kept when it lies in the domain and no node is

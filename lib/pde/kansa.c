@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Kansa's unsymmetric collocation for the Poisson problem, in the nodes' unit frame:
  *     u(x) = sum_j a_j phi(|x - x_j|) + sum_a b_a p_a(x),
  * one row per node (-Lap at interior nodes, the value at Dirichlet nodes, the normal

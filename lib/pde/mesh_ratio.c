@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The mesh ratio of a node set in a domain: the fill distance (the radius of the largest
  * empty circle centred in the domain) over the smallest node spacing.  The distance to the
  * nearest node is largest at a Voronoi vertex inside the domain (a Delaunay circumcentre),

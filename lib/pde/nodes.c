@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond_nodes_generate, frond_nodes_generate_opts and frond_nodes_generate_h: the choice of
  * spacing from a target count, the unit frame (a shift and a power-of-two scale, so that
  * results are invariant to both), the order of the stages (boundary, front, relaxation), and

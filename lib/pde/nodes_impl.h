@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private interfaces between the node-generation files of lib/pde: the boundary nodes
  * (boundary.c) and the advancing front (front.c), both in the unit frame that nodes.c sets
  * up.  Not installed. */

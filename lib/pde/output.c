@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Poisson solver's files: nodes.txt, check.txt and pde.png, written whole into an output
  * directory (lib/core/outdir.h). */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Poisson solver object: its options, the checks of a problem, the frame the methods work
  * in, and the accessors.  The methods themselves are in kansa.c and rbffd.c. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Poisson solver's state, shared by the option layer (pde.c) and the two methods
  * (kansa.c, rbffd.c).  Private. */
 #ifndef FROND_PDE_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Is a polygon simple?  Coincident vertices by sorting them, collinear (zero-area) outlines by
  * the exact orientation predicate, and pairs of edges that meet other than at a shared vertex
  * by a sweep over the edges' bounding boxes in x: only pairs whose boxes overlap are tested,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The simplicity check of a polygon's outline (polygon_simple.c).  Not installed. */
 #ifndef FROND_PDE_POLYGON_SIMPLE_H
 #define FROND_PDE_POLYGON_SIMPLE_H

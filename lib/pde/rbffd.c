@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* RBF-FD for the Poisson problem: at every node the weights of its row's operator (-Lap at
  * interior nodes, the normal derivative at Neumann nodes; a Dirichlet row is the identity)
  * on the stencil of its k nearest nodes, assembled straight into compressed sparse rows and

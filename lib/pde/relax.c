@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Relaxation of the interior nodes after the advancing front: sweeps in which every interior
  * node moves along the sum of repulsive forces from its neighbours within a cutoff, boundary
  * nodes staying fixed.  The front leaves holes of radius up to about 1.08 h beside nodes

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* RBF-FD stencil weights (frond/rbffd.h): the kernel block and the monomials
  * of one stencil in its own frame, a right-hand side per operator, one
  * symmetric indefinite factorization (Bunch-Kaufman) for all of them.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Blocked evaluation of the global RBF interpolant.
  *
  * Queries are split into chunks of EVAL_QB points, one chunk per OpenMP task;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The global RBF interpolant: configuration, fit (dense, sparse or
  * generated rows, by what the solver takes), refits and leave-one-out
  * errors. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private state of the global RBF interpolant (fit in rbf.c, evaluation in
  * eval.c).
  *

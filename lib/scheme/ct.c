@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The Clough-Tocher schemes: the cubic element on a triangulation, with
  * vertex gradients (and, for the full element, edge-midpoint normal
  * derivatives) from one of the gradient estimators.  The five descriptors

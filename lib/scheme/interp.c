@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond_interp: one object over every scheme (scheme_impl.h).  It owns
  * what the schemes share: the RBF settings (read by the schemes flagged
  * FROND_SCHEME_FITS_RBF, refused by the others), the Delaunay triangulation

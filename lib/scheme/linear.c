@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* linear: the piecewise linear interpolant on a triangulation. */
 #include <math.h>
 #include <stdlib.h>

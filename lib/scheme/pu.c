@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* pu-rbf: partition of unity (Wendland 1999; Cavoretto and De Rossi's
  * RBF-PU).  The sites' bounding box is cut into the leaf cells of a
  * sliding-midpoint kd-tree (pu_tree.c: a few sites per cell, cells small

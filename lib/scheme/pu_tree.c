@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* pu-rbf's sliding-midpoint kd-tree (Maneewongvatana and Mount): a cell is
  * split at the midpoint of its longer side, or, when every site lies on one
  * side of it, at the nearest site's coordinate, so that cells keep a

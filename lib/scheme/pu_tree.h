@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* pu-rbf's tree: a sliding-midpoint kd-tree over the sites.  Its leaves are
  * the cells of the partition of unity (at most `leaf` sites; small where the sites are dense, large where they are sparse),
  * and every node keeps the bounding box of the patch supports below it, so

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* rbf: the global RBF interpolant (frond_rbf), which normalizes its
  * coordinates itself. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The registered schemes, in the order --help lists them.  A new scheme is
  * its file and one line here. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The scheme descriptor: what frond_interp asks of a scheme.  Each scheme
  * is one file holding one descriptor (the Clough-Tocher file holds its five
  * variants, which differ only in the gradient estimator) and one line in

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The triangulated schemes' shared part: vertex values, the locator, and
  * extrapolation.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* What the triangulated schemes share: the values at the vertices, the
  * point locator, and extrapolation outside the triangulation (continuous
  * across its boundary).  Private. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The default strategy: Rippa's leave-one-out c where the system is dense,
  * and for a compactly supported kernel on a solver that takes no dense
  * matrix the density strategy, because there Rippa's trials (dense

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The density strategy: the support radius of a compactly supported kernel
  * chosen so that a support holds about k sites.  c is the median, over up
  * to DENSITY_SAMPLES sites spread through the input order, of the distance

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* A fixed, user-given shape parameter. */
 #include <math.h>
 

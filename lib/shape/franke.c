@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Franke's shape parameter c = 1.25 D / sqrt(n), D the diameter of the
  * minimal enclosing circle, found exactly by Welzl's algorithm (the
  * iterative move-to-front form, expected O(n) after a random shuffle). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Hardy's shape parameter c = 0.815 d, d the mean nearest-neighbour
  * distance, with the nearest neighbours from the shared bucket-grid index:
  * O(n) expected for reasonably spread sites. */

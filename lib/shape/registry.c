@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The registry of shape-parameter strategies and the common entry point. */
 #include <math.h>
 #include <string.h>

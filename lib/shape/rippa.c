@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Rippa's leave-one-out choice of c (Rippa 1999): minimise ||E(c)|| with
  * E_k = a_k / (M^-1)_kk, from one factorization of the (augmented) system
  * per trial c.  A coarse log-spaced scan brackets the global minimum, which

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The RBF settings value: defaults, the string layer, and the check that
  * its parts fit together.  It lives with the shape strategies, the lowest
  * module that reads every part of it (kernel, solver and the strategies'

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private declarations of the shape-strategy module. */
 #ifndef FROND_SHAPE_IMPL_H
 #define FROND_SHAPE_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Dense Cholesky A = L L^T (LAPACK dpotrf, lower triangle): half the work
  * of LU for the symmetric positive definite systems of positive definite
  * kernels (Gaussian, IMQ, Wendland).  Reads only the lower triangle. */

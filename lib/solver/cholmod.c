@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Sparse Cholesky by SuiteSparse CHOLMOD (64-bit "_l_" interface, since
  * frond_index is 64-bit): a fill-reducing ordering and the symbolic
  * factorization once (cholmod_l_analyze), then supernodal numeric

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Checks and norms of compressed-sparse-column matrices, shared by the
  * sparse back ends. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private to the dense back ends (lu, ldlt, cholesky, tsvd): taking a dense
  * matrix's values and checking right-hand sides.  Not installed. */
 #ifndef FROND_SOLVER_DENSE_H

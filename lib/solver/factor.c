@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The solver-independent face of a factorization: argument checks, option
  * defaults, timing, and the conditioning warnings, so that every back end
  * reports them the same way. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Dense symmetric-indefinite LDL^T (LAPACK dsytrf: Bunch-Kaufman pivoting
  * with 1x1 and 2x2 blocks) for the saddle-point systems of conditionally
  * positive definite kernels with polynomials (MQ, TPS, PHS): half the flops

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Dense LU with partial pivoting (LAPACK dgetrf), the general-purpose back
  * end: any nonsingular matrix, symmetric or not.  It factors in the caller's
  * buffer when given one, so that a fit's peak is one n x n array. */

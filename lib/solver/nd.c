@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Geometric nested dissection for matrices whose unknowns have positions
  * and couple only within a known radius (the kernel matrices of compactly
  * supported kernels): split the sites at the median of their longer extent;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Solver options: defaults, the string layer shared with the CLI, and the
  * check that every option set is read by the chosen back end. */
 #include <errno.h>

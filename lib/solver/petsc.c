@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The petsc solver's back end: Krylov methods over MPI (PETSc KSP), built as
  * the module frond-petsc.so that petsc_loader.c loads on first use, or
  * linked into a static libfrond (FROND_PETSC_LINKED).  This file makes the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The PETSc back end's private state, and what its three files share:
  *
  *   petsc_runtime.c  PETSc's process-wide runtime (initialization and

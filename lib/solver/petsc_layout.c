@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Which unknowns each rank and each Schwarz subdomain of the PETSc back end
  * (petsc.c) get.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The petsc solver as libfrond registers it.  Its calls go to the back end
  * in lib/solver/petsc.c, which is built as a module (frond-petsc.so) and
  * loaded on first use: linking PETSc and MPI into libfrond would cost every

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* PETSc's own process-wide runtime, for the PETSc back end (petsc.c), and
  * how PETSc's and MPI's errors become frond statuses agreed on by every
  * rank.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* A condition estimate for any back end that can solve: Hager's method as
  * refined by Higham (LAPACK dlacn2), which estimates ||A^-1||_1 from a few
  * solves with A and A^T.  The sparse back ends use it because their own

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The table of linear solvers built into this libfrond, lookups by name
  * and by capability, and the names of the optional back ends a build may
  * lack, so that the CLI can tell "not built in" from "no such solver". */
@@ -30,9 +31,9 @@ static const struct {
   const char *name, *why;
 } optional[] = {
   {"cholmod", "solver 'cholmod' is not built into this frond: configure found no SuiteSparse "
-              "CHOLMOD (Debian: libsuitesparse-dev)"},
+              "CHOLMOD (Debian: libsuitesparse-dev) or was given --without-cholmod"},
   {"umfpack", "solver 'umfpack' is not built into this frond: configure found no SuiteSparse "
-              "UMFPACK (Debian: libsuitesparse-dev)"},
+              "UMFPACK (Debian: libsuitesparse-dev) or was given --without-umfpack"},
   {"petsc", "solver 'petsc' is not built into this frond: configure found no PETSc "
             "(Debian: petsc-dev)"},
 };

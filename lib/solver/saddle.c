@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The null-space Cholesky of a symmetric saddle matrix (see saddle.h). */
 #include <math.h>
 #include <stdlib.h>

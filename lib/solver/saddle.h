@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The null-space frame of a dense symmetric saddle matrix M = [K P; P^T 0]
  * (K n x n, P n x m, M of order N = n + m): with P = Q [R; 0] (Householder
  * QR) and T = diag(Q, I_m), M' = T^T M T has the blocks

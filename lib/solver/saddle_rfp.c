@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The null-space Cholesky of a saddle matrix given by rows, in half the
  * memory of the dense path (saddle.h).
  *

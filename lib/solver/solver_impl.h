@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Private helpers shared by the solver back ends (dense, sparse and
  * distributed); not installed. */
 #ifndef FROND_SOLVER_IMPL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Truncated spectral solve: the rank-revealing back end that never fails on
  * a singular matrix, for the badly conditioned systems of flat RBF kernels.
  *

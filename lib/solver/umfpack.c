@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Sparse LU by SuiteSparse UMFPACK (64-bit "dl" interface): for sparse
  * systems that are unsymmetric or indefinite, such as compactly supported
  * kernels with polynomials and PDE collocation matrices.  The symbolic

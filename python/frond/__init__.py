@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """frond: scattered-data interpolation in the plane, leaf-surface
 reconstruction, from Python.
 

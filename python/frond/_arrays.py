@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """Array conversions shared by the package's classes and functions."""
 
 import ctypes

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """frond's status codes as Python exceptions and warnings."""
 
 import warnings

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """frond.Interpolator (every scheme, through frond_interp) and frond.RBF (the
 global RBF, through frond_rbf)."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """frond.leaf (the leaf pipeline, frond_leaf) and frond.synth_leaf (synthetic
 scans with a known truth, frond_synth_leaf)."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """Loading libfrond and declaring the C functions the package calls.
 
 The library is found, in this order, at

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """frond.shape, frond.compare and their helpers: the library calls behind
 ``frond shape`` and ``frond compare``, composed in Python."""
 

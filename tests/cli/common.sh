@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # Sourced by the CLI tests.  Provides $FROND, a scratch directory $TMP that
 # is removed on exit, assertions that count passes and failures, and finish.
 #

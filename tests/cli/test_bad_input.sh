@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # Bad input and bad command lines: every one must fail with a non-zero
 # status that is not a signal, an empty stdout and one stderr line that
 # names the file and line, or the reason.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond compare: every scheme's row is there, the numbers are sane (the
 # global hybrid beats piecewise linear on Franke's function, triangulated
 # schemes are measured inside the hull only), holdout mode, --schemes,

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond interp: output shape and order, interpolation at the sites,
 # polynomial reproduction, gradients and Laplacians, every kernel, shape
 # strategy and solver, input formats.

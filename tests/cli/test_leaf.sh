@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # The leaf pipeline through the command line: a synthetic scan with a known
 # truth, the outputs and their agreement, invariance to rigid motion and
 # scale, the seed's protocol options, PLY input, refusal of a folded scan,

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond interp, shape and compare with NumPy .npy files: numpy reads frond's
 # results and frond reads numpy's arrays, bit for bit; results in batches
 # equal those of one batch; every malformed file is refused in one line

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond pde poisson: the key=value line, accuracy on the square, the disk and a polygon,
 # exactness on a quadratic, Neumann conditions, the output files, a leaf outline from
 # frond leaf, and the refusals.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond interp with the triangulation schemes: every scheme runs, the default
 # is ct-rbf-local, the sites are reproduced, nan outside the hull unless
 # --extrapolate, and the CT schemes beat piecewise linear.

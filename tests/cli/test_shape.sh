@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond shape: Franke's and Hardy's formulas on sites with known geometry,
 # Rippa's search and its cost curve, input forms, help.
 . "$(dirname "$0")/common.sh"

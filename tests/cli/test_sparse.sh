@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond interp with the sparse solvers: cholmod and umfpack against the dense
 # solvers on the same Wendland systems, the default support radius (shape
 # auto -> density), the solver report, and the refusals.

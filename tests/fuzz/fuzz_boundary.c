@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fuzz the boundary file of `frond leaf --boundary FILE` through the library
  * calls the command makes (cli/cmd_leaf.c, set_boundary): a file whose first
  * row has 2 columns is read as plane coordinates by the point reader

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fuzz the interpolation entry point, frond_interp, for the schemes linear,
  * ct-nielson, ct-lsq, ct-rbf-local, rbf and pu-rbf on small site sets decoded from
  * the input: 3..40 sites, generic, exactly or nearly collinear, with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fuzz the NumPy .npy reader (lib/core/npy.c): whole point files, as
  * frond_points_read takes them, and the batched reader the CLI streams
  * queries with.  The first byte picks the read mode, the merge flag and the

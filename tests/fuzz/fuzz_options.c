@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fuzz the key=value string layers: frond_rbf_settings_set,
  * frond_solver_options_set, frond_rbf_set_option, frond_interp_set_option
  * and frond_leaf_set_option.  The input is lines "key=value" (split at the

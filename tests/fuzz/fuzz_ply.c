@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fuzz the PLY reader on its own: every input is made to start with the
  * "ply" magic line (prepended when missing), so that no execution is spent
  * in the text reader.  The checks are fuzz_scan's. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fuzz the point-file reader (frond_points_read_stream) in every read mode.
  * The first byte picks the mode and the merge flag; the rest is the file.
  * A read either gives finite sites of the mode's shape (distinct unless the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fuzz the scan reader (frond_scan_read_stream): x y z text and PLY in its
  * three formats, told apart by the "ply" magic line as the reader does.  A
  * read either gives n >= 1 finite points or refuses with one line naming

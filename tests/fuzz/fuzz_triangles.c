@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Fuzz the triangle-list reader (frond_mesh_read_triangles_stream, which
  * frond droplet reads triangles.txt with) and what frond droplet does with
  * its result: frond_mesh_from_triangles over a set of nodes, a locator, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Helpers shared by the libFuzzer targets: the input as a stream or as a
  * byte supply, and the checks that make libFuzzer report a broken promise.
  * Test code: it prints and aborts, which the library never does. */

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # Build frond's libFuzzer targets with clang under ASan + UBSan and run each
 # in turn (`make fuzz` calls this; see tests/fuzz/README.md).
 #

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond interp with --solver petsc, serially and on two MPI ranks: the
 # distributed fits agree with the serial direct solvers, rank 0 alone writes
 # one line per query in query order, PETSc options after -- take effect, and

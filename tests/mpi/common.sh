@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # Sourced by the MPI tests (tests/mpi/cli.sh, tests/mpi/pde.sh): the CLI tests' helpers, a
 # skip (exit 77) without mpiexec or the petsc solver, and the environment two ranks need.
 # MPIEXEC comes from configure through the test environment.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # frond pde poisson with --solver petsc on two MPI ranks: each rank computes the stencils of
 # its own rows, the solution agrees with the serial UMFPACK one, rank 0 alone prints one line
 # and writes --out.  Skipped (77) without mpiexec or the petsc solver.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # The PETSc back end's suite (tests/test_petsc) on one rank, on two ranks,
 # and on two ranks with a host that initialized PETSc, or only MPI, itself.
 # MPIEXEC comes from configure through the test environment; without it the

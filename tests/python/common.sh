@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # Sourced by the Python package's test wrappers (core.sh, scipy.sh): find the
 # interpreter and the build tree's copy of the package, or skip (exit 77)
 # visibly when Python 3 or NumPy is missing.

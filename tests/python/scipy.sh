@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # The Python package against scipy.interpolate where the methods coincide
 # (tests/python/test_scipy.py); skipped without scipy (Debian: python3-scipy).
 . "$(dirname "$0")/common.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """The Python package frond: the same numbers as the CLI, errors with frond's
 messages, warnings, no leaks, the GIL released around C calls.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """The Python package frond against scipy.interpolate where the methods are
 the same: the thin-plate spline with a linear polynomial, the multiquadric
 with a fixed width, and piecewise-linear interpolation on the Delaunay

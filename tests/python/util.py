@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 """Helpers of the Python package's tests: the CLI, text files, a data set."""
 
 import os
