@@ -17,7 +17,6 @@ PDE_SOURCES = lib/pde/domain_impl.h lib/pde/domain.c lib/pde/polygon_simple.h \
 
 # ---- the library ------------------------------------------------------------
 SPARSE_SOURCES =
-PETSC_LINKED_LIBS =
 if HAVE_PETSC
 SPARSE_SOURCES += lib/solver/petsc_loader.c
 PETSC_BACKEND_SOURCES = lib/solver/petsc_impl.h lib/solver/petsc_runtime.c \
@@ -30,9 +29,9 @@ lib_frond_petsc_la_CFLAGS = $(AM_CFLAGS) $(PETSC_CFLAGS)
 lib_frond_petsc_la_LIBADD = lib/libfrond.la $(PETSC_LIBS)
 lib_frond_petsc_la_LDFLAGS = $(AM_LDFLAGS) -module -avoid-version -shared
 else
-# static-only builds (the sanitizer build): linked into libfrond
+# static-only builds (the sanitizer build): linked into libfrond (configure then
+# puts $(PETSC_LIBS) into $(FROND_DEP_LIBS))
 SPARSE_SOURCES += $(PETSC_BACKEND_SOURCES)
-PETSC_LINKED_LIBS += $(PETSC_LIBS)
 endif
 endif
 if HAVE_CHOLMOD
@@ -86,8 +85,9 @@ lib_libfrond_la_SOURCES = \
 	$(PDE_SOURCES)
 lib_libfrond_la_CPPFLAGS = $(AM_CPPFLAGS) $(QMESH_CPPFLAGS)
 lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS) $(PETSC_CFLAGS)
-lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(CHOLMOD_LIBS) $(UMFPACK_LIBS) \
-	$(PETSC_LINKED_LIBS) $(LAPACK_LIBS) $(LIBS)
+# FROND_DEP_LIBS (configure: Qhull, cairo, CHOLMOD, UMFPACK, PETSc when linked in,
+# LAPACK/BLAS) is frond.pc's Libs.private too: change the two together
+lib_libfrond_la_LIBADD = $(FROND_DEP_LIBS) $(LIBS)
 lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
 
 # Gmsh runs in this helper, a child process per mesh (lib/mesh/qmesh_spawn.c):
@@ -122,6 +122,10 @@ AM_TESTS_ENVIRONMENT = \
 	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA; \
 	OPENBLAS_NUM_THREADS="$${OPENBLAS_NUM_THREADS:-1}"; export OPENBLAS_NUM_THREADS; \
 	MPIEXEC='$(MPIEXEC)'; export MPIEXEC; \
+	FROND_PACKAGE_VERSION='$(PACKAGE_VERSION)'; export FROND_PACKAGE_VERSION; \
+	FROND_MAKE='$(MAKE)'; export FROND_MAKE; \
+	FROND_CC='$(CC)'; export FROND_CC; \
+	FROND_PKG_CONFIG='$(PKG_CONFIG)'; export FROND_PKG_CONFIG; \
 	$(QMESH_TESTS_ENVIRONMENT)
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
@@ -140,7 +144,10 @@ examples_droplet_SOURCES = examples/droplet.c
 examples_droplet_LDADD = lib/libfrond.la -lm
 examples_rbf_basic_SOURCES = examples/rbf_basic.c
 examples_rbf_basic_LDADD = lib/libfrond.la -lm
-TESTS = $(CLI_TESTS) examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
+# frond.pc and libfrond.a: make install into a scratch DESTDIR, then the
+# example linked statically through pkg-config
+PKG_TESTS = tests/pkg/test_static.sh
+TESTS = $(CLI_TESTS) $(PKG_TESTS) examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
 	examples/pde/leaf_poisson
 if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
@@ -269,6 +276,7 @@ CLEANFILES = $(EXTRA_PROGRAMS)
 dist_doc_DATA = README.md COPYING AUTHORS
 
 EXTRA_DIST = README.md COPYING AUTHORS quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
+	$(PKG_TESTS) \
 	bench/run_bench.sh bench/rbf_vs_scipy.py bench/ct_vs_scipy.py bench/toms792.py bench/leaves.py \
 	doc/manual.md doc/accuracy.md doc/benchmarks.md doc/leaves.md \
 	doc/leaves/soybean-20190508T043118-pot1_1.png \

@@ -234,6 +234,17 @@ AS_IF([test $have_python = no], [
 ])
 AM_CONDITIONAL([HAVE_PYTHON], [test $have_python = yes])
 
+dnl ---- what libfrond links ------------------------------------------------------------
+dnl One list for libtool's link of libfrond (Makefile.am) and frond.pc's
+dnl Libs.private, so that a static link through pkg-config gets exactly what the
+dnl build linked.  PETSc is in it only when the back end is linked in (static-only
+dnl builds); otherwise it is the module frond-petsc, which libfrond loads.  Gmsh is
+dnl linked only into the helper frond-qmesh, PLplot into nothing.
+FROND_PETSC_LINKED_LIBS=
+AS_IF([test $have_petsc = yes && test "x$enable_shared" != xyes], [FROND_PETSC_LINKED_LIBS=$PETSC_LIBS])
+FROND_DEP_LIBS=`echo $QHULL_LIBS $CAIRO_LIBS $CHOLMOD_LIBS $UMFPACK_LIBS $FROND_PETSC_LINKED_LIBS $LAPACK_LIBS`
+AC_SUBST([FROND_DEP_LIBS])
+
 AC_CONFIG_FILES([Makefile frond.pc])
 AC_OUTPUT
 
