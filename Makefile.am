@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 ACLOCAL_AMFLAGS = -I m4
-AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)
+# $(top_builddir)/lib: configure writes lib/frond/version.h there
+AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)/lib -I$(top_builddir)
 AM_CFLAGS = $(FROND_CFLAGS) $(OPENMP_CFLAGS)
 AM_LDFLAGS = $(FROND_LDFLAGS)
 
@@ -49,6 +50,8 @@ frondinclude_HEADERS = \
 	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h \
 	lib/frond/scan.h lib/frond/picture.h lib/frond/qmesh.h lib/frond/synth.h lib/frond/droplet.h \
 	lib/frond/leaf.h lib/frond/nodes.h lib/frond/rbffd.h lib/frond/pde.h
+# written by configure from lib/frond/version.h.in
+nodist_frondinclude_HEADERS = lib/frond/version.h
 if HAVE_PETSC
 # installed only with PETSc: it includes <mpi.h>
 frondinclude_HEADERS += lib/frond/mpi.h
@@ -88,7 +91,24 @@ lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS) $(PETSC_CF
 # FROND_DEP_LIBS (configure: Qhull, cairo, CHOLMOD, UMFPACK, PETSc when linked in,
 # LAPACK/BLAS) is frond.pc's Libs.private too: change the two together
 lib_libfrond_la_LIBADD = $(FROND_DEP_LIBS) $(LIBS)
-lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
+# libfrond's interface version, libtool's -version-info CURRENT:REVISION:AGE
+# (doc/versioning.md).  It is not the package version in AC_INIT: it counts
+# changes to the library's binary interface.  Before each release:
+#   1. the library's source changed at all since the last release: REVISION + 1;
+#   2. an interface (function, type, struct layout, enum value, macro's meaning)
+#      was added, removed or changed: CURRENT + 1 and REVISION = 0;
+#   3. interfaces were only added: AGE + 1 (programs built against older
+#      releases still run);
+#   4. an interface was removed or changed incompatibly: AGE = 0 (the soname
+#      libfrond.so.N, N = CURRENT - AGE, changes).
+# Never decrease one, never derive one from the package version.
+FROND_LT_CURRENT = 0
+FROND_LT_REVISION = 0
+FROND_LT_AGE = 0
+lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) \
+	-version-info $(FROND_LT_CURRENT):$(FROND_LT_REVISION):$(FROND_LT_AGE) $(OPENMP_CFLAGS)
+# N of libfrond.so.N, for the shell of a recipe
+FROND_SOVERSION = $$(($(FROND_LT_CURRENT) - $(FROND_LT_AGE)))
 
 # Gmsh runs in this helper, a child process per mesh (lib/mesh/qmesh_spawn.c):
 # libfrond looks for it at $FROND_QMESH, then where it is installed, then in
@@ -126,11 +146,13 @@ AM_TESTS_ENVIRONMENT = \
 	FROND_MAKE='$(MAKE)'; export FROND_MAKE; \
 	FROND_CC='$(CC)'; export FROND_CC; \
 	FROND_PKG_CONFIG='$(PKG_CONFIG)'; export FROND_PKG_CONFIG; \
+	FROND_SOVERSION=$(FROND_SOVERSION); export FROND_SOVERSION; \
 	$(QMESH_TESTS_ENVIRONMENT)
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \
-	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh tests/cli/test_npy.sh
+	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh tests/cli/test_npy.sh \
+	tests/cli/test_version.sh
 # the README's library example is built and run with the tests
 check_PROGRAMS = examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
 	examples/pde/leaf_poisson
@@ -154,7 +176,8 @@ UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_sh
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
 	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
-	tests/test_pde tests/test_linear_precision tests/test_pu tests/test_npy tests/test_reader
+	tests/test_pde tests/test_linear_precision tests/test_pu tests/test_npy tests/test_reader \
+	tests/test_version
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -231,6 +254,9 @@ tests_test_npy_LDADD = $(TEST_COMMON_LDADD)
 tests_test_reader_SOURCES = tests/test_reader.c tests/testutil.h tests/testutil.c
 tests_test_reader_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_reader_LDADD = $(TEST_COMMON_LDADD)
+tests_test_version_SOURCES = tests/test_version.c tests/testutil.h tests/testutil.c
+tests_test_version_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_version_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
@@ -278,7 +304,7 @@ dist_doc_DATA = README.md COPYING AUTHORS
 EXTRA_DIST = README.md COPYING AUTHORS quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
 	$(PKG_TESTS) \
 	bench/run_bench.sh bench/rbf_vs_scipy.py bench/ct_vs_scipy.py bench/toms792.py bench/leaves.py \
-	doc/manual.md doc/accuracy.md doc/benchmarks.md doc/leaves.md \
+	doc/manual.md doc/accuracy.md doc/benchmarks.md doc/leaves.md doc/versioning.md \
 	doc/leaves/soybean-20190508T043118-pot1_1.png \
 	doc/leaves/soybean-20190508T043118-pot1_15.png \
 	doc/leaves/soybean-20190508T043118-pot1_17.png \
@@ -309,11 +335,9 @@ python/frond/_config.py: python-force
 	@$(MKDIR_P) python/frond && \
 	{ echo '# Written by make: where the installed package finds libfrond.'; \
 	  echo 'LIBDIR = "$(libdir)"'; \
-	  echo 'SOVERSION = "$(FROND_SOVERSION)"'; } > $@-t && \
+	  echo "SOVERSION = \"$(FROND_SOVERSION)\""; } > $@-t && \
 	if cmp -s $@-t $@; then rm -f $@-t; else echo "  GEN      $@"; mv $@-t $@; fi
 python-force:
-# libfrond.so.N: -version-info C:R:A gives N = C - A
-FROND_SOVERSION = 0
 
 # the package in the build tree: the sources (copied unless building in the
 # source tree) and _buildpath.py
@@ -324,7 +348,7 @@ python-build-tree: python/frond/_config.py
 	    echo "  CP       $$f"; cp "$(srcdir)/$$f" "$$f" || exit 1; \
 	  fi; \
 	done
-	@echo 'LIBRARY = "$(abs_top_builddir)/lib/.libs/libfrond.so.$(FROND_SOVERSION)"' \
+	@echo "LIBRARY = \"$(abs_top_builddir)/lib/.libs/libfrond.so.$(FROND_SOVERSION)\"" \
 	  > python/frond/_buildpath.py-t; \
 	if cmp -s python/frond/_buildpath.py-t python/frond/_buildpath.py; then \
 	  rm -f python/frond/_buildpath.py-t; \

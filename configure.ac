@@ -5,6 +5,16 @@ AC_CONFIG_SRCDIR([lib/frond.h])
 AC_CONFIG_AUX_DIR([build-aux])
 AC_CONFIG_MACRO_DIR([m4])
 AC_CONFIG_HEADERS([config.h])
+dnl The package version, MAJOR.MINOR.PATCH, also as numbers for <frond/version.h>.
+dnl libfrond's libtool -version-info is a separate number (Makefile.am, doc/versioning.md).
+AS_CASE([$PACKAGE_VERSION], [[[0-9]*.[0-9]*.[0-9]*]], [],
+  [AC_MSG_ERROR([the package version $PACKAGE_VERSION is not MAJOR.MINOR.PATCH])])
+FROND_VERSION_MAJOR=`echo "$PACKAGE_VERSION" | sed 's/^\([[0-9]]*\)\..*/\1/'`
+FROND_VERSION_MINOR=`echo "$PACKAGE_VERSION" | sed 's/^[[0-9]]*\.\([[0-9]]*\)\..*/\1/'`
+FROND_VERSION_PATCH=`echo "$PACKAGE_VERSION" | sed 's/^[[0-9]]*\.[[0-9]]*\.\([[0-9]]*\).*/\1/'`
+AC_SUBST([FROND_VERSION_MAJOR])
+AC_SUBST([FROND_VERSION_MINOR])
+AC_SUBST([FROND_VERSION_PATCH])
 dnl The numerical loops want -O3 (loop versioning lets them vectorise);
 dnl a CFLAGS given by the user is kept as it is.
 AS_IF([test -z "${CFLAGS+set}"], [CFLAGS="-g -O3"])
@@ -245,7 +255,7 @@ AS_IF([test $have_petsc = yes && test "x$enable_shared" != xyes], [FROND_PETSC_L
 FROND_DEP_LIBS=`echo $QHULL_LIBS $CAIRO_LIBS $CHOLMOD_LIBS $UMFPACK_LIBS $FROND_PETSC_LINKED_LIBS $LAPACK_LIBS`
 AC_SUBST([FROND_DEP_LIBS])
 
-AC_CONFIG_FILES([Makefile frond.pc])
+AC_CONFIG_FILES([Makefile frond.pc lib/frond/version.h])
 AC_OUTPUT
 
 AC_MSG_NOTICE([

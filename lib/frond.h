@@ -4,6 +4,7 @@
 #ifndef FROND_H
 #define FROND_H
 
+#include <frond/version.h>
 #include <frond/core.h>
 #include <frond/points.h>
 #include <frond/kernel.h>

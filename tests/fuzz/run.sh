@@ -76,7 +76,7 @@ for t in $targets; do
      [ lib/.libs/libfrond.a -nt "$bin" ]; then
     say "linking $bin"
     # shellcheck disable=SC2086
-    "$cc" $flags -fsanitize=fuzzer -I"$src/lib" "$src/tests/fuzz/fuzz_$t.c" lib/.libs/libfrond.a \
+    "$cc" $flags -fsanitize=fuzzer -I"$src/lib" -I"$fb/lib" "$src/tests/fuzz/fuzz_$t.c" lib/.libs/libfrond.a \
       $linkflags $deplibs -lm -o "$bin"
   fi
 done

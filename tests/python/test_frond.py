@@ -655,7 +655,8 @@ class Package(unittest.TestCase):
         self.assertIn(frond.__version__, out)
         build = os.path.dirname(os.path.dirname(os.path.abspath(FROND)))
         self.assertEqual(os.path.realpath(frond.library_path),
-                         os.path.realpath(os.path.join(build, "lib", ".libs", "libfrond.so.0")))
+                         os.path.realpath(os.path.join(build, "lib", ".libs", "libfrond.so."
+                                                       + os.environ.get("FROND_SOVERSION", "0"))))
 
     def test_docstrings(self):
         for name in frond.__all__:
