@@ -311,7 +311,8 @@ EXTRA_DIST = README.md COPYING AUTHORS quickstart .ci/run frond.pc.in $(CLI_TEST
 	doc/leaves/soybean-20190508T043118-pot1_36.png \
 	doc/leaves/sugarbeet-20170830T140748-pot2_3.png \
 	doc/leaves/sugarbeet-20170904T033001-pot2_1.png \
-	bench/sparse_vs_scipy.py bench/solvers.py bench/benchlib.py
+	bench/sparse_vs_scipy.py bench/solvers.py bench/benchlib.py bench/pde.py bench/pu_vs_scipy.py \
+	doc/pde.md doc/pde_convergence.png doc/pde_disk.png doc/pu_scaling.png doc/solvers.png
 EXTRA_DIST += tests/mpi/run.sh tests/mpi/common.sh tests/mpi/cli.sh tests/mpi/pde.sh examples/mpi_rbf.sh
 
 # ---- the Python package frond (python/frond, ctypes over libfrond) --------------------
@@ -388,6 +389,18 @@ fuzz:
 	FUZZ_RUNS='$(FUZZ_RUNS)' FUZZ_SECONDS='$(FUZZ_SECONDS)' FUZZ_TARGETS='$(FUZZ_TARGETS)' \
 	  $(SHELL) '$(top_srcdir)/tests/fuzz/run.sh' '$(top_srcdir)' '$(abs_top_builddir)'
 .PHONY: fuzz
+
+# In a git checkout, every file git tracks must be in the tarball: a file left
+# out of EXTRA_DIST stops `make dist` here rather than reaching a user.
+dist-hook:
+	@if (cd '$(srcdir)' && git rev-parse --is-inside-work-tree) >/dev/null 2>&1; then \
+	  missing=`(cd '$(srcdir)' && git ls-files) | grep -v -x -e .gitignore -e m4/.keep | \
+	    while read -r f; do test -e '$(distdir)'/"$$f" || echo "$$f"; done`; \
+	  if test -n "$$missing"; then \
+	    echo "git tracks files that are not in the tarball (EXTRA_DIST, Makefile.am):" $$missing >&2; \
+	    exit 1; \
+	  fi; \
+	fi
 
 clean-local: python-clean
 	rm -rf examples/leaf-output examples/pde-leaf-output _build-fuzz
