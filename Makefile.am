@@ -1,5 +1,7 @@
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 ACLOCAL_AMFLAGS = -I m4
-AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)
+# $(top_builddir)/lib: configure writes lib/frond/version.h there
+AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)/lib -I$(top_builddir)
 AM_CFLAGS = $(FROND_CFLAGS) $(OPENMP_CFLAGS)
 AM_LDFLAGS = $(FROND_LDFLAGS)
 
@@ -16,7 +18,6 @@ PDE_SOURCES = lib/pde/domain_impl.h lib/pde/domain.c lib/pde/polygon_simple.h \
 
 # ---- the library ------------------------------------------------------------
 SPARSE_SOURCES =
-PETSC_LINKED_LIBS =
 if HAVE_PETSC
 SPARSE_SOURCES += lib/solver/petsc_loader.c
 PETSC_BACKEND_SOURCES = lib/solver/petsc_impl.h lib/solver/petsc_runtime.c \
@@ -29,9 +30,9 @@ lib_frond_petsc_la_CFLAGS = $(AM_CFLAGS) $(PETSC_CFLAGS)
 lib_frond_petsc_la_LIBADD = lib/libfrond.la $(PETSC_LIBS)
 lib_frond_petsc_la_LDFLAGS = $(AM_LDFLAGS) -module -avoid-version -shared
 else
-# static-only builds (the sanitizer build): linked into libfrond
+# static-only builds (the sanitizer build): linked into libfrond (configure then
+# puts $(PETSC_LIBS) into $(FROND_DEP_LIBS))
 SPARSE_SOURCES += $(PETSC_BACKEND_SOURCES)
-PETSC_LINKED_LIBS += $(PETSC_LIBS)
 endif
 endif
 if HAVE_CHOLMOD
@@ -49,6 +50,8 @@ frondinclude_HEADERS = \
 	lib/frond/ct.h lib/frond/gradient.h lib/frond/interp.h lib/frond/testfun.h \
 	lib/frond/scan.h lib/frond/picture.h lib/frond/qmesh.h lib/frond/synth.h lib/frond/droplet.h \
 	lib/frond/leaf.h lib/frond/nodes.h lib/frond/rbffd.h lib/frond/pde.h
+# written by configure from lib/frond/version.h.in
+nodist_frondinclude_HEADERS = lib/frond/version.h
 if HAVE_PETSC
 # installed only with PETSc: it includes <mpi.h>
 frondinclude_HEADERS += lib/frond/mpi.h
@@ -85,9 +88,27 @@ lib_libfrond_la_SOURCES = \
 	$(PDE_SOURCES)
 lib_libfrond_la_CPPFLAGS = $(AM_CPPFLAGS) $(QMESH_CPPFLAGS)
 lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS) $(PETSC_CFLAGS)
-lib_libfrond_la_LIBADD = $(QHULL_LIBS) $(CAIRO_LIBS) $(CHOLMOD_LIBS) $(UMFPACK_LIBS) \
-	$(PETSC_LINKED_LIBS) $(LAPACK_LIBS) $(LIBS)
-lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) -version-info 0:0:0 $(OPENMP_CFLAGS)
+# FROND_DEP_LIBS (configure: Qhull, cairo, CHOLMOD, UMFPACK, PETSc when linked in,
+# LAPACK/BLAS) is frond.pc's Libs.private too: change the two together
+lib_libfrond_la_LIBADD = $(FROND_DEP_LIBS) $(LIBS)
+# libfrond's interface version, libtool's -version-info CURRENT:REVISION:AGE
+# (doc/versioning.md).  It is not the package version in AC_INIT: it counts
+# changes to the library's binary interface.  Before each release:
+#   1. the library's source changed at all since the last release: REVISION + 1;
+#   2. an interface (function, type, struct layout, enum value, macro's meaning)
+#      was added, removed or changed: CURRENT + 1 and REVISION = 0;
+#   3. interfaces were only added: AGE + 1 (programs built against older
+#      releases still run);
+#   4. an interface was removed or changed incompatibly: AGE = 0 (the soname
+#      libfrond.so.N, N = CURRENT - AGE, changes).
+# Never decrease one, never derive one from the package version.
+FROND_LT_CURRENT = 0
+FROND_LT_REVISION = 0
+FROND_LT_AGE = 0
+lib_libfrond_la_LDFLAGS = $(AM_LDFLAGS) \
+	-version-info $(FROND_LT_CURRENT):$(FROND_LT_REVISION):$(FROND_LT_AGE) $(OPENMP_CFLAGS)
+# N of libfrond.so.N, for the shell of a recipe
+FROND_SOVERSION = $$(($(FROND_LT_CURRENT) - $(FROND_LT_AGE)))
 
 # Gmsh runs in this helper, a child process per mesh (lib/mesh/qmesh_spawn.c):
 # libfrond looks for it at $FROND_QMESH, then where it is installed, then in
@@ -121,11 +142,17 @@ AM_TESTS_ENVIRONMENT = \
 	FROND_DATA="$${FROND_DATA:-$(abs_top_srcdir)/../shared/data}"; export FROND_DATA; \
 	OPENBLAS_NUM_THREADS="$${OPENBLAS_NUM_THREADS:-1}"; export OPENBLAS_NUM_THREADS; \
 	MPIEXEC='$(MPIEXEC)'; export MPIEXEC; \
+	FROND_PACKAGE_VERSION='$(PACKAGE_VERSION)'; export FROND_PACKAGE_VERSION; \
+	FROND_MAKE='$(MAKE)'; export FROND_MAKE; \
+	FROND_CC='$(CC)'; export FROND_CC; \
+	FROND_PKG_CONFIG='$(PKG_CONFIG)'; export FROND_PKG_CONFIG; \
+	FROND_SOVERSION=$(FROND_SOVERSION); export FROND_SOVERSION; \
 	$(QMESH_TESTS_ENVIRONMENT)
 
 CLI_TESTS = tests/cli/test_interp.sh tests/cli/test_shape.sh tests/cli/test_bad_input.sh \
 	tests/cli/test_schemes.sh tests/cli/test_compare.sh \
-	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh tests/cli/test_npy.sh
+	tests/cli/test_leaf.sh tests/cli/test_sparse.sh tests/cli/test_pde.sh tests/cli/test_npy.sh \
+	tests/cli/test_version.sh
 # the man page against every subcommand's --help and option table, and its rendering
 CLI_TESTS += tests/cli/test_manpage.sh
 # the README's library example is built and run with the tests
@@ -141,14 +168,18 @@ examples_droplet_SOURCES = examples/droplet.c
 examples_droplet_LDADD = lib/libfrond.la -lm
 examples_rbf_basic_SOURCES = examples/rbf_basic.c
 examples_rbf_basic_LDADD = lib/libfrond.la -lm
-TESTS = $(CLI_TESTS) examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
+# frond.pc and libfrond.a: make install into a scratch DESTDIR, then the
+# example linked statically through pkg-config
+PKG_TESTS = tests/pkg/test_static.sh
+TESTS = $(CLI_TESTS) $(PKG_TESTS) examples/rbf_basic examples/droplet examples/leaf examples/pde/poisson \
 	examples/pde/leaf_poisson
 if HAVE_CHECK
 UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_shape \
 	tests/test_rbf tests/test_toms792 tests/test_mesh tests/test_ct tests/test_gradient \
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
 	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
-	tests/test_pde tests/test_linear_precision tests/test_pu tests/test_npy tests/test_reader
+	tests/test_pde tests/test_linear_precision tests/test_pu tests/test_npy tests/test_reader \
+	tests/test_version
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -225,6 +256,9 @@ tests_test_npy_LDADD = $(TEST_COMMON_LDADD)
 tests_test_reader_SOURCES = tests/test_reader.c tests/testutil.h tests/testutil.c
 tests_test_reader_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_reader_LDADD = $(TEST_COMMON_LDADD)
+tests_test_version_SOURCES = tests/test_version.c tests/testutil.h tests/testutil.c
+tests_test_version_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_version_LDADD = $(TEST_COMMON_LDADD)
 else
 check-local:
 	@echo "Check (libcheck) was not found: unit tests not built; ./quickstart installs it" >&2; exit 1
@@ -266,16 +300,21 @@ bench_bench_read_SOURCES = bench/bench_read.c
 bench_bench_read_LDADD = lib/libfrond.la -lm
 CLEANFILES = $(EXTRA_PROGRAMS)
 
-EXTRA_DIST = README.md quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
+# the licence travels with binaries too
+dist_doc_DATA = README.md COPYING AUTHORS
+
+EXTRA_DIST = README.md COPYING AUTHORS quickstart .ci/run frond.pc.in $(CLI_TESTS) tests/cli/common.sh \
+	$(PKG_TESTS) \
 	bench/run_bench.sh bench/rbf_vs_scipy.py bench/ct_vs_scipy.py bench/toms792.py bench/leaves.py \
-	doc/manual.md doc/accuracy.md doc/benchmarks.md doc/leaves.md \
+	doc/manual.md doc/accuracy.md doc/benchmarks.md doc/leaves.md doc/versioning.md \
 	doc/leaves/soybean-20190508T043118-pot1_1.png \
 	doc/leaves/soybean-20190508T043118-pot1_15.png \
 	doc/leaves/soybean-20190508T043118-pot1_17.png \
 	doc/leaves/soybean-20190508T043118-pot1_36.png \
 	doc/leaves/sugarbeet-20170830T140748-pot2_3.png \
 	doc/leaves/sugarbeet-20170904T033001-pot2_1.png \
-	bench/sparse_vs_scipy.py bench/solvers.py bench/benchlib.py
+	bench/sparse_vs_scipy.py bench/solvers.py bench/benchlib.py bench/pde.py bench/pu_vs_scipy.py \
+	doc/pde.md doc/pde_convergence.png doc/pde_disk.png doc/pu_scaling.png doc/solvers.png
 EXTRA_DIST += tests/mpi/run.sh tests/mpi/common.sh tests/mpi/cli.sh tests/mpi/pde.sh examples/mpi_rbf.sh
 
 # ---- the Python package frond (python/frond, ctypes over libfrond) --------------------
@@ -299,11 +338,9 @@ python/frond/_config.py: python-force
 	@$(MKDIR_P) python/frond && \
 	{ echo '# Written by make: where the installed package finds libfrond.'; \
 	  echo 'LIBDIR = "$(libdir)"'; \
-	  echo 'SOVERSION = "$(FROND_SOVERSION)"'; } > $@-t && \
+	  echo "SOVERSION = \"$(FROND_SOVERSION)\""; } > $@-t && \
 	if cmp -s $@-t $@; then rm -f $@-t; else echo "  GEN      $@"; mv $@-t $@; fi
 python-force:
-# libfrond.so.N: -version-info C:R:A gives N = C - A
-FROND_SOVERSION = 0
 
 # the package in the build tree: the sources (copied unless building in the
 # source tree) and _buildpath.py
@@ -314,7 +351,7 @@ python-build-tree: python/frond/_config.py
 	    echo "  CP       $$f"; cp "$(srcdir)/$$f" "$$f" || exit 1; \
 	  fi; \
 	done
-	@echo 'LIBRARY = "$(abs_top_builddir)/lib/.libs/libfrond.so.$(FROND_SOVERSION)"' \
+	@echo "LIBRARY = \"$(abs_top_builddir)/lib/.libs/libfrond.so.$(FROND_SOVERSION)\"" \
 	  > python/frond/_buildpath.py-t; \
 	if cmp -s python/frond/_buildpath.py-t python/frond/_buildpath.py; then \
 	  rm -f python/frond/_buildpath.py-t; \
@@ -361,6 +398,18 @@ fuzz:
 	FUZZ_RUNS='$(FUZZ_RUNS)' FUZZ_SECONDS='$(FUZZ_SECONDS)' FUZZ_TARGETS='$(FUZZ_TARGETS)' \
 	  $(SHELL) '$(top_srcdir)/tests/fuzz/run.sh' '$(top_srcdir)' '$(abs_top_builddir)'
 .PHONY: fuzz
+
+# In a git checkout, every file git tracks must be in the tarball: a file left
+# out of EXTRA_DIST stops `make dist` here rather than reaching a user.
+dist-hook:
+	@if (cd '$(srcdir)' && git rev-parse --is-inside-work-tree) >/dev/null 2>&1; then \
+	  missing=`(cd '$(srcdir)' && git ls-files) | grep -v -x -e .gitignore -e m4/.keep | \
+	    while read -r f; do test -e '$(distdir)'/"$$f" || echo "$$f"; done`; \
+	  if test -n "$$missing"; then \
+	    echo "git tracks files that are not in the tarball (EXTRA_DIST, Makefile.am):" $$missing >&2; \
+	    exit 1; \
+	  fi; \
+	fi
 
 clean-local: python-clean doc-clean
 	rm -rf examples/leaf-output examples/pde-leaf-output _build-fuzz

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* frond: scattered-data interpolation and PDEs on scattered nodes.
  * The umbrella header: include this one. */
 /**
@@ -105,6 +106,7 @@
 #ifndef FROND_H
 #define FROND_H
 
+#include <frond/version.h>
 #include <frond/core.h>
 #include <frond/points.h>
 #include <frond/kernel.h>

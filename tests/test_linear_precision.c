@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Linear precision: every registered scheme reproduces a plane to
  * rounding with default options (the global rbf, whose MQ default has only
  * a constant, with degree 1), on random sites, on layouts whose Delaunay triangulations look

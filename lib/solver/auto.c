@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* The default dense solver: the null-space Cholesky where it is safe, the
  * truncated decomposition where it is needed.
  *

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # The man page doc/frond.1 in step with the command: every subcommand that
 # `frond --help` lists has a section "FROND SUBCOMMAND" in the page, and the
 # options that `frond help SUBCOMMAND` lists (its usage lines and its option

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers
 # tutorial.sh N: run walk-through N of doc/tutorial.md (the section "## N. ...") against the
 # build tree, as a reader would, and check what the text says of the results.
 #
