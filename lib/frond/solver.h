@@ -352,8 +352,9 @@ extern const frond_solver *const frond_solver_cholesky;
  *         that the polynomial part is never cut. */
 extern const frond_solver *const frond_solver_tsvd;
 /** @brief The default of the RBF fits: ldlt's null-space Cholesky where the
- *         estimated reciprocal condition is at least 1e3 times tsvd.tol (where
- *         tsvd would truncate nothing), else tsvd; rank-revealing. */
+ *         ratio of the smallest to the largest |eigenvalue| (inverse and power
+ *         iteration) is at least 4 times tsvd.tol, so that tsvd would truncate
+ *         nothing; else tsvd.  Rank-revealing; dense matrices. */
 extern const frond_solver *const frond_solver_auto;
 
 /**

@@ -4,29 +4,33 @@
  *
  * tsvd (the seed's solver) is rank-revealing, and costs an eigen-
  * decomposition: at n = 3,000 about ten times ldlt's null-space Cholesky
- * (saddle.h).  Yet on a system whose reciprocal condition is far above
- * tsvd's truncation threshold tsvd truncates nothing, and its solution is
- * the exact one, which the Cholesky gives too, to rounding.  So this back
- * end factors by ldlt first when the matrix says it is a definite saddle
- * system (frond_matrix.definite_sign, set by the RBF fits), estimates the
- * full matrix's reciprocal condition (ldlt's Hager-Higham estimate, within
- * a small factor of the true one), and keeps that factorization when the
- * estimate is at least AUTO_MARGIN times tsvd.tol: there tsvd would have
- * truncated nothing.  Anything else (an indefinite or unmarked matrix, a
- * failed Cholesky, a condition near the threshold) goes to tsvd, on the
- * original values.  Results are then tsvd's, to rounding, at ldlt's cost
+ * (saddle.h).  Yet where tsvd truncates nothing its solution is the exact
+ * one, which the Cholesky gives too, to rounding.  So this back end
+ * factors by ldlt first when the matrix says it is a definite saddle
+ * system (frond_matrix.definite_sign, set by the RBF fits) and is dense,
+ * then measures what tsvd would compare: the smallest |eigenvalue| of the
+ * matrix (inverse iteration with ldlt's solves) against tsvd.tol times the
+ * largest (power iteration).  It keeps the Cholesky when the ratio is at
+ * least AUTO_MARGIN times tsvd.tol: there tsvd would have truncated
+ * nothing.  Anything else (an indefinite or unmarked matrix, a failed
+ * Cholesky, a ratio near the threshold) goes to tsvd, on the original
+ * values.  Results are then tsvd's, to rounding, at ldlt's cost (and a few
+ * dozen solves)
  * wherever the system is well conditioned. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "../core/internal.h"
-#include "solver_impl.h"
+#include "dense.h"
 
-/* How far above tsvd's threshold the estimate must be (the 1-norm
- * estimate may be off by a factor of order n^(1/2) from the 2-norm
- * condition that tsvd's threshold is about, and is itself an estimate). */
-#define AUTO_MARGIN 1e3
+/* How far above tsvd's threshold the measured ratio must be: inverse
+ * iteration approaches the smallest |eigenvalue| from above, and stops
+ * within INV_TOL of it (or after INV_ITS solves). */
+#define AUTO_MARGIN 4.0
+#define INV_TOL 1e-2
+#define INV_ITS 40
 
 typedef struct auto_state {
   frond_solver_options opts;
@@ -80,12 +84,45 @@ static frond_status factor_with(auto_state *s, const frond_solver *b, const fron
   return st;
 }
 
+/* min |lambda| / max |lambda| of the dense symmetric A factored in s, or
+ * 0 when it cannot be told (out of memory, a failed solve). */
+static double eigen_ratio(const auto_state *s, const frond_matrix *A)
+{
+  const int n = (int)A->n, one = 1;
+  const double big = frond__norm2_sym(n, A->a, (int)A->lda);
+  double *x = frond__malloc_array(n, sizeof *x), mu = 0;
+  frond_error quiet;
+  if (!x || !(big > 0)) {
+    free(x);
+    return 0;
+  }
+  unsigned long long r = 0x9e3779b97f4a7c15ull;
+  for (int i = 0; i < n; i++) { /* no structure to be orthogonal to */
+    r = r * 6364136223846793005ull + 1442695040888963407ull;
+    x[i] = (double)(r >> 11) / 9007199254740992.0 - 0.5;
+  }
+  for (int it = 0; it < INV_ITS; it++) {
+    double nx = dnrm2_(&n, x, &one);
+    if (!(nx > 0)) break;
+    for (int i = 0; i < n; i++) x[i] /= nx;
+    if (s->used->solve(s->inner, 1, x, n, &quiet) < 0) {
+      mu = 0;
+      break;
+    }
+    double ny = dnrm2_(&n, x, &one); /* ||A^-1 x|| -> 1 / min |lambda| */
+    int done = it > 0 && fabs(ny - mu) <= INV_TOL * ny;
+    mu = ny;
+    if (done) break;
+  }
+  free(x);
+  return mu > 0 && isfinite(mu) ? 1.0 / (mu * big) : 0.0;
+}
+
 static frond_status auto_numeric(void *state, const frond_matrix *A, frond_error *err)
 {
   auto_state *s = state;
   inner_free(s);
-  const int saddle = A->symmetric && A->definite_sign != 0 &&
-                     (A->format == FROND_MATRIX_DENSE || A->format == FROND_MATRIX_ROWS);
+  const int saddle = A->symmetric && A->definite_sign != 0 && A->format == FROND_MATRIX_DENSE;
   if (saddle) {
     /* ldlt reads a copy, so that the values stay for tsvd */
     frond_matrix plain = *A;
@@ -93,10 +130,7 @@ static frond_status auto_numeric(void *state, const frond_matrix *A, frond_error
     frond_error quiet;
     frond_error_clear(&quiet);
     if (factor_with(s, frond_solver_ldlt, &plain, &quiet) >= 0) {
-      frond_factor_info info;
-      memset(&info, 0, sizeof info);
-      s->used->info(s->inner, &info);
-      if (info.rcond >= AUTO_MARGIN * s->opts.tsvd_tol) {
+      if (eigen_ratio(s, A) >= AUTO_MARGIN * s->opts.tsvd_tol) {
         free(A->owned); /* given to this back end, and not needed */
         return FROND_OK;
       }
@@ -136,8 +170,7 @@ static void auto_info(const void *state, frond_factor_info *info)
 static const frond_solver auto_solver = {
   .name = "auto",
   .description = "ldlt's null-space Cholesky where tsvd would truncate nothing, else tsvd",
-  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_ROWS | FROND_SOLVER_RANK_REVEALING |
-           FROND_SOLVER_TAKES_BUFFER,
+  .flags = FROND_SOLVER_DENSE | FROND_SOLVER_RANK_REVEALING | FROND_SOLVER_TAKES_BUFFER,
   .analyze = auto_analyze,
   .numeric = auto_numeric,
   .solve = auto_solve,

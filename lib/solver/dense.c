@@ -204,3 +204,32 @@ frond_status frond__dense_rhs(int n, frond_index nrhs, const double *B, frond_in
   *ldb_out = (int)ldb;
   return FROND_OK;
 }
+
+/* Power iteration from a positive vector (see dense.h): the kernel
+ * matrices' top eigenvalue stands apart, so that a few products do. */
+double frond__norm2_sym(int n, const double *a, int lda)
+{
+  double *x = frond__malloc_array(n, sizeof *x), *y = frond__malloc_array(n, sizeof *y);
+  double lam = 0;
+  if (x && y) {
+    const int one = 1;
+    const double d1 = 1, d0 = 0;
+    for (int i = 0; i < n; i++) x[i] = 1.0 + (double)(i % 7) / 7;
+    for (int it = 0; it < 30; it++) {
+      double nx = dnrm2_(&n, x, &one);
+      if (!(nx > 0)) break;
+      for (int i = 0; i < n; i++) x[i] /= nx;
+      dsymv_("L", &n, &d1, a, &lda, x, &one, &d0, y, &one, 1);
+      double ny = dnrm2_(&n, y, &one);
+      if (it > 0 && fabs(ny - lam) <= 1e-3 * ny) {
+        lam = ny;
+        break;
+      }
+      lam = ny;
+      double *t = x;
+      x = y, y = t;
+    }
+  }
+  free(x), free(y);
+  return lam;
+}

@@ -34,4 +34,9 @@ frond_status frond__dense_order(const frond_matrix *A, const char *who, int *n, 
 frond_status frond__dense_rhs(int n, frond_index nrhs, const double *B, frond_index ldb,
                               const char *who, int *nrhs_out, int *ldb_out, frond_error *err);
 
+/* ||A||_2 of the symmetric n x n matrix at a (leading dimension lda; the
+ * lower triangle is read), by power iteration: an estimate from below,
+ * within 0.1% once converged (at most 30 products).  0 when out of memory. */
+double frond__norm2_sym(int n, const double *a, int lda);
+
 #endif

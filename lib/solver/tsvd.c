@@ -241,37 +241,6 @@ static double rcond_r(const frond__saddle *sd)
   return rmax > 0 ? rmin / rmax : 0.0;
 }
 
-/* ||K||_2 of the symmetric n x n block at a (leading dimension lda), by a
- * few power iterations from a positive vector (an estimate from below,
- * within a few per cent for the kernel matrices, whose top eigenvalue
- * stands apart).  Returns 0 when out of memory. */
-static double norm2_estimate(int n, const double *a, int lda)
-{
-  double *x = frond__malloc_array(n, sizeof *x), *y = frond__malloc_array(n, sizeof *y);
-  double lam = 0;
-  if (x && y) {
-    const int one = 1;
-    const double d1 = 1, d0 = 0;
-    for (int i = 0; i < n; i++) x[i] = 1.0 + (double)(i % 7) / 7;
-    for (int it = 0; it < 30; it++) {
-      double nx = dnrm2_(&n, x, &one);
-      if (!(nx > 0)) break;
-      for (int i = 0; i < n; i++) x[i] /= nx;
-      dsymv_("L", &n, &d1, a, &lda, x, &one, &d0, y, &one, 1);
-      double ny = dnrm2_(&n, y, &one);
-      if (it > 0 && fabs(ny - lam) <= 1e-3 * ny) {
-        lam = ny;
-        break;
-      }
-      lam = ny;
-      double *t = x;
-      x = y, y = t;
-    }
-  }
-  free(x), free(y);
-  return lam;
-}
-
 /* The saddle matrix (order N = n + m at a) in the null-space frame, K22
  * truncated.  The truncation is relative to ||K||, not to K22's largest
  * eigenvalue: K22 = Z^T K Z is formed from K, so its rounding is eps ||K||,
@@ -291,7 +260,7 @@ static frond_status factor_framed(tsvd_state *s, double *a, int m, int *done, fr
   const int full = rr > 1e-10;
   frond__saddle_free(&s->sd);
   if (!full) return st;
-  const double knorm = norm2_estimate(n, a, N);
+  const double knorm = frond__norm2_sym(n, a, N);
   if ((st = frond__saddle_factor(&s->sd, N, m, 1, a, 0, err)) < 0) return st;
   /* M'(0:m, 0:n), K11's upper triangle and K12, before K22 moves over it */
   double *top = frond__malloc_array((frond_index)m * n, sizeof *top);
