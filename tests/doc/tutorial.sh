@@ -16,7 +16,8 @@
 # The frond command is the build tree's (cli/ first on PATH). The C blocks are compiled with
 # `cc ... $(pkg-config --cflags --libs frond)` against an uninstalled copy of the build
 # tree's frond.pc (the one configure wrote from frond.pc.in, with includedir set to the source
-# tree's lib/ and libdir to the build tree's lib/.libs), found through PKG_CONFIG_PATH, and
+# tree's lib/, the build tree's lib/ (the generated frond/version.h) added to Cflags, and
+# libdir to the build tree's lib/.libs), found through PKG_CONFIG_PATH, and
 # run with LD_LIBRARY_PATH naming that libdir.
 #
 # Exit status: 0 when every block and check passed; 1 when one failed; 77 (a visible skip)
@@ -80,7 +81,9 @@ elif [ ! -r "$FROND_BUILDDIR/frond.pc" ]; then
 elif ! ls "$libdir"/libfrond.so* >/dev/null 2>&1; then
   c_missing="the build has no shared libfrond (configured with --disable-shared)"
 else
+  # configure writes lib/frond/version.h into the build tree: its lib/ goes first
   sed -e "s|^includedir=.*|includedir=$FROND_SRCDIR/lib|" -e "s|^libdir=.*|libdir=$libdir|" \
+    -e "s|^Cflags: |Cflags: -I$FROND_BUILDDIR/lib |" \
     "$FROND_BUILDDIR/frond.pc" >"$tmp/pkgconfig/frond.pc"
   PKG_CONFIG_PATH=$tmp/pkgconfig
   LD_LIBRARY_PATH=$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
