@@ -987,6 +987,42 @@ START_TEST(test_tsvd_saddle_frame)
 }
 END_TEST
 
+/* Three sites a hair (2^-12) off a line and the polynomials of degree 1:
+ * the frame's K22 is empty, and the plane's coefficients are as ill
+ * conditioned as P.  tsvd's rcond says so (it said 1), and the values at
+ * the sites are good to eps over it. */
+START_TEST(test_tsvd_frame_rcond_of_p)
+{
+  const int n = 3, N = 6;
+  const double xy[6] = {0, 0, 1, 0, 0.5, 0x1p-12}, f[3] = {0.25, -0.5, 0.75};
+  double a[36], b[6] = {f[0], f[1], f[2], 0, 0, 0}, x[6];
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < n; i++) {
+      double dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1];
+      a[i + j * N] = sqrt(1 + dx * dx + dy * dy);
+    }
+    const double p[3] = {1, xy[2 * j], xy[2 * j + 1]};
+    for (int k = 0; k < 3; k++) a[j + (n + k) * N] = a[(n + k) + j * N] = p[k];
+  }
+  for (int i = n; i < N; i++)
+    for (int j = n; j < N; j++) a[i + j * N] = 0;
+  frond_matrix A = dense(N, a, N, 1);
+  A.nconstraint = 3;
+  A.definite_sign = -1;
+  frond_factor *f_t = NULL;
+  ck_assert_int_ge(factor_solve(frond_solver_tsvd, &A, NULL, b, x, &f_t), 0);
+  const double rc = frond_factor_rcond(f_t);
+  ck_assert_msg(rc < 1e-3, "rcond %g for P of condition about 2^12", rc);
+  ck_assert_msg(rc > 1e-7, "rcond %g", rc);
+  for (int i = 0; i < n; i++) {
+    double v = 0;
+    for (int j = 0; j < N; j++) v += a[i + j * N] * x[j];
+    ck_assert_msg(fabs(v - f[i]) <= 64 * 2.2e-16 / rc, "site %d: %g", i, v - f[i]);
+  }
+  frond_factor_destroy(&f_t);
+}
+END_TEST
+
 /* auto: ldlt's null-space Cholesky on a well-conditioned marked saddle
  * matrix (tsvd's answer to rounding), tsvd itself on a flat one (its
  * answer exactly), and tsvd on an unmarked matrix. */
@@ -1462,6 +1498,7 @@ static Suite *solver_suite(void)
   tcase_add_test(tc, test_many_rhs_ldb);
   tcase_add_test(tc, test_inverse_diag);
   tcase_add_test(tc, test_tsvd_saddle_frame);
+  tcase_add_test(tc, test_tsvd_frame_rcond_of_p);
   tcase_add_test(tc, test_auto_chooses);
   tcase_add_test(tc, test_rank3_symmetric);
   tcase_add_test(tc, test_exactly_singular);

@@ -93,6 +93,9 @@ void dpotri_(const char *uplo, const int *n, double *a, const int *lda, int *inf
              size_t uplo_len);
 void dtrtri_(const char *uplo, const char *diag, const int *n, double *a, const int *lda,
              int *info, size_t uplo_len, size_t diag_len);
+void dtrcon_(const char *norm, const char *uplo, const char *diag, const int *n, const double *a,
+             const int *lda, double *rcond, double *work, int *iwork, int *info, size_t norm_len,
+             size_t uplo_len, size_t diag_len);
 
 /* ---- LAPACK: rectangular full packed (RFP) storage, half of a full square ------------------- */
 void dpftrf_(const char *transr, const char *uplo, const int *n, double *a, int *info,

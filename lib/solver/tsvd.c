@@ -40,7 +40,7 @@ typedef struct tsvd_state {
   double *vt;     /* n x n, V^T from dgesdd: the first k rows are kept; NULL if symmetric */
   double *inv;    /* k reciprocals 1/lam_j or 1/s_j */
   double rcond;   /* min|lam| / max|lam| over all of them, before truncation (framed:
-                   * K22's, with max|lam| at least ||K||) */
+                   * K22's, with max|lam| at least ||K||, or P's if that is less) */
   double tol;     /* the relative truncation threshold */
   int framed;     /* 1: u, inv decompose K22 in the frame sd */
   double scale;   /* framed: ||K||_2 (estimate), the scale of the truncation */
@@ -241,6 +241,23 @@ static double rcond_r(const frond__saddle *sd)
   return rmax > 0 ? rmin / rmax : 0.0;
 }
 
+/* P's reciprocal condition in the 1-norm, LAPACK's estimate from R (the
+ * diagonal ratio when its workspace cannot be had, which only bounds it
+ * from above).  The polynomial part is solved through R: where K22 is
+ * empty or well conditioned (three sites a hair off a line, degree 1),
+ * this is what limits the framed solution's accuracy. */
+static double rcond_p(const frond__saddle *sd)
+{
+  int m = sd->m, lda = sd->n, info = 0;
+  double rc = 0, *work = frond__malloc_array(3 * (frond_index)m, sizeof *work);
+  int *iwork = frond__malloc_array(m, sizeof *iwork);
+  if (work && iwork) dtrcon_("1", "U", "N", &m, sd->v, &lda, &rc, work, iwork, &info, 1, 1, 1);
+  const int ok = work && iwork && info == 0;
+  free(work);
+  free(iwork);
+  return ok ? rc : rcond_r(sd);
+}
+
 /* The saddle matrix (order N = n + m at a) in the null-space frame, K22
  * truncated.  The truncation is relative to ||K||, not to K22's largest
  * eigenvalue: K22 = Z^T K Z is formed from K, so its rounding is eps ||K||,
@@ -258,6 +275,7 @@ static frond_status factor_framed(tsvd_state *s, double *a, int m, int *done, fr
   frond_status st = frond__saddle_qr(&s->sd, a + (size_t)n * N, N, err);
   const double rr = st >= 0 ? rcond_r(&s->sd) : 0.0;
   const int full = rr > 1e-10;
+  const double rp = full ? rcond_p(&s->sd) : 0.0;
   frond__saddle_free(&s->sd);
   if (!full) return st;
   const double knorm = frond__norm2_sym(n, a, N);
@@ -285,6 +303,7 @@ static frond_status factor_framed(tsvd_state *s, double *a, int m, int *done, fr
     frond__saddle_free(&s->sd);
     return st;
   }
+  if (rp < s->rcond) s->rcond = rp;
   *done = 1;
   return FROND_OK;
 }

@@ -12,14 +12,17 @@
  * when rippa.scan asks for more than SCAN_FIT_MAX trials: up to 10,000
  * Rippa trials (per patch for ct-rbf-local) are legitimate work, seconds of
  * it, and no path of the string layers; they held a 10^6 run to 70
- * executions a second. */
+ * executions a second.  For the same reason the interpolator starts from
+ * rippa.scan=SCAN_FIT_START, not the default 48, which the lines may
+ * change like any other setting: a ct-rbf-local fit runs Rippa on every
+ * vertex's patch, and 48 trials each kept the whole run near 100 a second. */
 #include "fuzz_util.h"
 
 #include <math.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-enum { LINE_MAX_BYTES = 2048, NSITES = 12, SCAN_FIT_MAX = 200 };
+enum { LINE_MAX_BYTES = 2048, NSITES = 8, SCAN_FIT_MAX = 48, SCAN_FIT_START = 5 };
 
 static void check(frond_status st, const char *message)
 {
@@ -30,7 +33,7 @@ static void fit_small(frond_interp *it)
 {
   double xy[2 * NSITES], f[NSITES];
   for (int i = 0; i < NSITES; i++) {
-    /* a perturbed 4 x 3 lattice: no three sites collinear by accident */
+    /* a perturbed 4 x 2 lattice: no three sites collinear by accident */
     xy[2 * i] = (i % 4) + 0.1 * sin(3.0 * i);
     xy[2 * i + 1] = (i / 4) + 0.1 * cos(5.0 * i);
     f[i] = sin(xy[2 * i]) + xy[2 * i + 1] * xy[2 * i + 1];
@@ -72,6 +75,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   FUZZ_REQUIRE(frond_rbf_create(&rbf, NULL, &err) == FROND_OK, "%s", err.message);
   FUZZ_REQUIRE(frond_interp_create(&it, scheme, &err) == FROND_OK, "%s", err.message);
   FUZZ_REQUIRE(frond_leaf_create(&leaf, &err) == FROND_OK, "%s", err.message);
+  char start[16];
+  snprintf(start, sizeof start, "%d", (int)SCAN_FIT_START);
+  /* refused by the schemes without an RBF (linear, ct-nielson, ct-lsq) */
+  (void)frond_interp_set_option(it, "rippa.scan", start);
 
   char line[LINE_MAX_BYTES + 1];
   size_t i = 1;
