@@ -513,6 +513,7 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
    * parallel only where that does not contend (lib/core/blas.h) */
   const int lapack = p->kernel->uses_c && set->shape != NULL;
   const int parallel = !lapack || frond__blas_concurrent_ok();
+  (void)parallel; /* read by the pragma alone: unused in a build without OpenMP */
   frond_index ill = 0, done = 0;
   double worst = 0;
   const frond_index report_every = np / 100 > 64 ? np / 100 : 64;

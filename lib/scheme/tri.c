@@ -318,6 +318,7 @@ frond_status frond__tri_extrapolate(const frond__tri *t, frond_index m, const do
   first[ngroups] = count;
   frond_status st = FROND_OK;
   const int parallel = !t->global && ngroups > 1 && frond__blas_concurrent_ok();
+  (void)parallel; /* read by the pragma alone: unused in a build without OpenMP */
 #pragma omp parallel for schedule(dynamic, 4) if (parallel)
   for (frond_index g = 0; g < ngroups; g++) {
     frond_status s = extrapolate_group(t, o + first[g], first[g + 1] - first[g], q, val, grad,
