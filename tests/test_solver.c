@@ -890,11 +890,11 @@ END_TEST
 /* ---- LDL^T, owned buffers, refactorization, options ----------------------------------------- */
 
 /* A symmetric indefinite saddle-point matrix [A P; P^T 0] of MQ
- * sqrt(c2 + r^2) on random sites with linear polynomials, n sites + 3. */
-static double *saddle_c(int n, unsigned long long seed, double c2, int *order)
+ * sqrt(c2 + r^2) on the n sites xy with linear polynomials, order n + 3. */
+static double *saddle_at(int n, const double *xy, double c2)
 {
   int N = n + 3;
-  double *xy = random_vector(2 * n, seed), *a = alloc_d((frond_index)N * N);
+  double *a = alloc_d((frond_index)N * N);
   for (int j = 0; j < n; j++) {
     for (int i = 0; i < n; i++) {
       double dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1];
@@ -903,8 +903,15 @@ static double *saddle_c(int n, unsigned long long seed, double c2, int *order)
     double p[3] = {1, xy[2 * j], xy[2 * j + 1]};
     for (int k = 0; k < 3; k++) a[j + (n + k) * N] = a[(n + k) + j * N] = p[k];
   }
+  return a;
+}
+
+/* saddle_at on n random sites. */
+static double *saddle_c(int n, unsigned long long seed, double c2, int *order)
+{
+  double *xy = random_vector(2 * n, seed), *a = saddle_at(n, xy, c2);
   free(xy);
-  *order = N;
+  *order = n + 3;
   return a;
 }
 
@@ -995,17 +1002,7 @@ START_TEST(test_tsvd_frame_rcond_of_p)
 {
   const int n = 3, N = 6;
   const double xy[6] = {0, 0, 1, 0, 0.5, 0x1p-12}, f[3] = {0.25, -0.5, 0.75};
-  double a[36], b[6] = {f[0], f[1], f[2], 0, 0, 0}, x[6];
-  for (int j = 0; j < n; j++) {
-    for (int i = 0; i < n; i++) {
-      double dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1];
-      a[i + j * N] = sqrt(1 + dx * dx + dy * dy);
-    }
-    const double p[3] = {1, xy[2 * j], xy[2 * j + 1]};
-    for (int k = 0; k < 3; k++) a[j + (n + k) * N] = a[(n + k) + j * N] = p[k];
-  }
-  for (int i = n; i < N; i++)
-    for (int j = n; j < N; j++) a[i + j * N] = 0;
+  double *a = saddle_at(n, xy, 1), b[6] = {f[0], f[1], f[2], 0, 0, 0}, x[6];
   frond_matrix A = dense(N, a, N, 1);
   A.nconstraint = 3;
   A.definite_sign = -1;
@@ -1020,6 +1017,7 @@ START_TEST(test_tsvd_frame_rcond_of_p)
     ck_assert_msg(fabs(v - f[i]) <= 64 * 2.2e-16 / rc, "site %d: %g", i, v - f[i]);
   }
   frond_factor_destroy(&f_t);
+  free(a);
 }
 END_TEST
 

@@ -22,7 +22,8 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-enum { LINE_MAX_BYTES = 2048, NSITES = 8, SCAN_FIT_MAX = 48, SCAN_FIT_START = 5 };
+enum { LINE_MAX_BYTES = 2048, NSITES = 8, SCAN_FIT_MAX = 48 };
+#define SCAN_FIT_START "5"
 
 static void check(frond_status st, const char *message)
 {
@@ -75,10 +76,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   FUZZ_REQUIRE(frond_rbf_create(&rbf, NULL, &err) == FROND_OK, "%s", err.message);
   FUZZ_REQUIRE(frond_interp_create(&it, scheme, &err) == FROND_OK, "%s", err.message);
   FUZZ_REQUIRE(frond_leaf_create(&leaf, &err) == FROND_OK, "%s", err.message);
-  char start[16];
-  snprintf(start, sizeof start, "%d", (int)SCAN_FIT_START);
   /* refused by the schemes without an RBF (linear, ct-nielson, ct-lsq) */
-  (void)frond_interp_set_option(it, "rippa.scan", start);
+  (void)frond_interp_set_option(it, "rippa.scan", SCAN_FIT_START);
 
   char line[LINE_MAX_BYTES + 1];
   size_t i = 1;
