@@ -562,13 +562,15 @@ static int run_interp(const interp_args *a, const frond_scheme *scheme, const fr
   if (!rc) rc = report_status(st, frond_interp_last_message(it), data_name);
   if (!rc && a->verbose) {
     const frond_mesh *m = frond_interp_mesh(it);
+    char cpart[48] = "";
+    if (isfinite(frond_interp_c(it))) snprintf(cpart, sizeof cpart, ", c %.6g", frond_interp_c(it));
     if (m)
-      cli_note(SUB, "%s: %lld sites, %lld triangles, fit %.3f s", frond_scheme_name(scheme),
-               (long long)frond_mesh_npoints(m), (long long)frond_mesh_ntriangles(m),
+      cli_note(SUB, "%s: %lld sites, %lld triangles%s, fit %.3f s", frond_scheme_name(scheme),
+               (long long)frond_mesh_npoints(m), (long long)frond_mesh_ntriangles(m), cpart,
                cli_seconds() - t0);
     else
-      cli_note(SUB, "%s: %lld sites, fit %.3f s", frond_scheme_name(scheme),
-               (long long)frond_points_count(data), cli_seconds() - t0);
+      cli_note(SUB, "%s: %lld sites%s, fit %.3f s", frond_scheme_name(scheme),
+               (long long)frond_points_count(data), cpart, cli_seconds() - t0);
   }
   if (!rc) rc = evaluate(it, interp_eval, interp_msg, query, a->gradient, 0);
   frond_interp_destroy(&it);

@@ -96,6 +96,96 @@ START_TEST(local_patches_beyond_the_global_rippa_limit)
 }
 END_TEST
 
+/* A smooth function, where flat kernels (large c) are the accurate ones. */
+static double smooth_fn(double x, double y) { return sin(3 * x) * cos(2 * y) + 0.3 * x * x; }
+
+/* Max error of ct-rbf-local's gradients with c fixed, on 3000 random sites
+ * of smooth_fn, at those sites in [0.1, 0.9]^2: the gradients the patch
+ * fits estimated there. */
+static double local_max_error_with_c(double c)
+{
+  enum { N = 3000 };
+  double *xy = test_random_sites(N, 11), *f = malloc(sizeof(double) * N);
+  double *g = malloc(sizeof(double) * 2 * N), *v = malloc(sizeof(double) * N), e = 0;
+  for (int i = 0; i < N; i++) f[i] = smooth_fn(xy[2 * i], xy[2 * i + 1]);
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, N, 1, xy, f, NULL), FROND_OK);
+  frond_interp *it = NULL;
+  ck_assert_int_eq(frond_interp_create(&it, frond_scheme_ct_rbf_local, NULL), FROND_OK);
+  ck_assert_int_eq(frond_interp_set_c(it, c), FROND_OK);
+  frond_status st = frond_interp_fit(it, p);
+  ck_assert_msg(st >= 0, "c %g: %s", c, frond_interp_last_message(it));
+  ck_assert_int_eq(frond_interp_eval(it, N, xy, v, g), FROND_OK);
+  for (int i = 0; i < N; i++) {
+    double x = xy[2 * i], y = xy[2 * i + 1];
+    if (x < 0.1 || x > 0.9 || y < 0.1 || y > 0.9) continue;
+    double gx = 3 * cos(3 * x) * cos(2 * y) + 0.6 * x, gy = -2 * sin(3 * x) * sin(2 * y);
+    e = fmax(e, hypot(g[2 * i] - gx, g[2 * i + 1] - gy));
+  }
+  free(xy), free(f), free(g), free(v);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  return e;
+}
+
+START_TEST(flat_patches_not_left_to_lu)
+{
+  /* c of 500 spacings (Rippa's median picks 150 at 2e6 sites) makes most
+   * patch systems far worse conditioned than tsvd.tol.  When a pivot-ratio
+   * test let LU keep them, its noisy solutions gave gradients 12 times as
+   * far off as at c = 1; tsvd's, 3.5 times. */
+  double flat = local_max_error_with_c(10.0), moderate = local_max_error_with_c(1.0);
+  ck_assert_msg(flat < 6 * moderate, "max gradient error %g at c = 10 vs %g at c = 1", flat,
+                moderate);
+}
+END_TEST
+
+/* ct-rbf-local's c on n sites of smooth_fn, taken in the order perm (NULL:
+ * as drawn). */
+static double local_c_in_order(int n, const int *perm)
+{
+  double *xy = test_random_sites(n, 21), *pxy = malloc(sizeof(double) * 2 * (size_t)n);
+  double *f = malloc(sizeof(double) * (size_t)n);
+  for (int i = 0; i < n; i++) {
+    int j = perm ? perm[i] : i;
+    pxy[2 * i] = xy[2 * j], pxy[2 * i + 1] = xy[2 * j + 1];
+    f[i] = smooth_fn(pxy[2 * i], pxy[2 * i + 1]);
+  }
+  frond_points *p = NULL;
+  ck_assert_int_eq(frond_points_create(&p, n, 1, pxy, f, NULL), FROND_OK);
+  frond_interp *it = NULL;
+  ck_assert_int_eq(frond_interp_create(&it, frond_scheme_ct_rbf_local, NULL), FROND_OK);
+  ck_assert_int_ge(frond_interp_fit(it, p), 0);
+  double c = frond_interp_c(it);
+  frond_interp_destroy(&it);
+  frond_points_destroy(&p);
+  free(xy), free(pxy), free(f);
+  return c;
+}
+
+START_TEST(local_c_ignores_point_order)
+{
+  /* past global_c_max c is the median over patches, which are chosen by
+   * where they are: reversed or shuffled sites give the same c (by triangle
+   * numbers, three orders gave three c's, 7% apart at 2e6 sites) */
+  enum { N = 3000 };
+  int *perm = malloc(sizeof(int) * N);
+  double c0 = local_c_in_order(N, NULL);
+  ck_assert(c0 > 0 && isfinite(c0));
+  for (int i = 0; i < N; i++) perm[i] = N - 1 - i;
+  double c1 = local_c_in_order(N, perm);
+  unsigned long long st = 99;
+  for (int i = N - 1; i > 0; i--) {
+    int j = (int)(test_uniform(&st) * (i + 1)), t = perm[i];
+    perm[i] = perm[j], perm[j] = t;
+  }
+  double c2 = local_c_in_order(N, perm);
+  free(perm);
+  ck_assert_msg(c1 == c0 && c2 == c0, "c %.17g as drawn, %.17g reversed, %.17g shuffled", c0, c1,
+                c2);
+}
+END_TEST
+
 START_TEST(ct_is_c1_across_edges)
 {
   /* value and gradient from both sides of every interior edge, at 3 points */
@@ -600,6 +690,8 @@ static Suite *suite(void)
   tcase_add_loop_test(t, exact_at_sites, 0, NSCHEMES);
   tcase_add_test(t, ct_beats_linear);
   tcase_add_test(t, local_patches_beyond_the_global_rippa_limit);
+  tcase_add_test(t, flat_patches_not_left_to_lu);
+  tcase_add_test(t, local_c_ignores_point_order);
   tcase_add_loop_test(t, ct_is_c1_across_edges, 0, 4);
   tcase_add_test(t, outside_is_nan_unless_extrapolating);
   tcase_add_test(t, user_gradients_reproduce_a_cubic);

@@ -138,7 +138,11 @@ START_TEST(planes_on_every_layout)
     ck_assert_msg(st >= 0, "%s layout %d: %s", frond_scheme_name(s), k / 2,
                   frond_interp_last_message(it));
     double ge, e = plane_error(it, n, xy, &ge);
-    ck_assert_msg(e < 1e-9 && ge < 1e-6, "%s layout %d, plane %d: missed by %g (gradient %g)",
+    /* on the row 1e-6 thick (layout 3) y-slopes rest on 1e-6 height
+     * differences: there even ct-nielson's gradients are off by 5e-7, and
+     * ct-rbf-local's patches, far below tsvd.tol, by 1.1e-6 after tsvd */
+    double gtol = k / 2 == 3 ? 3e-6 : 1e-6;
+    ck_assert_msg(e < 1e-9 && ge < gtol, "%s layout %d, plane %d: missed by %g (gradient %g)",
                   frond_scheme_name(s), k / 2, which, e, ge);
     frond_interp_destroy(&it);
     frond_points_destroy(&p);

@@ -16,7 +16,8 @@
  * the surface C1.  c comes from one run of the shape strategy over all nodes,
  * as in the seed, for up to global_c_max nodes; beyond that a dense run is out of
  * reach and c is the median of the strategy's choice on RIPPA_PATCHES patches
- * spread over the mesh; per_patch_c runs it on every patch. */
+ * spread over the sites' box (rippa_triangles); per_patch_c runs it on every
+ * patch. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,10 +25,15 @@
 #include "../core/internal.h"
 #include "../neighbor/grid.h"
 #include "../basis/basis.h"
+#include "../solver/solver_impl.h"
 #include "frond/rbf.h"
 #include "gradient_impl.h"
 
 enum { RIPPA_PATCHES = 64, STENCIL_SEEDS = 4 };
+
+/* How far above tsvd.tol a patch's reciprocal condition must be for the
+ * small LU to take it: the auto solver's margin (lib/solver/auto.c). */
+#define LU_MARGIN 4.0
 
 /* ---- shared configuration ------------------------------------------------------- */
 
@@ -243,61 +249,53 @@ static int local_stencil(const frond_gradient_problem *p, const stencil_source *
   return len;
 }
 
-/* Solve the patch system M x = [f; 0] into w->B by LU with partial pivoting,
- * written out here rather than called from LAPACK: at order ~20 the call
- * overhead dominates, and OpenBLAS called from inside OpenMP threads hands
- * even small LAPACK steps to its own thread pool, which then fights OpenMP's
- * threads for the cores (it made the fit ten times slower).  Returns -1,
- * leaving the decision to a rank-revealing solver, when a pivot is tiny
- * against the largest: a cheap but conservative sign of ill-conditioning. */
-static int small_lu_solve(local_work *w, int N, int m, int np)
+/* frond__small_lu's factors of a symmetric patch matrix, for
+ * frond__rcond_estimate's solves: A^-T = A^-1. */
+typedef struct small_lu_ctx {
+  const double *a;
+  const int *piv;
+  int N;
+} small_lu_ctx;
+
+static frond_status small_lu_solve_one(void *ctx, double *x, int transpose, frond_error *err)
+{
+  (void)transpose, (void)err;
+  const small_lu_ctx *c = ctx;
+  frond__small_lu_solve(c->N, c->a, c->piv, x);
+  return FROND_OK;
+}
+
+/* Solve the patch system M x = [f; 0] into w->B by LU with partial pivoting
+ * (lib/basis/small_lu.c: LAPACK's, called from OpenMP threads, hands even
+ * these order-20 steps to OpenBLAS's own thread pool, which then fights
+ * OpenMP's threads for the cores), when that gives what the configured
+ * solver would: the reciprocal condition must be at least LU_MARGIN times
+ * tsvd.tol, the auto solver's test, so that tsvd would have truncated
+ * nothing.  Worse patches are common (at 2e6 sites Rippa's c is ~80
+ * spacings) and LU's solutions of them are noise.  Returns -1, leaving the
+ * patch to the configured solver, otherwise.  M is symmetric, so its
+ * column-major array is also the row-major one small_lu takes. */
+static int small_lu_solve(local_work *w, int N, int m, int np, double tol)
 {
   double *a = w->LU;
   memcpy(a, w->M, sizeof(double) * (size_t)N * (size_t)N);
-  double pmax = 0, pmin = INFINITY;
-  for (int k = 0; k < N; k++) {
-    int p = k;
-    double best = fabs(a[k + k * N]);
-    for (int i = k + 1; i < N; i++)
-      if (fabs(a[i + k * N]) > best) best = fabs(a[i + k * N]), p = i;
-    w->piv[k] = p;
-    if (!(best > 0)) return -1;
-    if (p != k)
-      for (int j = 0; j < N; j++) {
-        double t = a[k + j * N];
-        a[k + j * N] = a[p + j * N];
-        a[p + j * N] = t;
-      }
-    pmax = fmax(pmax, best);
-    pmin = fmin(pmin, best);
-    double inv = 1.0 / a[k + k * N];
-    for (int i = k + 1; i < N; i++) a[i + k * N] *= inv;
-    for (int j = k + 1; j < N; j++) {
-      double akj = a[k + j * N];
-      if (akj == 0) continue;
-      for (int i = k + 1; i < N; i++) a[i + j * N] -= a[i + k * N] * akj;
-    }
+  if (frond__small_lu(N, a, w->piv) != 0) return -1;
+  double anorm = 0, rcond = 0;
+  for (int j = 0; j < N; j++) {
+    double s = 0;
+    for (int i = 0; i < N; i++) s += fabs(w->M[i + j * N]);
+    anorm = fmax(anorm, s);
   }
-  if (pmin < 1e-14 * pmax) return -1;
+  small_lu_ctx ctx = {a, w->piv, N};
+  /* Hager and Higham's estimate, as LAPACK's dgecon: within a factor of 3
+   * in practice; an allocation failure leaves the patch to the solver */
+  if (frond__rcond_estimate(N, anorm, small_lu_solve_one, &ctx, &rcond, NULL) < 0 ||
+      !(rcond >= LU_MARGIN * tol))
+    return -1;
   double *x = w->B;
   memcpy(x, w->sf, sizeof(double) * (size_t)m);
   for (int i = 0; i < np; i++) x[m + i] = 0;
-  /* the rows of L were swapped with the rest: apply every interchange to the
-   * right-hand side first, then the forward substitution (as dgetrs does) */
-  for (int k = 0; k < N; k++) {
-    int p = w->piv[k];
-    if (p != k) {
-      double t = x[k];
-      x[k] = x[p];
-      x[p] = t;
-    }
-  }
-  for (int k = 0; k < N; k++)
-    for (int i = k + 1; i < N; i++) x[i] -= a[i + k * N] * x[k];
-  for (int k = N - 1; k >= 0; k--) {
-    x[k] /= a[k + k * N];
-    for (int i = 0; i < k; i++) x[i] -= a[i + k * N] * x[k];
-  }
+  frond__small_lu_solve(N, a, w->piv, x);
   return 0;
 }
 
@@ -307,8 +305,9 @@ static int small_lu_solve(local_work *w, int N, int m, int np)
  * with them, values of unit magnitude), as the global RBF is, so that the
  * gradients do not depend on the units; w's stencil sites and values are
  * overwritten by their normalized forms. */
-static frond_status local_fit(const frond_gradient_problem *p, double c, int m, local_work *w,
-                              int npt, const double *pts, double *g, frond_error *err)
+static frond_status local_fit(const frond_gradient_problem *p, double c, double tol, int m,
+                              local_work *w, int npt, const double *pts, double *g,
+                              frond_error *err)
 {
   const frond_kernel *k = kernel_of(p);
   frond__frame fr;
@@ -327,7 +326,7 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, int m, 
   frond_status st = frond__assemble(k, cu, m, w->sxy, degree, &unit, w->M, N, err);
   if (st < 0) return st;
   frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = N, .symmetric = 1, .a = w->M, .lda = N};
-  if (small_lu_solve(w, (int)N, m, np) != 0) {
+  if (small_lu_solve(w, (int)N, m, np, tol) != 0) {
     /* singular or ill-conditioned for LU: the configured solver (tsvd by
      * default), and the rank-revealing one when that fails or warns */
     const frond_solver *s = patch_solver(p);
@@ -370,6 +369,82 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, int m, 
   return FROND_OK;
 }
 
+/* Sort a stencil's sites (and values) by x, then y: the strategy's choice
+ * on a patch then does not depend on the order in which its nodes came,
+ * down to the rounding. */
+static void stencil_sort(local_work *w, int len)
+{
+  for (int i = 1; i < len; i++)
+    for (int j = i; j > 0; j--) {
+      double *a = w->sxy + 2 * (j - 1), *b = w->sxy + 2 * j;
+      if (a[0] < b[0] || (a[0] == b[0] && a[1] <= b[1])) break;
+      double t0 = a[0], t1 = a[1], tf = w->sf[j - 1];
+      a[0] = b[0], a[1] = b[1], w->sf[j - 1] = w->sf[j];
+      b[0] = t0, b[1] = t1, w->sf[j] = tf;
+    }
+}
+
+/* The triangles whose patches give c past global_c_max, chosen by where they
+ * are, not by their numbers (which follow the input's order): the sites'
+ * box is cut into about RIPPA_PATCHES cells of its shape; each cell's centre
+ * takes its nearest site, and that site the one of its triangles whose
+ * centroid is nearest the centre.  For sites in general position (a unique
+ * Delaunay triangulation and nearest neighbours) the choice, and so c, does
+ * not depend on the order of the input.  Returns how many (distinct
+ * sites; at least 1). */
+static int rippa_triangles(const frond_mesh *m, const frond__grid *knn, frond_index *out)
+{
+  const frond_index n = frond_mesh_npoints(m), nt = frond_mesh_ntriangles(m);
+  const double *xy = frond_mesh_xy(m);
+  const frond_index *tri = frond_mesh_triangles(m);
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (frond_index i = 0; i < n; i++) {
+    x0 = fmin(x0, xy[2 * i]), x1 = fmax(x1, xy[2 * i]);
+    y0 = fmin(y0, xy[2 * i + 1]), y1 = fmax(y1, xy[2 * i + 1]);
+  }
+  /* gx columns by gy rows, gx / gy near the box's aspect */
+  double aspect = (x1 - x0) / (y1 - y0);
+  int gx = isfinite(aspect) ? (int)lround(sqrt(RIPPA_PATCHES * aspect)) : RIPPA_PATCHES;
+  gx = gx < 1 ? 1 : gx > RIPPA_PATCHES ? RIPPA_PATCHES : gx;
+  int gy = RIPPA_PATCHES / gx;
+  frond_index site[RIPPA_PATCHES];
+  double cx[RIPPA_PATCHES], cy[RIPPA_PATCHES], best[RIPPA_PATCHES];
+  int got = 0;
+  for (int r = 0; r < gy; r++)
+    for (int c = 0; c < gx; c++) {
+      double x = x0 + (c + 0.5) * (x1 - x0) / gx, y = y0 + (r + 0.5) * (y1 - y0) / gy;
+      frond_index i;
+      if (frond__grid_knn(knn, x, y, 1, &i, NULL) < 1) continue;
+      int seen = 0;
+      for (int j = 0; j < got && !seen; j++) seen = site[j] == i;
+      if (seen) continue;
+      site[got] = i, cx[got] = x, cy[got] = y, best[got] = INFINITY, out[got] = -1;
+      got++;
+    }
+  /* one pass over the triangles, a bit per site marking the chosen ones */
+  unsigned char *mark = frond__calloc_array(n / 8 + 1, 1);
+  for (int j = 0; mark && j < got; j++) mark[site[j] / 8] |= (unsigned char)(1u << (site[j] % 8));
+  for (frond_index t = 0; t < nt; t++)
+    for (int v = 0; v < 3; v++) {
+      frond_index i = tri[3 * t + v];
+      if (mark && !(mark[i / 8] & (1u << (i % 8)))) continue;
+      for (int j = 0; j < got; j++)
+        if (i == site[j]) {
+          const frond_index *T = tri + 3 * t;
+          double mx = (xy[2 * T[0]] + xy[2 * T[1]] + xy[2 * T[2]]) / 3;
+          double my = (xy[2 * T[0] + 1] + xy[2 * T[1] + 1] + xy[2 * T[2] + 1]) / 3;
+          double d = (mx - cx[j]) * (mx - cx[j]) + (my - cy[j]) * (my - cy[j]);
+          if (d < best[j]) best[j] = d, out[j] = t;
+        }
+    }
+  free(mark);
+  int k = 0;
+  for (int j = 0; j < got; j++)
+    if (out[j] >= 0) out[k++] = out[j];
+  if (k == 0) out[k++] = 0; /* a site on no triangle: cannot be, but the patch of triangle 0 */
+  return k;
+}
+
 /* c for the local fits: see the file comment. */
 static frond_status local_c(const frond_gradient_problem *p, const stencil_source *src, double *c,
                             frond_error *err)
@@ -391,7 +466,7 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
   frond_shape_problem_init(&sp);
   sp.rbf = p->rbf;
   sp.nvalues = 1;
-  frond_index n = frond_mesh_npoints(p->mesh), nt = frond_mesh_ntriangles(p->mesh);
+  frond_index n = frond_mesh_npoints(p->mesh);
   if (n <= p->global_c_max) {
     frond_shape_result res;
     sp.n = n;
@@ -402,6 +477,8 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
     *c = res.c;
     return FROND_OK;
   }
+  frond_index pt[RIPPA_PATCHES];
+  int npatch = rippa_triangles(p->mesh, src->knn, pt);
   double cs[RIPPA_PATCHES];
 #pragma omp parallel
   {
@@ -409,11 +486,12 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
     int ok = local_alloc(&w, STENCIL_SEEDS * src->k);
     frond_shape_problem q = sp;
 #pragma omp for schedule(dynamic, 1)
-    for (int i = 0; i < RIPPA_PATCHES; i++) {
+    for (int i = 0; i < npatch; i++) {
       frond_shape_result res;
       cs[i] = NAN;
       if (!ok) continue;
-      q.n = local_stencil(p, src, (frond_index)((double)i * (double)nt / RIPPA_PATCHES), &w);
+      q.n = local_stencil(p, src, pt[i], &w);
+      stencil_sort(&w, q.n);
       q.xy = w.sxy;
       q.values = w.sf;
       if (frond_shape_choose(shape, &q, &res, NULL) >= 0 && res.c > 0) cs[i] = res.c;
@@ -421,7 +499,7 @@ static frond_status local_c(const frond_gradient_problem *p, const stencil_sourc
     local_free(&w);
   }
   int got = 0;
-  for (int i = 0; i < RIPPA_PATCHES; i++)
+  for (int i = 0; i < npatch; i++)
     if (cs[i] > 0) cs[got++] = cs[i];
   if (got == 0)
     return frond__fail(err, FROND_ERR_INVALID, "rbf-local: the %s strategy failed on every patch",
@@ -447,6 +525,9 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
   const double *xy = frond_mesh_xy(m);
   int k = p->neighbors > 0 ? p->neighbors : 5;
   if (k > FROND__KNN_MAX) k = FROND__KNN_MAX;
+  frond_solver_options so;
+  frond__solver_options_resolve(solver_opts_of(p), &so);
+  const double tol = so.tsvd_tol;
   frond__grid *knn = NULL;
   st = frond__grid_create(&knn, n, xy, 0, err);
   if (st < 0) return st;
@@ -492,7 +573,7 @@ static frond_status rbf_local_estimate(const frond_gradient_problem *p, double *
         ts = frond_shape_choose(shape_of(p), &sp, &res, &e);
         if (ts >= 0) ct = res.c;
       }
-      if (ts >= 0) ts = local_fit(p, ct, len, &w, 6, pts, tg + 12 * t, &e);
+      if (ts >= 0) ts = local_fit(p, ct, tol, len, &w, 6, pts, tg + 12 * t, &e);
       if (ts < 0) {
         if (e.code == FROND_OK) e.code = ts;
 #pragma omp critical(frond_rbf_local)

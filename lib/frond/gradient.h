@@ -66,7 +66,8 @@ typedef struct frond_gradient_problem {
   int per_patch_c; /**< rbf-local: 1 to run the shape strategy on every patch; 0
                         (default): one global run, as the seed */
   frond_index global_c_max; /**< rbf-local: the largest node count for that one global run
-                                 (default 1000); beyond it, the median over 64 patches */
+                                 (default 1000); beyond it, the median over 64 patches
+                                 spread over the sites' box */
   double tol;     /**< nielson: relative change that ends the iteration; <= 0: 1e-6 */
   int max_iter;   /**< nielson: iteration limit; <= 0: 400 */
   const double *user_grad; /**< user: 2 gradient components per vertex */

@@ -274,7 +274,7 @@ frond_status frond_interp_set_gradients(frond_interp *it, const double *grad, co
  * - `local.neighbors` (1..64), `local.per_patch_c` (0|1) and
  *   `local.global_c_max` (nodes up to which the local RBFs' c comes from one
  *   global run of the shape strategy, default 1000; beyond, the median over
- *   64 patches), for ct-rbf-local;
+ *   64 patches spread over the sites' box), for ct-rbf-local;
  * - `pu.leaf` (1..64: sites per cell, 8), `pu.overlap` ((1, 16]: a patch's
  *   radius over its cell's half-diagonal, 1.5), `pu.sites` (0 or 1..256:
  *   the fewest sites a patch holds; 0: 3 per monomial, at least 24),
