@@ -9,9 +9,9 @@
 #   bench/run_bench.sh --ct-only  rerun only the Clough-Tocher benchmarks and keep
 #                                 the RBF sections of the current page verbatim
 #
-# The solver sections (bench/sparse_vs_scipy.py and bench/solvers.py, hours
-# of running: they write their own sections of the page between markers)
-# are kept verbatim from the current page.
+# The sections other scripts write between markers (bench/sparse_vs_scipy.py
+# and bench/solvers.py, hours of running, and bench/pu_vs_scipy.py) are kept
+# verbatim from the current page.
 #
 # Environment: BUILD (default: ../_build beside this script), OUT (default
 # doc/benchmarks.md), PAGE (the page --ct-only takes the RBF sections from;
@@ -220,11 +220,12 @@ cpu=$(sed -n 's/^model name[[:space:]]*:[[:space:]]*//p' /proc/cpuinfo | head -n
   echo
   cat "$TMP/bench_ct.md"
 } > "$TMP/benchmarks.md"
-# the solver sections of the current page, kept verbatim (see the top)
+# the sections other scripts write between markers (solvers, pu_vs_scipy),
+# kept verbatim from the current page (see the top)
 if [ -s "$PAGE" ]; then
-  awk '/^<!-- (sparse_vs_scipy|solvers) begin -->/ { keep = 1 }
+  awk '/^<!-- [a-z_]+ begin -->/ { keep = 1 }
        keep { print }
-       /^<!-- (sparse_vs_scipy|solvers) end -->/ { keep = 0; print "" }' "$PAGE" > "$TMP/solvers.md"
+       /^<!-- [a-z_]+ end -->/ { keep = 0; print "" }' "$PAGE" > "$TMP/solvers.md"
   if [ -s "$TMP/solvers.md" ]; then
     { echo; cat "$TMP/solvers.md"; } >> "$TMP/benchmarks.md"
   fi
