@@ -271,8 +271,8 @@ static frond_status small_lu_solve_one(void *ctx, double *x, int transpose, fron
  * OpenMP's threads for the cores), when that gives what the configured
  * solver would: the reciprocal condition must be at least LU_MARGIN times
  * tsvd.tol, the auto solver's test, so that tsvd would have truncated
- * nothing.  Worse patches are common (at 2e6 sites Rippa's c is ~80
- * spacings) and LU's solutions of them are noise.  Returns -1, leaving the
+ * nothing.  Worse patches are common (Rippa's c spans many node spacings)
+ * and LU's solutions of them are noise.  Returns -1, leaving the
  * patch to the configured solver, otherwise.  M is symmetric, so its
  * column-major array is also the row-major one small_lu takes. */
 static int small_lu_solve(local_work *w, int N, int m, int np, double tol)
@@ -327,8 +327,9 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, double 
   if (st < 0) return st;
   frond_matrix A = {.format = FROND_MATRIX_DENSE, .n = N, .symmetric = 1, .a = w->M, .lda = N};
   if (small_lu_solve(w, (int)N, m, np, tol) != 0) {
-    /* singular or ill-conditioned for LU: the configured solver (tsvd by
-     * default), and the rank-revealing one when that fails or warns */
+    /* singular or ill-conditioned for LU: the configured solver (auto by
+     * default, which takes tsvd here), and the rank-revealing one when that
+     * fails or warns */
     const frond_solver *s = patch_solver(p);
     frond_factor *f = NULL;
     st = frond_factor_create(&f, s, &A, solver_opts_of(p), err);
