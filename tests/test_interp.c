@@ -141,15 +141,15 @@ START_TEST(flat_patches_not_left_to_lu)
 END_TEST
 
 /* ct-rbf-local's c on n sites of smooth_fn, taken in the order perm (NULL:
- * as drawn). */
-static double local_c_in_order(int n, const int *perm)
+ * as drawn), their coordinates times scale. */
+static double local_c_in_order(int n, const int *perm, double scale)
 {
   double *xy = test_random_sites(n, 21), *pxy = malloc(sizeof(double) * 2 * (size_t)n);
   double *f = malloc(sizeof(double) * (size_t)n);
   for (int i = 0; i < n; i++) {
     int j = perm ? perm[i] : i;
-    pxy[2 * i] = xy[2 * j], pxy[2 * i + 1] = xy[2 * j + 1];
-    f[i] = smooth_fn(pxy[2 * i], pxy[2 * i + 1]);
+    f[i] = smooth_fn(xy[2 * j], xy[2 * j + 1]);
+    pxy[2 * i] = xy[2 * j] * scale, pxy[2 * i + 1] = xy[2 * j + 1] * scale;
   }
   frond_points *p = NULL;
   ck_assert_int_eq(frond_points_create(&p, n, 1, pxy, f, NULL), FROND_OK);
@@ -170,19 +170,27 @@ START_TEST(local_c_ignores_point_order)
    * numbers, three orders gave three c's, 7% apart at 2e6 sites) */
   enum { N = 3000 };
   int *perm = malloc(sizeof(int) * N);
-  double c0 = local_c_in_order(N, NULL);
+  double c0 = local_c_in_order(N, NULL, 1);
   ck_assert(c0 > 0 && isfinite(c0));
   for (int i = 0; i < N; i++) perm[i] = N - 1 - i;
-  double c1 = local_c_in_order(N, perm);
+  double c1 = local_c_in_order(N, perm, 1);
   unsigned long long st = 99;
   for (int i = N - 1; i > 0; i--) {
     int j = (int)(test_uniform(&st) * (i + 1)), t = perm[i];
     perm[i] = perm[j], perm[j] = t;
   }
-  double c2 = local_c_in_order(N, perm);
+  double c2 = local_c_in_order(N, perm, 1);
   free(perm);
   ck_assert_msg(c1 == c0 && c2 == c0, "c %.17g as drawn, %.17g reversed, %.17g shuffled", c0, c1,
                 c2);
+  /* and in any units: the same patches, c scaled with the sites, to
+   * Rippa's search (Brent's tolerance 1e-4 in log c; 3e-4 seen) */
+  static const double scales[] = {1e-300, 1e-150, 1e50, 1e300};
+  for (int k = 0; k < 4; k++) {
+    double cs = local_c_in_order(N, NULL, scales[k]) / scales[k];
+    ck_assert_msg(fabs(cs - c0) <= 1e-3 * c0, "c / scale %.17g at scale %g vs %.17g", cs,
+                  scales[k], c0);
+  }
 }
 END_TEST
 

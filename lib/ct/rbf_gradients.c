@@ -403,8 +403,10 @@ static int rippa_triangles(const frond_mesh *m, const frond__grid *knn, frond_in
     x0 = fmin(x0, xy[2 * i]), x1 = fmax(x1, xy[2 * i]);
     y0 = fmin(y0, xy[2 * i + 1]), y1 = fmax(y1, xy[2 * i + 1]);
   }
-  /* gx columns by gy rows, gx / gy near the box's aspect */
-  double aspect = (x1 - x0) / (y1 - y0);
+  /* gx columns by gy rows, gx / gy near the box's aspect; half widths, so
+   * that nothing overflows even for sites at -1e308 and 1e308 */
+  double w = x1 / 2 - x0 / 2, h = y1 / 2 - y0 / 2, aspect = w / h, size = fmax(w, h);
+  if (!(size > 0)) size = 1;
   int gx = isfinite(aspect) ? (int)lround(sqrt(RIPPA_PATCHES * aspect)) : RIPPA_PATCHES;
   gx = gx < 1 ? 1 : gx > RIPPA_PATCHES ? RIPPA_PATCHES : gx;
   int gy = RIPPA_PATCHES / gx;
@@ -413,7 +415,8 @@ static int rippa_triangles(const frond_mesh *m, const frond__grid *knn, frond_in
   int got = 0;
   for (int r = 0; r < gy; r++)
     for (int c = 0; c < gx; c++) {
-      double x = x0 + (c + 0.5) * (x1 - x0) / gx, y = y0 + (r + 0.5) * (y1 - y0) / gy;
+      double tx = (c + 0.5) / gx, ty = (r + 0.5) / gy;
+      double x = x0 * (1 - tx) + x1 * tx, y = y0 * (1 - ty) + y1 * ty;
       frond_index i;
       if (frond__grid_knn(knn, x, y, 1, &i, NULL) < 1) continue;
       int seen = 0;
@@ -431,10 +434,12 @@ static int rippa_triangles(const frond_mesh *m, const frond__grid *knn, frond_in
       if (mark && !(mark[i / 8] & (1u << (i % 8)))) continue;
       for (int j = 0; j < got; j++)
         if (i == site[j]) {
+          /* in half widths of the box, as above */
           const frond_index *T = tri + 3 * t;
-          double mx = (xy[2 * T[0]] + xy[2 * T[1]] + xy[2 * T[2]]) / 3;
-          double my = (xy[2 * T[0] + 1] + xy[2 * T[1] + 1] + xy[2 * T[2] + 1]) / 3;
-          double d = (mx - cx[j]) * (mx - cx[j]) + (my - cy[j]) * (my - cy[j]);
+          double mx = xy[2 * T[0]] / 3 + xy[2 * T[1]] / 3 + xy[2 * T[2]] / 3;
+          double my = xy[2 * T[0] + 1] / 3 + xy[2 * T[1] + 1] / 3 + xy[2 * T[2] + 1] / 3;
+          double dx = (mx / 2 - cx[j] / 2) / size, dy = (my / 2 - cy[j] / 2) / size;
+          double d = dx * dx + dy * dy;
           if (d < best[j]) best[j] = d, out[j] = t;
         }
     }
