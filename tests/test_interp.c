@@ -130,8 +130,8 @@ static double local_max_error_with_c(double c)
 
 START_TEST(flat_patches_not_left_to_lu)
 {
-  /* c of 500 spacings (Rippa's median picks 150 at 2e6 sites) makes most
-   * patch systems far worse conditioned than tsvd.tol.  When a pivot-ratio
+  /* c of 500 spacings (Rippa's median picks about 80 at 2e6 sites) makes
+   * most patch systems far worse conditioned than tsvd.tol.  When a pivot-ratio
    * test let LU keep them, its noisy solutions gave gradients 12 times as
    * far off as at c = 1; tsvd's, 3.5 times. */
   double flat = local_max_error_with_c(10.0), moderate = local_max_error_with_c(1.0);
