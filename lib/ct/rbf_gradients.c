@@ -153,7 +153,6 @@ typedef struct local_work {
   double *M, *B;     /* system and right-hand side */
   double *LU;        /* LU factors of M */
   int *piv;
-  frond_index fallbacks; /* patches that LU could not take */
   frond_index knn[FROND__KNN_MAX];
 } local_work;
 
@@ -345,7 +344,6 @@ static frond_status local_fit(const frond_gradient_problem *p, double c, double 
     st = frond_factor_solve(f, 1, w->B, N, err);
     frond_factor_destroy(&f);
     if (st < 0) return st;
-    w->fallbacks++;
   }
   for (int q = 0; q < npt; q++) {
     double x = (pts[2 * q] - fr.cx) / fr.scale, y = (pts[2 * q + 1] - fr.cy) / fr.scale;
