@@ -5,7 +5,7 @@ AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)/lib -I$(top_builddir)
 AM_CFLAGS = $(FROND_CFLAGS) $(OPENMP_CFLAGS)
 AM_LDFLAGS = $(FROND_LDFLAGS)
 
-LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/frame.c \
+LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/petiole.c lib/leaf/geodesic.c lib/leaf/flatten.c lib/leaf/frame.c \
 	lib/leaf/outline.c lib/leaf/nodes.c lib/leaf/smooth.c lib/leaf/score.c lib/leaf/display.c \
 	lib/leaf/output.c
 
@@ -66,7 +66,7 @@ lib_libfrond_la_SOURCES = \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
 	lib/kernel/phs.c lib/kernel/wendland.c \
-	lib/core/blas.h lib/core/blas_threads.c lib/core/threads.h lib/neighbor/grid.h lib/neighbor/grid.c \
+	lib/core/blas.h lib/core/blas_threads.c lib/core/threads.h lib/neighbor/grid.h lib/neighbor/grid.c lib/neighbor/kdtree.h lib/neighbor/kdtree.c \
 	lib/solver/solver_impl.h lib/solver/dense.h lib/solver/dense.c lib/solver/factor.c \
 	lib/solver/options.c lib/solver/registry.c lib/solver/rcond.c lib/solver/csc.c lib/solver/nd.c \
 	lib/solver/lu.c lib/solver/ldlt.c lib/solver/saddle.c lib/solver/saddle_rfp.c lib/solver/saddle.h lib/solver/cholesky.c lib/solver/tsvd.c lib/solver/auto.c \
@@ -179,7 +179,7 @@ UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_sh
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
 	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
 	tests/test_pde tests/test_linear_precision tests/test_pu tests/test_npy tests/test_reader \
-	tests/test_version
+	tests/test_version tests/test_kdtree tests/test_leaf_clean tests/test_flatten
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -229,6 +229,15 @@ tests_test_synth_LDADD = $(TEST_COMMON_LDADD)
 tests_test_droplet_SOURCES = tests/test_droplet.c tests/testutil.h tests/testutil.c
 tests_test_droplet_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_droplet_LDADD = $(TEST_COMMON_LDADD)
+tests_test_kdtree_SOURCES = tests/test_kdtree.c tests/testutil.h tests/testutil.c
+tests_test_kdtree_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_kdtree_LDADD = $(TEST_COMMON_LDADD)
+tests_test_leaf_clean_SOURCES = tests/test_leaf_clean.c tests/testutil.h tests/testutil.c
+tests_test_leaf_clean_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_leaf_clean_LDADD = $(TEST_COMMON_LDADD)
+tests_test_flatten_SOURCES = tests/test_flatten.c tests/testutil.h tests/testutil.c
+tests_test_flatten_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_flatten_LDADD = $(TEST_COMMON_LDADD)
 tests_test_sparse_SOURCES = tests/test_sparse.c tests/testutil.h tests/testutil.c
 tests_test_sparse_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_sparse_LDADD = $(TEST_COMMON_LDADD)

@@ -26,6 +26,8 @@ enum {
   OPT_OUTLIERS,
   OPT_SMOOTH_K,
   OPT_FOLD_MAX,
+  OPT_OUTLIERS_MAX,
+  OPT_PETIOLE_MAX,
   OPT_OPTION,
   OPT_FRAME,
   OPT_TRUTH,
@@ -50,6 +52,8 @@ static const cli_option options[] = {
   {"outliers", 0, 1, OPT_OUTLIERS},
   {"smooth-k", 0, 1, OPT_SMOOTH_K},
   {"fold-max", 0, 1, OPT_FOLD_MAX},
+  {"outliers-max", 0, 1, OPT_OUTLIERS_MAX},
+  {"petiole-max", 0, 1, OPT_PETIOLE_MAX},
   {"option", 0, 1, OPT_OPTION},
   {"frame", 0, 1, OPT_FRAME},
   {"truth", 0, 1, OPT_TRUTH},
@@ -95,9 +99,16 @@ static void help(FILE *f)
           "  --max-fraction F     hard cap on that share [0.10]\n"
           "  --tolerance T        greedy: stop when every error is below T [0]\n"
           "  --guide none|u|v     the seed's guide line through the centre [none]\n"
-          "  --petiole trim|keep  cut the petiole off the blade before fitting (a\n"
-          "                       morphological opening of the outline) or keep it [trim]\n"
-          "  --outliers S|off     gross-outlier threshold in robust sigmas [8]\n"
+          "  --petiole trim|keep  cut the petiole off the blade before fitting (a stalk of\n"
+          "                       nearly constant width that an opening of the outline cuts\n"
+          "                       off; a tapering tip is no stalk) or keep it [trim]\n"
+          "  --petiole-max F      largest share of the points the trim may cut; past it\n"
+          "                       the run stops [0.05]\n"
+          "  --outliers S|off     gross-outlier threshold in robust sigmas: points off their\n"
+          "                       neighbours' surface by S sigmas, or with no neighbour\n"
+          "                       within S spacings [8]\n"
+          "  --outliers-max F     largest share of the points the outlier test may remove;\n"
+          "                       past it the run stops [0.02]\n"
           "  --smooth-k K         neighbours of a smoothed node value [60]\n"
           "  --fold-max F         largest share of folded points accepted [0.05]\n"
           "  --option KEY=VALUE   any leaf option (noise.k, ...) or fit.KEY for the scheme\n"
@@ -110,7 +121,9 @@ static void help(FILE *f)
           "  -h, --help           print this help\n"
           "\n"
           "A scan that folds over its plane (a curled leaf) is refused with the share of\n"
-          "its points that fold.  Exit status: 0 done, 1 bad input or failure, 2 usage.\n");
+          "its points that fold, measured before any point is removed.  Refusals are\n"
+          "printed on stderr, --quiet or not.  Exit status: 0 done, 1 bad input or\n"
+          "failure, 2 usage.\n");
 }
 
 typedef struct progress_ctx {
@@ -169,6 +182,8 @@ static const char *leaf_key(int id)
   case OPT_OUTLIERS: return "outliers";
   case OPT_SMOOTH_K: return "smooth.k";
   case OPT_FOLD_MAX: return "fold.max";
+  case OPT_OUTLIERS_MAX: return "outliers.max";
+  case OPT_PETIOLE_MAX: return "petiole.max";
   default: return NULL;
   }
 }
@@ -185,12 +200,14 @@ static void print_table(const frond_leaf_report *R, const char *scheme, int raw,
   printf("triangulation points  %lld\n", (long long)R->triangulation_points);
   printf("outside points        %lld\n", (long long)R->outside_points);
   printf("triangles             %lld\n", (long long)R->triangles);
-  if (R->duplicates_removed)
-    printf("duplicates removed    %lld\n", (long long)R->duplicates_removed);
+  printf("duplicates removed    %lld\n", (long long)R->duplicates_removed);
   printf("outliers removed      %lld\n", (long long)R->outliers_removed);
-  if (R->petiole_removed) printf("petiole points        %lld\n", (long long)R->petiole_removed);
+  printf("  of them isolated    %lld\n", (long long)R->isolated_removed);
+  printf("petiole points        %lld\n", (long long)R->petiole_removed);
   printf("surface area          %.6g\n", R->surface_area);
   printf("projected area        %.6g\n", R->projected_area);
+  printf("  with the margin     %.6g surface, %.6g projected (the edge %.3g beyond the outline)\n",
+         R->surface_area_margin, R->projected_area_margin, R->margin_gap);
   if (isfinite(truth_rms)) {
     printf("RMS vs truth          %.6g", truth_rms);
     if (sigma > 0) printf(" (%.3f sigma)", truth_rms / sigma);

@@ -2,9 +2,11 @@
 /* The leaf pipeline: from a raw scan to a measured C1 leaf surface.
  *
  * The seed's Steps 1-5 plus what a plant-phenotyping user needs around them:
- *   1. clean       gross outliers out by a statistical test on the distance
- *                  to the k nearest neighbours; optionally the petiole trimmed
- *                  (a morphological opening of the projected outline)
+ *   1. clean       the fold test on the whole scan first; gross outliers out
+ *                  by local tests in space (isolated pieces, points off their
+ *                  neighbours' surface); optionally the petiole trimmed (a
+ *                  stalk found by a morphological opening of the outline);
+ *                  each removal capped
  *   2. frame       the least-squares plane (SVD) and the rigid rotation that
  *                  makes it the uv-plane; the leaf must be single-valued over
  *                  it (a fold test refuses curled scans and says how much folds)
@@ -30,9 +32,10 @@
  *        (what `frond leaf` runs).
  *
  * The seed's Steps 1-5 plus what a plant-phenotyping user needs around them:
- * 1. clean: gross outliers out by a statistical test on the distance to the
- *    k nearest neighbours; optionally the petiole trimmed (a morphological
- *    opening of the projected outline);
+ * 1. clean: the fold test on the whole scan first; gross outliers out by
+ *    local tests in space (isolated pieces, points off their neighbours'
+ *    surface); optionally the petiole trimmed (a stalk found by a
+ *    morphological opening of the outline); each removal capped;
  * 2. frame: the least-squares plane (SVD) and the rigid rotation that makes
  *    it the uv-plane; the leaf must be single-valued over it (a fold test
  *    refuses curled scans and says how much folds);
@@ -97,10 +100,18 @@ void frond_leaf_destroy(frond_leaf **L);
  *
  * Keys, with their defaults in brackets:
  * - `outliers`: gross-outlier threshold in robust sigmas (> 0), or "off"
- *   [8]: a point goes when its height is that far off the leave-one-out
- *   local quadratic of its 30 neighbours, or its mean distance to its 8
- *   nearest neighbours 3 times that far beyond their median;
- * - `petiole`: trim the petiole, 0|1 [1];
+ *   [8]: a point goes when it is that far off the surface its 30 nearest
+ *   neighbours in space describe (the leave-one-out quadratic over their
+ *   principal plane, in robust sigmas of all such residuals), or when it
+ *   belongs to a piece of fewer than min(50, 1% of the points) points
+ *   that no point links to the rest within that many median spacings;
+ * - `outliers.max`: largest share of the scan the outlier test may remove,
+ *   in [0, 1] [0.02]: past it the run stops with the share;
+ * - `petiole`: trim the petiole, 0|1 [1]: a part of the outline that an
+ *   opening cuts off, that reaches far from the blade and that keeps its
+ *   width along its length (a tapering tip is no petiole);
+ * - `petiole.max`: largest share of the scan the trim may cut, in [0, 1]
+ *   [0.05]: past it the run stops with the share;
  * - `boundary`: concave | convex | given [concave];
  * - `alpha`: the concave outline's longest kept edge, in median spacings,
  *   >= 1 [4];
@@ -179,8 +190,11 @@ frond_status frond_leaf_set_progress(frond_leaf *L, frond_leaf_progress_fn fn, v
  *         too few inside the outline for a mesh); #FROND_ERR_INVALID
  *         (non-finite points, all points coinciding, a curled scan: "the
  *         leaf folds over its least-squares plane: 20.6% of its points lie
- *         over or under another part of it ...", a given boundary that snaps
- *         to fewer than 3 points or was not set); #FROND_ERR_RANGE (a mean
+ *         over or under another part of it ...", an outlier test or petiole
+ *         trim past its cap: "the outlier test would remove 5.0% of the
+ *         scan's points (200 of 4000), more than the 2% allowed (option
+ *         outliers.max ...)", a given boundary that snaps to fewer than 3
+ *         points or was not set); #FROND_ERR_RANGE (a mean
  *         spacing outside 1e-160..1e152); #FROND_ERR_NOMEM; any error of the
  *         meshing and of the fit.  The message is in
  *         frond_leaf_last_message().
@@ -212,10 +226,11 @@ typedef struct frond_leaf_report {
   frond_index outside_points;    /**< kept points outside the mesh (not tested) */
   frond_index triangles;         /**< triangles of the mesh */
   frond_index points;            /**< scan points given to frond_leaf_run() */
-  frond_index outliers_removed;  /**< gross outliers removed */
+  frond_index outliers_removed;  /**< gross outliers removed (isolated_removed included) */
   frond_index petiole_removed;   /**< points removed with the petiole */
   frond_index duplicates_removed; /**< exact repeats of a scan point, dropped before cleaning */
-  double surface_area;           /**< area of the fitted surface, plane units squared */
+  double surface_area;           /**< area of the fitted surface over the mesh, plane units
+                                      squared (short of the blade's: see surface_area_margin) */
   double projected_area;         /**< area of the mesh in the plane, plane units squared */
   double noise_floor;            /**< noise_rms / height_range: the scaled RMS a fit that
                                       follows the surface but not the noise would reach */
@@ -231,6 +246,15 @@ typedef struct frond_leaf_report {
   int raw_values;                /**< 1: raw node heights, 0: smoothed */
   double truth_rms;              /**< frond_leaf_truth_rms()'s RMS, else NaN */
   double truth_sigma;            /**< the sigma given to frond_leaf_truth_rms(), else NaN */
+  frond_index isolated_removed;  /**< outliers with no close neighbours in space */
+  double margin_gap;             /**< how far the blade's edge lies beyond the outline, which
+                                      runs through the outermost points: half the spacing of
+                                      the rows of points inward from it, plane units */
+  double surface_area_margin;    /**< surface_area with the band between the outline and
+                                      the edge (outline area + perimeter x gap + pi gap^2,
+                                      less the mesh's, at the mean slope): the unbiased
+                                      area, plane units squared */
+  double projected_area_margin;  /**< projected_area with that band */
 } frond_leaf_report;
 
 /**

@@ -12,6 +12,40 @@
 #include "../core/blas.h"
 #include "leaf_impl.h"
 
+/* Eigenvalues (ascending, in ev) and eigenvectors (the columns of a,
+ * overwritten) of a symmetric 3x3 matrix; LAPACK's info. */
+static int sym3_eigen(double a[9], double ev[3])
+{
+  int three = 3, info = 0, lwork = 64, liwork = 32, iwork[32];
+  double work[64];
+  dsyevd_("V", "U", &three, a, &three, ev, work, &lwork, iwork, &liwork, &info, 1, 1);
+  return info;
+}
+
+int frond__leaf_local_axes(int m, const frond_index *idx, const double *xyz, double axes[9])
+{
+  double c[3] = {0, 0, 0}, dmax = 0;
+  for (int j = 0; j < m; j++)
+    for (int d = 0; d < 3; d++) c[d] += xyz[3 * idx[j] + d];
+  for (int d = 0; d < 3; d++) c[d] /= m;
+  for (int j = 0; j < m; j++)
+    for (int d = 0; d < 3; d++) dmax = fmax(dmax, fabs(xyz[3 * idx[j] + d] - c[d]));
+  if (!(dmax > 0) || !isfinite(dmax)) return -1;
+  /* deviations scaled by a power of two to magnitudes near 1 (see below) */
+  const int e = -ilogb(dmax);
+  double a[9] = {0}, ev[3];
+  for (int j = 0; j < m; j++) {
+    double p[3];
+    for (int d = 0; d < 3; d++) p[d] = ldexp(xyz[3 * idx[j] + d] - c[d], e);
+    for (int r = 0; r < 3; r++)
+      for (int s = 0; s < 3; s++) a[3 * r + s] += p[r] * p[s];
+  }
+  if (sym3_eigen(a, ev) != 0 || !(ev[1] > 1e-12 * ev[2])) return -1;
+  for (int k = 0; k < 3; k++)
+    for (int d = 0; d < 3; d++) axes[3 * k + d] = a[3 * (2 - k) + d];
+  return 0;
+}
+
 frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned char *keep,
                                double origin[3], double rotation[9], frond_error *err)
 {
@@ -42,9 +76,8 @@ frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned 
     for (int r = 0; r < 3; r++)
       for (int s = 0; s < 3; s++) a[3 * r + s] += p[r] * p[s];
   }
-  int three = 3, info = 0, lwork = 64, liwork = 32, iwork[32];
-  double ev[3], work[64];
-  dsyevd_("V", "U", &three, a, &three, ev, work, &lwork, iwork, &liwork, &info, 1, 1);
+  double ev[3];
+  int info = sym3_eigen(a, ev);
   if (info != 0) return frond__fail(err, FROND_ERR_LAPACK, "dsyevd failed (info %d)", info);
   /* A scan must spread in two directions: points on one line (a width
    * below 1e-6 of the length) or at one spot have no plane to fit, and the

@@ -54,6 +54,8 @@ frond_status frond_leaf_create(frond_leaf **out, frond_error *err)
   L->stencil_k = 5;
   L->scheme = frond_scheme_ct_rbf_local;
   L->fold_max = 0.05;
+  L->outliers_max = 0.02;
+  L->petiole_max = 0.05;
   *out = L;
   return FROND_OK;
 }
@@ -196,9 +198,10 @@ frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *v
   } else if (!strcmp(key, "threads")) {
     if (!frond__parse_threads(value, &L->threads))
       return bad_value(L, key, value, "an integer in 0..1024");
-  } else if (!strcmp(key, "fold.max")) {
+  } else if (!strcmp(key, "fold.max") || !strcmp(key, "outliers.max") ||
+             !strcmp(key, "petiole.max")) {
     if (!isnum || x < 0 || x > 1) return bad_value(L, key, value, "in [0, 1]");
-    L->fold_max = x;
+    *(key[0] == 'f' ? &L->fold_max : key[0] == 'o' ? &L->outliers_max : &L->petiole_max) = x;
   } else {
     return frond__fail(&L->err, FROND_ERR_UNKNOWN_NAME, "no leaf option '%s'", key);
   }
@@ -395,10 +398,12 @@ static frond_status split_kept(frond_leaf *L, frond_index n, const double *xyz,
   return FROND_OK;
 }
 
-/* The plane frame of the kept points; uvw filled. */
-static frond_status make_frame(frond_leaf *L, frond_index n, const double *xyz, double *uvw)
+/* The plane frame of the points with keep[i] (keep NULL: all); uvw filled
+ * for all n. */
+static frond_status make_frame(frond_leaf *L, frond_index n, const double *xyz,
+                               const unsigned char *keep, double *uvw)
 {
-  frond_status st = frond__leaf_plane(n, xyz, NULL, L->report.origin, L->report.rotation, &L->err);
+  frond_status st = frond__leaf_plane(n, xyz, keep, L->report.origin, L->report.rotation, &L->err);
   if (st == FROND_OK) frond_leaf_to_plane(&L->report, n, xyz, uvw);
   return st;
 }
@@ -542,6 +547,75 @@ static frond_status drop_repeats(frond_leaf *L, frond_index n, const double *xyz
   return st;
 }
 
+/* A removal step may take at most a share cap of the scan's points: past
+ * it the run stops and says which option raises the cap. */
+static frond_status removal_cap(frond_leaf *L, const char *what, frond_index removed,
+                                frond_index points, double cap, const char *option,
+                                const char *alt)
+{
+  if (!((double)removed > cap * (double)points)) return FROND_OK;
+  /* the share with the decimals that tell it from the cap */
+  double share = 100.0 * (double)removed / (double)points;
+  int digits = 1;
+  while (digits < 4 && floor(share * pow(10, digits) + 0.5) <= floor(100 * cap * pow(10, digits) + 0.5))
+    digits++;
+  return frond__fail(&L->err, FROND_ERR_INVALID,
+                     "%s would remove %.*f%% of the scan's points (%lld of %lld), more than "
+                     "the %g%% allowed (option %s%s%s)",
+                     what, digits, share, (long long)removed, (long long)points, 100 * cap, option,
+                     alt ? "; or " : "", alt ? alt : "");
+}
+
+/* Step 1 after the repeats: isolated points, the fold test, spikes, and
+ * the kept points (scanner coordinates) into *kept, L->n of them. */
+static frond_status clean_scan(frond_leaf *L, frond_index n, const double *xyz, double **kept)
+{
+  frond_leaf_report *R = &L->report;
+  unsigned char *keep = malloc((size_t)n);
+  double *uvw = frond__malloc_array(3 * n, sizeof *uvw), *xy = NULL;
+  frond__kdtree *t = NULL;
+  frond__grid *g = NULL;
+  frond_status st = FROND_OK;
+  if (!keep || !uvw) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  memset(keep, 1, (size_t)n);
+  frond_index isolated = 0, spikes = 0;
+  if ((st = frond__kdtree_create(&t, n, xyz, &L->err)) != FROND_OK) goto done;
+  if ((st = frond__leaf_isolated(t, n, xyz, L->outlier_sigmas, keep, &isolated, &L->err)))
+    goto done;
+  /* the fold test sees every point, in the plane of the points with
+   * neighbours (a far outlier would tilt it), before anything that tests
+   * heights could remove a fold */
+  if ((st = make_frame(L, n, xyz, isolated < n ? keep : NULL, uvw)) != FROND_OK) goto done;
+  if ((st = uv_knn(n, uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
+  R->fold_fraction = frond__leaf_fold_fraction(g, n, uvw, frond__leaf_spacing(g, n, uvw));
+  if (R->fold_fraction > L->fold_max) {
+    st = frond__fail(&L->err, FROND_ERR_INVALID,
+                     "the leaf folds over its least-squares plane: %.1f%% of its points lie "
+                     "over or under another part of it (at most %.1f%% allowed, option "
+                     "fold.max); a height-field fit would be wrong there",
+                     100 * R->fold_fraction, 100 * L->fold_max);
+    goto done;
+  }
+  if ((st = frond__leaf_spikes(n, xyz, L->outlier_sigmas, keep, &spikes, &L->err))) goto done;
+  R->isolated_removed = isolated;
+  R->outliers_removed = isolated + spikes;
+  if ((st = removal_cap(L, "the outlier test", R->outliers_removed, n, L->outliers_max,
+                        "outliers.max", "turn the test off, option outliers off")) != FROND_OK)
+    goto done;
+  if ((st = split_kept(L, n, xyz, keep, kept, &L->n)) != FROND_OK) goto done;
+  if (L->n < 50)
+    st = frond__fail(&L->err, FROND_ERR_TOO_FEW, "only %lld points after cleaning (50 needed)",
+                     (long long)L->n);
+done:
+  frond__kdtree_destroy(&t);
+  frond__grid_destroy(&g);
+  free(keep), free(uvw), free(xy);
+  return st;
+}
+
 static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const double *xyz)
 {
   if (!L) return FROND_ERR_INVALID;
@@ -581,55 +655,32 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   frond__grid *g = NULL;
 
   /* 1. clean: exact repeats dropped (a scan read twice, overlapping
-   * passes), then outliers tested in a first plane frame */
+   * passes); isolated points found; the fold test on the whole scan, in the
+   * frame of the points that have neighbours; then the points far off
+   * their neighbours' surface.  Each removal is capped. */
   step_clock clk = step_begin(L, "clean");
   if ((st = drop_repeats(L, n, xyz, &uniq, &n)) != FROND_OK) goto done;
   if (uniq) xyz = uniq;
-  keep = malloc((size_t)n);
-  double *tmp = frond__malloc_array(3 * n, sizeof *tmp);
-  if (!keep || !tmp) {
-    free(tmp);
-    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-    goto done;
-  }
-  memset(keep, 1, (size_t)n);
-  if ((st = make_frame(L, n, xyz, tmp)) == FROND_OK)
-    st = frond__leaf_outliers(n, tmp, L->outlier_sigmas, keep, &R->outliers_removed, &L->err);
-  free(tmp);
-  if (st != FROND_OK) goto done;
-  if ((st = split_kept(L, n, xyz, keep, &pts, &L->n)) != FROND_OK) goto done;
-  free(keep);
-  keep = NULL;
+  if ((st = clean_scan(L, n, xyz, &pts)) != FROND_OK) goto done;
   step_end(clk);
-  if (L->n < 50) {
-    st = frond__fail(&L->err, FROND_ERR_TOO_FEW, "only %lld points after cleaning (50 needed)",
-                     (long long)L->n);
-    goto done;
-  }
 
-  /* 2. frame, spacing, petiole (then the frame again without it), folds */
+  /* 2. frame, spacing, petiole (then the frame again without it) */
   clk = step_begin(L, "frame");
   L->uvw = frond__malloc_array(3 * L->n, sizeof *L->uvw);
   if (!L->uvw) NOMEM();
-  if ((st = make_frame(L, L->n, pts, L->uvw)) != FROND_OK) goto done;
+  if ((st = make_frame(L, L->n, pts, NULL, L->uvw)) != FROND_OK) goto done;
   if ((st = uv_knn(L->n, L->uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
   double spacing = frond__leaf_spacing(g, L->n, L->uvw);
-  /* folds first: a curled leaf is refused whatever a trim would leave */
-  R->fold_fraction = frond__leaf_fold_fraction(g, L->n, L->uvw, spacing);
-  if (R->fold_fraction > L->fold_max) {
-    st = frond__fail(&L->err, FROND_ERR_INVALID,
-                     "the leaf folds over its least-squares plane: %.1f%% of its points lie "
-                     "over or under another part of it (at most %.1f%% allowed, option "
-                     "fold.max); a height-field fit would be wrong there",
-                     100 * R->fold_fraction, 100 * L->fold_max);
-    goto done;
-  }
   if (L->petiole) {
     keep = malloc((size_t)L->n);
     if (!keep) NOMEM();
     memset(keep, 1, (size_t)L->n);
     st = frond__leaf_petiole(L->n, L->uvw, spacing, keep, &R->petiole_removed, &L->err);
     if (st != FROND_OK) goto done;
+    if ((st = removal_cap(L, "the petiole trim", R->petiole_removed,
+                          R->points - R->duplicates_removed, L->petiole_max, "petiole.max",
+                          "turn the trim off, option petiole 0")) != FROND_OK)
+      goto done;
     if (R->petiole_removed > 0) {
       double *rest = NULL;
       frond_index m = 0;
@@ -637,7 +688,7 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
       free(pts);
       pts = rest;
       L->n = m;
-      if ((st = make_frame(L, L->n, pts, L->uvw)) != FROND_OK) goto done;
+      if ((st = make_frame(L, L->n, pts, NULL, L->uvw)) != FROND_OK) goto done;
       frond__grid_destroy(&g);
       free(xy);
       xy = NULL;
@@ -776,6 +827,12 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   R->triangulation_points = nnodes;
   R->triangles = ntri;
   if ((st = frond__leaf_score(L, loo)) != FROND_OK) goto done;
+  /* the band between the outline and the blade's edge, at the mean slope */
+  R->margin_gap = frond__leaf_margin_gap(g, L->uvw, nloop, loop);
+  R->projected_area_margin = area + perim * R->margin_gap + M_PI * R->margin_gap * R->margin_gap;
+  R->surface_area_margin = R->surface_area + (R->projected_area > 0
+                                                  ? R->surface_area / R->projected_area
+                                                  : 1) * (R->projected_area_margin - R->projected_area);
   step_end(clk);
   L->have_result = 1;
 

@@ -10,6 +10,7 @@
 #include "../core/internal.h"
 #include "frond/leaf.h"
 #include "../neighbor/grid.h"
+#include "../neighbor/kdtree.h"
 
 enum { LEAF_BOUNDARY_CONCAVE, LEAF_BOUNDARY_CONVEX, LEAF_BOUNDARY_GIVEN };
 enum { LEAF_NODES_AUTO, LEAF_NODES_GMSH, LEAF_NODES_GREEDY };
@@ -32,6 +33,7 @@ struct frond_leaf {
   int smooth_k, noise_k, stencil_k;
   const frond_scheme *scheme;
   double fold_max;
+  double outliers_max, petiole_max; /* caps on the shares removed */
   int threads; /* OpenMP threads of a run; 0: the caller's */
   leaf_fit_option *fit_opts;
   int nfit_opts;
@@ -72,6 +74,11 @@ struct frond_leaf {
 frond_status frond__leaf_plane(frond_index n, const double *xyz, const unsigned char *keep,
                                double origin[3], double rotation[9], frond_error *err);
 
+/* The principal axes of the m points xyz[3 idx[j]]: rows of axes, the
+ * largest spread first, the least (the normal) last.  0, or -1 when the
+ * points span no plane. */
+int frond__leaf_local_axes(int m, const frond_index *idx, const double *xyz, double axes[9]);
+
 /* Median distance from each point to its nearest neighbour in 3-D (found
  * among its nearest neighbours in uv, which is exact for a height field and
  * close for the rest): the scan's spacing, the unit of every threshold. */
@@ -84,17 +91,74 @@ double frond__leaf_fold_fraction(const frond__grid *g, frond_index n, const doub
 
 /* ---- clean.c --------------------------------------------------------------- */
 
-/* Flag gross outliers (keep[i] = 0): isolated points (the mean 3-D distance
- * to the 8 nearest neighbours beyond median + 3 sigmas MAD), then spikes
- * (the leave-one-out local quadratic residual beyond sigmas robust sigmas).
- * uvw in a plane frame. */
-frond_status frond__leaf_outliers(frond_index n, const double *uvw, double sigmas,
-                                  unsigned char *keep, frond_index *removed, frond_error *err);
+/* Flag isolated points (keep[i] = 0): the mean 3-D distance to their 8
+ * nearest neighbours (tree t over the n points xyz) beyond the median + 3
+ * sigmas robust sigmas.  sigmas <= 0: off. */
+frond_status frond__leaf_isolated(const frond__kdtree *t, frond_index n, const double *xyz,
+                                  double sigmas, unsigned char *keep, frond_index *removed,
+                                  frond_error *err);
+
+/* Flag spikes among the points with keep[i] (keep[i] = 0): the leave-one-
+ * out residual along the local normal beyond sigmas robust sigmas of all
+ * of them (frond__leaf_normal_residuals, 30 neighbours).  sigmas <= 0: off. */
+frond_status frond__leaf_spikes(frond_index n, const double *xyz, double sigmas,
+                                unsigned char *keep, frond_index *removed, frond_error *err);
+
+/* Leave-one-out residuals across the surface: for each point, the k
+ * nearest other points in 3-D (tree t over xyz), their principal plane, the
+ * quadratic height over it fitted to them, and the fit's height at the
+ * point minus the point's (NaN where the neighbours span no plane). */
+frond_status frond__leaf_normal_residuals(const frond__kdtree *t, frond_index n, const double *xyz,
+                                          int k, double *res, frond_error *err);
 
 /* Flag the petiole (keep[i] = 0): parts of the projected outline that a
  * morphological opening cuts off and that reach far from the blade. */
 frond_status frond__leaf_petiole(frond_index n, const double *uvw, double spacing,
                                  unsigned char *keep, frond_index *removed, frond_error *err);
+
+/* ---- geodesic.c, flatten.c --------------------------------------------------- */
+
+/* A first flattening of n points on a surface in space (tree t over xyz):
+ * shortest paths in the graph of each point's 10 nearest neighbours, and
+ * classical scaling of the distances to 48 landmarks (landmark Isomap),
+ * into uv (2n).  *reached: the points linked to the first landmark (all n
+ * for a scan in one piece; uv is not set otherwise). */
+frond_status frond__leaf_geodesic_embedding(const frond__kdtree *t, frond_index n,
+                                            const double *xyz, double *uv,
+                                            frond_index *reached, frond_error *err);
+
+/* As-rigid-as-possible parameterisation of the triangles tri (nt, indices
+ * of the nv points xyz, counter-clockwise in uv), from the least-squares
+ * conformal map of the start uv (2 nv, updated; points in no triangle keep
+ * theirs); *iterations: the local/global rounds made. */
+frond_status frond__leaf_arap(frond_index nv, const double *xyz, frond_index nt,
+                              const frond_index *tri, double *uv, int *iterations,
+                              frond_error *err);
+
+/* How far a flattening is from an isometry, over its triangles (weights:
+ * their areas in space); s1 >= s2 are the singular values of a triangle's
+ * map from space to the parameters. */
+typedef struct frond__flattening {
+  double area_distortion;      /* median |log(s1 s2)| */
+  double area_distortion_p95;  /* its 95th percentile */
+  double angle_distortion;     /* median s1 / s2 - 1 */
+  double angle_distortion_p95; /* its 95th percentile */
+  double area_ratio;           /* parameter area over area in space */
+  frond_index triangles;       /* triangles of the flattened mesh */
+  int iterations;              /* ARAP rounds */
+} frond__flattening;
+
+/* Flatten n scan points (uvw: the plane frame) to parameters uv (2n): the
+ * geodesic embedding of every point; a coarse mesh (points 2.5 spacings
+ * apart, moved onto their neighbours' local quadratic, their Delaunay
+ * triangles in the embedding with no edge over 3 median edges in space,
+ * the largest edge-connected piece) flattened by ARAP from its conformal
+ * map; every point mapped through it (piecewise linear in the embedding);
+ * then mirrored, rotated and shifted to match the points' (u, v).  stats
+ * are the coarse mesh's.  Invariant to motion, scale and point order (up
+ * to rounding). */
+frond_status frond__leaf_flatten(frond_index n, const double *uvw, double *uv,
+                                 frond__flattening *stats, frond_error *err);
 
 /* ---- outline.c ------------------------------------------------------------- */
 
@@ -111,6 +175,12 @@ frond_status frond__leaf_outline(frond_index n, const double *uvw, double alpha,
  * boundary, still made of scan points. */
 frond_index frond__leaf_resample_loop(const double *uvw, frond_index nloop, frond_index *loop,
                                       double h);
+
+/* How far the blade's edge lies beyond the outline (the counter-clockwise
+ * loop of nloop points, g their uv grid): half the spacing of the rows of
+ * points inward from it, its mean along the outline. */
+double frond__leaf_margin_gap(const frond__grid *g, const double *uvw, frond_index nloop,
+                              const frond_index *loop);
 
 /* 1 when (x, y) is inside the polygon (even-odd rule). */
 int frond__point_in_polygon(frond_index n, const double *poly, double x, double y);

@@ -11,6 +11,7 @@
 
 #include "frond/mesh.h"
 #include "leaf_impl.h"
+#include "../mesh/predicates.h"
 
 int frond__point_in_polygon(frond_index n, const double *poly, double x, double y)
 {
@@ -221,6 +222,23 @@ fail:
   return st;
 }
 
+/* Whether segments ab and cd cross or touch (they share no endpoint). */
+static int segments_meet(const double *a, const double *b, const double *c, const double *d)
+{
+  double o1 = frond__orient2d(a, b, c), o2 = frond__orient2d(a, b, d);
+  double o3 = frond__orient2d(c, d, a), o4 = frond__orient2d(c, d, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+    return 1;
+  /* collinear touching */
+  const double *p[4] = {c, d, a, b}, *s0[4] = {a, a, c, c}, *s1[4] = {b, b, d, d};
+  double o[4] = {o1, o2, o3, o4};
+  for (int k = 0; k < 4; k++)
+    if (o[k] == 0 && fmin(s0[k][0], s1[k][0]) <= p[k][0] && p[k][0] <= fmax(s0[k][0], s1[k][0]) &&
+        fmin(s0[k][1], s1[k][1]) <= p[k][1] && p[k][1] <= fmax(s0[k][1], s1[k][1]))
+      return 1;
+  return 0;
+}
+
 frond_index frond__leaf_resample_loop(const double *uvw, frond_index nloop, frond_index *loop,
                                       double h)
 {
@@ -232,8 +250,14 @@ frond_index frond__leaf_resample_loop(const double *uvw, frond_index nloop, fron
   frond_index m = (frond_index)floor(perim / h + 0.5);
   if (m < 3) m = 3;
   if (m >= nloop) return nloop;
+  unsigned char *pick = calloc((size_t)nloop, 1);
+  frond_index *at = frond__malloc_array(nloop, sizeof *at);
+  if (!pick || !at) { /* keep the whole loop: simple, only denser */
+    free(pick), free(at);
+    return nloop;
+  }
   /* the loop vertex nearest each arc-length target k perim / m */
-  frond_index w = 0, i = 0;
+  frond_index i = 0;
   double s = 0, step = perim / (double)m;
   for (frond_index k = 0; k < m; k++) {
     double target = k * step;
@@ -244,7 +268,66 @@ frond_index frond__leaf_resample_loop(const double *uvw, frond_index nloop, fron
       s += d;
       i++;
     }
-    if (w == 0 || loop[w - 1] != loop[i]) loop[w++] = loop[i];
+    pick[i] = 1;
   }
+  /* Chords across a thin tip can cross the other side's: where two edges
+   * of the resampled loop meet, the loop vertices they skipped come back,
+   * until none meet (the full loop is simple, so this ends). */
+  for (int changed = 1; changed;) {
+    changed = 0;
+    frond_index w = 0;
+    for (frond_index j = 0; j < nloop; j++)
+      if (pick[j]) at[w++] = j;
+    for (frond_index e = 0; e < w && !changed; e++)
+      for (frond_index f = e + 2; f < w && !changed; f++) {
+        if (e == 0 && f == w - 1) continue; /* neighbours through the start */
+        frond_index e1 = (e + 1) % w, f1 = (f + 1) % w;
+        const double *pa = uvw + 3 * loop[at[e]], *pb = uvw + 3 * loop[at[e1]];
+        const double *pc = uvw + 3 * loop[at[f]], *pd = uvw + 3 * loop[at[f1]];
+        if (!segments_meet(pa, pb, pc, pd)) continue;
+        for (frond_index j = at[e]; j != at[e1]; j = (j + 1) % nloop) pick[j] = 1;
+        for (frond_index j = at[f]; j != at[f1]; j = (j + 1) % nloop) pick[j] = 1;
+        changed = 1;
+      }
+  }
+  frond_index w = 0;
+  for (frond_index j = 0; j < nloop; j++)
+    if (pick[j]) loop[w++] = loop[j];
+  free(pick), free(at);
   return w;
+}
+
+/* The outline runs through the outermost scan points, and the blade's edge
+ * lies beyond them: on a lattice of spacing s whose rows run along the
+ * edge at a random offset, by s / 2 on average.  At each outline vertex the
+ * spacing of the rows inward is the least distance inward (along the
+ * outline's inward normal there) to one of its 12 nearest points within 60
+ * degrees of that normal: s for a lattice's row, s / sqrt(2) across its
+ * diagonal, the across-line or along-line spacing of a line scanner as the
+ * edge runs.  The gap is half its mean along the outline (weighted by the
+ * outline's length at each vertex). */
+double frond__leaf_margin_gap(const frond__grid *g, const double *uvw, frond_index nloop,
+                              const frond_index *loop)
+{
+  enum { K = 12 };
+  double sum = 0, wsum = 0;
+  for (frond_index i = 0; i < nloop; i++) {
+    const double *a = uvw + 3 * loop[(i + nloop - 1) % nloop], *v = uvw + 3 * loop[i];
+    const double *b = uvw + 3 * loop[(i + 1) % nloop];
+    double t[2] = {b[0] - a[0], b[1] - a[1]}, tl = hypot(t[0], t[1]);
+    if (!(tl > 0)) continue;
+    double nrm[2] = {-t[1] / tl, t[0] / tl}; /* left of a counter-clockwise loop: inward */
+    frond_index idx[K];
+    int m = frond__grid_knn(g, v[0], v[1], K, idx, NULL);
+    double best = INFINITY;
+    for (int j = 0; j < m; j++) {
+      const double *p = uvw + 3 * idx[j];
+      double d[2] = {p[0] - v[0], p[1] - v[1]}, c = d[0] * nrm[0] + d[1] * nrm[1];
+      if (c > 0.5 * hypot(d[0], d[1])) best = fmin(best, c);
+    }
+    if (!isfinite(best)) continue;
+    double w = 0.5 * (hypot(v[0] - a[0], v[1] - a[1]) + hypot(b[0] - v[0], b[1] - v[1]));
+    sum += w * best, wsum += w;
+  }
+  return wsum > 0 ? 0.5 * sum / wsum : 0;
 }

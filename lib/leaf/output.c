@@ -79,8 +79,12 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
   INT("triangles", R->triangles);
   NUM("surface_area", R->surface_area);
   NUM("projected_area", R->projected_area);
+  NUM("margin_gap", R->margin_gap);
+  NUM("surface_area_margin", R->surface_area_margin);
+  NUM("projected_area_margin", R->projected_area_margin);
   INT("duplicates_removed", R->duplicates_removed);
   INT("outliers_removed", R->outliers_removed);
+  INT("isolated_removed", R->isolated_removed);
   INT("petiole_removed", R->petiole_removed);
   INT("points", R->points);
   NUM("rms", R->rms);

@@ -260,6 +260,9 @@ int frond_qmesh_available(void)
   return frond__qmesh_helper(why, sizeof why) != NULL;
 }
 
+/* x rounded to a multiple of 2^-32 (|x| <= 1 here: exact in a double) */
+static double quantize(double x) { return ldexp(nearbyint(ldexp(x, 32)), -32); }
+
 /* Back in the caller's frame: nodes mapped out of the unit frame, the
  * polygon's and guide's vertices exactly the caller's values, triangles
  * counter-clockwise by the exact predicate on the final coordinates. */
@@ -269,6 +272,28 @@ static frond_status finish(const double *exact, frond_index nv, frond_index nb, 
   for (frond_index k = 0; k < raw->n; k++) {
     raw->xy[2 * k] = cx + scale * raw->xy[2 * k];
     raw->xy[2 * k + 1] = cy + scale * raw->xy[2 * k + 1];
+  }
+  /* Gmsh meshed the rounded polygon and guide (see quantize()): its nodes
+   * on their edges go back onto the exact edges, the nearest one within a
+   * few rounding steps */
+  const double slack = ldexp(scale, -29);
+  for (frond_index k = 0; k < raw->n; k++) {
+    double *q = raw->xy + 2 * k, best = slack, proj[2] = {q[0], q[1]};
+    for (frond_index i = 0; i < nv; i++) {
+      frond_index j = i + 1; /* the polygon closes; the guide is open */
+      if (i == nb - 1) j = 0;
+      else if (j == nv) break;
+      const double *a = exact + 2 * i, *b = exact + 2 * j;
+      if (q[0] < fmin(a[0], b[0]) - best || q[0] > fmax(a[0], b[0]) + best ||
+          q[1] < fmin(a[1], b[1]) - best || q[1] > fmax(a[1], b[1]) + best)
+        continue;
+      double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+      double t = l2 > 0 ? ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / l2 : 0;
+      t = t < 0 ? 0 : t > 1 ? 1 : t;
+      double p[2] = {a[0] + t * dx, a[1] + t * dy}, d = hypot(q[0] - p[0], q[1] - p[1]);
+      if (d < best) best = d, proj[0] = p[0], proj[1] = p[1];
+    }
+    if (best < slack) q[0] = proj[0], q[1] = proj[1];
   }
   for (frond_index i = 0; i < nv; i++) {
     frond_index k = raw->vertex_node[i];
@@ -293,6 +318,7 @@ static frond_status finish(const double *exact, frond_index nv, frond_index nb, 
   return FROND_OK;
 }
 
+
 frond_status frond_qmesh_polygon(frond_index nb, const double *boundary, double h,
                                  frond_index nguide, const double *guide, frond_index *n,
                                  double **xy, unsigned char **on_boundary, frond_index *ntri,
@@ -312,10 +338,13 @@ frond_status frond_qmesh_polygon(frond_index nb, const double *boundary, double 
    * give Gmsh one canonical copy (counter-clockwise from the lowest vertex,
    * the guide from its lower end) so that the mesh depends on the polygon
    * and guide as point sets only, not on orientation or starting vertex.
-   * Gmsh gets it moved to the origin and scaled by a power of two to unit
-   * size, for its absolute tolerances: at an offset of 1e7 a unit leaf came
-   * out with a sixth of its nodes, and at 1e-12 scale Gmsh asked on the
-   * terminal whether to continue. */
+   * Gmsh gets it moved to the origin and scaled to unit size, for its
+   * absolute tolerances: at an offset of 1e7 a unit leaf came out with a
+   * sixth of its nodes, and at 1e-12 scale Gmsh asked on the terminal
+   * whether to continue.  The unit coordinates and size are rounded to
+   * multiples of 2^-32: Gmsh's frontal algorithm turned a difference of
+   * 1e-15 (a scan moved by a rigid motion) into a mesh with two more nodes,
+   * and a scan scaled by any factor must get the same mesh, scaled. */
   frond_index nv = nb + nguide;
   double *cb = frond__malloc_array(4 * nv, sizeof *cb);
   if (!cb) return frond__fail(err, FROND_ERR_NOMEM, "qmesh: out of memory");
@@ -323,16 +352,14 @@ frond_status frond_qmesh_polygon(frond_index nb, const double *boundary, double 
   double box[4];
   frond__bbox(nb, cb, box);
   double cx = 0.5 * (box[0] + box[1]), cy = 0.5 * (box[2] + box[3]);
-  int e;
-  frexp(fmax(box[1] - box[0], box[3] - box[2]), &e);
-  double scale = ldexp(1.0, e); /* a power of two: scaling is exact */
+  double scale = fmax(box[1] - box[0], box[3] - box[2]);
   double *unit = cb + 2 * nv;
   for (frond_index i = 0; i < nv; i++) {
-    unit[2 * i] = (cb[2 * i] - cx) / scale;
-    unit[2 * i + 1] = (cb[2 * i + 1] - cy) / scale;
+    unit[2 * i] = quantize((cb[2 * i] - cx) / scale);
+    unit[2 * i + 1] = quantize((cb[2 * i + 1] - cy) / scale);
   }
   frond__qmesh_raw raw;
-  st = frond__qmesh_spawn(nb, nguide, h / scale, unit, &raw, err);
+  st = frond__qmesh_spawn(nb, nguide, quantize(h / scale), unit, &raw, err);
   if (st == FROND_OK) st = finish(cb, nv, nb, cx, cy, scale, &raw, err);
   free(cb);
   if (st != FROND_OK) {

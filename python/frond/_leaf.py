@@ -22,7 +22,7 @@ _REPORT_SCALARS = [name for name, _ in _lib.LeafReport._fields_
                    if name not in ("origin", "rotation", "scheme", "raw_values")]
 _REPORT_INTS = {"boundary_points", "points_tested", "triangulation_points", "outside_points",
                 "triangles", "points", "outliers_removed", "petiole_removed",
-                "duplicates_removed"}
+                "duplicates_removed", "isolated_removed"}
 
 
 class LeafResult(collections.abc.Mapping):
@@ -34,12 +34,16 @@ class LeafResult(collections.abc.Mapping):
         ``scaled_rms``, ``scaled_max`` (errors at the tested scan points over
         the range of their heights: the seed's Table 1), ``rms``,
         ``max_error``, ``height_range``, ``noise_floor``, ``noise_rms``,
-        ``surface_area``, ``projected_area``, ``fold_fraction``, ``edge``,
+        ``surface_area``, ``projected_area`` (over the mesh),
+        ``surface_area_margin``, ``projected_area_margin`` (with the band
+        between the outline and the blade's edge, ``margin_gap`` wide: the
+        unbiased areas), ``fold_fraction``, ``edge``,
         ``c``, ``truth_rms``, ``truth_sigma`` (floats; NaN when not
         measured); ``boundary_points``, ``points_tested``,
         ``triangulation_points``, ``outside_points``, ``triangles``,
-        ``points``, ``outliers_removed``, ``petiole_removed``,
-        ``duplicates_removed`` (ints); ``origin`` (3,), ``rotation`` (3, 3)
+        ``points``, ``outliers_removed`` (``isolated_removed`` of them with
+        no close neighbours), ``petiole_removed``, ``duplicates_removed``
+        (ints); ``origin`` (3,), ``rotation`` (3, 3)
         (``uvw = rotation @ (xyz - origin)``); ``scheme`` (str);
         ``raw_values`` (bool).
     Arrays (copies; plane frame u, v, w unless said otherwise):

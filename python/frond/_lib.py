@@ -100,6 +100,10 @@ class LeafReport(ctypes.Structure):
         ("raw_values", ctypes.c_int),
         ("truth_rms", ctypes.c_double),
         ("truth_sigma", ctypes.c_double),
+        ("isolated_removed", c_index),
+        ("margin_gap", ctypes.c_double),
+        ("surface_area_margin", ctypes.c_double),
+        ("projected_area_margin", ctypes.c_double),
     ]
 
 
