@@ -20,7 +20,7 @@ enum {
   OPT_LENGTH,
   OPT_WIDTH,
   OPT_FOLD,
-  OPT_CURL,
+  OPT_BEND,
   OPT_WAVE,
   OPT_WAVES,
   OPT_UNDULATION,
@@ -39,7 +39,7 @@ static const cli_option options[] = {
   {"length", 0, 1, OPT_LENGTH},
   {"width", 0, 1, OPT_WIDTH},
   {"fold", 0, 1, OPT_FOLD},
-  {"curl", 0, 1, OPT_CURL},
+  {"bend", 0, 1, OPT_BEND},
   {"wave", 0, 1, OPT_WAVE},
   {"waves", 0, 1, OPT_WAVES},
   {"undulation", 0, 1, OPT_UNDULATION},
@@ -62,7 +62,7 @@ static void help(FILE *f)
           "usage: frond synth-leaf [options] [--out FILE] [--truth FILE]\n"
           "\n"
           "Write a virtual line-scanner scan of one leaf with a known true surface: an\n"
-          "ovate blade with a wavy margin, folded along the midrib, curled, gently\n"
+          "ovate blade with a wavy margin, folded along the midrib, bent, gently\n"
           "undulating, with normal noise, a few gross outliers and an optional petiole,\n"
           "moved by a random rigid motion into scanner coordinates.  Output: comment\n"
           "lines starting with '#' (seed, points, sigma), then one \"x y z\" line per point.\n"
@@ -73,7 +73,7 @@ static void help(FILE *f)
           "  --length MM      blade length [%g]\n"
           "  --width MM       blade width at its widest [%g]\n"
           "  --fold F         rise of the margin per unit distance from the midrib [%g]\n"
-          "  --curl K         curvature along the midrib, 1/mm [%g]\n"
+          "  --bend K         curvature along the midrib, 1/mm [%g]\n"
           "  --wave A         margin wave amplitude, fraction of the half-width, 0..0.5 [%g]\n"
           "  --waves N        margin waves along each side, 0..1000 [%d]\n"
           "  --undulation MM  amplitude of the random surface undulation [%g]\n"
@@ -86,7 +86,7 @@ static void help(FILE *f)
           "  --truth FILE     write the noiseless point of each scan point, in the same\n"
           "                   order (\"nan nan nan\" for the outliers)\n"
           "  -h, --help       print this help\n",
-          (long long)d.points, d.length, d.width, d.fold, d.curl, d.wave, d.waves, d.undulation,
+          (long long)d.points, d.length, d.width, d.fold, d.bend, d.wave, d.waves, d.undulation,
           d.noise, (long long)d.outliers, d.petiole, d.tilt, d.seed);
 }
 
@@ -150,7 +150,7 @@ static int parse_args(int argc, char **argv, synth_args *a)
         rc = cli_bad_value(SUB, "--width must be in (0, 1e6] mm, got '%s'", v);
       break;
     case OPT_FOLD: rc = get_double("--fold", v, &o->fold); break;
-    case OPT_CURL: rc = get_double("--curl", v, &o->curl); break;
+    case OPT_BEND: rc = get_double("--bend", v, &o->bend); break;
     case OPT_WAVE:
       if (!(rc = get_double("--wave", v, &o->wave)) && !(o->wave >= 0 && o->wave <= 0.5))
         rc = cli_bad_value(SUB, "--wave must be in [0, 0.5], got '%s'", v);
@@ -210,9 +210,9 @@ static int write_points(const char *path, const char *what, const frond_synth_le
   fprintf(f, "# frond synth-leaf seed=%" PRIu64 " points=%lld sigma=%.9g outliers=%lld n=%lld%s\n",
           o->seed, (long long)o->points, sigma, (long long)o->outliers, (long long)n, what);
   fprintf(f,
-          "# length=%.9g width=%.9g fold=%.9g curl=%.9g wave=%.9g waves=%d undulation=%.9g "
+          "# length=%.9g width=%.9g fold=%.9g bend=%.9g wave=%.9g waves=%d undulation=%.9g "
           "noise=%.9g petiole=%.9g tilt=%.9g\n",
-          o->length, o->width, o->fold, o->curl, o->wave, o->waves, o->undulation, o->noise,
+          o->length, o->width, o->fold, o->bend, o->wave, o->waves, o->undulation, o->noise,
           o->petiole, o->tilt);
   for (frond_index i = 0; i < n; i++) put3(f, p + 3 * i);
   return is_stdout ? cli_close_output(SUB, f, name) : cli_close_atomic(SUB, f, tmp, path);

@@ -34,7 +34,7 @@ static void drop(scan *s)
 static void plain(frond_synth_leaf_options *o, uint64_t seed)
 {
   frond_synth_leaf_defaults(o);
-  o->fold = o->curl = o->undulation = o->noise = 0;
+  o->fold = o->bend = o->undulation = o->noise = 0;
   o->outliers = 0;
   o->seed = seed;
 }
@@ -103,21 +103,21 @@ static void solve(int n, double *A, double *b)
   }
 }
 
-/* The leaf frame, recovered from a plain scan and a curl-only scan of the
+/* The leaf frame, recovered from a plain scan and a bend-only scan of the
  * same seed: both have the same sample positions in the leaf plane, so the
- * curl scan's heights are z = curl/2 (x - L/2)^2 + curl/8 y^2 exactly.  A
+ * bend scan's heights are z = bend/2 (x - L/2)^2 + bend/8 y^2 exactly.  A
  * quadratic fit gives the centre (L/2, 0) and the midrib direction; the base
  * is the end the centroid leans to (the blade is widest at 0.375 L). */
 typedef struct frame {
   double n[3], o[3], ex[3], ey[3]; /* normal; centre of the blade (x = L/2, y = 0); axes */
 } frame;
 
-static frame recover_frame(uint64_t seed, double curl)
+static frame recover_frame(uint64_t seed, double bend)
 {
   frond_synth_leaf_options o;
   plain(&o, seed);
   scan a = make(&o);
-  o.curl = curl;
+  o.bend = bend;
   scan b = make(&o);
   ck_assert_int_eq(a.n, b.n);
   frame f;
@@ -153,20 +153,20 @@ static frame recover_frame(uint64_t seed, double curl)
     double fit = r[0] + r[1] * p + r[2] * q + 0.5 * r[3] * p * p + r[4] * p * q + 0.5 * r[5] * q * q;
     worst = fmax(worst, fabs(fit - z));
   }
-  ck_assert_msg(worst < 1e-9, "the curl is not a quadratic: residual %g", worst);
-  /* Hessian (per mm^2) and its eigenvalues: curl along the midrib, curl/4 across */
+  ck_assert_msg(worst < 1e-9, "the bend is not a quadratic: residual %g", worst);
+  /* Hessian (per mm^2) and its eigenvalues: bend along the midrib, bend/4 across */
   double h11 = r[3] / (L * L), h12 = r[4] / (L * L), h22 = r[5] / (L * L);
   double mean = 0.5 * (h11 + h22), dev = hypot(0.5 * (h11 - h22), h12);
-  ck_assert_double_eq_tol(mean + dev, curl, 1e-9 * curl);
-  ck_assert_double_eq_tol(mean - dev, 0.25 * curl, 1e-9 * curl);
+  ck_assert_double_eq_tol(mean + dev, bend, 1e-9 * bend);
+  ck_assert_double_eq_tol(mean - dev, 0.25 * bend, 1e-9 * bend);
   /* centre: H s = -B (s in mm) */
   double b1 = r[1] / L, b2 = r[2] / L, det = h11 * h22 - h12 * h12;
   double s1 = (-b1 * h22 + b2 * h12) / det, s2 = (-b2 * h11 + b1 * h12) / det;
   ck_assert_double_eq_tol(r[0] + 0.5 * (b1 * s1 + b2 * s2), 0, 1e-9);
   for (int k = 0; k < 3; k++) f.o[k] = c[k] + s1 * e1[k] + s2 * e2[k];
-  /* eigenvector of curl: (h12, curl - h11) or (curl - h22, h12) */
+  /* eigenvector of bend: (h12, bend - h11) or (bend - h22, h12) */
   double v1 = mean + dev - h22, v2 = h12;
-  if (hypot(v1, v2) < 1e-3 * curl) v1 = h12, v2 = mean + dev - h11;
+  if (hypot(v1, v2) < 1e-3 * bend) v1 = h12, v2 = mean + dev - h11;
   double vl = hypot(v1, v2);
   v1 /= vl;
   v2 /= vl;
@@ -276,8 +276,8 @@ START_TEST(truth_is_the_documented_surface)
   const uint64_t seed = 5;
   frond_synth_leaf_options o;
   plain(&o, seed);
-  const double L = o.length, W = o.width, d = 0.05 * W, curl = 0.004, fold = 0.12;
-  frame f = recover_frame(seed, curl);
+  const double L = o.length, W = o.width, d = 0.05 * W, bend = 0.004, fold = 0.12;
+  frame f = recover_frame(seed, bend);
   scan a = make(&o);
 
   /* outline: 0 <= x <= L, |y| <= W/2 K t^0.6 (1 - t) (1 + wave), and the blade
@@ -323,15 +323,15 @@ START_TEST(truth_is_the_documented_surface)
   ck_assert_msg(zmax > 0.2 * o.undulation, "undulation only %g", zmax);
   drop(&b);
 
-  /* everything together: fold + curl terms, plus an undulation within bounds */
+  /* everything together: fold + bend terms, plus an undulation within bounds */
   o.fold = fold;
-  o.curl = curl;
+  o.bend = bend;
   b = make(&o);
   for (frond_index i = 0; i < a.n; i++) {
     double z = dot3(b.truth + 3 * i, f.n) - dot3(a.truth + 3 * i, f.n);
     double xc = x[i] - 0.5 * L;
-    double known = fold * (sqrt(y[i] * y[i] + d * d) - d) + 0.5 * curl * xc * xc +
-                   0.125 * curl * y[i] * y[i];
+    double known = fold * (sqrt(y[i] * y[i] + d * d) - d) + 0.5 * bend * xc * xc +
+                   0.125 * bend * y[i] * y[i];
     ck_assert(fabs(z - known) <= o.undulation * (1 + 1e-9) + 1e-9);
   }
   drop(&b);
@@ -346,15 +346,15 @@ START_TEST(petiole_surface)
   /* The motion does not depend on the petiole, so the frame of the plain
    * leaf is the frame of a leaf with a petiole too. */
   const uint64_t seed = 9;
-  const double curl = 0.004;
+  const double bend = 0.004;
   frond_synth_leaf_options o;
   plain(&o, seed);
-  frame f = recover_frame(seed, curl);
-  o.curl = curl;
+  frame f = recover_frame(seed, bend);
+  o.bend = bend;
   o.petiole = 25;
   scan s = make(&o);
   const double L = o.length, P = o.petiole, r = fmin(1.0, 0.05 * o.width);
-  const double z0 = 0.5 * curl * 0.25 * L * L, zx0 = -0.5 * curl * L;
+  const double z0 = 0.5 * bend * 0.25 * L * L, zx0 = -0.5 * bend * L;
   frond_index npet = 0;
   double xlo = 0;
   for (frond_index i = 0; i < s.n; i++) {
@@ -369,7 +369,7 @@ START_TEST(petiole_surface)
       expect = z0 + zx0 * x - x * x / (4 * P) + sqrt(c > 0 ? c : 0) - r;
     } else {
       double xc = x - 0.5 * L;
-      expect = 0.5 * curl * xc * xc + 0.125 * curl * y * y;
+      expect = 0.5 * bend * xc * xc + 0.125 * bend * y * y;
     }
     ck_assert_msg(fabs(z - expect) < 1e-9, "point %lld at (%g, %g): z %g, expected %g",
                   (long long)i, x, y, z, expect);
@@ -551,7 +551,7 @@ START_TEST(option_errors)
   BAD(width, 0, "width");
   BAD(width, NAN, "width");
   BAD(fold, NAN, "fold");
-  BAD(curl, INFINITY, "curl");
+  BAD(bend, INFINITY, "bend");
   BAD(wave, -0.01, "wave");
   BAD(wave, 0.6, "wave");
   BAD(waves, -1, "waves");
@@ -566,7 +566,7 @@ START_TEST(option_errors)
   /* not a height field over the leaf plane */
   BAD(fold, 2.5, "slope");
   BAD(fold, -2.5, "slope");
-  BAD(curl, 0.06, "slope");
+  BAD(bend, 0.06, "slope");
   BAD(undulation, 100, "slope");
 #undef BAD
 
@@ -579,7 +579,7 @@ START_TEST(option_errors)
   o.outliers = 0;
   o.tilt = -90;
   o.fold = -0.3;
-  o.curl = -0.01;
+  o.bend = -0.01;
   ck_assert_int_eq(frond_synth_leaf(&o, &n, &xyz, &truth, &sigma, NULL), FROND_OK);
   ck_assert_int_eq(n, 100);
   free(xyz);

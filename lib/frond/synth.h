@@ -3,7 +3,7 @@
  *
  * A virtual leaf in its own frame (x along the midrib from the petiole to
  * the tip, y across, z up): an ovate outline with a wavy margin, a V-shaped
- * fold along the midrib, a curl of the blade towards the tip and across, a
+ * fold along the midrib, a bend of the blade towards the tip and across, a
  * gentle random undulation, sampled by a virtual line scanner (parallel scan
  * lines with jitter along them), given normal noise along z, a few gross
  * outliers, an optional petiole, and finally moved by a rigid motion into
@@ -19,7 +19,7 @@
  *
  * A virtual leaf in its own frame (x along the midrib from the petiole to
  * the tip, y across, z up): an ovate outline with a wavy margin, a V-shaped
- * fold along the midrib, a curl of the blade towards the tip and across, a
+ * fold along the midrib, a bend of the blade towards the tip and across, a
  * gentle random undulation, sampled by a virtual line scanner (parallel scan
  * lines with jitter along them), given normal noise along z, a few gross
  * outliers, an optional petiole, and finally moved by a rigid motion into
@@ -44,7 +44,7 @@ typedef struct frond_synth_leaf_options {
   double length;        /**< blade length, mm, in (0, 1e6] (default 80) */
   double width;         /**< blade width at its widest, mm, in (0, 1e6] (default 45) */
   double fold;          /**< midrib fold: rise of the margin per unit |y| (default 0.12) */
-  double curl;          /**< curvature of the blade along the midrib, 1/mm (default 0.004) */
+  double bend;          /**< curvature of the blade along the midrib, 1/mm (default 0.004) */
   double wave;          /**< margin wave amplitude relative to the local half-width, in
                              [0, 0.5] (default 0.03) */
   int waves;            /**< number of margin waves along each side, 0..1000 (default 7) */
@@ -77,7 +77,7 @@ void frond_synth_leaf_defaults(frond_synth_leaf_options *o);
  * @param sigma receives the noise standard deviation in scanner units
  * @param err receives the message on failure (may be NULL)
  * @return #FROND_OK; #FROND_ERR_INVALID (NULL arguments, an option out of
- *         range, fold, curl or undulation so large the leaf is not a height
+ *         range, fold, bend or undulation so large the leaf is not a height
  *         field over its own plane); #FROND_ERR_NOMEM
  */
 frond_status frond_synth_leaf(const frond_synth_leaf_options *o, frond_index *n, double **xyz,

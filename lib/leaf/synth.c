@@ -9,7 +9,7 @@
  *                left and right margins have their own phase; t^0.6 gives a
  *                rounded base, (1 - t) a pointed tip)
  *   height       z(x, y) = fold (sqrt(y^2 + d^2) - d)           d = 0.05 W
- *                        + curl/2 (x - L/2)^2 + cross/2 y^2       cross = 0.25 curl
+ *                        + bend/2 (x - L/2)^2 + cross/2 y^2       cross = 0.25 bend
  *                        + sum_k a_k sin(kx_k x + ky_k y + phi_k)  (4 terms)
  *                the undulation terms have wavelengths 0.6 L .. 1.5 L in random
  *                directions and amplitudes summing to `undulation`.
@@ -30,7 +30,7 @@
  * Each kind of random choice draws from its own xoshiro256** stream (seeded
  * by splitmix64 from the seed and a stream number), so that for one seed the
  * sample positions in the leaf plane and the rigid motion do not depend on
- * fold, curl, undulation, noise or outliers: scans that differ only in those
+ * fold, bend, undulation, noise or outliers: scans that differ only in those
  * differ only along the leaf's normal.  The streams are bit-identical on every
  * machine; the coordinates go through libm (sin, cos, pow, log), whose last
  * bit may differ between C libraries. */
@@ -107,7 +107,7 @@ enum { STREAM_SHAPE = 1, STREAM_SAMPLE, STREAM_SELECT, STREAM_NOISE, STREAM_OUTL
 /* ---- the model ------------------------------------------------------------------ */
 
 typedef struct leaf_model {
-  double L, W, fold, curl, cross, d, wave, waves, env_k;
+  double L, W, fold, bend, cross, d, wave, waves, env_k;
   double phase[2];                       /* margin phase: [0] y < 0, [1] y >= 0 */
   double ua[NUND], ukx[NUND], uky[NUND], uph[NUND];
   double petiole, pr;                    /* petiole length and half-width */
@@ -137,8 +137,8 @@ static int in_petiole(const leaf_model *m, double x, double y)
 static double blade_z(const leaf_model *m, double x, double y, double *g)
 {
   double q = sqrt(y * y + m->d * m->d), xc = x - 0.5 * m->L;
-  double z = m->fold * (q - m->d) + 0.5 * m->curl * xc * xc + 0.5 * m->cross * y * y;
-  double gx = m->curl * xc, gy = m->fold * y / q + m->cross * y;
+  double z = m->fold * (q - m->d) + 0.5 * m->bend * xc * xc + 0.5 * m->cross * y * y;
+  double gx = m->bend * xc, gy = m->fold * y / q + m->cross * y;
   for (int k = 0; k < NUND; k++) {
     double arg = m->ukx[k] * x + m->uky[k] * y + m->uph[k];
     z += m->ua[k] * sin(arg);
@@ -168,8 +168,8 @@ static void model_init(leaf_model *m, const frond_synth_leaf_options *o)
   m->L = o->length;
   m->W = o->width;
   m->fold = o->fold;
-  m->curl = o->curl;
-  m->cross = 0.25 * o->curl;
+  m->bend = o->bend;
+  m->cross = 0.25 * o->bend;
   m->d = 0.05 * o->width;
   m->wave = o->wave;
   m->waves = o->waves;
@@ -293,7 +293,7 @@ void frond_synth_leaf_defaults(frond_synth_leaf_options *o)
   o->length = 80;
   o->width = 45;
   o->fold = 0.12;
-  o->curl = 0.004;
+  o->bend = 0.004;
   o->wave = 0.03;
   o->waves = 7;
   o->undulation = 0.6;
@@ -319,8 +319,8 @@ static frond_status check_options(const frond_synth_leaf_options *o, frond_error
                        o->width);
   if (!isfinite(o->fold))
     return frond__fail(err, FROND_ERR_INVALID, "fold must be finite");
-  if (!isfinite(o->curl))
-    return frond__fail(err, FROND_ERR_INVALID, "curl must be finite");
+  if (!isfinite(o->bend))
+    return frond__fail(err, FROND_ERR_INVALID, "bend must be finite");
   if (!(o->wave >= 0 && o->wave <= 0.5))
     return frond__fail(err, FROND_ERR_INVALID, "wave must be in [0, 0.5], got %g",
                        o->wave);
@@ -395,7 +395,7 @@ frond_status frond_synth_leaf(const frond_synth_leaf_options *o, frond_index *n,
   double slope = max_slope(&m);
   if (!(slope <= MAX_GRADIENT))
     return frond__fail(err, FROND_ERR_INVALID,
-                       "the blade's slope reaches %.3g (> %g): fold, curl or "
+                       "the blade's slope reaches %.3g (> %g): fold, bend or "
                        "undulation too large for a height field over the leaf plane",
                        slope, MAX_GRADIENT);
 

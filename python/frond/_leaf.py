@@ -315,11 +315,11 @@ sigma : float
 _SYNTH_FIELDS = [name for name, _ in _lib.SynthLeafOptions._fields_]
 
 
-def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, curl=None, wave=None,
+def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, bend=None, wave=None,
                waves=None, undulation=None, noise=None, outliers=None, petiole=None, tilt=None):
     """A synthetic leaf scan with its known true surface (``frond synth-leaf``).
 
-    An ovate blade with a wavy margin, folded along the midrib, curled,
+    An ovate blade with a wavy margin, folded along the midrib, bent,
     gently undulating, sampled by a virtual line scanner, with normal noise,
     a few gross outliers and an optional petiole, moved by a random rigid
     motion.  The same seed gives the same scan.
@@ -334,7 +334,7 @@ def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, curl=
         Blade length and width at its widest, mm (defaults 80, 45).
     fold : float, optional
         Rise of the margin per unit distance from the midrib (0.12).
-    curl : float, optional
+    bend : float, optional
         Curvature along the midrib, 1/mm (0.004).
     wave : float, optional
         Margin wave amplitude, fraction of the width (0.03).
@@ -363,7 +363,7 @@ def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, curl=
     """
     o = _lib.SynthLeafOptions()
     L.frond_synth_leaf_defaults(ctypes.byref(o))
-    given = dict(points=points, length=length, width=width, fold=fold, curl=curl, wave=wave,
+    given = dict(points=points, length=length, width=width, fold=fold, bend=bend, wave=wave,
                  waves=waves, undulation=undulation, noise=noise, outliers=outliers,
                  petiole=petiole, tilt=tilt, seed=seed)
     for name, v in given.items():

@@ -111,7 +111,7 @@ class SynthLeafOptions(ctypes.Structure):
         ("length", ctypes.c_double),
         ("width", ctypes.c_double),
         ("fold", ctypes.c_double),
-        ("curl", ctypes.c_double),
+        ("bend", ctypes.c_double),
         ("wave", ctypes.c_double),
         ("waves", ctypes.c_int),
         ("undulation", ctypes.c_double),
