@@ -84,7 +84,7 @@ lib_libfrond_la_SOURCES = \
 	lib/scheme/scheme_impl.h lib/scheme/registry.c lib/scheme/interp.c lib/scheme/tri.h \
 	lib/scheme/tri.c lib/scheme/ct.c lib/scheme/linear.c lib/scheme/rbf.c \
 	lib/scheme/pu_tree.h lib/scheme/pu_tree.c lib/scheme/pu.c \
-	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/droplet.c $(LEAF_SOURCES) \
+	lib/leaf/picture.c lib/leaf/synth.c lib/leaf/synth_impl.h lib/leaf/droplet.c $(LEAF_SOURCES) \
 	$(PDE_SOURCES)
 lib_libfrond_la_CPPFLAGS = $(AM_CPPFLAGS) $(QMESH_CPPFLAGS)
 lib_libfrond_la_CFLAGS = $(AM_CFLAGS) $(QHULL_CFLAGS) $(CAIRO_CFLAGS) $(PETSC_CFLAGS)

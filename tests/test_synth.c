@@ -1,12 +1,16 @@
 /* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
 /* Synthetic leaf scans: determinism, counts, the true surface (recovered
  * frame-free from scans that differ in one shape option only), the noise
- * level, the outliers, rigidity of the motion, option validation. */
+ * level, the outliers, rigidity of the motion, the roll (curl), the true
+ * area, option validation. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "leaf/synth_impl.h"
 #include "testutil.h"
+
+#define PI 3.14159265358979323846
 
 typedef struct scan {
   frond_index n;
@@ -190,6 +194,33 @@ static void leaf_xy(const frame *f, double L, const double *p, double *x, double
   double d[3] = {p[0] - f->o[0], p[1] - f->o[1], p[2] - f->o[2]};
   *x = 0.5 * L + dot3(d, f->ex);
   *y = dot3(d, f->ey);
+}
+
+/* Leaf-frame coordinates (x, y, z) of any point. */
+static void leaf_xyz(const frame *f, double L, const double *p, double *q)
+{
+  double d[3] = {p[0] - f->o[0], p[1] - f->o[1], p[2] - f->o[2]};
+  q[0] = 0.5 * L + dot3(d, f->ex);
+  q[1] = dot3(d, f->ey);
+  q[2] = dot3(d, f->n);
+}
+
+/* The documented roll, written as in the issue: (x, y, z) to
+ * (x, (R - z) sin(y / R), R - (R - z) cos(y / R)). */
+static void roll_map(double R, const double *p, double *q)
+{
+  q[0] = p[0];
+  q[1] = (R - p[2]) * sin(p[1] / R);
+  q[2] = R - (R - p[2]) * cos(p[1] / R);
+}
+
+static double area_of(const frond_synth_leaf_options *o)
+{
+  double a = 0;
+  frond_error err;
+  frond_error_clear(&err);
+  ck_assert_msg(frond_synth_leaf_area(o, &a, &err) == FROND_OK, "area: %s", err.message);
+  return a;
 }
 
 START_TEST(determinism)
@@ -516,6 +547,326 @@ START_TEST(motion_is_rigid)
 }
 END_TEST
 
+START_TEST(roll_is_the_documented_map)
+{
+  /* Scans that differ only in curl: the same samples, noise draws and
+   * motion, so in the leaf frame (recovered from plain scans, which the roll
+   * does not concern) the rolled truth is roll(x, y, z) of the unrolled one
+   * and the rolled scan point roll(x, y, z + e), e the unrolled scan's error
+   * along z; the outliers stay where they were, and sigma is unchanged. */
+  const uint64_t seed = 19;
+  const double R = 12;
+  frond_synth_leaf_options o;
+  frond_synth_leaf_defaults(&o);
+  frame f = recover_frame(seed, o.bend);
+  o.seed = seed;
+  o.petiole = 10;
+  o.noise = 0.02;
+  o.outliers = 7;
+  scan a = make(&o);
+  o.curl = R;
+  scan b = make(&o);
+  ck_assert_int_eq(a.n, b.n);
+  ck_assert(a.sigma == b.sigma && a.sigma > 0);
+  const double L = o.length;
+  double worst = 0, moved = 0;
+  frond_index nout = 0;
+  for (frond_index i = 0; i < a.n; i++) {
+    if (isnan(a.truth[3 * i])) {
+      REQUIRE(isnan(b.truth[3 * i]) && isnan(b.truth[3 * i + 1]) && isnan(b.truth[3 * i + 2]));
+      for (int k = 0; k < 3; k++) REQUIRE(a.xyz[3 * i + k] == b.xyz[3 * i + k]);
+      nout++;
+      continue;
+    }
+    double t0[3], t1[3], x0[3], x1[3], want[3];
+    leaf_xyz(&f, L, a.truth + 3 * i, t0);
+    leaf_xyz(&f, L, b.truth + 3 * i, t1);
+    leaf_xyz(&f, L, a.xyz + 3 * i, x0);
+    leaf_xyz(&f, L, b.xyz + 3 * i, x1);
+    roll_map(R, t0, want);
+    for (int k = 0; k < 3; k++) worst = fmax(worst, fabs(t1[k] - want[k]));
+    /* the unrolled scan's error is along z; rolled, the noisy point is
+     * roll(x, y, z + e) */
+    double noisy[3] = {t0[0], t0[1], x0[2]};
+    worst = fmax(worst, fmax(fabs(x0[0] - t0[0]), fabs(x0[1] - t0[1])));
+    roll_map(R, noisy, want);
+    for (int k = 0; k < 3; k++) worst = fmax(worst, fabs(x1[k] - want[k]));
+    moved = fmax(moved, fabs(t1[2] - t0[2]));
+  }
+  ck_assert_int_eq(nout, o.outliers);
+  ck_assert_msg(worst < 1e-8, "rolled scan off the roll of the unrolled one by %g mm", worst);
+  ck_assert_msg(moved > 10, "the roll moved points by only %g mm", moved);
+  drop(&a);
+  drop(&b);
+}
+END_TEST
+
+START_TEST(roll_of_a_flat_leaf_is_an_isometry)
+{
+  /* z = 0: the blade wraps onto the cylinder of radius R about the line
+   * y = 0, z = R without stretching: every truth point is R from the axis,
+   * at arc length y from the midrib, chords are those of the cylinder, and
+   * the area is the flat leaf's. */
+  const uint64_t seed = 23;
+  const double R = 15;
+  frond_synth_leaf_options o;
+  plain(&o, seed);
+  frame f = recover_frame(seed, 0.004);
+  scan a = make(&o);
+  o.curl = R;
+  scan b = make(&o);
+  double worst = 0, ymax = 0;
+  for (frond_index i = 0; i < a.n; i++) {
+    double p[3], q[3];
+    leaf_xyz(&f, o.length, a.truth + 3 * i, p);
+    leaf_xyz(&f, o.length, b.truth + 3 * i, q);
+    worst = fmax(worst, fabs(hypot(q[1], q[2] - R) - R));        /* on the cylinder */
+    worst = fmax(worst, fabs(R * atan2(q[1], R - q[2]) - p[1])); /* at arc length y */
+    worst = fmax(worst, fabs(q[0] - p[0]));
+    ymax = fmax(ymax, fabs(p[1]));
+  }
+  ck_assert_msg(worst < 1e-8, "flat leaf rolled off the cylinder's isometry by %g mm", worst);
+  ck_assert(ymax > 20);
+  /* pairwise, frame-free: the chord between the rolled images of (x, y)
+   * and (x', y') is sqrt(dx^2 + (2 R sin(dy / 2R))^2) */
+  unsigned long long st = 5;
+  double chord = 0;
+  for (int k = 0; k < 5000; k++) {
+    frond_index i = (frond_index)(test_uniform(&st) * (double)a.n);
+    frond_index j = (frond_index)(test_uniform(&st) * (double)a.n);
+    double d0[3], d1[3];
+    for (int l = 0; l < 3; l++) {
+      d0[l] = a.truth[3 * i + l] - a.truth[3 * j + l];
+      d1[l] = b.truth[3 * i + l] - b.truth[3 * j + l];
+    }
+    double dx = dot3(d0, f.ex), dy = dot3(d0, f.ey);
+    chord = fmax(chord, fabs(norm3(d1) - hypot(dx, 2 * R * sin(dy / (2 * R)))));
+  }
+  ck_assert_msg(chord < 1e-8, "chords off by %g mm", chord);
+  o.curl = 0;
+  double flat = area_of(&o);
+  o.curl = R;
+  double rolled = area_of(&o);
+  ck_assert_msg(fabs(rolled - flat) <= 1e-12 * flat, "area %.15g rolled, %.15g flat", rolled,
+                flat);
+  drop(&a);
+  drop(&b);
+}
+END_TEST
+
+START_TEST(strong_roll_turns_the_margins_over)
+{
+  /* R = 10 mm on the default 45 mm wide leaf: the margins turn by up to
+   * 23 / 10 rad = 133 degrees.  A point has turned past 90 degrees exactly
+   * when it lies above the axis (z > R in the leaf frame, as R - z > 0),
+   * which must be the points with |y| > pi R / 2 in the unrolled scan, on
+   * both sides. */
+  const uint64_t seed = 29;
+  const double R = 10;
+  frond_synth_leaf_options o;
+  frond_synth_leaf_defaults(&o);
+  frame f = recover_frame(seed, o.bend);
+  o.seed = seed;
+  o.outliers = 0;
+  scan a = make(&o);
+  o.curl = R;
+  scan b = make(&o);
+  frond_index over[2] = {0, 0};
+  double most = 0;
+  for (frond_index i = 0; i < a.n; i++) {
+    double p[3], q[3];
+    leaf_xyz(&f, o.length, a.truth + 3 * i, p);
+    leaf_xyz(&f, o.length, b.truth + 3 * i, q);
+    int beyond = q[2] > R;
+    REQUIRE(beyond == (fabs(p[1]) > 0.5 * PI * R));
+    if (beyond) {
+      REQUIRE((q[1] > 0) == (p[1] > 0)); /* each margin turns on its own side */
+      over[p[1] > 0]++;
+    }
+    most = fmax(most, fabs(atan2(q[1], R - q[2])));
+  }
+  ck_assert_msg(over[0] > 50 && over[1] > 50,
+                "points turned past 90 degrees: %lld left, %lld right", (long long)over[0],
+                (long long)over[1]);
+  ck_assert_msg(most > 0.65 * PI && most <= 0.9 * PI, "the margins turn by %g degrees",
+                most * 180 / PI);
+  drop(&a);
+  drop(&b);
+}
+END_TEST
+
+START_TEST(huge_curl_is_no_roll)
+{
+  frond_synth_leaf_options o;
+  frond_synth_leaf_defaults(&o);
+  o.seed = 31;
+  o.petiole = 8;
+  scan a = make(&o);
+  double flat = area_of(&o);
+  o.curl = 1e9;
+  scan b = make(&o);
+  double rolled = area_of(&o);
+  ck_assert_int_eq(a.n, b.n);
+  ck_assert(a.sigma == b.sigma);
+  double worst = 0;
+  for (frond_index i = 0; i < 3 * a.n; i++) {
+    if (isnan(a.truth[i]))
+      REQUIRE(isnan(b.truth[i]));
+    else
+      worst = fmax(worst, fabs(a.truth[i] - b.truth[i]));
+    worst = fmax(worst, fabs(a.xyz[i] - b.xyz[i]));
+  }
+  ck_assert_msg(worst < 1e-6 * o.length, "curl 1e9 moved points by %g mm", worst);
+  ck_assert_msg(fabs(rolled - flat) < 1e-6 * flat, "area %.15g, unrolled %.15g", rolled, flat);
+  drop(&a);
+  drop(&b);
+}
+END_TEST
+
+START_TEST(flat_area_is_the_outline_area)
+{
+  /* fold = bend = undulation = 0 and no wave: the area is the outline's,
+   * 2 int_0^L W/2 K t^0.6 (1 - t) dx = W L K (1/1.6 - 1/2.6) */
+  const double K = 1 / (pow(0.375, 0.6) * 0.625);
+  const double size[3][2] = {{80, 45}, {200, 12}, {0.5, 3}};
+  for (int k = 0; k < 3; k++) {
+    frond_synth_leaf_options o;
+    plain(&o, 37 + (uint64_t)k);
+    o.wave = 0;
+    o.length = size[k][0];
+    o.width = size[k][1];
+    double want = o.width * o.length * K * (1 / 1.6 - 1 / 2.6), got = area_of(&o);
+    ck_assert_msg(fabs(got - want) <= 1e-9 * want, "%g x %g leaf: area %.15g, outline %.15g",
+                  o.length, o.width, got, want);
+    /* a wavy margin changes the outline; the sampling, the motion and the
+     * petiole change nothing */
+    o.wave = 0.2;
+    o.waves = 5;
+    double wavy = area_of(&o);
+    ck_assert(fabs(wavy - want) > 1e-6 * want);
+    o.points = 200;
+    o.noise = 0.1;
+    o.outliers = 50;
+    o.tilt = -80;
+    o.petiole = 2 * o.length;
+    ck_assert(area_of(&o) == wavy);
+  }
+}
+END_TEST
+
+/* The documented surface without undulation or wave (so in closed form) at
+ * the parameters (a, b) in [0, 1] x [-1, 1]: x = L a^5, y = b hw(x) (hw ~
+ * x^0.6 = L^0.6 a^3 is smooth in a), rolled by the issue's formula. */
+typedef struct closed_leaf {
+  double L, W, fold, bend, R;
+} closed_leaf;
+
+static void closed_point(const closed_leaf *s, double a, double b, double *p)
+{
+  double K = 1 / (pow(0.375, 0.6) * 0.625), t = pow(a, 5), d = 0.05 * s->W, q[3];
+  q[0] = s->L * t;
+  q[1] = b * 0.5 * s->W * K * a * a * a * (1 - t);
+  double xc = q[0] - 0.5 * s->L;
+  q[2] = s->fold * (sqrt(q[1] * q[1] + d * d) - d) + 0.5 * s->bend * xc * xc +
+         0.125 * s->bend * q[1] * q[1];
+  if (s->R > 0)
+    roll_map(s->R, q, p);
+  else
+    memcpy(p, q, sizeof q);
+}
+
+static double tri_area(const double *p, const double *q, const double *r)
+{
+  double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+  double v[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]}, c[3];
+  cross3(u, v, c);
+  return 0.5 * norm3(c);
+}
+
+/* The area of the surface triangulated on an n x n grid of (a, b). */
+static double mesh_area(const closed_leaf *s, int n)
+{
+  size_t m = (size_t)n + 1;
+  double *P = malloc(sizeof(double) * 3 * m * m), A = 0;
+  ck_assert_ptr_nonnull(P);
+  for (size_t i = 0; i < m; i++)
+    for (size_t j = 0; j < m; j++)
+      closed_point(s, (double)i / n, -1 + 2.0 * (double)j / n, P + 3 * (i * m + j));
+  for (size_t i = 0; i + 1 < m; i++)
+    for (size_t j = 0; j + 1 < m; j++) {
+      const double *p00 = P + 3 * (i * m + j), *p01 = p00 + 3, *p10 = p00 + 3 * m, *p11 = p10 + 3;
+      A += tri_area(p00, p10, p11) + tri_area(p00, p11, p01);
+    }
+  free(P);
+  return A;
+}
+
+START_TEST(area_is_the_surface_area)
+{
+  /* Independent of the library's area element and quadrature: the area of
+   * a fine triangulation of the folded, bent, rolled surface, Richardson-
+   * extrapolated from grids of 400 and 800 (its error is O(h^2) for a
+   * smooth parametrisation; the extrapolation agrees to about 3e-9). */
+  const double R[3] = {0, 10, 25};
+  for (int k = 0; k < 3; k++) {
+    frond_synth_leaf_options o;
+    frond_synth_leaf_defaults(&o);
+    o.undulation = 0;
+    o.wave = 0;
+    o.fold = 0.2;
+    o.curl = R[k];
+    closed_leaf s = {o.length, o.width, o.fold, o.bend, R[k]};
+    double m1 = mesh_area(&s, 400), m2 = mesh_area(&s, 800), mesh = (4 * m2 - m1) / 3;
+    double got = area_of(&o);
+    ck_assert_msg(fabs(got - mesh) <= 1e-7 * mesh, "curl %g: area %.12g, triangulation %.12g",
+                  R[k], got, mesh);
+    if (k == 1) { /* the roll shortens the blade across where it rises: s = 1 - z / R */
+      o.curl = 0;
+      ck_assert(got < 0.9 * area_of(&o));
+    }
+  }
+}
+END_TEST
+
+START_TEST(area_converges)
+{
+  /* frond_synth_leaf_area's rule against the same rule with 2 and 3 times
+   * the panels in x and y: converged far below the 1e-9 it promises, on
+   * shapes that strain it (the default leaf, a roll near the tightest,
+   * sharp margin waves, a large undulation, a wide short blade whose margin
+   * sweeps through many of the undulation's waves, a narrow long one). */
+  frond_synth_leaf_options o[6];
+  for (int k = 0; k < 6; k++) frond_synth_leaf_defaults(&o[k]);
+  o[1].curl = 8.5;
+  o[2].wave = 0.5;
+  o[2].waves = 60;
+  o[2].fold = 0.4;
+  o[2].curl = 30;
+  o[3].undulation = 6;
+  o[3].curl = 40;
+  o[4].length = 20;
+  o[4].width = 80;
+  o[4].curl = 100;
+  o[4].bend = 0.001;
+  o[4].undulation = 1.5;
+  o[5].length = 300;
+  o[5].width = 8;
+  o[5].bend = 0;
+  o[5].fold = 1;
+  o[5].curl = 8;
+  for (int k = 0; k < 6; k++) {
+    double a[3];
+    frond_error err;
+    for (int r = 0; r < 3; r++)
+      ck_assert_msg(frond__synth_leaf_area_refined(&o[k], r + 1, &a[r], &err) == FROND_OK,
+                    "shape %d: %s", k, err.message);
+    ck_assert(a[0] == area_of(&o[k]));
+    ck_assert_msg(fabs(a[0] - a[2]) <= 1e-11 * a[2] && fabs(a[1] - a[2]) <= 1e-11 * a[2],
+                  "shape %d: %.15g, %.15g, %.15g", k, a[0], a[1], a[2]);
+  }
+}
+END_TEST
+
 START_TEST(option_errors)
 {
   frond_synth_leaf_options d, o;
@@ -568,7 +919,44 @@ START_TEST(option_errors)
   BAD(fold, -2.5, "slope");
   BAD(bend, 0.06, "slope");
   BAD(undulation, 100, "slope");
+  /* the roll: a radius >= 0, and not so tight that the blade folds onto
+   * itself (the default leaf needs about 8.2 mm) */
+  BAD(curl, -1, "curl must be a finite radius >= 0");
+  BAD(curl, -1e-300, "curl must be a finite radius >= 0");
+  BAD(curl, NAN, "curl must be a finite radius >= 0");
+  BAD(curl, INFINITY, "curl must be a finite radius >= 0");
+  BAD(curl, 1e-300, "would turn by");
+  BAD(curl, 5, "curl 5 mm rolls too tight: the margin");
+  BAD(curl, 8, "would turn by");
+  d.width = 10; /* a narrow blade turns little, but its ends rise 3.2 mm with the bend */
+  BAD(curl, 3, "curl 3 mm rolls too tight: the leaf rises");
+  d.width = 45;
 #undef BAD
+
+  /* the area checks as the scan does */
+  double area = 1;
+  const double bad_curl[5] = {-1, NAN, INFINITY, 5, 1e-300};
+  for (int k = 0; k < 5; k++) {
+    o = d;
+    o.curl = bad_curl[k];
+    frond_error_clear(&err);
+    ck_assert_int_eq(frond_synth_leaf_area(&o, &area, &err), FROND_ERR_INVALID);
+    ck_assert(isnan(area));
+    ck_assert_msg(strstr(err.message, "curl"), "'%s'", err.message);
+  }
+  o = d;
+  o.fold = 2.5;
+  ck_assert_int_eq(frond_synth_leaf_area(&o, &area, &err), FROND_ERR_INVALID);
+  ck_assert(strstr(err.message, "slope"));
+  o.fold = NAN;
+  ck_assert_int_eq(frond_synth_leaf_area(&o, &area, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_synth_leaf_area(NULL, &area, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond_synth_leaf_area(&d, NULL, &err), FROND_ERR_INVALID);
+  ck_assert_int_eq(frond__synth_leaf_area_refined(&d, 0, &area, &err), FROND_ERR_INVALID);
+  o = d;
+  o.curl = 9; /* just loose enough */
+  ck_assert_int_eq(frond_synth_leaf_area(&o, &area, NULL), FROND_OK);
+  ck_assert(area > 0);
 
   /* the edges of the ranges are fine */
   o = d;
@@ -608,6 +996,13 @@ static Suite *suite(void)
   tcase_add_test(t, noise_level);
   tcase_add_test(t, outliers_are_far);
   tcase_add_test(t, motion_is_rigid);
+  tcase_add_test(t, roll_is_the_documented_map);
+  tcase_add_test(t, roll_of_a_flat_leaf_is_an_isometry);
+  tcase_add_test(t, strong_roll_turns_the_margins_over);
+  tcase_add_test(t, huge_curl_is_no_roll);
+  tcase_add_test(t, flat_area_is_the_outline_area);
+  tcase_add_test(t, area_is_the_surface_area);
+  tcase_add_test(t, area_converges);
   tcase_add_test(t, option_errors);
   suite_add_tcase(s, t);
   return s;

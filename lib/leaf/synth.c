@@ -15,25 +15,51 @@
  *                directions and amplitudes summing to `undulation`.
  *   petiole      x in [-petiole, 0], |y| <= r = min(1 mm, 0.05 W):
  *                z = z(0, 0) + z_x(0, 0) x - x^2 / (4 petiole) + sqrt(r^2 - y^2) - r
+ *   roll         with curl = R > 0, every point (x, y, z) of that surface (blade and
+ *                petiole) goes to
+ *                  P = (x, (R - z) sin(y / R), R - (R - z) cos(y / R)):
+ *                the leaf wrapped onto a cylinder of radius R whose axis is the line
+ *                y = 0, z = R, margins curling up.  The midrib (y = 0) stays, a
+ *                point at height 0 keeps its distance y from the midrib as arc length
+ *                (for z = 0 the roll is an isometry), and the margin at half-width
+ *                hw turns by hw / R radians (beyond 90 degrees when R < hw / (pi/2)).
+ *                The map is one-to-one and regular while R - z > 0 and |y| / R < pi;
+ *                check_roll asks for room to spare: hw / R <= 0.9 pi and R >= 2 max z.
+ *                curl = 0, the default, is no roll.
+ *   true area    frond_synth_leaf_area integrates |P_x x P_y| over the blade.  With
+ *                th = y / R and s = 1 - z / R,
+ *                  P_x = (1, -z_x sin th, z_x cos th)
+ *                  P_y = (0, s cos th - z_y sin th, s sin th + z_y cos th)
+ *                  P_x x P_y = (-s z_x, -(s sin th + z_y cos th), s cos th - z_y sin th)
+ *                  |P_x x P_y| = sqrt(s^2 (1 + z_x^2) + z_y^2)
+ *                (without the roll s = 1: the height field's sqrt(1 + z_x^2 + z_y^2)).
  *
  * A virtual line scanner sweeps parallel lines across the leaf (at a random
  * angle within 20 degrees of the y axis), with points every h/2 along a line,
  * jittered, and lines h apart, h chosen so that at least `points` points fall
  * on the blade; a random selection of exactly `points` of them is kept (all
- * petiole points are kept).  Noise is normal along the leaf's z, with sigma =
- * noise * (max z - min z over the kept blade points).  Outliers sit 2 to 8
- * leaf lengths from the blade's centre (L/2, 0, 0) in uniformly random
+ * petiole points are kept).  The samples are placed in the unrolled leaf
+ * plane.  Noise is normal along the leaf's z, with sigma = noise * (max z -
+ * min z over the kept blade points), z the heights above before the roll, so
+ * that a rolled leaf has the noise of its unrolled version.  It is added to z
+ * before the roll: a noisy point is P(x, y, z + e), its true point P(x, y, z),
+ * so on a rolled leaf the error lies along the cylinder's radius through the
+ * point (the image of the leaf frame's z axis; like the unrolled leaf's error
+ * along z, that is the surface's normal where the surface is level).
+ * Outliers sit 2 to 8 leaf lengths from the blade's centre (L/2, 0, 0), which
+ * the roll leaves in place (they are not rolled), in uniformly random
  * directions, at random positions in the scan order.  Finally every point is
- * moved by X' = R (X - (L/2, 0, 0)) + T, R = Rz(psi) R_a(tilt) with a a random
+ * moved by X' = Q (X - (L/2, 0, 0)) + T, Q = Rz(psi) R_a(tilt) with a a random
  * horizontal axis, psi random, T uniform in [100, 300]^3 mm.
  *
  * Each kind of random choice draws from its own xoshiro256** stream (seeded
  * by splitmix64 from the seed and a stream number), so that for one seed the
  * sample positions in the leaf plane and the rigid motion do not depend on
- * fold, bend, undulation, noise or outliers: scans that differ only in those
- * differ only along the leaf's normal.  The streams are bit-identical on every
- * machine; the coordinates go through libm (sin, cos, pow, log), whose last
- * bit may differ between C libraries. */
+ * fold, bend, curl, undulation, noise or outliers: scans that differ only in
+ * fold, bend or undulation differ only along the leaf's normal, and scans
+ * that differ only in curl differ only by the roll map.  The streams are
+ * bit-identical on every machine; the coordinates go through libm (sin, cos,
+ * pow, log), whose last bit may differ between C libraries. */
 #ifdef HAVE_CONFIG_H
 #include "config.h"
 #endif
@@ -44,6 +70,7 @@
 
 #include "core/internal.h"
 #include "frond/synth.h"
+#include "leaf/synth_impl.h"
 
 #define PI 3.14159265358979323846
 #define NUND 4          /* undulation terms */
@@ -51,6 +78,7 @@
 #define ENV_TMAX 0.375  /* A / (A + B) with B = 1 */
 #define JITTER 0.8      /* jitter along a line, in units of the point spacing */
 #define MAX_GRADIENT 2.0
+#define MAX_TURN (0.9 * PI) /* of a rolled margin: 162 degrees, 36 short of meeting the other */
 
 /* ---- random numbers --------------------------------------------------------- */
 
@@ -108,6 +136,7 @@ enum { STREAM_SHAPE = 1, STREAM_SAMPLE, STREAM_SELECT, STREAM_NOISE, STREAM_OUTL
 
 typedef struct leaf_model {
   double L, W, fold, bend, cross, d, wave, waves, env_k;
+  double roll;                           /* its radius R, mm; 0: none */
   double phase[2];                       /* margin phase: [0] y < 0, [1] y >= 0 */
   double ua[NUND], ukx[NUND], uky[NUND], uph[NUND];
   double petiole, pr;                    /* petiole length and half-width */
@@ -170,6 +199,7 @@ static void model_init(leaf_model *m, const frond_synth_leaf_options *o)
   m->fold = o->fold;
   m->bend = o->bend;
   m->cross = 0.25 * o->bend;
+  m->roll = o->curl;
   m->d = 0.05 * o->width;
   m->wave = o->wave;
   m->waves = o->waves;
@@ -194,27 +224,49 @@ static void model_init(leaf_model *m, const frond_synth_leaf_options *o)
   m->zx0 = g[0];
 }
 
-/* The steepest slope of the blade, on a grid over it and along its margins:
- * the leaf must stay a height field over its own plane. */
-static double max_slope(const leaf_model *m)
+/* What the checks need of the leaf: the steepest slope of the blade (on a
+ * grid over it and along its margins: the leaf must stay a height field over
+ * its own plane), its greatest height (the petiole's too: both are rolled)
+ * and its widest half-width (on a finer grid, so as to catch the crests of
+ * the margin's waves; the roll turns the margin there the most).  The area's
+ * rule needs the margins' total variation. */
+typedef struct leaf_survey {
+  double slope, zmax, hwmax;
+  double hwvar; /* total variation of the half-width along x, the larger side */
+} leaf_survey;
+
+static leaf_survey survey(const leaf_model *m)
 {
   enum { NX = 240, NY = 120 };
-  double hwmax = 0.5 * m->W * (1 + m->wave), worst = 0, g[2];
+  double hwmax = 0.5 * m->W * (1 + m->wave), g[2];
+  leaf_survey sv = {0, -INFINITY, 0, 0};
   for (int i = 0; i <= NX; i++) {
     double x = m->L * i / NX;
     for (int j = 0; j <= NY; j++) {
       double y = -hwmax + 2 * hwmax * j / NY;
       if (!in_blade(m, x, y)) continue;
-      blade_z(m, x, y, g);
-      worst = fmax(worst, hypot(g[0], g[1]));
+      sv.zmax = fmax(sv.zmax, blade_z(m, x, y, g));
+      sv.slope = fmax(sv.slope, hypot(g[0], g[1]));
     }
     for (int side = 0; side < 2; side++) {
       double y = half_width(m, x, side) * (side ? 1 : -1);
-      blade_z(m, x, y, g);
-      worst = fmax(worst, hypot(g[0], g[1]));
+      sv.zmax = fmax(sv.zmax, blade_z(m, x, y, g));
+      sv.slope = fmax(sv.slope, hypot(g[0], g[1]));
     }
+    if (m->petiole > 0) sv.zmax = fmax(sv.zmax, petiole_z(m, -m->petiole * i / NX, 0));
   }
-  return worst;
+  int nw = 4000 + 40 * (int)m->waves; /* >= 40 samples a margin wave */
+  for (int side = 0; side < 2; side++) {
+    double prev = 0, var = 0;
+    for (int i = 1; i <= nw; i++) {
+      double hw = half_width(m, m->L * i / nw, side);
+      sv.hwmax = fmax(sv.hwmax, hw);
+      var += fabs(hw - prev);
+      prev = hw;
+    }
+    sv.hwvar = fmax(sv.hwvar, var);
+  }
+  return sv;
 }
 
 /* Area of the blade outline (midpoint rule; the envelope is smooth inside). */
@@ -321,6 +373,9 @@ static frond_status check_options(const frond_synth_leaf_options *o, frond_error
     return frond__fail(err, FROND_ERR_INVALID, "fold must be finite");
   if (!isfinite(o->bend))
     return frond__fail(err, FROND_ERR_INVALID, "bend must be finite");
+  if (!(o->curl >= 0 && isfinite(o->curl)))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "curl must be a finite radius >= 0 mm (0: no roll), got %g", o->curl);
   if (!(o->wave >= 0 && o->wave <= 0.5))
     return frond__fail(err, FROND_ERR_INVALID, "wave must be in [0, 0.5], got %g",
                        o->wave);
@@ -342,6 +397,65 @@ static frond_status check_options(const frond_synth_leaf_options *o, frond_error
     return frond__fail(err, FROND_ERR_INVALID, "tilt must be in [-90, 90] degrees, got %g",
                        o->tilt);
   return FROND_OK;
+}
+
+/* The roll must leave a leaf: P is one-to-one and regular where every point
+ * keeps a positive distance R - z from the axis and no margin turns half a
+ * turn (|y| / R < pi).  Both hold with room to spare:
+ *  - hw / R <= 0.9 pi: each margin turns at most 162 degrees, and the two
+ *    stay 36 degrees of the cylinder apart;
+ *  - R >= 2 max z.  The axis is at height R above the leaf plane z = 0, not
+ *    above the local midrib (which the bend and the undulation raise), so the
+ *    bound is on the height itself.  The roll scales lengths across the
+ *    midrib by s = 1 - z / R (the area element); s >= 1/2 keeps that within a
+ *    factor 2 and the rolled blade's curvature across, 1 / (R - z) where it
+ *    is level, within 2 / R, well away from s = 0, where the blade would pinch
+ *    onto the axis and turn inside out.  With the default shape (max z 3.8 to
+ *    4.2 mm for seeds 1 to 10) the turn mostly binds: R >= about 8.2 mm. */
+static frond_status check_roll(const leaf_model *m, const leaf_survey *sv, frond_error *err)
+{
+  double R = m->roll;
+  if (R == 0) return FROND_OK;
+  if (!(sv->hwmax <= MAX_TURN * R))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "curl %g mm rolls too tight: the margin %.3g mm from the midrib would "
+                       "turn by %.0f degrees (at most %.0f: curl >= %.3g mm)",
+                       R, sv->hwmax, sv->hwmax / R * 180 / PI, MAX_TURN * 180 / PI,
+                       sv->hwmax / MAX_TURN);
+  if (!(2 * sv->zmax <= R))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "curl %g mm rolls too tight: the leaf rises %.3g mm above its plane and "
+                       "the roll's radius must be at least twice that (curl >= %.3g mm)",
+                       R, sv->zmax, 2 * sv->zmax);
+  return FROND_OK;
+}
+
+/* The options checked and the model made: the ranges, then the shape (a
+ * height field over the leaf plane before the roll, and a roll that does not
+ * fold the blade onto itself). */
+static frond_status checked_model(const frond_synth_leaf_options *o, leaf_model *m,
+                                  leaf_survey *sv, frond_error *err)
+{
+  frond_status st = check_options(o, err);
+  if (st) return st;
+  model_init(m, o);
+  *sv = survey(m);
+  if (!(sv->slope <= MAX_GRADIENT))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "the blade's slope reaches %.3g (> %g): fold, bend or "
+                       "undulation too large for a height field over the leaf plane",
+                       sv->slope, MAX_GRADIENT);
+  return check_roll(m, sv, err);
+}
+
+/* The roll P of a leaf-frame point, in place.  R - (R - z) cos th is computed
+ * as 2 R sin^2(th/2) + z cos th: the same value, without the cancellation
+ * that would leave only ~1e-7 mm of z when R is 1e9 mm. */
+static void roll_point(double R, double *p)
+{
+  double th = p[1] / R, r = R - p[2], h = sin(0.5 * th);
+  p[1] = r * sin(th);
+  p[2] = 2 * R * h * h + p[2] * cos(th);
 }
 
 /* ---- the scan ---------------------------------------------------------------------- */
@@ -387,17 +501,10 @@ frond_status frond_synth_leaf(const frond_synth_leaf_options *o, frond_index *n,
   if (sigma) *sigma = 0;
   if (!o || !n || !xyz || !truth || !sigma)
     return frond__fail(err, FROND_ERR_INVALID, "NULL argument");
-  frond_status st = check_options(o, err);
-  if (st) return st;
-
   leaf_model m;
-  model_init(&m, o);
-  double slope = max_slope(&m);
-  if (!(slope <= MAX_GRADIENT))
-    return frond__fail(err, FROND_ERR_INVALID,
-                       "the blade's slope reaches %.3g (> %g): fold, bend or "
-                       "undulation too large for a height field over the leaf plane",
-                       slope, MAX_GRADIENT);
+  leaf_survey sv;
+  frond_status st = checked_model(o, &m, &sv, err);
+  if (st) return st;
 
   /* The scanner: line spacing from the blade's area, refined until the blade
    * gets enough points. */
@@ -494,6 +601,13 @@ frond_status frond_synth_leaf(const frond_synth_leaf_options *o, frond_index *n,
       X[3 * i + 2] = T[3 * i + 2] + sd * rng_normal(&rnoise);
     }
   }
+  /* the roll after the noise: the error stays along the rolled leaf's z */
+  if (m.roll > 0)
+    for (frond_index i = 0; i < total; i++)
+      if (!is_out[i]) {
+        roll_point(m.roll, X + 3 * i);
+        roll_point(m.roll, T + 3 * i);
+      }
   free(is_out);
 
   double R[9], tr[3];
@@ -513,4 +627,159 @@ frond_status frond_synth_leaf(const frond_synth_leaf_options *o, frond_index *n,
   *truth = T;
   *sigma = sd;
   return FROND_OK;
+}
+
+/* ---- the true area --------------------------------------------------------------- */
+
+/* Gauss-Legendre nodes and weights of order n on [0, 1]: Newton's method on
+ * P_n from the usual cosine guesses, converged to rounding. */
+static void gauss_legendre(int n, double *t, double *w)
+{
+  for (int i = 0; i < (n + 1) / 2; i++) {
+    double x = cos(PI * (i + 0.75) / (n + 0.5)), dp = 1;
+    for (int it = 0; it < 100; it++) {
+      double p0 = 1, p1 = 0;
+      for (int k = 1; k <= n; k++) {
+        double p2 = p1;
+        p1 = p0;
+        p0 = ((2 * k - 1) * x * p1 - (k - 1) * p2) / k;
+      }
+      dp = n * (x * p0 - p1) / (x * x - 1);
+      double dx = p0 / dp;
+      x -= dx;
+      if (fabs(dx) <= 1e-16) break;
+    }
+    t[i] = 0.5 * (1 - x);
+    t[n - 1 - i] = 0.5 * (1 + x);
+    w[i] = w[n - 1 - i] = 1 / ((1 - x * x) * dp * dp);
+  }
+}
+
+/* The blade's area element |P_x x P_y| (the top comment). */
+static double area_element(const leaf_model *m, double x, double y)
+{
+  double g[2], z = blade_z(m, x, y, g);
+  double s = m->roll > 0 ? 1 - z / m->roll : 1;
+  return sqrt(s * s * (1 + g[0] * g[0]) + g[1] * g[1]);
+}
+
+/* The composite rule: Gauss orders and panel counts. */
+enum { AREA_QMAX = 16 };
+typedef struct area_rule {
+  int base, main, ny;   /* panels: base and rest of [0, L], each side of the midrib */
+  int qx, qy;           /* Gauss orders */
+  double tx[AREA_QMAX], wx[AREA_QMAX], ty[AREA_QMAX], wy[AREA_QMAX];
+} area_rule;
+
+/* The panels grow with the waves the integrand meets (at least 4 panels, a
+ * quarter wave each, which an 8-point Gauss rule integrates to ~1e-15) and
+ * with refine.  Across the blade, the waves of the undulation: their lengths
+ * scale with the blade's length, so a blade much wider than long meets many.
+ * Along it, the margin's own waves, the undulation's along x, and the
+ * undulation's across that the margin sweeps through as the half-width
+ * changes (its total variation times k_y), since the slice integral's end
+ * runs through them.  At refine 1 the rule is converged to 1e-10 or better
+ * on every shape tried (tests: area_converges), at about 5e5 evaluations of
+ * the area element for the default leaf.  Shapes so wavy that the rule would
+ * need more than AREA_BUDGET evaluations (a blade many times wider than long,
+ * undulating, with hundreds of margin waves) get fewer panels, in proportion:
+ * returns 1 then, 0 when the rule is the full one. */
+#define AREA_BUDGET 5e7 /* evaluations at refine 1: about 2 s */
+static int area_rule_init(area_rule *r, const leaf_model *m, const leaf_survey *sv, int refine,
+                          double *along, double *across)
+{
+  double kx = 0, ky = 0;
+  for (int k = 0; k < NUND; k++) {
+    /* a term whose slope and height change the area element by < 1e-12 is
+     * no wave to resolve */
+    double kk = hypot(m->ukx[k], m->uky[k]);
+    if (m->ua[k] * (kk + (m->roll > 0 ? 1 / m->roll : 0)) > 1e-12) {
+      kx = fmax(kx, fabs(m->ukx[k]));
+      ky = fmax(ky, fabs(m->uky[k]));
+    }
+  }
+  *across = sv->hwmax * ky / (2 * PI);
+  *along = m->waves + (m->L * kx + sv->hwvar * ky) / (2 * PI);
+  r->qx = 8;
+  r->qy = 10;
+  double nb = 40 + 2 * *along, nm = 400 + 4 * *along, ny = 4 + 4 * *across;
+  double work = (nb + nm) * r->qx * 2 * ny * r->qy;
+  double f = work > AREA_BUDGET ? sqrt(AREA_BUDGET / work) : 1; /* x and y alike */
+  r->base = refine * (int)ceil(f * nb);
+  r->main = refine * (int)ceil(f * nm);
+  r->ny = refine * (int)ceil(f * ny);
+  gauss_legendre(r->qx, r->tx, r->wx);
+  gauss_legendre(r->qy, r->ty, r->wy);
+  return f < 1;
+}
+
+/* The integral across the blade at x.  Each side of the midrib on its own:
+ * the fold's sqrt(y^2 + d^2) bends sharply at y = 0, so the panels end there
+ * and its complex singularities (y = +-i d) lie off their ends, at a
+ * distance; the panels are graded, (j / ny)^2 of the half-width, for the same
+ * reason. */
+static double area_slice(const leaf_model *m, const area_rule *r, double x)
+{
+  double s = 0;
+  for (int side = 0; side < 2; side++) {
+    double hw = half_width(m, x, side), sign = side ? 1 : -1;
+    if (!(hw > 0)) continue;
+    for (int j = 0; j < r->ny; j++) {
+      double a = (double)j / r->ny, b = (double)(j + 1) / r->ny;
+      double y0 = hw * a * a, h = hw * (b * b - a * a);
+      for (int k = 0; k < r->qy; k++)
+        s += h * r->wy[k] * area_element(m, x, sign * (y0 + h * r->ty[k]));
+    }
+  }
+  return s;
+}
+
+/* The blade's area.  On [0, xb] x = xb u^5: the half-width grows like x^0.6 at
+ * the base, an unbounded slope that would cost the Gauss rule its order, and
+ * x^0.6 = xb^0.6 u^3 makes the slice integral a smooth function of u
+ * (dx = 5 xb u^4 du).  The rest in equal panels; the tip, where the
+ * half-width goes to 0 like L - x, needs nothing special. */
+static double blade_true_area(const leaf_model *m, const area_rule *r)
+{
+  double xb = 0.1 * m->L, sum = 0;
+  for (int i = 0; i < r->base; i++)
+    for (int k = 0; k < r->qx; k++) {
+      double u = (i + r->tx[k]) / r->base, u4 = u * u * u * u;
+      sum += r->wx[k] / r->base * 5 * xb * u4 * area_slice(m, r, xb * u4 * u);
+    }
+  double h = (m->L - xb) / r->main;
+  for (int i = 0; i < r->main; i++)
+    for (int k = 0; k < r->qx; k++)
+      sum += h * r->wx[k] * area_slice(m, r, xb + h * (i + r->tx[k]));
+  return sum;
+}
+
+frond_status frond__synth_leaf_area_refined(const frond_synth_leaf_options *o, int refine,
+                                            double *area, frond_error *err)
+{
+  if (area) *area = NAN;
+  if (!o || !area) return frond__fail(err, FROND_ERR_INVALID, "NULL argument");
+  if (refine < 1 || refine > 64)
+    return frond__fail(err, FROND_ERR_INVALID, "refine must be 1..64, got %d", refine);
+  leaf_model m;
+  leaf_survey sv;
+  frond_status st = checked_model(o, &m, &sv, err);
+  if (st) return st;
+  area_rule r;
+  double along, across;
+  int capped = area_rule_init(&r, &m, &sv, refine, &along, &across);
+  *area = blade_true_area(&m, &r);
+  if (capped)
+    return frond__fail(err, FROND_WARN_NOT_CONVERGED,
+                       "the area's quadrature stopped at its limit of %.0e evaluations (the "
+                       "area element meets %.3g waves along the blade and %.3g across it): "
+                       "it may be off by more than 1e-9",
+                       AREA_BUDGET, along, across);
+  return FROND_OK;
+}
+
+frond_status frond_synth_leaf_area(const frond_synth_leaf_options *o, double *area,
+                                   frond_error *err)
+{
+  return frond__synth_leaf_area_refined(o, 1, area, err);
 }

@@ -112,6 +112,7 @@ class SynthLeafOptions(ctypes.Structure):
         ("width", ctypes.c_double),
         ("fold", ctypes.c_double),
         ("bend", ctypes.c_double),
+        ("curl", ctypes.c_double),
         ("wave", ctypes.c_double),
         ("waves", ctypes.c_int),
         ("undulation", ctypes.c_double),
@@ -208,6 +209,7 @@ _PROTOTYPES = {
     "frond_synth_leaf": (c_status, [ctypes.POINTER(SynthLeafOptions), c_index_p,
                                     ctypes.POINTER(c_double_p), ctypes.POINTER(c_double_p),
                                     c_double_p, Error_p]),
+    "frond_synth_leaf_area": (c_status, [ctypes.POINTER(SynthLeafOptions), c_double_p, Error_p]),
     # the leaf pipeline
     "frond_leaf_create": (c_status, [c_void_pp, Error_p]),
     "frond_leaf_destroy": (None, [c_void_pp]),
