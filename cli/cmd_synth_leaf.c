@@ -21,6 +21,7 @@ enum {
   OPT_WIDTH,
   OPT_FOLD,
   OPT_BEND,
+  OPT_CURL,
   OPT_WAVE,
   OPT_WAVES,
   OPT_UNDULATION,
@@ -40,6 +41,7 @@ static const cli_option options[] = {
   {"width", 0, 1, OPT_WIDTH},
   {"fold", 0, 1, OPT_FOLD},
   {"bend", 0, 1, OPT_BEND},
+  {"curl", 0, 1, OPT_CURL},
   {"wave", 0, 1, OPT_WAVE},
   {"waves", 0, 1, OPT_WAVES},
   {"undulation", 0, 1, OPT_UNDULATION},
@@ -63,10 +65,11 @@ static void help(FILE *f)
           "\n"
           "Write a virtual line-scanner scan of one leaf with a known true surface: an\n"
           "ovate blade with a wavy margin, folded along the midrib, bent, gently\n"
-          "undulating, with normal noise, a few gross outliers and an optional petiole,\n"
-          "moved by a random rigid motion into scanner coordinates.  Output: comment\n"
-          "lines starting with '#' (seed, points, sigma), then one \"x y z\" line per point.\n"
-          "The same seed gives the same scan.\n"
+          "undulating, optionally rolled around its midrib, with normal noise, a few\n"
+          "gross outliers and an optional petiole, moved by a random rigid motion into\n"
+          "scanner coordinates.  Output: comment lines starting with '#' (seed, points,\n"
+          "sigma, the blade's true surface area true_area in mm^2, the options), then one\n"
+          "\"x y z\" line per point.  The same seed gives the same scan.\n"
           "\n"
           "options (defaults in brackets):\n"
           "  --points N       scan points on the blade, 100..10^7 [%lld]\n"
@@ -74,6 +77,7 @@ static void help(FILE *f)
           "  --width MM       blade width at its widest [%g]\n"
           "  --fold F         rise of the margin per unit distance from the midrib [%g]\n"
           "  --bend K         curvature along the midrib, 1/mm [%g]\n"
+          "  --curl R         roll the blade around its midrib with radius R mm, 0 for none [%g]\n"
           "  --wave A         margin wave amplitude, fraction of the half-width, 0..0.5 [%g]\n"
           "  --waves N        margin waves along each side, 0..1000 [%d]\n"
           "  --undulation MM  amplitude of the random surface undulation [%g]\n"
@@ -86,8 +90,8 @@ static void help(FILE *f)
           "  --truth FILE     write the noiseless point of each scan point, in the same\n"
           "                   order (\"nan nan nan\" for the outliers)\n"
           "  -h, --help       print this help\n",
-          (long long)d.points, d.length, d.width, d.fold, d.bend, d.wave, d.waves, d.undulation,
-          d.noise, (long long)d.outliers, d.petiole, d.tilt, d.seed);
+          (long long)d.points, d.length, d.width, d.fold, d.bend, d.curl, d.wave, d.waves,
+          d.undulation, d.noise, (long long)d.outliers, d.petiole, d.tilt, d.seed);
 }
 
 /* A decimal uint64 and nothing else (strtoull would accept "-1" and blanks). */
@@ -151,6 +155,10 @@ static int parse_args(int argc, char **argv, synth_args *a)
       break;
     case OPT_FOLD: rc = get_double("--fold", v, &o->fold); break;
     case OPT_BEND: rc = get_double("--bend", v, &o->bend); break;
+    case OPT_CURL:
+      if (!(rc = get_double("--curl", v, &o->curl)) && !(o->curl >= 0))
+        rc = cli_bad_value(SUB, "--curl must be a radius >= 0 mm (0: no roll), got '%s'", v);
+      break;
     case OPT_WAVE:
       if (!(rc = get_double("--wave", v, &o->wave)) && !(o->wave >= 0 && o->wave <= 0.5))
         rc = cli_bad_value(SUB, "--wave must be in [0, 0.5], got '%s'", v);
@@ -200,20 +208,22 @@ static void put3(FILE *f, const double *p)
 }
 
 static int write_points(const char *path, const char *what, const frond_synth_leaf_options *o,
-                        frond_index n, const double *p, double sigma)
+                        frond_index n, const double *p, double sigma, double area)
 {
   int is_stdout = !path || strcmp(path, "-") == 0;
   const char *name = is_stdout ? "<stdout>" : path;
   char tmp[4200];
   FILE *f = is_stdout ? stdout : cli_open_atomic(SUB, path, tmp, sizeof tmp);
   if (!f) return CLI_EXIT_FAIL;
-  fprintf(f, "# frond synth-leaf seed=%" PRIu64 " points=%lld sigma=%.9g outliers=%lld n=%lld%s\n",
-          o->seed, (long long)o->points, sigma, (long long)o->outliers, (long long)n, what);
   fprintf(f,
-          "# length=%.9g width=%.9g fold=%.9g bend=%.9g wave=%.9g waves=%d undulation=%.9g "
-          "noise=%.9g petiole=%.9g tilt=%.9g\n",
-          o->length, o->width, o->fold, o->bend, o->wave, o->waves, o->undulation, o->noise,
-          o->petiole, o->tilt);
+          "# frond synth-leaf seed=%" PRIu64 " points=%lld sigma=%.9g true_area=%.10g "
+          "outliers=%lld n=%lld%s\n",
+          o->seed, (long long)o->points, sigma, area, (long long)o->outliers, (long long)n, what);
+  fprintf(f,
+          "# length=%.9g width=%.9g fold=%.9g bend=%.9g curl=%.9g wave=%.9g waves=%d "
+          "undulation=%.9g noise=%.9g petiole=%.9g tilt=%.9g\n",
+          o->length, o->width, o->fold, o->bend, o->curl, o->wave, o->waves, o->undulation,
+          o->noise, o->petiole, o->tilt);
   for (frond_index i = 0; i < n; i++) put3(f, p + 3 * i);
   return is_stdout ? cli_close_output(SUB, f, name) : cli_close_atomic(SUB, f, tmp, path);
 }
@@ -227,17 +237,25 @@ int cli_cmd_synth_leaf(int argc, char **argv)
   if (rc >= 0) return rc;
 
   frond_index n = 0;
-  double *xyz = NULL, *truth = NULL, sigma = 0;
+  double *xyz = NULL, *truth = NULL, sigma = 0, area = 0;
   frond_error err;
   frond_error_clear(&err);
-  frond_status st = frond_synth_leaf(&a.o, &n, &xyz, &truth, &sigma, &err);
+  /* the area first: it checks the options as the scan does, and costs less;
+   * a warning (a shape too wavy for its quadrature's budget) is passed on */
+  frond_status st = frond_synth_leaf_area(&a.o, &area, &err);
+  if (st > 0) cli_warning(SUB, "%s", cli_message(&err, st));
+  if (st >= 0) {
+    frond_error_clear(&err);
+    st = frond_synth_leaf(&a.o, &n, &xyz, &truth, &sigma, &err);
+  }
   if (st < 0) {
     cli_error(SUB, "%s", cli_message(&err, st));
     return st == FROND_ERR_INVALID ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
   }
   cli_buffer_stdout();
-  rc = write_points(a.out, "", &a.o, n, xyz, sigma);
-  if (rc == CLI_EXIT_OK && a.truth) rc = write_points(a.truth, " truth", &a.o, n, truth, sigma);
+  rc = write_points(a.out, "", &a.o, n, xyz, sigma, area);
+  if (rc == CLI_EXIT_OK && a.truth)
+    rc = write_points(a.truth, " truth", &a.o, n, truth, sigma, area);
   free(xyz);
   free(truth);
   return rc;

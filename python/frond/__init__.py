@@ -21,6 +21,7 @@ holdout_split    frond compare's held-out split
 test_function    Renka and Brown's test functions
 leaf             the leaf pipeline (frond leaf)
 synth_leaf       a synthetic leaf scan with its truth (frond synth-leaf)
+synth_leaf_area  the true surface area of its blade
 schemes, kernels, solvers   what this libfrond provides
 FrondError, FrondWarning    frond's errors and warnings
 library_path     the libfrond the package loaded
@@ -43,7 +44,7 @@ from ._errors import (FrondError, FrondMemoryError, FrondNotImplementedError, Fr
                       FrondRuntimeError, FrondValueError, FrondWarning, strerror)
 from ._interp import RBF, Interpolator, Mesh, kernels, schemes, solvers
 from ._tools import ShapeResult, compare, holdout_split, shape, test_function
-from ._leaf import LeafResult, SyntheticScan, leaf, synth_leaf
+from ._leaf import LeafResult, SyntheticScan, leaf, synth_leaf, synth_leaf_area
 
 __version__ = _version()
 """The version of the libfrond the package binds ("MAJOR.MINOR.PATCH")."""
@@ -52,7 +53,7 @@ __version__ = _version()
 leaf_roles = {"tested": 0, "node": 1, "outside": 2}
 
 __all__ = ["Interpolator", "RBF", "Mesh", "shape", "ShapeResult", "compare", "holdout_split",
-           "test_function", "leaf", "LeafResult", "synth_leaf", "SyntheticScan", "schemes",
-           "kernels", "solvers", "FrondError", "FrondValueError", "FrondRuntimeError",
+           "test_function", "leaf", "LeafResult", "synth_leaf", "synth_leaf_area", "SyntheticScan",
+           "schemes", "kernels", "solvers", "FrondError", "FrondValueError", "FrondRuntimeError",
            "FrondMemoryError", "FrondNotImplementedError", "FrondOSError", "FrondWarning",
            "strerror", "library_path", "leaf_roles", "__version__"]

@@ -313,16 +313,43 @@ sigma : float
 """
 
 _SYNTH_FIELDS = [name for name, _ in _lib.SynthLeafOptions._fields_]
+_SYNTH_INTS = ("points", "waves", "outliers", "seed")
 
 
-def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, bend=None, wave=None,
-               waves=None, undulation=None, noise=None, outliers=None, petiole=None, tilt=None):
+def _synth_options(given):
+    """``frond_synth_leaf_options``: the defaults, with the given values (None: default)."""
+    o = _lib.SynthLeafOptions()
+    L.frond_synth_leaf_defaults(ctypes.byref(o))
+    for name, v in given.items():
+        if v is None:
+            continue
+        if name in _SYNTH_INTS:
+            if isinstance(v, (bool, np.bool_)) or int(v) != v:
+                raise TypeError("%s must be an integer, got %r" % (name, v))
+            v = int(v)
+            if name == "seed" and not 0 <= v < 2 ** 64:
+                raise ValueError("seed must be an integer from 0 to 2^64 - 1, got %d" % v)
+            if name in ("points", "outliers") and not -2 ** 63 <= v < 2 ** 63:
+                raise ValueError("%s out of range: %d" % (name, v))
+            if name == "waves" and not -2 ** 31 <= v < 2 ** 31:
+                raise ValueError("waves out of range: %d" % v)
+        else:
+            v = float(v)
+        setattr(o, name, v)
+    return o
+
+
+def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, bend=None, curl=None,
+               wave=None, waves=None, undulation=None, noise=None, outliers=None, petiole=None,
+               tilt=None):
     """A synthetic leaf scan with its known true surface (``frond synth-leaf``).
 
     An ovate blade with a wavy margin, folded along the midrib, bent,
-    gently undulating, sampled by a virtual line scanner, with normal noise,
-    a few gross outliers and an optional petiole, moved by a random rigid
-    motion.  The same seed gives the same scan.
+    gently undulating, optionally rolled around its midrib, sampled by a
+    virtual line scanner, with normal noise, a few gross outliers and an
+    optional petiole, moved by a random rigid motion.  The same seed gives
+    the same scan.  :func:`synth_leaf_area` gives the blade's true surface
+    area.
 
     Parameters
     ----------
@@ -336,6 +363,15 @@ def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, bend=
         Rise of the margin per unit distance from the midrib (0.12).
     bend : float, optional
         Curvature along the midrib, 1/mm (0.004).
+    curl : float, optional
+        Radius of a roll of the blade around its midrib, mm: the leaf wrapped
+        onto a cylinder of that radius, its axis along the midrib that high
+        above it, the margins curling up (0: no roll, the default).  Refused
+        when the roll would fold the blade onto itself (a margin turning
+        beyond 162 degrees, or a radius under twice the leaf's greatest
+        height above its plane).  The sample positions, the noise draws and
+        the motion do not depend on it, and sigma is that of the unrolled
+        leaf.
     wave : float, optional
         Margin wave amplitude, fraction of the width (0.03).
     waves : int, optional
@@ -361,27 +397,10 @@ def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, bend=
     ValueError
         An option out of range (frond's message).
     """
-    o = _lib.SynthLeafOptions()
-    L.frond_synth_leaf_defaults(ctypes.byref(o))
-    given = dict(points=points, length=length, width=width, fold=fold, bend=bend, wave=wave,
-                 waves=waves, undulation=undulation, noise=noise, outliers=outliers,
-                 petiole=petiole, tilt=tilt, seed=seed)
-    for name, v in given.items():
-        if v is None:
-            continue
-        if name in ("points", "waves", "outliers", "seed"):
-            if isinstance(v, (bool, np.bool_)) or int(v) != v:
-                raise TypeError("%s must be an integer, got %r" % (name, v))
-            v = int(v)
-            if name == "seed" and not 0 <= v < 2 ** 64:
-                raise ValueError("seed must be an integer from 0 to 2^64 - 1, got %d" % v)
-            if name in ("points", "outliers") and not -2 ** 63 <= v < 2 ** 63:
-                raise ValueError("%s out of range: %d" % (name, v))
-            if name == "waves" and not -2 ** 31 <= v < 2 ** 31:
-                raise ValueError("waves out of range: %d" % v)
-        else:
-            v = float(v)
-        setattr(o, name, v)
+    o = _synth_options(dict(points=points, length=length, width=width, fold=fold, bend=bend,
+                            curl=curl, wave=wave, waves=waves, undulation=undulation,
+                            noise=noise, outliers=outliers, petiole=petiole, tilt=tilt,
+                            seed=seed))
     n = _lib.c_index()
     xyz = _lib.c_double_p()
     truth = _lib.c_double_p()
@@ -397,3 +416,41 @@ def synth_leaf(seed=1, *, points=None, length=None, width=None, fold=None, bend=
     finally:
         L.frond_free(ctypes.cast(xyz, ctypes.c_void_p))
         L.frond_free(ctypes.cast(truth, ctypes.c_void_p))
+
+
+def synth_leaf_area(seed=1, *, points=None, length=None, width=None, fold=None, bend=None,
+                    curl=None, wave=None, waves=None, undulation=None, noise=None, outliers=None,
+                    petiole=None, tilt=None):
+    """The true surface area of the blade :func:`synth_leaf` scans (frond_synth_leaf_area).
+
+    The area of the folded, bent, undulating and rolled blade (the petiole
+    excluded), in mm^2, to a relative accuracy better than 1e-9: the
+    reference for a fitted surface's area (``frond.leaf(...)["surface_area"]``).
+    It is what ``frond synth-leaf`` writes as ``true_area=`` in its header.
+
+    Parameters
+    ----------
+    seed, points, length, width, fold, bend, curl, wave, waves, undulation, ...
+        The arguments of :func:`synth_leaf`, checked as it checks them; those
+        that only sample or move the leaf (points, noise, outliers, tilt) do
+        not change the area.
+
+    Returns
+    -------
+    float
+        The area, mm^2.
+
+    Raises
+    ------
+    ValueError
+        An option out of range (frond's message).
+    """
+    o = _synth_options(dict(points=points, length=length, width=width, fold=fold, bend=bend,
+                            curl=curl, wave=wave, waves=waves, undulation=undulation,
+                            noise=noise, outliers=outliers, petiole=petiole, tilt=tilt,
+                            seed=seed))
+    area = ctypes.c_double()
+    err = _errors.new_error()
+    _errors.check(L.frond_synth_leaf_area(ctypes.byref(o), ctypes.byref(area), err),
+                  _errors.error_message(err))
+    return float(area.value)

@@ -143,6 +143,42 @@ awk 'BEGIN { for (i = 0; i < 3000; i++) { t = 5.2 * (i % 60) / 60; y = int(i / 6
 expect_fail "a curled scan is refused, saying how much folds" "folds over its least-squares plane" -- \
   "$FROND" leaf "$TMP/curl.xyz" --out "$TMP/g"
 
+# a rolled synthetic leaf (--curl R): the unrolled scan (same --bend, same seed) rolled, its
+# outliers where they were, the same sigma, the blade's true area in the header; its margins
+# turn 133 degrees, so leaf refuses it; a roll that would fold the blade is refused
+expect_ok "synth-leaf --curl 10 --bend 0.003" -- \
+  "$FROND" synth-leaf --seed 11 --curl 10 --bend 0.003 --out "$TMP/roll.xyz" --truth "$TMP/rollt.xyz"
+expect_ok "synth-leaf --bend 0.003 (unrolled)" -- \
+  "$FROND" synth-leaf --seed 11 --bend 0.003 --out "$TMP/flat.xyz" --truth "$TMP/flatt.xyz"
+# header VALUE KEY FILE: the value of KEY= in FILE's comment lines
+header() { sed -n 's/^#.* '"$1"'=\([^ ]*\).*$/\1/p' "$2" | head -n 1; }
+check "  the header says bend=0.003 curl=10" grep -q '^# length=.* bend=0.003 curl=10 ' "$TMP/roll.xyz"
+check "  the unrolled header says curl=0" grep -q '^# length=.* bend=0.003 curl=0 ' "$TMP/flat.xyz"
+check "  as many points as unrolled" \
+  test "$(grep -vc '^#' "$TMP/roll.xyz")" -eq "$(grep -vc '^#' "$TMP/flat.xyz")"
+check "  the same sigma as unrolled" test "$(header sigma "$TMP/roll.xyz")" = "$(header sigma "$TMP/flat.xyz")"
+# the scan rows whose truth row is nan
+outliers_of() { paste -d ' ' "$1" "$2" | awk '!/^#/ && $1 == "nan" { print $4, $5, $6 }'; }
+outliers_of "$TMP/rollt.xyz" "$TMP/roll.xyz" >"$TMP/roll.out"
+outliers_of "$TMP/flatt.xyz" "$TMP/flat.xyz" >"$TMP/flat.out"
+check "  the 3 outliers unmoved by the roll" \
+  bash -c "[ \$(wc -l <'$TMP/roll.out') -eq 3 ] && cmp -s '$TMP/roll.out' '$TMP/flat.out'"
+check "  the blade rolled" bash -c "! cmp -s '$TMP/rollt.xyz' '$TMP/flatt.xyz'"
+check "  scan and truth headers carry one true_area" \
+  test "$(header true_area "$TMP/roll.xyz")" = "$(header true_area "$TMP/rollt.xyz")"
+check "  true_area: positive, below the unrolled leaf's (the roll shortens the raised blade)" \
+  awk -v r="$(header true_area "$TMP/roll.xyz")" -v f="$(header true_area "$TMP/flat.xyz")" \
+  'BEGIN { exit !(r > 1000 && f > r) }'
+expect_fail "leaf refuses the rolled scan" "folds over its least-squares plane" -- \
+  "$FROND" leaf "$TMP/roll.xyz" --out "$TMP/g"
+EXPECT_STATUS=2 expect_fail "synth-leaf refuses a roll so tight the margins would meet" \
+  "curl 5 mm rolls too tight: the margin" -- "$FROND" synth-leaf --curl 5 --out "$TMP/tight.xyz"
+check "  and writes nothing" test ! -e "$TMP/tight.xyz"
+EXPECT_STATUS=2 expect_fail "synth-leaf refuses a negative --curl" "--curl must be a radius >= 0" -- \
+  "$FROND" synth-leaf --curl -1
+EXPECT_STATUS=2 expect_fail "synth-leaf refuses --curl nan" "--curl must be a finite number" -- \
+  "$FROND" synth-leaf --curl nan
+
 # bad input
 printf '1 2 3\n4 five 6\n' >"$TMP/badtruth.xyz"
 EXPECT_STATUS=1 expect_fail "a bad truth file names file and line" "badtruth.xyz:2" -- \

@@ -348,6 +348,29 @@ class OtherCommands(unittest.TestCase):
             r.write(os.path.join(d, "missing", "dir"))
         self.assertIn(os.path.join(d, "missing", "dir"), str(cm.exception))
 
+    def test_synth_leaf_curl_bend_and_area_against_cli(self):
+        kw = dict(seed=5, points=1200, bend=0.003, curl=12.0)
+        scan, truth, sigma = frond.synth_leaf(**kw)
+        d = self.dir
+        run_cli("synth-leaf", "--seed", "5", "--points", "1200", "--bend", "0.003", "--curl", "12",
+                "--out", os.path.join(d, "c.xyz"), "--truth", os.path.join(d, "ct.xyz"))
+        np.testing.assert_array_equal(scan, read_rows(os.path.join(d, "c.xyz")))
+        np.testing.assert_array_equal(truth, read_rows(os.path.join(d, "ct.xyz")))
+        with open(os.path.join(d, "c.xyz")) as f:
+            header = f.readline() + f.readline()
+        self.assertIn(" bend=0.003 curl=12 ", header)
+        area = frond.synth_leaf_area(**kw)
+        self.assertEqual("%.10g" % area, header.split("true_area=")[1].split()[0])
+        # the same samples, noise and motion as unrolled; the area is the blade's alone
+        flat = frond.synth_leaf(seed=5, points=1200, bend=0.003)
+        self.assertEqual(flat.sigma, sigma)
+        out = np.isnan(truth[:, 0])
+        np.testing.assert_array_equal(flat.scan[out], scan[out])
+        self.assertGreater(np.abs(flat.truth[~out] - truth[~out]).max(), 5)
+        self.assertEqual(frond.synth_leaf_area(seed=5, bend=0.003, curl=12.0, points=300,
+                                               noise=0.1, outliers=0, tilt=-5, petiole=9), area)
+        self.assertLess(area, frond.synth_leaf_area(seed=5, bend=0.003))
+
 
 class Errors(unittest.TestCase):
     """Bad input raises the exception of its status, with frond's message."""
@@ -482,6 +505,14 @@ class Errors(unittest.TestCase):
         with self.assertRaises(ValueError) as cm:
             frond.synth_leaf(points=5)
         self.assertEqual(str(cm.exception), "points must be 100..10^7, got 5")
+        with self.assertRaises(ValueError) as cm:
+            frond.synth_leaf(curl=-1)
+        self.assertEqual(str(cm.exception), "curl must be a finite radius >= 0 mm (0: no roll), "
+                                            "got -1")
+        with self.assertRaises(ValueError) as cm:
+            frond.synth_leaf_area(curl=5)
+        self.assertTrue(str(cm.exception).startswith("curl 5 mm rolls too tight: the margin "),
+                        str(cm.exception))
         with self.assertRaises(ValueError) as cm:
             frond.leaf(np.zeros((10, 3)))
         self.assertEqual(str(cm.exception), "all 10 scan points coincide")
