@@ -189,7 +189,7 @@ frond_status frond_leaf_set_progress(frond_leaf *L, frond_leaf_progress_fn fn, v
  *         #FROND_ERR_TOO_FEW (no points, under 50 points after cleaning,
  *         too few inside the outline for a mesh); #FROND_ERR_INVALID
  *         (non-finite points, all points coinciding, a curled scan: "the
- *         leaf folds over its least-squares plane: 20.6% of its points lie
+ *         leaf folds over its least-squares plane: 21.5% of its points lie
  *         over or under another part of it ...", an outlier test or petiole
  *         trim past its cap: "the outlier test would remove 5.0% of the
  *         scan's points (200 of 4000), more than the 2% allowed (option
