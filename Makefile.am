@@ -66,7 +66,7 @@ lib_libfrond_la_SOURCES = \
 	lib/kernel/kernel_impl.h lib/kernel/registry.c \
 	lib/kernel/mq.c lib/kernel/imq.c lib/kernel/gaussian.c lib/kernel/tps.c \
 	lib/kernel/phs.c lib/kernel/wendland.c \
-	lib/core/blas.h lib/core/blas_threads.c lib/core/threads.h lib/neighbor/grid.h lib/neighbor/grid.c lib/neighbor/kdtree.h lib/neighbor/kdtree.c \
+	lib/core/blas.h lib/core/blas_threads.c lib/core/threads.h lib/neighbor/grid.h lib/neighbor/grid.c lib/neighbor/kdtree.h lib/neighbor/kdtree.c lib/neighbor/knn_list.h \
 	lib/solver/solver_impl.h lib/solver/dense.h lib/solver/dense.c lib/solver/factor.c \
 	lib/solver/options.c lib/solver/registry.c lib/solver/rcond.c lib/solver/csc.c lib/solver/nd.c \
 	lib/solver/lu.c lib/solver/ldlt.c lib/solver/saddle.c lib/solver/saddle_rfp.c lib/solver/saddle.h lib/solver/cholesky.c lib/solver/tsvd.c lib/solver/auto.c \

@@ -11,6 +11,7 @@
 #include "../core/internal.h"
 #include "grid.h"
 #include "kdtree.h"
+#include "knn_list.h"
 
 enum { LEAF = 8 };
 
@@ -113,34 +114,13 @@ void frond__kdtree_destroy(frond__kdtree **t)
   *t = NULL;
 }
 
-typedef struct best {
-  int k, m;
-  frond_index *idx;
-  double *d2;
-} best;
-
-/* Insert (i, r) into the sorted list of the k nearest (ties by index). */
-static void offer(best *b, frond_index i, double r)
-{
-  if (b->m == b->k && (r > b->d2[b->m - 1] || (r == b->d2[b->m - 1] && i > b->idx[b->m - 1])))
-    return;
-  int p = b->m < b->k ? b->m++ : b->k - 1;
-  while (p > 0 && (b->d2[p - 1] > r || (b->d2[p - 1] == r && b->idx[p - 1] > i))) {
-    b->d2[p] = b->d2[p - 1];
-    b->idx[p] = b->idx[p - 1];
-    p--;
-  }
-  b->d2[p] = r;
-  b->idx[p] = i;
-}
-
-static void search(const frond__kdtree *t, frond_index lo, frond_index hi, const double q[3], best *b)
+static void search(const frond__kdtree *t, frond_index lo, frond_index hi, const double q[3], frond__knn_list *b)
 {
   if (hi - lo <= LEAF) {
     for (frond_index i = lo; i < hi; i++) {
       const double *p = t->p + 3 * i;
       double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-      offer(b, t->id[i], dx * dx + dy * dy + dz * dz);
+      frond__knn_offer(b, t->id[i], dx * dx + dy * dy + dz * dz);
     }
     return;
   }
@@ -148,12 +128,12 @@ static void search(const frond__kdtree *t, frond_index lo, frond_index hi, const
   int d = t->dim[mid];
   const double *p = t->p + 3 * mid;
   double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-  offer(b, t->id[mid], dx * dx + dy * dy + dz * dz);
+  frond__knn_offer(b, t->id[mid], dx * dx + dy * dy + dz * dz);
   double off = q[d] - p[d];
   int first_low = off < 0;
   for (int side = 0; side < 2; side++) {
     int low = side == 0 ? first_low : !first_low;
-    if (side == 1 && b->m == b->k && off * off > b->d2[b->m - 1]) break;
+    if (side == 1 && off * off > frond__knn_bound(b)) break;
     if (low) search(t, lo, mid, q, b);
     else search(t, mid + 1, hi, q, b);
   }
@@ -167,9 +147,9 @@ int frond__kdtree_knn(const frond__kdtree *t, const double q[3], int k, frond_in
   if (k < 1) return 0;
   double dist[FROND__KNN_MAX];
   double qs[3] = {ldexp(q[0], t->e), ldexp(q[1], t->e), ldexp(q[2], t->e)};
-  best b = {k, 0, idx, dist};
+  frond__knn_list b = {k, 0, idx, dist};
   search(t, 0, t->n, qs, &b);
   if (d2)
-    for (int j = 0; j < b.m; j++) d2[j] = ldexp(dist[j], -2 * t->e);
-  return b.m;
+    for (int j = 0; j < b.len; j++) d2[j] = ldexp(dist[j], -2 * t->e);
+  return b.len;
 }

@@ -12,6 +12,7 @@
 
 #include "../core/internal.h"
 #include "pu_tree.h"
+#include "../neighbor/knn_list.h"
 
 /* Sites begin..end of t (tree order) split at s on dim: the left part
  * (coordinate < s) first; returns its end. */
@@ -302,34 +303,14 @@ static int32_t left_of(const frond__pu_tree *t, int32_t node) { return t->nodes[
 
 /* ---- k nearest ------------------------------------------------------------------ */
 
-typedef struct knn {
-  int k, len;
-  frond_index *idx;
-  double *d2;
-} knn;
-
-static void knn_offer(knn *h, frond_index i, double d)
+static void knn_node(const frond__pu_tree *t, int32_t node, double x, double y, double gap2, frond__knn_list *h)
 {
-  if (h->len == h->k && (d > h->d2[h->len - 1] || (d == h->d2[h->len - 1] && i > h->idx[h->len - 1])))
-    return;
-  int j = h->len < h->k ? h->len++ : h->k - 1;
-  while (j > 0 && (h->d2[j - 1] > d || (h->d2[j - 1] == d && h->idx[j - 1] > i))) {
-    h->d2[j] = h->d2[j - 1];
-    h->idx[j] = h->idx[j - 1];
-    j--;
-  }
-  h->d2[j] = d;
-  h->idx[j] = i;
-}
-
-static void knn_node(const frond__pu_tree *t, int32_t node, double x, double y, double gap2, knn *h)
-{
-  if (h->len == h->k && gap2 > h->d2[h->len - 1]) return;
+  if (gap2 > frond__knn_bound(h)) return;
   const frond__pu_node *nd = &t->nodes[node];
   if (nd->right < 0) {
     for (frond_index i = nd->begin; i < nd->end; i++) {
       double dx = t->xy[2 * i] - x, dy = t->xy[2 * i + 1] - y;
-      knn_offer(h, i, dx * dx + dy * dy);
+      frond__knn_offer(h, i, dx * dx + dy * dy);
     }
     return;
   }
@@ -347,7 +328,7 @@ int frond__pu_tree_knn(const frond__pu_tree *t, double x, double y, int k, frond
   if (k > FROND__PU_KNN_MAX) k = FROND__PU_KNN_MAX;
   if (k > t->n) k = (int)t->n;
   double dd[FROND__PU_KNN_MAX];
-  knn h = {k, 0, idx, d2 ? d2 : dd};
+  frond__knn_list h = {k, 0, idx, d2 ? d2 : dd};
   if (k > 0) knn_node(t, 0, x, y, 0, &h);
   return h.len;
 }
