@@ -6,7 +6,7 @@ AM_CFLAGS = $(FROND_CFLAGS) $(OPENMP_CFLAGS)
 AM_LDFLAGS = $(FROND_LDFLAGS)
 
 LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/petiole.c lib/leaf/geodesic.c lib/leaf/flatten.c lib/leaf/frame.c \
-	lib/leaf/outline.c lib/leaf/nodes.c lib/leaf/smooth.c lib/leaf/score.c lib/leaf/display.c \
+	lib/leaf/outline.c lib/leaf/nodes.c lib/leaf/smooth.c lib/leaf/score.c lib/leaf/distance.c lib/leaf/display.c \
 	lib/leaf/output.c
 
 # PDEs on scattered nodes: domains and node sets, RBF-FD weights, the Poisson solver

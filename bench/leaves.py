@@ -153,11 +153,14 @@ def main():
                        raw=rep_raw["scaled_rms"], scipy=sc, scipy_nan=sc_nan,
                        noise=nf, noise_frond=rep["noise_floor"], seconds=dt,
                        area=rep["surface_area"], projected=rep["projected_area"],
+                       area_margin=rep["surface_area_margin"],
+                       across=rep["distance_robust"] / rep["noise_normal"],
                        outliers=rep["outliers_removed"])
             rows.append(row)
             print(f"{name}: frond {row['smooth']:.5f} raw {row['raw']:.5f} scipy CT raw {sc:.5f} "
                   f"ratio {row['smooth'] / sc:.3f}, noise floor {nf:.5f} ratio "
-                  f"{row['smooth'] / nf:.3f}, {row['nodes']} nodes, {dt:.2f} s")
+                  f"{row['smooth'] / nf:.3f}, distance {row['across']:.3f} floors, "
+                  f"{row['nodes']} nodes, {dt:.2f} s")
             if picdir:
                 shutil.copy(os.path.join(out, "leaf.png"), os.path.join(picdir, name + ".png"))
     finally:
@@ -180,17 +183,23 @@ def write_markdown(path, rows, refused, synth):
                 "height of the scan point each node sits on), tested on the same points. The "
                 "noise floor is recomputed by the script: a leave-one-out local quadratic fit "
                 "of the 30 nearest points in the plane frame, over the tested points; no "
-                "surface through noisy points can score much below it on held-out points.\n\n")
+                "surface through noisy points can score much below it on held-out points. "
+                "Across the surface: frond's robust RMS of the tested points' distances to the "
+                "surface (1.4826 x their median magnitude) over its local-quadric noise floor "
+                "(the same figure of leave-one-out residuals of quadratics fitted to the 30 "
+                "nearest points in space, along their own normal). Area with the margin: the "
+                "surface area plus the band between the outline, which runs through the "
+                "outermost points, and the blade's edge beyond them.\n\n")
         f.write("| scan | points | nodes | tested | frond smooth | frond raw | scipy CT raw | "
-                "smooth / scipy | noise floor | smooth / noise | surface area | projected | "
-                "seconds |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "smooth / scipy | noise floor | smooth / noise | across / floor | surface area | "
+                "with the margin | projected | seconds |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
             f.write(f"| {r['name']} | {r['points']} | {r['nodes']} | {r['tested']} | "
                     f"{r['smooth']:.5f} | {r['raw']:.5f} | {r['scipy']:.5f} | "
                     f"{r['smooth'] / r['scipy']:.3f} | {r['noise']:.5f} | "
-                    f"{r['smooth'] / r['noise']:.3f} | {r['area']:.1f} | {r['projected']:.1f} | "
-                    f"{r['seconds']:.2f} |\n")
+                    f"{r['smooth'] / r['noise']:.3f} | {r['across']:.3f} | {r['area']:.1f} | "
+                    f"{r['area_margin']:.1f} | {r['projected']:.1f} | {r['seconds']:.2f} |\n")
         if refused:
             f.write("\nRefused (not single-valued over the least-squares plane):\n\n")
             for name, msg in refused:

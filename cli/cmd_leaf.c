@@ -195,6 +195,10 @@ static void print_table(const frond_leaf_report *R, const char *scheme, int raw,
   printf("scaled RMS            %.5f\n", R->scaled_rms);
   printf("scaled maximum error  %.5f\n", R->scaled_max);
   printf("noise floor (scaled)  %.5f\n", R->noise_floor);
+  printf("distance to surface   %.4g robust RMS, %.3f noise floors (RMS %.4g; %.1f%% of the points\n"
+         "                      beyond 5 floors)\n",
+         R->distance_robust, R->distance_robust / R->noise_normal, R->distance_rms,
+         100 * R->far_share);
   printf("boundary points       %lld\n", (long long)R->boundary_points);
   printf("points tested         %lld\n", (long long)R->points_tested);
   printf("triangulation points  %lld\n", (long long)R->triangulation_points);

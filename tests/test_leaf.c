@@ -344,6 +344,54 @@ START_TEST(closer_to_truth_than_the_noise)
 }
 END_TEST
 
+/* Distances across the surface: the report's RMS is the brute-force RMS
+ * of each tested point's distance to the fitted surface (a grid search
+ * around it, refined three times); on a synthetic scan the robust RMS and
+ * the local-quadric noise floor are both near the noise's sigma. */
+START_TEST(distances_across_the_surface)
+{
+  synth s = make_synth(5, 2500, 3, 0);
+  frond_leaf *L = run_opts(s.n, s.xyz, FAST);
+  const frond_leaf_report *r = frond_leaf_report_of(L);
+  const frond_interp *it = frond_leaf_surface(L);
+  const double *uvw = frond_leaf_points_uvw(L);
+  const unsigned char *role = frond_leaf_points_role(L);
+  enum { G = 11 };
+  double q[2 * G * G], f[G * G], ss = 0;
+  frond_index m = 0;
+  for (frond_index i = 0; i < frond_leaf_npoints(L); i++) {
+    if (role[i] != FROND_LEAF_TESTED) continue;
+    const double *p = uvw + 3 * i;
+    double c[2] = {p[0], p[1]}, w0;
+    ck_assert_int_ge(frond_interp_eval(it, 1, c, &w0, NULL), 0);
+    double rad = 2 * fabs(p[2] - w0) + 1e-12, best = INFINITY;
+    for (int round = 0; round < 4; round++, rad *= 0.25) {
+      for (int a = 0; a < G; a++)
+        for (int b = 0; b < G; b++)
+          q[2 * (a * G + b)] = c[0] + rad * (2.0 * a / (G - 1) - 1),
+                        q[2 * (a * G + b) + 1] = c[1] + rad * (2.0 * b / (G - 1) - 1);
+      ck_assert_int_ge(frond_interp_eval(it, G * G, q, f, NULL), 0);
+      for (int k = 0; k < G * G; k++) {
+        if (!isfinite(f[k])) continue;
+        double d = hypot(hypot(q[2 * k] - p[0], q[2 * k + 1] - p[1]), f[k] - p[2]);
+        if (d < best) best = d, c[0] = q[2 * k], c[1] = q[2 * k + 1];
+      }
+    }
+    ss += best * best, m++;
+  }
+  double brute = sqrt(ss / (double)m);
+  ck_assert_msg(fabs(brute - r->distance_rms) <= 1e-3 * brute, "distance RMS %g, brute force %g",
+                r->distance_rms, brute);
+  ck_assert_msg(r->noise_normal > 0.85 * s.sigma && r->noise_normal < 1.2 * s.sigma,
+                "noise floor %g, sigma %g", r->noise_normal, s.sigma);
+  ck_assert_msg(r->distance_robust > 0.7 * s.sigma && r->distance_robust < 1.05 * s.sigma,
+                "robust distance %g, sigma %g", r->distance_robust, s.sigma);
+  ck_assert_double_le(r->far_share, 0.005);
+  frond_leaf_destroy(&L);
+  free_synth(&s);
+}
+END_TEST
+
 /* ---- 5b. the area of a curved cap ----------------------------------------------------- */
 
 /* The area of z = k r^2 over the mesh's own triangles, by Dunavant's
@@ -1275,8 +1323,8 @@ START_TEST(two_threads_bit_identical)
 {
   synth a = make_synth(5, 3000, 0, 0), b = make_synth(6, 3500, 0, 0);
   const char *nodes = _i ? "greedy" : "auto";
-  leaf_job serial[2] = {{&a, nodes, {0}, NULL, 0, 0}, {&b, nodes, {0}, NULL, 0, 0}};
-  leaf_job both[2] = {{&a, nodes, {0}, NULL, 0, 0}, {&b, nodes, {0}, NULL, 0, 0}};
+  leaf_job serial[2] = {{.scan = &a, .nodes = nodes}, {.scan = &b, .nodes = nodes}};
+  leaf_job both[2] = {{.scan = &a, .nodes = nodes}, {.scan = &b, .nodes = nodes}};
   for (int k = 0; k < 2; k++) run_leaf_job(&serial[k]);
   pthread_t t[2];
   for (int k = 0; k < 2; k++) ck_assert_int_eq(pthread_create(&t[k], NULL, run_leaf_job, &both[k]), 0);
@@ -1348,6 +1396,7 @@ static Suite *suite(void)
   tcase_add_test(t, threads_option);
   tcase_add_test(t, invariant_under_motion_and_scale);
   tcase_add_loop_test(t, closer_to_truth_than_the_noise, 0, 2);
+  tcase_add_test(t, distances_across_the_surface);
   tcase_add_test(t, area_of_a_paraboloid_cap);
   tcase_add_test(t, outline_of_an_l);
   tcase_add_test(t, spikes_and_a_far_point_are_removed);

@@ -255,6 +255,17 @@ typedef struct frond_leaf_report {
                                       less the mesh's, at the mean slope): the unbiased
                                       area, plane units squared */
   double projected_area_margin;  /**< projected_area with that band */
+  double distance_rms;           /**< RMS over the tested points of their distance to the
+                                      surface (along its normal at their nearest surface
+                                      point), plane units */
+  double distance_robust;        /**< 1.4826 x the median of those distances' magnitudes:
+                                      their RMS for normal noise, unmoved by stray points */
+  double noise_normal;           /**< the same robust figure of the leave-one-out residuals of
+                                      local quadratics in space (noise.k neighbours, along
+                                      their own normal) at the tested points: the noise floor
+                                      of the distances */
+  double far_share;              /**< share of the tested points farther than 5 noise_normal
+                                      from the surface */
 } frond_leaf_report;
 
 /**

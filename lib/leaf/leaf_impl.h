@@ -231,6 +231,14 @@ frond_status frond__leaf_smooth(const frond__grid *g, const double *uvw, int k, 
 frond_status frond__leaf_loo_residuals(const frond__grid *g, frond_index n, const double *uvw,
                                        int k, double *res, frond_error *err);
 
+/* ---- distance.c ------------------------------------------------------------- */
+
+/* Each point's signed distance (+ above) to the fitted height field it (n
+ * points uvw, plane frame) along the normal at its nearest surface point;
+ * NaN where the surface is not defined. */
+frond_status frond__leaf_surface_distance(const frond_interp *it, frond_index n, const double *uvw,
+                                          double *dist, frond_error *err);
+
 /* ---- score.c --------------------------------------------------------------- */
 
 /* Evaluate the fit at every point, set roles and the report's error figures,

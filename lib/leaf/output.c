@@ -82,6 +82,10 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
   NUM("margin_gap", R->margin_gap);
   NUM("surface_area_margin", R->surface_area_margin);
   NUM("projected_area_margin", R->projected_area_margin);
+  NUM("distance_rms", R->distance_rms);
+  NUM("distance_robust", R->distance_robust);
+  NUM("noise_normal", R->noise_normal);
+  NUM("far_share", R->far_share);
   INT("duplicates_removed", R->duplicates_removed);
   INT("outliers_removed", R->outliers_removed);
   INT("isolated_removed", R->isolated_removed);

@@ -70,6 +70,52 @@ static frond_status surface_area(const frond_interp *it, const frond_mesh *m, do
   return FROND_OK;
 }
 
+/* 1.4826 x the median magnitude of the finite v[i] with role[i] tested:
+ * the RMS of normal noise, not moved by a few stray points. */
+static double robust_rms(frond_index n, const double *v, const unsigned char *role, double *tmp)
+{
+  frond_index m = 0;
+  for (frond_index i = 0; i < n; i++)
+    if (role[i] == FROND_LEAF_TESTED && isfinite(v[i])) tmp[m++] = fabs(v[i]);
+  return m ? 1.4826 * frond__median(tmp, m) : NAN;
+}
+
+/* The figures across the surface: the tested points' distances to it, and
+ * the noise floor they compare with, the leave-one-out residuals of local
+ * quadratics in space along their own normal (noise.k neighbours). */
+static frond_status across(frond_leaf *L)
+{
+  frond_leaf_report *R = &L->report;
+  frond_index n = L->n;
+  double *dist = frond__malloc_array(n, sizeof *dist), *res = frond__malloc_array(n, sizeof *res);
+  double *tmp = frond__malloc_array(n, sizeof *tmp);
+  frond__kdtree *t = NULL;
+  frond_status st = FROND_ERR_NOMEM;
+  if (!dist || !res || !tmp) {
+    frond__fail(&L->err, st, "out of memory measuring distances");
+    goto done;
+  }
+  if ((st = frond__leaf_surface_distance(L->interp, n, L->uvw, dist, &L->err)) != FROND_OK) goto done;
+  if ((st = frond__kdtree_create(&t, n, L->uvw, &L->err)) != FROND_OK) goto done;
+  if ((st = frond__leaf_normal_residuals(t, n, L->uvw, L->noise_k, res, &L->err)) != FROND_OK)
+    goto done;
+  double ss = 0;
+  frond_index m = 0;
+  for (frond_index i = 0; i < n; i++)
+    if (L->role[i] == FROND_LEAF_TESTED && isfinite(dist[i])) ss += dist[i] * dist[i], m++;
+  R->distance_rms = m ? sqrt(ss / (double)m) : NAN;
+  R->distance_robust = robust_rms(n, dist, L->role, tmp);
+  R->noise_normal = robust_rms(n, res, L->role, tmp);
+  frond_index far = 0;
+  for (frond_index i = 0; i < n; i++)
+    far += L->role[i] == FROND_LEAF_TESTED && isfinite(dist[i]) && fabs(dist[i]) > 5 * R->noise_normal;
+  R->far_share = m ? (double)far / (double)m : NAN;
+done:
+  frond__kdtree_destroy(&t);
+  free(dist), free(res), free(tmp);
+  return st;
+}
+
 frond_status frond__leaf_score(frond_leaf *L, const double *loo)
 {
   frond_leaf_report *R = &L->report;
@@ -125,5 +171,7 @@ frond_status frond__leaf_score(frond_leaf *L, const double *loo)
   R->boundary_points = 0;
   for (frond_index i = 0; i < nn; i++) R->boundary_points += onb[i];
   free(onb);
-  return surface_area(L->interp, L->mesh, &R->surface_area, &R->projected_area, &L->err);
+  frond_status st2 = surface_area(L->interp, L->mesh, &R->surface_area, &R->projected_area, &L->err);
+  if (st2 != FROND_OK) return st2;
+  return across(L);
 }

@@ -37,7 +37,10 @@ class LeafResult(collections.abc.Mapping):
         ``surface_area``, ``projected_area`` (over the mesh),
         ``surface_area_margin``, ``projected_area_margin`` (with the band
         between the outline and the blade's edge, ``margin_gap`` wide: the
-        unbiased areas), ``fold_fraction``, ``edge``,
+        unbiased areas), ``distance_rms``, ``distance_robust``,
+        ``noise_normal``, ``far_share`` (the tested points' distances to the
+        surface, their robust RMS, the local-quadric noise floor they compare
+        with, the share beyond 5 floors), ``fold_fraction``, ``edge``,
         ``c``, ``truth_rms``, ``truth_sigma`` (floats; NaN when not
         measured); ``boundary_points``, ``points_tested``,
         ``triangulation_points``, ``outside_points``, ``triangles``,

@@ -104,6 +104,10 @@ class LeafReport(ctypes.Structure):
         ("margin_gap", ctypes.c_double),
         ("surface_area_margin", ctypes.c_double),
         ("projected_area_margin", ctypes.c_double),
+        ("distance_rms", ctypes.c_double),
+        ("distance_robust", ctypes.c_double),
+        ("noise_normal", ctypes.c_double),
+        ("far_share", ctypes.c_double),
     ]
 
 
