@@ -179,7 +179,8 @@ UNIT_TESTS = tests/test_points tests/test_kernel tests/test_solver tests/test_sh
 	tests/test_interp tests/test_scan tests/test_picture tests/test_qmesh tests/test_synth \
 	tests/test_droplet tests/test_leaf tests/test_sparse tests/test_nodes tests/test_rbffd \
 	tests/test_pde tests/test_linear_precision tests/test_pu tests/test_npy tests/test_reader \
-	tests/test_version tests/test_kdtree tests/test_leaf_clean tests/test_flatten
+	tests/test_version tests/test_kdtree tests/test_leaf_clean tests/test_flatten \
+	tests/test_leaf_curl
 check_PROGRAMS += $(UNIT_TESTS)
 TESTS += $(UNIT_TESTS)
 TEST_COMMON_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS)
@@ -235,6 +236,9 @@ tests_test_kdtree_LDADD = $(TEST_COMMON_LDADD)
 tests_test_leaf_clean_SOURCES = tests/test_leaf_clean.c tests/testutil.h tests/testutil.c
 tests_test_leaf_clean_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_leaf_clean_LDADD = $(TEST_COMMON_LDADD)
+tests_test_leaf_curl_SOURCES = tests/test_leaf_curl.c tests/testutil.h tests/testutil.c
+tests_test_leaf_curl_CFLAGS = $(TEST_COMMON_CFLAGS)
+tests_test_leaf_curl_LDADD = $(TEST_COMMON_LDADD)
 tests_test_flatten_SOURCES = tests/test_flatten.c tests/testutil.h tests/testutil.c
 tests_test_flatten_CFLAGS = $(TEST_COMMON_CFLAGS)
 tests_test_flatten_LDADD = $(TEST_COMMON_LDADD)

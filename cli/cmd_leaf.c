@@ -28,6 +28,7 @@ enum {
   OPT_FOLD_MAX,
   OPT_OUTLIERS_MAX,
   OPT_PETIOLE_MAX,
+  OPT_SURFACE,
   OPT_OPTION,
   OPT_FRAME,
   OPT_TRUTH,
@@ -54,6 +55,7 @@ static const cli_option options[] = {
   {"fold-max", 0, 1, OPT_FOLD_MAX},
   {"outliers-max", 0, 1, OPT_OUTLIERS_MAX},
   {"petiole-max", 0, 1, OPT_PETIOLE_MAX},
+  {"surface", 0, 1, OPT_SURFACE},
   {"option", 0, 1, OPT_OPTION},
   {"frame", 0, 1, OPT_FRAME},
   {"truth", 0, 1, OPT_TRUTH},
@@ -103,14 +105,20 @@ static void help(FILE *f)
           "                       nearly constant width that an opening of the outline cuts\n"
           "                       off; a tapering tip is no stalk) or keep it [trim]\n"
           "  --petiole-max F      largest share of the points the trim may cut; past it\n"
-          "                       the run stops [0.05]\n"
+          "                       the run stops [0.15]\n"
           "  --outliers S|off     gross-outlier threshold in robust sigmas: points off their\n"
           "                       neighbours' surface by S sigmas, or with no neighbour\n"
           "                       within S spacings [8]\n"
           "  --outliers-max F     largest share of the points the outlier test may remove;\n"
           "                       past it the run stops [0.02]\n"
           "  --smooth-k K         neighbours of a smoothed node value [60]\n"
-          "  --fold-max F         largest share of folded points accepted [0.05]\n"
+          "  --surface auto|height|parametric\n"
+          "                       the fit: a height field w(u, v) over the plane, or u, v\n"
+          "                       and w each fitted over the flattened leaf (s, t), for\n"
+          "                       leaves that curl or fold [auto: parametric when more\n"
+          "                       than --fold-max of the points fold]\n"
+          "  --fold-max F         largest share of folded points a height field takes\n"
+          "                       [0.05]\n"
           "  --option KEY=VALUE   any leaf option (noise.k, ...) or fit.KEY for the scheme\n"
           "                       (fit.local.neighbors=6, fit.shape=franke, ...)\n"
           "  --frame plane|scanner coordinates of the written files [plane]\n"
@@ -120,9 +128,12 @@ static void help(FILE *f)
           "  -q, --quiet          print nothing on stdout\n"
           "  -h, --help           print this help\n"
           "\n"
-          "A scan that folds over its plane (a curled leaf) is refused with the share of\n"
-          "its points that fold, measured before any point is removed.  Refusals are\n"
-          "printed on stderr, --quiet or not.  Exit status: 0 done, 1 bad input or\n"
+          "A scan that folds over its plane (a curled leaf; the share of its points that\n"
+          "fold is measured before any point is removed) is flattened by an as-rigid-as-\n"
+          "possible map and fitted as a parametric surface; --surface height refuses it\n"
+          "instead.  Then the errors are distances along the surface's normal, the\n"
+          "outline, nodes and triangles lie in (s, t), and points.txt gives each point's\n"
+          "nearest surface point.  Refusals are printed on stderr, --quiet or not.  Exit status: 0 done, 1 bad input or\n"
           "failure, 2 usage.\n");
 }
 
@@ -184,6 +195,7 @@ static const char *leaf_key(int id)
   case OPT_FOLD_MAX: return "fold.max";
   case OPT_OUTLIERS_MAX: return "outliers.max";
   case OPT_PETIOLE_MAX: return "petiole.max";
+  case OPT_SURFACE: return "surface";
   default: return NULL;
   }
 }
@@ -192,6 +204,14 @@ static void print_table(const frond_leaf_report *R, const char *scheme, int raw,
                         double sigma)
 {
   printf("scheme                %s (%s values)\n", scheme, raw ? "raw" : "smooth");
+  if (R->parametric)
+    printf("surface               parametric over the flattened leaf (area distortion %.3f, "
+           "angle %.3f; medians)\n",
+           R->area_distortion, R->angle_distortion);
+  else
+    printf("surface               height field over the plane\n");
+  printf("fold fraction         %.4f (steeper than 60 degrees: %.4f)\n", R->fold_fraction,
+         R->steep_fraction);
   printf("scaled RMS            %.5f\n", R->scaled_rms);
   printf("scaled maximum error  %.5f\n", R->scaled_max);
   printf("noise floor (scaled)  %.5f\n", R->noise_floor);
@@ -209,12 +229,17 @@ static void print_table(const frond_leaf_report *R, const char *scheme, int raw,
   printf("  of them isolated    %lld\n", (long long)R->isolated_removed);
   printf("petiole points        %lld\n", (long long)R->petiole_removed);
   printf("surface area          %.6g\n", R->surface_area);
-  printf("projected area        %.6g\n", R->projected_area);
-  printf("  with the margin     %.6g surface, %.6g projected (the edge %.3g beyond the outline)\n",
-         R->surface_area_margin, R->projected_area_margin, R->margin_gap);
+  printf("%s%.6g\n", R->parametric ? "domain area           " : "projected area        ",
+         R->projected_area);
+  printf("  with the margin     %.6g surface, %.6g %s (the edge %.3g beyond the outline)\n",
+         R->surface_area_margin, R->projected_area_margin, R->parametric ? "domain" : "projected",
+         R->margin_gap);
   if (isfinite(truth_rms)) {
     printf("RMS vs truth          %.6g", truth_rms);
     if (sigma > 0) printf(" (%.3f sigma)", truth_rms / sigma);
+    printf("\n");
+    printf("distance to truth     %.6g RMS", R->truth_distance);
+    if (sigma > 0) printf(" (%.3f sigma)", R->truth_distance / sigma);
     printf("\n");
   }
 }

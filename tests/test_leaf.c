@@ -613,9 +613,10 @@ END_TEST
 
 /* ---- 9. folds -------------------------------------------------------------------------------- */
 
-START_TEST(a_curled_scan_is_refused)
+START_TEST(a_curled_scan_is_fitted_or_refused)
 {
-  /* a cylinder of radius 10 wrapped 300 degrees, 40 mm tall */
+  /* a cylinder of radius 10 wrapped 300 degrees, 40 mm tall: fitted as a
+   * parametric surface, or refused when a height field is asked for */
   enum { NA = 80, NZ = 40 };
   double *p = malloc(sizeof(double) * 3 * NA * NZ);
   unsigned long long s = 3;
@@ -626,6 +627,7 @@ START_TEST(a_curled_scan_is_refused)
     }
   frond_leaf *L = NULL;
   ck_assert_int_eq(frond_leaf_create(&L, NULL), FROND_OK);
+  ck_assert_int_eq(frond_leaf_set_option(L, "surface", "height"), FROND_OK);
   ck_assert_int_eq(frond_leaf_run(L, NA * NZ, p), FROND_ERR_INVALID);
   const char *msg = frond_leaf_last_message(L);
   const char *pct = strchr(msg, '%');
@@ -633,13 +635,26 @@ START_TEST(a_curled_scan_is_refused)
                 "message: %s", msg);
   ck_assert_ptr_null(frond_leaf_report_of(L));
   ck_assert_ptr_null(frond_leaf_mesh(L));
-  frond_leaf_destroy(&L);
-  ck_assert_int_eq(frond_leaf_create(&L, NULL), FROND_OK);
+  /* raising fold.max lets the height field through */
   ck_assert_int_eq(frond_leaf_set_option(L, "fold.max", "1"), FROND_OK);
   ck_assert_int_eq(frond_leaf_set_option(L, "scheme", "ct-lsq"), FROND_OK);
   frond_status st = frond_leaf_run(L, NA * NZ, p);
   ck_assert_msg(st >= 0 || !strstr(frond_leaf_last_message(L), "folds"), "%s", frond_leaf_last_message(L));
   if (st >= 0) ck_assert_double_gt(frond_leaf_report_of(L)->fold_fraction, 0.05);
+  frond_leaf_destroy(&L);
+  /* by default: the parametric fit, its area R theta H within 2% (the
+   * points span 0..300 degrees and 0..39.5 mm, the margin half a spacing
+   * beyond) */
+  ck_assert_int_eq(frond_leaf_create(&L, NULL), FROND_OK);
+  st = frond_leaf_run(L, NA * NZ, p);
+  ck_assert_msg(st >= 0, "%s", frond_leaf_last_message(L));
+  const frond_leaf_report *r = frond_leaf_report_of(L);
+  ck_assert_int_eq(r->parametric, 1);
+  double area = 10 * (300 * M_PI / 180) * 39.75;
+  ck_assert_msg(fabs(r->surface_area_margin / area - 1) < 0.02, "area %g, cylinder %g",
+                r->surface_area_margin, area);
+  ck_assert_msg(r->distance_rms < 0.02, "distance RMS %g", r->distance_rms);
+  ck_assert_int_eq(r->outliers_removed + r->petiole_removed, 0);
   frond_leaf_destroy(&L);
   free(p);
 }
@@ -1401,7 +1416,7 @@ static Suite *suite(void)
   tcase_add_test(t, outline_of_an_l);
   tcase_add_test(t, spikes_and_a_far_point_are_removed);
   tcase_add_test(t, petiole_is_trimmed);
-  tcase_add_test(t, a_curled_scan_is_refused);
+  tcase_add_test(t, a_curled_scan_is_fitted_or_refused);
   tcase_add_test(t, nodes_respect_the_budget);
   tcase_add_test(t, given_boundary_is_used);
   tcase_add_test(t, roles_agree_with_the_report);

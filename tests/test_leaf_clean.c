@@ -125,8 +125,9 @@ static frond_leaf *leaf_with(const char *const *opts)
 
 /* A blade rolled to 95 degrees at its margins: the margins hang over the
  * blade, far from its plane but with close neighbours of their own.  The
- * outlier tests take the three far outliers and almost nothing else, and
- * the run is refused by the fold test, which sees the whole scan. */
+ * outlier tests take the three far outliers and almost nothing else; the
+ * fold test, which sees the whole scan, refuses a height field, and the
+ * parametric fit takes it. */
 START_TEST(rolled_margins_are_not_outliers)
 {
   blade B = FLAT;
@@ -146,10 +147,17 @@ START_TEST(rolled_margins_are_not_outliers)
   frond__kdtree_destroy(&t);
   free(keep);
 
-  frond_leaf *L = leaf_with(NULL);
+  frond_leaf *L = leaf_with(OPTS("surface", "height"));
   ck_assert_int_eq(frond_leaf_run(L, n, p), FROND_ERR_INVALID);
   const char *msg = frond_leaf_last_message(L);
   ck_assert_msg(strstr(msg, "folds") && strstr(msg, "fold.max"), "message: %s", msg);
+  frond_leaf_destroy(&L);
+  /* fitted as it is, the roll loses only the outliers */
+  L = leaf_with(NULL);
+  ck_assert_msg(frond_leaf_run(L, n, p) >= 0, "%s", frond_leaf_last_message(L));
+  ck_assert_int_eq(frond_leaf_report_of(L)->parametric, 1);
+  ck_assert_int_le(frond_leaf_report_of(L)->outliers_removed, 3 + n / 200);
+  ck_assert_int_eq(frond_leaf_report_of(L)->petiole_removed, 0);
   frond_leaf_destroy(&L);
   free(p);
 }
@@ -244,16 +252,16 @@ END_TEST
 START_TEST(petiole_trim_is_capped)
 {
   blade B = FLAT;
-  B.petiole = 60, B.stalk_width = 2.5; /* about 8% of the points */
+  B.petiole = 120, B.stalk_width = 3.5; /* about 18% of the points */
   frond_index n, ns;
   double *p = blade_scan(&B, 9, &n, &ns, NULL);
-  ck_assert_int_gt(ns, n / 16);
+  ck_assert_int_gt(ns, (3 * n) / 20);
   frond_leaf *L = leaf_with(NULL);
   ck_assert_int_eq(frond_leaf_run(L, n, p), FROND_ERR_INVALID);
   const char *msg = frond_leaf_last_message(L);
   ck_assert_msg(strstr(msg, "petiole.max") && strstr(msg, "petiole trim"), "message: %s", msg);
   frond_leaf_destroy(&L);
-  L = leaf_with(OPTS("petiole.max", "0.2"));
+  L = leaf_with(OPTS("petiole.max", "0.3"));
   ck_assert_msg(frond_leaf_run(L, n, p) >= 0, "%s", frond_leaf_last_message(L));
   ck_assert_int_ge(frond_leaf_report_of(L)->petiole_removed, 0.75 * ns);
   frond_leaf_destroy(&L);

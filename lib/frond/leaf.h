@@ -109,9 +109,11 @@ void frond_leaf_destroy(frond_leaf **L);
  *   in [0, 1] [0.02]: past it the run stops with the share;
  * - `petiole`: trim the petiole, 0|1 [1]: a part of the outline that an
  *   opening cuts off, that reaches far from the blade and that keeps its
- *   width along its length (a tapering tip is no petiole);
+ *   width along its length (a tapering tip is no petiole), the farthest
+ *   reaching of such parts;
  * - `petiole.max`: largest share of the scan the trim may cut, in [0, 1]
- *   [0.05]: past it the run stops with the share;
+ *   [0.15]: past it the run stops with the share (the sugar beets' long
+ *   petioles hold up to a tenth of their scans' points);
  * - `boundary`: concave | convex | given [concave];
  * - `alpha`: the concave outline's longest kept edge, in median spacings,
  *   >= 1 [4];
@@ -266,6 +268,24 @@ typedef struct frond_leaf_report {
                                       of the distances */
   double far_share;              /**< share of the tested points farther than 5 noise_normal
                                       from the surface */
+  int parametric;                /**< 1: a parametric fit, u, v and w each a function of the
+                                      flattened parameters (s, t); 0: a height field w(u, v),
+                                      where (s, t) = (u, v) */
+  double area_distortion;        /**< parametric: the flattening's median |log(area in (s, t)
+                                      / area in space)| over its triangles (0: area kept);
+                                      0 for a height field's (s, t) = (u, v) */
+  double area_distortion_p95;    /**< its 95th percentile */
+  double angle_distortion;       /**< parametric: the flattening's median ratio of singular
+                                      values less 1 (0: angles kept); 0 for a height field */
+  double angle_distortion_p95;   /**< its 95th percentile */
+  double steep_fraction;         /**< share of the points (outliers aside) whose local normal
+                                      lies over 60 degrees from the plane's: where a height
+                                      field would be steep */
+  double truth_distance;         /**< frond_leaf_truth_rms(): the RMS distance of the true
+                                      points to the surface (both kinds of fit), else NaN */
+  int flattening_refused;        /**< 1: surface auto found the leaf steep (steep_fraction over
+                                      option steep.max) but its flattening distorted areas
+                                      by more than 0.08 (median), and fitted a height field */
 } frond_leaf_report;
 
 /**
@@ -296,12 +316,39 @@ frond_index frond_leaf_npoints(const frond_leaf *L);
  */
 const double *frond_leaf_points_uvw(const frond_leaf *L);
 /**
- * @brief The fitted height at each kept point's (u, v).
+ * @brief The fitted height at each kept point's (u, v); for a parametric
+ *        fit, the w of its nearest surface point.
  * @param L the pipeline
  * @return frond_leaf_npoints() numbers, NaN outside the mesh, owned by
  *         @p L; NULL before a run
  */
 const double *frond_leaf_points_fit(const frond_leaf *L);
+/**
+ * @brief Each kept point's parameters (s, t): where it lies on the
+ *        flattened leaf for a parametric fit, its (u, v) for a height
+ *        field.
+ * @param L the pipeline
+ * @return 2 * frond_leaf_npoints() numbers, owned by @p L; NULL before a
+ *         run
+ */
+const double *frond_leaf_points_param(const frond_leaf *L);
+/**
+ * @brief Each kept point's nearest point on the fitted surface (plane
+ *        frame), found by Gauss-Newton from the point's parameters.
+ * @param L the pipeline
+ * @return 3 * frond_leaf_npoints() numbers, NaN where none was found on the
+ *         surface, owned by @p L; NULL before a run
+ */
+const double *frond_leaf_points_nearest(const frond_leaf *L);
+/**
+ * @brief Each kept point's signed distance to the fitted surface along the
+ *        normal at its nearest surface point (+ on the side the normal
+ *        points to: +w for a height field).
+ * @param L the pipeline
+ * @return frond_leaf_npoints() numbers, NaN where the nearest point was not
+ *         found, owned by @p L; NULL before a run
+ */
+const double *frond_leaf_points_distance(const frond_leaf *L);
 /**
  * @brief The role of each kept point.
  * @param L the pipeline
@@ -321,8 +368,10 @@ const frond_index *frond_leaf_points_source(const frond_leaf *L);
  * @brief Score the last run against a known true surface (synthetic scans).
  *
  * The RMS over the tested points of the fitted height minus the true height
- * at the true point's plane position.  Both it and @p sigma go into the
- * report and report.json.
+ * at the true point's plane position; for a parametric fit, of the true
+ * points' distances to the surface (to their nearest surface points,
+ * searched from their scan points' parameters).  Both it and @p sigma go
+ * into the report and report.json.
  *
  * @param L the pipeline, after a successful run
  * @param n the number of scan points given to frond_leaf_run()
@@ -355,20 +404,21 @@ frond_index frond_leaf_nremoved(const frond_leaf *L);
 const double *frond_leaf_removed_xyz(const frond_leaf *L);
 
 /**
- * @brief The triangulation: its vertices are the nodes' (u, v).
+ * @brief The triangulation: its vertices are the nodes' parameters (s, t),
+ *        their (u, v) for a height field.
  * @param L the pipeline
  * @return the mesh, owned by @p L; NULL before a run
  */
 const frond_mesh *frond_leaf_mesh(const frond_leaf *L);
 /**
- * @brief The node values (heights w), one per mesh vertex.
+ * @brief The node values of w, one per mesh vertex.
  * @param L the pipeline
  * @return the values, owned by @p L; NULL before a run
  */
 const double *frond_leaf_node_values(const frond_leaf *L);
 /**
- * @brief The outline polygon in the plane frame (counter-clockwise, not
- *        closed).
+ * @brief The outline polygon in the parameters (s, t) (the plane frame's
+ *        (u, v) for a height field; counter-clockwise, not closed).
  * @param L the pipeline
  * @param uv receives 2 * (the count) coordinates, owned by @p L, NULL before
  *        a run (may be NULL)
@@ -376,12 +426,45 @@ const double *frond_leaf_node_values(const frond_leaf *L);
  */
 frond_index frond_leaf_outline(const frond_leaf *L, const double **uv);
 /**
- * @brief The fitted surface (a triangulated frond_interp over the plane
- *        frame), for evaluation.
+ * @brief The fitted w(s, t) (a triangulated frond_interp over the mesh), for
+ *        evaluation; a height field's whole surface.
  * @param L the pipeline
  * @return the interpolator, owned by @p L; NULL before a run
  */
 const frond_interp *frond_leaf_surface(const frond_leaf *L);
+
+/**
+ * @brief One coordinate of the fitted surface as a function of the
+ *        parameters (s, t).
+ * @param L the pipeline
+ * @param k 0, 1, 2: u(s, t), v(s, t), w(s, t)
+ * @return the interpolator over the mesh, owned by @p L; for a height field
+ *         NULL for k = 0 and 1 (u = s, v = t) and frond_leaf_surface() for
+ *         k = 2; NULL before a run or for another k
+ */
+const frond_interp *frond_leaf_surface_part(const frond_leaf *L, int k);
+/**
+ * @brief Evaluate the fitted surface at parameters (s, t).
+ * @param L the pipeline, after a successful run
+ * @param m the number of parameter pairs
+ * @param st 2m numbers
+ * @param uvw receives 3m numbers, the surface points in the plane frame,
+ *        NaN outside the mesh
+ * @param normal receives 3m numbers, unit normals (S_s x S_t normalised;
+ *        +w for a height field), NaN outside (may be NULL)
+ * @return #FROND_OK; #FROND_ERR_STATE (no result); #FROND_ERR_INVALID
+ *         (NULL arguments); #FROND_ERR_NOMEM
+ */
+frond_status frond_leaf_evaluate(const frond_leaf *L, frond_index m, const double *st, double *uvw,
+                                 double *normal);
+/**
+ * @brief The node values of every coordinate: the surface's points at the
+ *        mesh vertices.
+ * @param L the pipeline
+ * @return 3 * frond_mesh_npoints(frond_leaf_mesh()) numbers (u v w, plane
+ *         frame), owned by @p L; NULL before a run
+ */
+const double *frond_leaf_node_points(const frond_leaf *L);
 
 /**
  * @brief Scanner to plane coordinates: uvw = rotation (xyz - origin).

@@ -51,6 +51,14 @@ typedef struct frond_leaf_picture {
   const char *title;             /**< the top line, or NULL */
   const char *height_label;      /**< the left panel's colour bar label, or NULL ("height") */
   const char *error_label;       /**< the right panel's colour bar label, or NULL ("error") */
+  const double *domain_uv;       /**< 2 * nvertices coordinates of the vertices in the right
+                                     panel's plane (the flattened leaf's (s, t)), or NULL: their
+                                     (u, v) */
+  const char *domain_label;      /**< what the right panel's (u, v) are, in its caption
+                                      ("flattened leaf (s, t)"), or NULL (the plane) */
+  int curl_view;                 /**< 1: view the surface along its first axis u, from
+                                      above it, where a leaf's curl about its midrib shows;
+                                      0: the oblique view */
 } frond_leaf_picture;
 
 /**

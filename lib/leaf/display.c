@@ -8,19 +8,29 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "leaf_impl.h"
 
-frond_status frond_surface_display(const frond_interp *it, int refine, frond_index *nv_out,
-                                   double **uvw_out, double **normals_out, frond_index *nt_out,
-                                   frond_index **tri_out, frond_error *err)
+/* The refined lattice of mesh m: nv points q (2nv) in the mesh's plane,
+ * each with the centroid of a triangle it belongs to (inward, 2nv), and the
+ * nt = refine^2 ntriangles sub-triangles (tri). */
+typedef struct lattice {
+  frond_index nv, nt;
+  double *q, *inward;
+  frond_index *tri;
+} lattice;
+
+static void lattice_free(lattice *lt)
 {
-  *nv_out = *nt_out = 0;
-  *uvw_out = NULL;
-  if (normals_out) *normals_out = NULL;
-  *tri_out = NULL;
-  const frond_mesh *m = it ? frond_interp_mesh(it) : NULL;
-  if (!m) return frond__fail(err, FROND_ERR_STATE, "display: no fitted triangulated surface");
+  free(lt->q), free(lt->inward), free(lt->tri);
+  lt->q = lt->inward = NULL;
+  lt->tri = NULL;
+}
+
+static frond_status make_lattice(const frond_mesh *m, int refine, lattice *lt, frond_error *err)
+{
+  memset(lt, 0, sizeof *lt);
   if (refine < 1 || refine > 64) return frond__fail(err, FROND_ERR_INVALID, "display: refine must be 1..64");
   frond_index nn = frond_mesh_npoints(m), nt = frond_mesh_ntriangles(m);
   const frond_index *tri = frond_mesh_triangles(m), *nb = frond_mesh_neighbors(m);
@@ -45,13 +55,14 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
   frond_index per_edge = r - 1, per_tri = (frond_index)(r - 1) * (r - 2) / 2;
   frond_index ebase = nn, tbase = nn + ne * per_edge;
   frond_index nv = tbase + nt * per_tri, ns = nt * (frond_index)r * r;
-  double *uvw = frond__malloc_array(3 * nv, sizeof *uvw), *grad = frond__malloc_array(2 * nv, sizeof *grad);
-  double *q = frond__malloc_array(2 * nv, sizeof *q), *val = frond__malloc_array(nv, sizeof *val);
+  double *q = frond__malloc_array(2 * nv, sizeof *q);
   double *inward = frond__malloc_array(2 * nv, sizeof *inward);
   frond_index *sub = frond__malloc_array(3 * ns, sizeof *sub);
   frond_index *lat = frond__malloc_array((frond_index)(r + 1) * (r + 1), sizeof *lat);
-  frond_status st = FROND_ERR_NOMEM;
-  if (!uvw || !grad || !q || !val || !inward || !sub || !lat) goto fail;
+  if (!q || !inward || !sub || !lat) {
+    free(eid), free(q), free(inward), free(sub), free(lat);
+    return frond__fail(err, FROND_ERR_NOMEM, "out of memory");
+  }
   frond_index w = 0;
   for (frond_index t = 0; t < nt; t++) {
     const frond_index *v = tri + 3 * t;
@@ -106,6 +117,37 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
         }
       }
   }
+  free(eid), free(lat);
+  *lt = (lattice){nv, ns, q, inward, sub};
+  return FROND_OK;
+}
+
+/* A point on the mesh's boundary can round to just outside it: the
+ * lattice point a hair towards its triangle's centroid. */
+static void nudge(const lattice *lt, frond_index g, double p[2])
+{
+  p[0] = lt->q[2 * g] + 1e-9 * (lt->inward[2 * g] - lt->q[2 * g]);
+  p[1] = lt->q[2 * g + 1] + 1e-9 * (lt->inward[2 * g + 1] - lt->q[2 * g + 1]);
+}
+
+frond_status frond_surface_display(const frond_interp *it, int refine, frond_index *nv_out,
+                                   double **uvw_out, double **normals_out, frond_index *nt_out,
+                                   frond_index **tri_out, frond_error *err)
+{
+  *nv_out = *nt_out = 0;
+  *uvw_out = NULL;
+  if (normals_out) *normals_out = NULL;
+  *tri_out = NULL;
+  const frond_mesh *m = it ? frond_interp_mesh(it) : NULL;
+  if (!m) return frond__fail(err, FROND_ERR_STATE, "display: no fitted triangulated surface");
+  lattice lt;
+  frond_status st = make_lattice(m, refine, &lt, err);
+  if (st != FROND_OK) return st;
+  frond_index nv = lt.nv;
+  double *uvw = frond__malloc_array(3 * nv, sizeof *uvw), *grad = frond__malloc_array(2 * nv, sizeof *grad);
+  double *val = frond__malloc_array(nv, sizeof *val), *q = lt.q;
+  st = FROND_ERR_NOMEM;
+  if (!uvw || !grad || !val) goto fail;
   st = frond_interp_eval(it, nv, q, val, grad);
   if (st < 0) {
     frond__fail(err, st, "display: %s", frond_interp_last_message(it));
@@ -115,8 +157,8 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
    * a hair towards its triangle's centroid */
   for (frond_index g = 0; g < nv; g++) {
     if (isfinite(val[g])) continue;
-    double p[2] = {q[2 * g] + 1e-9 * (inward[2 * g] - q[2 * g]),
-                   q[2 * g + 1] + 1e-9 * (inward[2 * g + 1] - q[2 * g + 1])};
+    double p[2];
+    nudge(&lt, g, p);
     frond_interp_eval(it, 1, p, val + g, grad + 2 * g);
   }
   for (frond_index g = 0; g < nv; g++) {
@@ -132,15 +174,71 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
     }
     *normals_out = nrm;
   }
-  free(eid), free(grad), free(q), free(val), free(inward), free(lat);
+  free(grad), free(val), free(lt.q), free(lt.inward);
   *nv_out = nv;
   *uvw_out = uvw;
-  *nt_out = ns;
-  *tri_out = sub;
+  *nt_out = lt.nt;
+  *tri_out = lt.tri;
   return FROND_OK;
 fail:
   if (st == FROND_ERR_NOMEM || st == FROND_OK) st = frond__fail(err, FROND_ERR_NOMEM, "out of memory");
-  free(eid), free(uvw), free(grad), free(q), free(val), free(inward), free(sub), free(lat);
+  free(uvw), free(grad), free(val);
+  lattice_free(&lt);
+  return st;
+}
+
+frond_status frond__leaf_surface_display(const frond_leaf *L, int refine, frond_index *nv_out,
+                                         double **uvw_out, double **normals_out, double **st_out,
+                                         frond_index *nt_out, frond_index **tri_out,
+                                         frond_error *err)
+{
+  *nv_out = *nt_out = 0;
+  *uvw_out = NULL;
+  if (normals_out) *normals_out = NULL;
+  if (st_out) *st_out = NULL;
+  *tri_out = NULL;
+  lattice lt;
+  frond_status st = make_lattice(L->mesh, refine, &lt, err);
+  if (st != FROND_OK) return st;
+  frond_index nv = lt.nv;
+  double *uvw = frond__malloc_array(3 * nv, sizeof *uvw), *ds = frond__malloc_array(3 * nv, sizeof *ds);
+  double *dt = frond__malloc_array(3 * nv, sizeof *dt), *nrm = NULL;
+  if (normals_out) nrm = frond__malloc_array(3 * nv, sizeof *nrm);
+  if (!uvw || !ds || !dt || (normals_out && !nrm)) {
+    st = frond__fail(err, FROND_ERR_NOMEM, "out of memory");
+    goto fail;
+  }
+  if ((st = frond__leaf_surface_eval(L, nv, lt.q, uvw, ds, dt)) < 0) goto fail_eval;
+  for (frond_index g = 0; g < nv; g++) {
+    if (isfinite(uvw[3 * g])) continue;
+    double p[2];
+    nudge(&lt, g, p);
+    if ((st = frond__leaf_surface_eval(L, 1, p, uvw + 3 * g, ds + 3 * g, dt + 3 * g)) < 0)
+      goto fail_eval;
+  }
+  for (frond_index g = 0; g < nv; g++) {
+    double n[3];
+    int ok = isfinite(uvw[3 * g]) && frond__leaf_area_element(ds + 3 * g, dt + 3 * g, n) > 0;
+    if (!isfinite(uvw[3 * g])) /* still outside: the lattice point on the plane */
+      uvw[3 * g] = lt.q[2 * g], uvw[3 * g + 1] = lt.q[2 * g + 1], uvw[3 * g + 2] = 0;
+    if (nrm)
+      for (int k = 0; k < 3; k++) nrm[3 * g + k] = ok ? n[k] : k == 2;
+  }
+  free(ds), free(dt), free(lt.inward);
+  *nv_out = nv;
+  *uvw_out = uvw;
+  if (normals_out) *normals_out = nrm;
+  if (st_out) *st_out = lt.q;
+  else free(lt.q);
+  *nt_out = lt.nt;
+  *tri_out = lt.tri;
+  return FROND_OK;
+fail_eval:
+  frond__fail(err, st, "display: %s",
+              st == FROND_ERR_NOMEM ? "out of memory" : frond_interp_last_message(L->interp));
+fail:
+  free(uvw), free(ds), free(dt), free(nrm);
+  lattice_free(&lt);
   return st;
 }
 
@@ -149,5 +247,5 @@ frond_status frond_leaf_display(const frond_leaf *L, int refine, frond_index *nv
 {
   if (!L || !nv || !uvw || !nt || !tri) return FROND_ERR_INVALID;
   if (!L->have_result) return FROND_ERR_STATE;
-  return frond_surface_display(L->interp, refine, nv, uvw, normals, nt, tri, NULL);
+  return frond__leaf_surface_display(L, refine, nv, uvw, normals, NULL, nt, tri, NULL);
 }

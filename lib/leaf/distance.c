@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
-/* How far the scan lies from the fitted surface, measured across it: each
- * point's distance to its nearest surface point, beside the seed's height
- * differences (which count a steep part's error too high).  The nearest
- * point of a height field w = f(u, v) to p is where p - S(u, v) is normal
- * to the surface: Gauss-Newton on |S(u, v) - p|^2 from p's own (u, v),
- * with J = [1 0; 0 1; f_u f_v], every point's step in one batch of
- * evaluations. */
+/* The fitted surface as a map from the parameters to the plane frame, and
+ * how far the scan lies from it, measured across it: each point's distance
+ * to its nearest surface point, beside the seed's height differences
+ * (which count a steep part's error too high).  The nearest point of
+ * S(s, t) to p is where p - S is normal to the surface: Gauss-Newton on
+ * |S(s, t) - p|^2 from p's own parameters, J = [S_s S_t], every point's
+ * step in one batch of evaluations. */
 #ifdef HAVE_CONFIG_H
 #include "config.h"
 #endif
@@ -18,49 +18,106 @@
 
 enum { NEWTON_STEPS = 8, HALVINGS = 4 };
 
-frond_status frond__leaf_surface_distance(const frond_interp *it, frond_index n, const double *uvw,
-                                          double *dist, frond_error *err)
+frond_status frond__leaf_surface_eval(const frond_leaf *L, frond_index m, const double *st,
+                                      double *p, double *ds, double *dt)
+{
+  double *val = frond__malloc_array(m ? m : 1, sizeof *val);
+  double *grad = frond__malloc_array(2 * (m ? m : 1), sizeof *grad);
+  frond_status rc = FROND_OK;
+  if (!val || !grad) {
+    free(val), free(grad);
+    return FROND_ERR_NOMEM;
+  }
+  for (int c = 2; c >= 0 && rc >= 0; c--) {
+    const frond_interp *it = c == 2 ? L->interp : L->part[c];
+    if (it) {
+      rc = frond_interp_eval(it, m, st, val, ds || dt ? grad : NULL);
+      if (rc < 0) break;
+      for (frond_index i = 0; i < m; i++) {
+        p[3 * i + c] = val[i];
+        if (ds) ds[3 * i + c] = grad[2 * i];
+        if (dt) dt[3 * i + c] = grad[2 * i + 1];
+      }
+    } else { /* a height field: S = (s, t, w(s, t)) */
+      for (frond_index i = 0; i < m; i++) {
+        p[3 * i + c] = st[2 * i + c];
+        if (ds) ds[3 * i + c] = c == 0;
+        if (dt) dt[3 * i + c] = c == 1;
+      }
+    }
+  }
+  /* a point where any coordinate is undefined is outside the surface */
+  for (frond_index i = 0; i < m && rc >= 0; i++)
+    if (!isfinite(p[3 * i] + p[3 * i + 1] + p[3 * i + 2]))
+      p[3 * i] = p[3 * i + 1] = p[3 * i + 2] = NAN;
+  free(val), free(grad);
+  return rc < 0 ? rc : FROND_OK;
+}
+
+/* |S_s x S_t| and the unit normal (may be NULL) from the partials. */
+static double cross_unit(const double *a, const double *b, double *normal)
+{
+  double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  double len = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  if (normal)
+    for (int k = 0; k < 3; k++) normal[k] = len > 0 ? c[k] / len : NAN;
+  return len;
+}
+
+double frond__leaf_area_element(const double *ds, const double *dt, double *normal)
+{
+  return cross_unit(ds, dt, normal);
+}
+
+static double dist2(const double *a, const double *b)
+{
+  double s = 0;
+  for (int k = 0; k < 3; k++) s += (a[k] - b[k]) * (a[k] - b[k]);
+  return s;
+}
+
+frond_status frond__leaf_nearest(const frond_leaf *L, frond_index n, const double *uvw,
+                                 const double *start, double *dist, double *nearest,
+                                 frond_error *err)
 {
   double *q = frond__malloc_array(2 * n, sizeof *q), *t = frond__malloc_array(2 * n, sizeof *t);
-  double *f = frond__malloc_array(n, sizeof *f), *g = frond__malloc_array(2 * n, sizeof *g);
-  double *ft = frond__malloc_array(n, sizeof *ft), *gt = frond__malloc_array(2 * n, sizeof *gt);
+  double *S = frond__malloc_array(3 * n, sizeof *S), *Ss = frond__malloc_array(3 * n, sizeof *Ss);
+  double *St = frond__malloc_array(3 * n, sizeof *St), *T = frond__malloc_array(3 * n, sizeof *T);
+  double *Ts = frond__malloc_array(3 * n, sizeof *Ts), *Tt = frond__malloc_array(3 * n, sizeof *Tt);
   double *step = frond__malloc_array(2 * n, sizeof *step);
   frond_status st = FROND_OK;
-  if (!q || !t || !f || !g || !ft || !gt || !step) {
+  if (!q || !t || !S || !Ss || !St || !T || !Ts || !Tt || !step) {
     st = frond__fail(err, FROND_ERR_NOMEM, "out of memory measuring distances");
     goto done;
   }
-  for (frond_index i = 0; i < n; i++) q[2 * i] = uvw[3 * i], q[2 * i + 1] = uvw[3 * i + 1];
-  if ((st = frond_interp_eval(it, n, q, f, g)) < 0) goto fail;
+  memcpy(q, start, (size_t)(2 * n) * sizeof *q);
+  if ((st = frond__leaf_surface_eval(L, n, q, S, Ss, St)) < 0) goto fail;
   for (int k = 0; k < NEWTON_STEPS; k++) {
     /* the Gauss-Newton step of every point (0 outside the surface) */
     for (frond_index i = 0; i < n; i++) {
-      double fu = g[2 * i], fv = g[2 * i + 1];
+      const double *a = Ss + 3 * i, *b = St + 3 * i, *s = S + 3 * i, *p = uvw + 3 * i;
       step[2 * i] = step[2 * i + 1] = 0;
-      if (!isfinite(f[i]) || !isfinite(fu) || !isfinite(fv)) continue;
-      double r[3] = {q[2 * i] - uvw[3 * i], q[2 * i + 1] - uvw[3 * i + 1], f[i] - uvw[3 * i + 2]};
-      double a = 1 + fu * fu, b = fu * fv, c = 1 + fv * fv, det = a * c - b * b;
-      double ju = r[0] + fu * r[2], jv = r[1] + fv * r[2];
-      step[2 * i] = -(c * ju - b * jv) / det;
-      step[2 * i + 1] = -(a * jv - b * ju) / det;
+      if (!isfinite(s[0]) || !isfinite(a[0] + a[1] + a[2] + b[0] + b[1] + b[2])) continue;
+      double r[3] = {s[0] - p[0], s[1] - p[1], s[2] - p[2]};
+      double aa = a[0] * a[0] + a[1] * a[1] + a[2] * a[2], ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+      double bb = b[0] * b[0] + b[1] * b[1] + b[2] * b[2], det = aa * bb - ab * ab;
+      double ja = a[0] * r[0] + a[1] * r[1] + a[2] * r[2], jb = b[0] * r[0] + b[1] * r[1] + b[2] * r[2];
+      if (!(det > 0)) continue;
+      step[2 * i] = -(bb * ja - ab * jb) / det;
+      step[2 * i + 1] = -(aa * jb - ab * ja) / det;
     }
     /* taken where it stays on the surface and does not lengthen the
      * distance, else halved */
     for (int h = 0; h < HALVINGS; h++) {
       for (frond_index i = 0; i < 2 * n; i++) t[i] = q[i] + step[i];
-      if ((st = frond_interp_eval(it, n, t, ft, gt)) < 0) goto fail;
+      if ((st = frond__leaf_surface_eval(L, n, t, T, Ts, Tt)) < 0) goto fail;
       for (frond_index i = 0; i < n; i++) {
         if (step[2 * i] == 0 && step[2 * i + 1] == 0) continue;
-        double d0 = 0, d1 = 0;
-        for (int a = 0; a < 2; a++) {
-          double e0 = q[2 * i + a] - uvw[3 * i + a], e1 = t[2 * i + a] - uvw[3 * i + a];
-          d0 += e0 * e0, d1 += e1 * e1;
-        }
-        d0 += (f[i] - uvw[3 * i + 2]) * (f[i] - uvw[3 * i + 2]);
-        d1 += (ft[i] - uvw[3 * i + 2]) * (ft[i] - uvw[3 * i + 2]);
-        if (isfinite(ft[i]) && d1 <= d0) {
+        if (isfinite(T[3 * i]) && dist2(T + 3 * i, uvw + 3 * i) <= dist2(S + 3 * i, uvw + 3 * i)) {
           q[2 * i] = t[2 * i], q[2 * i + 1] = t[2 * i + 1];
-          f[i] = ft[i], g[2 * i] = gt[2 * i], g[2 * i + 1] = gt[2 * i + 1];
+          memcpy(S + 3 * i, T + 3 * i, 3 * sizeof *S);
+          memcpy(Ss + 3 * i, Ts + 3 * i, 3 * sizeof *S);
+          memcpy(St + 3 * i, Tt + 3 * i, 3 * sizeof *S);
           step[2 * i] = step[2 * i + 1] = 0;
         } else {
           step[2 * i] *= 0.5, step[2 * i + 1] *= 0.5;
@@ -68,21 +125,25 @@ frond_status frond__leaf_surface_distance(const frond_interp *it, frond_index n,
       }
     }
   }
-  /* the distance along the normal at the nearest point: signed, + above */
+  /* the distance along the normal at the nearest point: signed, + on the
+   * side the normal S_s x S_t points to */
   for (frond_index i = 0; i < n; i++) {
-    double fu = g[2 * i], fv = g[2 * i + 1];
-    if (!isfinite(f[i]) || !isfinite(fu) || !isfinite(fv)) {
+    double nrm[3];
+    const double *s = S + 3 * i, *p = uvw + 3 * i;
+    if (!isfinite(s[0]) || !(cross_unit(Ss + 3 * i, St + 3 * i, nrm) > 0)) {
       dist[i] = NAN;
+      if (nearest) nearest[3 * i] = nearest[3 * i + 1] = nearest[3 * i + 2] = NAN;
       continue;
     }
-    double r[3] = {uvw[3 * i] - q[2 * i], uvw[3 * i + 1] - q[2 * i + 1], uvw[3 * i + 2] - f[i]};
-    dist[i] = (-fu * r[0] - fv * r[1] + r[2]) / sqrt(1 + fu * fu + fv * fv);
+    dist[i] = (p[0] - s[0]) * nrm[0] + (p[1] - s[1]) * nrm[1] + (p[2] - s[2]) * nrm[2];
+    if (nearest) memcpy(nearest + 3 * i, s, 3 * sizeof *s);
   }
   st = FROND_OK;
   goto done;
 fail:
-  frond__fail(err, st, "measuring distances: %s", frond_interp_last_message(it));
+  frond__fail(err, st, "measuring distances: %s",
+              st == FROND_ERR_NOMEM ? "out of memory" : frond_interp_last_message(L->interp));
 done:
-  free(q), free(t), free(f), free(g), free(ft), free(gt), free(step);
+  free(q), free(t), free(S), free(Ss), free(St), free(T), free(Ts), free(Tt), free(step);
   return st;
 }

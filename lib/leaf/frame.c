@@ -182,3 +182,21 @@ double frond__leaf_fold_fraction(const frond__grid *g, frond_index n, const doub
   }
   return n > 0 ? (double)folded / (double)n : 0.0;
 }
+
+enum { STEEP_K = 30 };
+
+double frond__leaf_steep_fraction(const frond__kdtree *t, frond_index n, const double *xyz,
+                                  const unsigned char *keep, const double normal[3])
+{
+  frond_index idx[STEEP_K], m = 0, steep = 0;
+  for (frond_index i = 0; i < n; i++) {
+    if (keep && !keep[i]) continue;
+    double axes[9];
+    int k = frond__kdtree_knn(t, xyz + 3 * i, STEEP_K, idx, NULL);
+    if (frond__leaf_local_axes(k, idx, xyz, axes) != 0) continue;
+    double c = fabs(axes[6] * normal[0] + axes[7] * normal[1] + axes[8] * normal[2]);
+    m++;
+    steep += c < 0.5; /* the local normal over 60 degrees from the plane's */
+  }
+  return m ? (double)steep / (double)m : 0;
+}

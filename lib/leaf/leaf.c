@@ -27,12 +27,16 @@ static void clear_results(frond_leaf *L)
   L->have_result = 0;
   free(L->uvw), free(L->fit), free(L->role), free(L->removed_xyz), free(L->node_point);
   free(L->node_values), free(L->outline), free(L->source);
+  free(L->param), free(L->nearest), free(L->dist), free(L->error), free(L->node_uvw);
   L->source = NULL;
   L->uvw = L->fit = L->removed_xyz = L->node_values = L->outline = NULL;
+  L->param = L->nearest = L->dist = L->error = L->node_uvw = NULL;
   L->role = NULL;
   L->node_point = NULL;
   L->n = L->nremoved = L->noutline = 0;
   frond_interp_destroy(&L->interp);
+  frond_interp_destroy(&L->part[0]);
+  frond_interp_destroy(&L->part[1]);
   frond_mesh_destroy(&L->mesh);
 }
 
@@ -54,8 +58,9 @@ frond_status frond_leaf_create(frond_leaf **out, frond_error *err)
   L->stencil_k = 5;
   L->scheme = frond_scheme_ct_rbf_local;
   L->fold_max = 0.05;
+  L->steep_max = 0.05;
   L->outliers_max = 0.02;
-  L->petiole_max = 0.05;
+  L->petiole_max = 0.15;
   *out = L;
   return FROND_OK;
 }
@@ -195,13 +200,21 @@ frond_status frond_leaf_set_option(frond_leaf *L, const char *key, const char *v
       if (st != FROND_OK) return st;
     }
     L->scheme = s;
+  } else if (!strcmp(key, "surface")) {
+    if (!strcmp(value, "auto")) L->surface = LEAF_SURFACE_AUTO;
+    else if (!strcmp(value, "height")) L->surface = LEAF_SURFACE_HEIGHT;
+    else if (!strcmp(value, "parametric")) L->surface = LEAF_SURFACE_PARAMETRIC;
+    else return bad_value(L, key, value, "auto, height or parametric");
   } else if (!strcmp(key, "threads")) {
     if (!frond__parse_threads(value, &L->threads))
       return bad_value(L, key, value, "an integer in 0..1024");
   } else if (!strcmp(key, "fold.max") || !strcmp(key, "outliers.max") ||
-             !strcmp(key, "petiole.max")) {
+             !strcmp(key, "petiole.max") || !strcmp(key, "steep.max")) {
     if (!isnum || x < 0 || x > 1) return bad_value(L, key, value, "in [0, 1]");
-    *(key[0] == 'f' ? &L->fold_max : key[0] == 'o' ? &L->outliers_max : &L->petiole_max) = x;
+    *(key[0] == 'f'   ? &L->fold_max
+      : key[0] == 'o' ? &L->outliers_max
+      : key[0] == 's' ? &L->steep_max
+                      : &L->petiole_max) = x;
   } else {
     return frond__fail(&L->err, FROND_ERR_UNKNOWN_NAME, "no leaf option '%s'", key);
   }
@@ -317,18 +330,84 @@ frond_status frond_leaf_truth_rms(frond_leaf *L, frond_index n, const double *tr
                        "scan's (%.1f%% of the scan's extent %.3g)",
                        median, 100 * median / extent, extent);
   }
-  frond_status st = frond_interp_eval(L->interp, m, q, f, NULL);
-  double ss = 0;
-  frond_index used = 0;
-  for (frond_index j = 0; j < m && st >= 0; j++)
+  /* across the surface: each true point's distance to it, from its scan
+   * point's parameters */
+  double *tp = frond__malloc_array(3 * m, sizeof *tp), *st0 = frond__malloc_array(2 * m, sizeof *st0);
+  double *dist = frond__malloc_array(m, sizeof *dist);
+  frond_status st = FROND_OK;
+  if (!tp || !st0 || !dist) st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  for (frond_index i = 0, j = 0; i < L->n && st == FROND_OK; i++) {
+    const double *t = truth + 3 * L->source[i];
+    if (L->role[i] != FROND_LEAF_TESTED || !isfinite(t[0] + t[1] + t[2])) continue;
+    frond_leaf_to_plane(&L->report, 1, t, tp + 3 * j);
+    st0[2 * j] = L->param[2 * i], st0[2 * j + 1] = L->param[2 * i + 1];
+    j++;
+  }
+  if (st == FROND_OK) st = frond__leaf_nearest(L, m, tp, st0, dist, NULL, &L->err);
+  /* the seed's figure for a height field: the height at the true point's
+   * (u, v) (the surface - truth along the normal for a parametric fit) */
+  if (st == FROND_OK && !L->report.parametric && (st = frond_interp_eval(L->interp, m, q, f, NULL)) < 0)
+    frond__fail(&L->err, st, "%s", frond_interp_last_message(L->interp));
+  double ss = 0, sd = 0;
+  frond_index used = 0, dused = 0;
+  for (frond_index j = 0; j < m && st >= 0; j++) {
+    if (L->report.parametric) f[j] = dist[j], w[j] = 0;
     if (isfinite(f[j])) ss += (f[j] - w[j]) * (f[j] - w[j]), used++;
-  free(q), free(w), free(f);
-  if (st < 0) return frond__fail(&L->err, st, "%s", frond_interp_last_message(L->interp));
+    if (isfinite(dist[j])) sd += dist[j] * dist[j], dused++;
+  }
+  free(q), free(w), free(f), free(tp), free(st0), free(dist);
+  if (st < 0) return st;
   *rms = used ? sqrt(ss / (double)used) : NAN;
   if (count) *count = used;
+  L->report.truth_distance = dused ? sqrt(sd / (double)dused) : NAN;
   L->report.truth_rms = *rms;
   L->report.truth_sigma = sigma;
   return FROND_OK;
+}
+
+const double *frond_leaf_points_param(const frond_leaf *L)
+{
+  return L && L->have_result ? L->param : NULL;
+}
+const double *frond_leaf_points_nearest(const frond_leaf *L)
+{
+  return L && L->have_result ? L->nearest : NULL;
+}
+const double *frond_leaf_points_distance(const frond_leaf *L)
+{
+  return L && L->have_result ? L->dist : NULL;
+}
+const double *frond_leaf_node_points(const frond_leaf *L)
+{
+  return L && L->have_result ? L->node_uvw : NULL;
+}
+const frond_interp *frond_leaf_surface_part(const frond_leaf *L, int k)
+{
+  if (!L || !L->have_result || k < 0 || k > 2) return NULL;
+  return k == 2 ? L->interp : L->part[k];
+}
+
+frond_status frond_leaf_evaluate(const frond_leaf *L, frond_index m, const double *st, double *uvw,
+                                 double *normal)
+{
+  if (!L || (m > 0 && (!st || !uvw)) || m < 0) return FROND_ERR_INVALID;
+  if (!L->have_result) return FROND_ERR_STATE;
+  double *ds = NULL, *dt = NULL;
+  if (normal) {
+    ds = frond__malloc_array(3 * (m ? m : 1), sizeof *ds);
+    dt = frond__malloc_array(3 * (m ? m : 1), sizeof *dt);
+    if (!ds || !dt) {
+      free(ds), free(dt);
+      return FROND_ERR_NOMEM;
+    }
+  }
+  frond_status rc = frond__leaf_surface_eval(L, m, st, uvw, ds, dt);
+  for (frond_index i = 0; normal && rc == FROND_OK && i < m; i++) {
+    frond__leaf_area_element(ds + 3 * i, dt + 3 * i, normal + 3 * i);
+    if (!isfinite(uvw[3 * i])) normal[3 * i] = normal[3 * i + 1] = normal[3 * i + 2] = NAN;
+  }
+  free(ds), free(dt);
+  return rc;
 }
 
 const frond_mesh *frond_leaf_mesh(const frond_leaf *L) { return L && L->have_result ? L->mesh : NULL; }
@@ -418,19 +497,22 @@ static frond_status uv_knn(frond_index n, const double *uvw, double **xy, frond_
 }
 
 /* Given boundary points to a loop of kept points: moved into the plane
- * frame, snapped to the nearest scan point, repeats dropped, counter-clockwise. */
-static frond_status given_loop(frond_leaf *L, const frond__grid *g, frond_index *nloop,
-                               frond_index **loop)
+ * frame, snapped to the nearest scan point (in space for a parametric fit,
+ * else over the plane; 2-D points over the domain), repeats dropped,
+ * counter-clockwise in the domain dom. */
+static frond_status given_loop(frond_leaf *L, const frond__grid *g, const frond__kdtree *tree,
+                               const double *dom, frond_index *nloop, frond_index **loop)
 {
   frond_index *lp = frond__malloc_array(L->ngiven, sizeof *lp);
   if (!lp) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
   frond_index m = 0;
   for (frond_index i = 0; i < L->ngiven; i++) {
     double p[3];
+    frond_index q;
     if (L->given_dim == 3) frond_leaf_to_plane(&L->report, 1, L->given + 3 * i, p);
     else p[0] = L->given[2 * i], p[1] = L->given[2 * i + 1];
-    frond_index q;
-    frond__grid_knn(g, p[0], p[1], 1, &q, NULL);
+    if (L->given_dim == 3 && L->report.parametric) frond__kdtree_knn(tree, p, 1, &q, NULL);
+    else frond__grid_knn(g, p[0], p[1], 1, &q, NULL);
     int seen = 0;
     for (frond_index j = 0; j < m && !seen; j++) seen = lp[j] == q;
     if (!seen) lp[m++] = q;
@@ -442,7 +524,7 @@ static frond_status given_loop(frond_leaf *L, const frond__grid *g, frond_index 
   }
   double area = 0;
   for (frond_index i = 0, j = m - 1; i < m; j = i++)
-    area += L->uvw[3 * lp[j]] * L->uvw[3 * lp[i] + 1] - L->uvw[3 * lp[i]] * L->uvw[3 * lp[j] + 1];
+    area += dom[3 * lp[j]] * dom[3 * lp[i] + 1] - dom[3 * lp[i]] * dom[3 * lp[j] + 1];
   if (area < 0)
     for (frond_index i = 0; i < m / 2; i++) {
       frond_index t = lp[i];
@@ -454,6 +536,97 @@ static frond_status given_loop(frond_leaf *L, const frond__grid *g, frond_index 
   return FROND_OK;
 }
 
+/* The parameters of a parametric fit: the kept points flattened, with the
+ * flattening's distortion in the report. */
+static frond_status flatten(frond_leaf *L)
+{
+  frond__flattening fl;
+  frond_status st = frond__leaf_flatten(L->n, L->uvw, L->param, &fl, &L->err);
+  if (st != FROND_OK) return st;
+  frond_leaf_report *R = &L->report;
+  R->area_distortion = fl.area_distortion;
+  R->area_distortion_p95 = fl.area_distortion_p95;
+  R->angle_distortion = fl.angle_distortion;
+  R->angle_distortion_p95 = fl.angle_distortion_p95;
+  return FROND_OK;
+}
+
+/* The domain the steps before the fit see: each point's parameters and its
+ * height, dom = (s, t, w), with its grid over (s, t). */
+static frond_status make_domain(frond_leaf *L, double *dom, double **xy, frond__grid **g)
+{
+  for (frond_index i = 0; i < L->n; i++) {
+    dom[3 * i] = L->param[2 * i], dom[3 * i + 1] = L->param[2 * i + 1];
+    dom[3 * i + 2] = L->uvw[3 * i + 2];
+  }
+  return uv_knn(L->n, dom, xy, g, &L->err);
+}
+
+/* The scan's spacing, the unit of the domain's thresholds: in space for a
+ * height field; over the domain for a parametric fit, whose thresholds
+ * (outline, petiole) are distances in (s, t). */
+static double domain_spacing(frond_leaf *L, const frond__grid *g, const double *dom)
+{
+  if (!L->report.parametric) return frond__leaf_spacing(g, L->n, L->uvw);
+  double *flat = frond__malloc_array(3 * L->n, sizeof *flat);
+  if (!flat) return NAN;
+  for (frond_index i = 0; i < L->n; i++)
+    flat[3 * i] = dom[3 * i], flat[3 * i + 1] = dom[3 * i + 1], flat[3 * i + 2] = 0;
+  double h = frond__leaf_spacing(g, L->n, flat);
+  free(flat);
+  return h;
+}
+
+/* The node values of coordinate c (0, 1, 2: u, v, w) into node_uvw: the
+ * nodes' own (raw), the greedy insertion's smoothed heights (target, w
+ * only), or a local quadratic of the coordinate over the domain. */
+static frond_status node_values(frond_leaf *L, const frond__grid *g, const double *dom, int c,
+                                const double *target, frond_index nn)
+{
+  double *v = frond__malloc_array(nn, sizeof *v), *col = NULL;
+  if (!v) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  frond_status st = FROND_OK;
+  if (L->raw_values) {
+    for (frond_index i = 0; i < nn; i++) v[i] = L->uvw[3 * L->node_point[i] + c];
+  } else if (target && c == 2) {
+    for (frond_index i = 0; i < nn; i++) v[i] = target[L->node_point[i]];
+  } else {
+    const double *d = dom;
+    if (c != 2) { /* (s, t, u) or (s, t, v) */
+      col = frond__malloc_array(3 * L->n, sizeof *col);
+      if (!col) {
+        free(v);
+        return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+      }
+      for (frond_index i = 0; i < L->n; i++)
+        col[3 * i] = dom[3 * i], col[3 * i + 1] = dom[3 * i + 1], col[3 * i + 2] = L->uvw[3 * i + c];
+      d = col;
+    }
+    st = frond__leaf_smooth(g, d, L->smooth_k, nn, L->node_point, v, &L->err);
+  }
+  for (frond_index i = 0; i < nn && st == FROND_OK; i++)
+    L->node_uvw[3 * i + c] = isfinite(v[i]) ? v[i] : L->uvw[3 * L->node_point[i] + c];
+  free(v), free(col);
+  return st;
+}
+
+/* Fit one coordinate's node values on the mesh with the run's scheme and
+ * fit options; a warning is kept in L->err and returned (> 0). */
+static frond_status fit_part(frond_leaf *L, const double *values, frond_interp **it)
+{
+  frond_status st = frond_interp_create(it, L->scheme, &L->err);
+  if (st != FROND_OK) return st;
+  /* a global Rippa run costs n^3 per trial c: beyond a few hundred nodes
+   * the patches' median keeps the pipeline within seconds */
+  if (frond_scheme_takes_option(L->scheme, "local.global_c_max")) /* also in output.c */
+    st = frond_interp_set_option(*it, "local.global_c_max", "150");
+  for (int i = 0; i < L->nfit_opts && st == FROND_OK; i++)
+    st = frond_interp_set_option(*it, L->fit_opts[i].key, L->fit_opts[i].value);
+  if (st == FROND_OK) st = frond_interp_fit_mesh(*it, L->mesh, values);
+  if (st != FROND_OK) frond__fail(&L->err, st, "fit: %s", frond_interp_last_message(*it));
+  return st;
+}
+
 /* The target edge length for about `want` nodes: an equilateral mesh of
  * area A and perimeter P has about A / (0.866 h^2) + P / (2h) nodes. */
 static double edge_for_nodes(double area, double perim, double want)
@@ -463,6 +636,12 @@ static double edge_for_nodes(double area, double perim, double want)
   double x = (-pp + sqrt(pp * pp + 4 * cp * want)) / (2 * cp);
   return 1.0 / x;
 }
+
+/* The median |log area change| of a flattening past which auto takes the
+ * height field for a leaf that does not fold: rolled and cupped blades
+ * flatten at 0.00 to 0.04, the shared scans at 0.015 to 0.027 but for one
+ * of overlapping layers (0.14). */
+#define FLAT_DISTORTION_MAX 0.08
 
 /* in frond_leaf_run: fail the run for an allocation that came back NULL */
 #define NOMEM()                                                                                   \
@@ -591,11 +770,19 @@ static frond_status clean_scan(frond_leaf *L, frond_index n, const double *xyz, 
   if ((st = make_frame(L, n, xyz, isolated < n ? keep : NULL, uvw)) != FROND_OK) goto done;
   if ((st = uv_knn(n, uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
   R->fold_fraction = frond__leaf_fold_fraction(g, n, uvw, frond__leaf_spacing(g, n, uvw));
-  if (R->fold_fraction > L->fold_max) {
+  /* a leaf that is no height field over its plane is fitted as a
+   * parametric surface, unless a height field was asked for */
+  R->steep_fraction = frond__leaf_steep_fraction(t, n, xyz, isolated < n ? keep : NULL,
+                                                 R->rotation + 6);
+  R->parametric = L->surface == LEAF_SURFACE_PARAMETRIC ||
+                  (L->surface == LEAF_SURFACE_AUTO &&
+                   (R->fold_fraction > L->fold_max || R->steep_fraction > L->steep_max));
+  if (!R->parametric && R->fold_fraction > L->fold_max) {
     st = frond__fail(&L->err, FROND_ERR_INVALID,
                      "the leaf folds over its least-squares plane: %.1f%% of its points lie "
                      "over or under another part of it (at most %.1f%% allowed, option "
-                     "fold.max); a height-field fit would be wrong there",
+                     "fold.max); a height-field fit would be wrong there (option surface "
+                     "parametric or auto fits it)",
                      100 * R->fold_fraction, 100 * L->fold_max);
     goto done;
   }
@@ -613,6 +800,50 @@ done:
   frond__kdtree_destroy(&t);
   frond__grid_destroy(&g);
   free(keep), free(uvw), free(xy);
+  return st;
+}
+
+/* The parameters of a height field: each point's (u, v). */
+static void plane_params(frond_leaf *L)
+{
+  for (frond_index i = 0; i < L->n; i++)
+    L->param[2 * i] = L->uvw[3 * i], L->param[2 * i + 1] = L->uvw[3 * i + 1];
+}
+
+/* Trim the petiole over the parameters (the plane's (u, v) when plane),
+ * capped; the kept points (*pts, scanner frame) and their parameters, and
+ * the frame again without it.  dom is scratch. */
+static frond_status trim_petiole(frond_leaf *L, double **pts, double *dom, int plane)
+{
+  frond_leaf_report *R = &L->report;
+  double *xy = NULL;
+  frond__grid *g = NULL;
+  unsigned char *keep = malloc((size_t)L->n);
+  frond_status st = keep ? make_domain(L, dom, &xy, &g) : FROND_ERR_NOMEM;
+  if (st == FROND_OK) {
+    memset(keep, 1, (size_t)L->n);
+    st = frond__leaf_petiole(L->n, dom, domain_spacing(L, g, dom), keep, &R->petiole_removed,
+                             &L->err);
+  }
+  if (st == FROND_OK)
+    st = removal_cap(L, "the petiole trim", R->petiole_removed, R->points - R->duplicates_removed,
+                     L->petiole_max, "petiole.max", "turn the trim off, option petiole 0");
+  if (st == FROND_OK && R->petiole_removed > 0) {
+    double *rest = NULL;
+    frond_index m = 0, w = 0;
+    for (frond_index i = 0; i < L->n; i++)
+      if (keep[i]) L->param[2 * w] = L->param[2 * i], L->param[2 * w + 1] = L->param[2 * i + 1], w++;
+    if ((st = split_kept(L, L->n, *pts, keep, &rest, &m)) == FROND_OK) {
+      free(*pts);
+      *pts = rest;
+      L->n = m;
+      st = make_frame(L, L->n, *pts, NULL, L->uvw);
+      if (st == FROND_OK && plane) plane_params(L);
+    }
+  }
+  if (st == FROND_ERR_NOMEM && !keep) frond__fail(&L->err, st, "out of memory");
+  frond__grid_destroy(&g);
+  free(xy), free(keep);
   return st;
 }
 
@@ -647,9 +878,11 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   R->points = n;
   R->scheme = frond_scheme_name(L->scheme);
   R->raw_values = L->raw_values;
-  R->truth_rms = R->truth_sigma = NAN;
+  R->truth_rms = R->truth_sigma = R->truth_distance = NAN;
   frond_status st = FROND_OK, warn = FROND_OK;
   double *pts = NULL, *xy = NULL, *target = NULL, *loo = NULL, *nodexy = NULL, *uniq = NULL;
+  double *dom = NULL, *nres = NULL;
+  frond__kdtree *tree = NULL;
   unsigned char *keep = NULL, *inside = NULL;
   frond_index *loop = NULL, *nodes = NULL, *tri = NULL, nloop = 0, nnodes = 0, ntri = 0;
   frond__grid *g = NULL;
@@ -664,46 +897,58 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   if ((st = clean_scan(L, n, xyz, &pts)) != FROND_OK) goto done;
   step_end(clk);
 
-  /* 2. frame, spacing, petiole (then the frame again without it) */
+  /* 2. frame, petiole (then the frame again without it), parameters: the
+   * steps up to the fit work on the domain dom = (s, t, w).  The petiole
+   * is looked for over the plane where the leaf is single-valued over it
+   * (a thin stalk keeps its length there, while a flattening may shorten
+   * it), else over the flattened leaf. */
   clk = step_begin(L, "frame");
   L->uvw = frond__malloc_array(3 * L->n, sizeof *L->uvw);
-  if (!L->uvw) NOMEM();
+  L->param = frond__malloc_array(2 * L->n, sizeof *L->param);
+  dom = frond__malloc_array(3 * L->n, sizeof *dom);
+  if (!L->uvw || !L->param || !dom) NOMEM();
   if ((st = make_frame(L, L->n, pts, NULL, L->uvw)) != FROND_OK) goto done;
-  if ((st = uv_knn(L->n, L->uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
-  double spacing = frond__leaf_spacing(g, L->n, L->uvw);
-  if (L->petiole) {
-    keep = malloc((size_t)L->n);
-    if (!keep) NOMEM();
-    memset(keep, 1, (size_t)L->n);
-    st = frond__leaf_petiole(L->n, L->uvw, spacing, keep, &R->petiole_removed, &L->err);
-    if (st != FROND_OK) goto done;
-    if ((st = removal_cap(L, "the petiole trim", R->petiole_removed,
-                          R->points - R->duplicates_removed, L->petiole_max, "petiole.max",
-                          "turn the trim off, option petiole 0")) != FROND_OK)
-      goto done;
-    if (R->petiole_removed > 0) {
-      double *rest = NULL;
-      frond_index m = 0;
-      if ((st = split_kept(L, L->n, pts, keep, &rest, &m)) != FROND_OK) goto done;
-      free(pts);
-      pts = rest;
-      L->n = m;
-      if ((st = make_frame(L, L->n, pts, NULL, L->uvw)) != FROND_OK) goto done;
-      frond__grid_destroy(&g);
-      free(xy);
-      xy = NULL;
-      if ((st = uv_knn(L->n, L->uvw, &xy, &g, &L->err)) != FROND_OK) goto done;
-    }
-    free(keep);
-    keep = NULL;
-  }
   step_end(clk);
+  const int plane_trim = R->fold_fraction <= L->fold_max;
+  if (L->petiole && plane_trim) {
+    clk = step_begin(L, "petiole");
+    plane_params(L);
+    if ((st = trim_petiole(L, &pts, dom, 1)) != FROND_OK) goto done;
+    step_end(clk);
+  }
+  if (R->parametric) {
+    clk = step_begin(L, "flatten");
+    if ((st = flatten(L)) != FROND_OK) goto done;
+    step_end(clk);
+    /* a steep leaf that does not fold, but whose flattening tears or
+     * stretches it (a median area change over FLAT_DISTORTION_MAX: scans
+     * of overlapping layers), is better served by the height field */
+    if (L->surface == LEAF_SURFACE_AUTO && R->fold_fraction <= L->fold_max &&
+        R->area_distortion > FLAT_DISTORTION_MAX) {
+      R->parametric = 0;
+      R->flattening_refused = 1;
+    }
+  }
+  if (!R->parametric) plane_params(L);
+  if (L->petiole && !plane_trim) {
+    clk = step_begin(L, "petiole");
+    if ((st = trim_petiole(L, &pts, dom, !R->parametric)) != FROND_OK) goto done;
+    step_end(clk);
+  }
+  if ((st = make_domain(L, dom, &xy, &g)) != FROND_OK) goto done;
 
-  /* 3. noise floor and smoothed heights */
+  /* 3. noise floors: the leave-one-out residuals of local quadratics in
+   * height (the seed's figures; across the surface for a parametric fit)
+   * and across the surface */
   clk = step_begin(L, "noise");
   loo = frond__malloc_array(L->n, sizeof *loo);
-  if (!loo) NOMEM();
-  if ((st = frond__leaf_loo_residuals(g, L->n, L->uvw, L->noise_k, loo, &L->err)) != FROND_OK)
+  nres = frond__malloc_array(L->n, sizeof *nres);
+  if (!loo || !nres) NOMEM();
+  if ((st = frond__kdtree_create(&tree, L->n, L->uvw, &L->err)) != FROND_OK) goto done;
+  if ((st = frond__leaf_normal_residuals(tree, L->n, L->uvw, L->noise_k, nres, &L->err)) != FROND_OK)
+    goto done;
+  if (R->parametric) memcpy(loo, nres, (size_t)L->n * sizeof *loo);
+  else if ((st = frond__leaf_loo_residuals(g, L->n, L->uvw, L->noise_k, loo, &L->err)) != FROND_OK)
     goto done;
   step_end(clk);
 
@@ -716,30 +961,30 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
       st = frond__fail(&L->err, FROND_ERR_INVALID, "boundary given but no boundary points set");
       goto done;
     }
-    if ((st = given_loop(L, g, &nloop, &loop)) != FROND_OK) goto done;
+    if ((st = given_loop(L, g, tree, dom, &nloop, &loop)) != FROND_OK) goto done;
     double *poly = frond__malloc_array(2 * nloop, sizeof *poly);
     if (!poly) NOMEM();
     for (frond_index i = 0; i < nloop; i++)
-      poly[2 * i] = L->uvw[3 * loop[i]], poly[2 * i + 1] = L->uvw[3 * loop[i] + 1];
+      poly[2 * i] = dom[3 * loop[i]], poly[2 * i + 1] = dom[3 * loop[i] + 1];
     for (frond_index i = 0; i < L->n; i++)
-      inside[i] = frond__point_in_polygon(nloop, poly, L->uvw[3 * i], L->uvw[3 * i + 1]);
+      inside[i] = frond__point_in_polygon(nloop, poly, dom[3 * i], dom[3 * i + 1]);
     for (frond_index i = 0; i < nloop; i++) inside[loop[i]] = 1;
     free(poly);
   } else {
     double alpha = L->boundary == LEAF_BOUNDARY_CONVEX ? 0 : L->alpha;
-    if ((st = frond__leaf_outline(L->n, L->uvw, alpha, &nloop, &loop, inside, &L->err)) != FROND_OK)
+    if ((st = frond__leaf_outline(L->n, dom, alpha, &nloop, &loop, inside, &L->err)) != FROND_OK)
       goto done;
   }
   double area = 0, perim = 0;
   for (frond_index i = 0, j = nloop - 1; i < nloop; j = i++) {
-    const double *a = L->uvw + 3 * loop[j], *b = L->uvw + 3 * loop[i];
+    const double *a = dom + 3 * loop[j], *b = dom + 3 * loop[i];
     area += 0.5 * (a[0] * b[1] - b[0] * a[1]);
     perim += hypot(b[0] - a[0], b[1] - a[1]);
   }
   L->outline = frond__malloc_array(2 * nloop, sizeof *L->outline);
   if (!L->outline) NOMEM();
   for (frond_index i = 0; i < nloop; i++)
-    L->outline[2 * i] = L->uvw[3 * loop[i]], L->outline[2 * i + 1] = L->uvw[3 * loop[i] + 1];
+    L->outline[2 * i] = dom[3 * loop[i]], L->outline[2 * i + 1] = dom[3 * loop[i] + 1];
   L->noutline = nloop;
   step_end(clk);
 
@@ -763,62 +1008,52 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
     frond_index *all = frond__malloc_array(L->n, sizeof *all);
     if (!all) NOMEM();
     for (frond_index i = 0; i < L->n; i++) all[i] = i;
-    st = frond__leaf_smooth(g, L->uvw, L->smooth_k, L->n, all, target, &L->err);
+    st = frond__leaf_smooth(g, dom, L->smooth_k, L->n, all, target, &L->err);
     free(all);
     if (st != FROND_OK) goto done;
   }
   frond_index *bnd = frond__malloc_array(nloop, sizeof *bnd);
   if (!bnd) NOMEM();
   memcpy(bnd, loop, (size_t)nloop * sizeof *bnd);
-  frond_index nb = L->boundary == LEAF_BOUNDARY_GIVEN ? nloop : frond__leaf_resample_loop(L->uvw, nloop, bnd, h);
-  st = frond__leaf_nodes(L, L->uvw, inside, loop, nloop, nb, bnd, h, greedy ? want : cap, target,
+  frond_index nb = L->boundary == LEAF_BOUNDARY_GIVEN ? nloop : frond__leaf_resample_loop(dom, nloop, bnd, h);
+  st = frond__leaf_nodes(L, dom, inside, loop, nloop, nb, bnd, h, greedy ? want : cap, target,
                          &nnodes, &nodes, &ntri, &tri);
   free(bnd);
   if (st != FROND_OK) goto done;
   step_end(clk);
 
-  /* 6. node values */
+  /* 6. node values, every coordinate the surface has as a function */
   clk = step_begin(L, "values");
   L->node_point = nodes;
   nodes = NULL;
   L->node_values = frond__malloc_array(nnodes, sizeof *L->node_values);
+  L->node_uvw = frond__malloc_array(3 * nnodes, sizeof *L->node_uvw);
   nodexy = frond__malloc_array(2 * nnodes, sizeof *nodexy);
-  if (!L->node_values || !nodexy) NOMEM();
-  if (L->raw_values) {
-    for (frond_index i = 0; i < nnodes; i++) L->node_values[i] = L->uvw[3 * L->node_point[i] + 2];
-  } else if (greedy) {
-    for (frond_index i = 0; i < nnodes; i++) L->node_values[i] = target[L->node_point[i]];
-  } else if ((st = frond__leaf_smooth(g, L->uvw, L->smooth_k, nnodes, L->node_point,
-                                      L->node_values, &L->err)) != FROND_OK) {
-    goto done;
+  if (!L->node_values || !L->node_uvw || !nodexy) NOMEM();
+  for (int c = R->parametric ? 0 : 2; c < 3; c++)
+    if ((st = node_values(L, g, dom, c, greedy ? target : NULL, nnodes)) != FROND_OK) goto done;
+  for (frond_index i = 0; i < nnodes; i++) {
+    const double *q = L->param + 2 * L->node_point[i];
+    L->node_values[i] = L->node_uvw[3 * i + 2];
+    if (!R->parametric) L->node_uvw[3 * i] = q[0], L->node_uvw[3 * i + 1] = q[1];
+    nodexy[2 * i] = q[0], nodexy[2 * i + 1] = q[1];
   }
-  for (frond_index i = 0; i < nnodes; i++)
-    if (!isfinite(L->node_values[i])) L->node_values[i] = L->uvw[3 * L->node_point[i] + 2];
-  for (frond_index i = 0; i < nnodes; i++)
-    nodexy[2 * i] = L->uvw[3 * L->node_point[i]], nodexy[2 * i + 1] = L->uvw[3 * L->node_point[i] + 1];
   if ((st = frond_mesh_from_triangles(&L->mesh, nnodes, nodexy, ntri, tri, &L->err)) != FROND_OK)
     goto done;
   step_end(clk);
 
-  /* 7. fit */
+  /* 7. fit: w(s, t), and u(s, t), v(s, t) for a parametric surface */
   clk = step_begin(L, "fit");
-  if ((st = frond_interp_create(&L->interp, L->scheme, &L->err)) != FROND_OK) goto done;
-  /* a global Rippa run costs n^3 per trial c: beyond a few hundred nodes
-   * the patches' median keeps the pipeline within seconds */
-  if (frond_scheme_takes_option(L->scheme, "local.global_c_max")) /* also in output.c */
-    st = frond_interp_set_option(L->interp, "local.global_c_max", "150");
-  for (int i = 0; i < L->nfit_opts && st == FROND_OK; i++)
-    st = frond_interp_set_option(L->interp, L->fit_opts[i].key, L->fit_opts[i].value);
-  if (st == FROND_OK) st = frond_interp_fit_mesh(L->interp, L->mesh, L->node_values);
-  if (st < 0) {
-    frond__fail(&L->err, st, "fit: %s", frond_interp_last_message(L->interp));
-    goto done;
+  double *col = frond__malloc_array(nnodes, sizeof *col);
+  if (!col) NOMEM();
+  for (int c = R->parametric ? 0 : 2; c < 3 && st == FROND_OK; c++) {
+    for (frond_index i = 0; i < nnodes; i++) col[i] = L->node_uvw[3 * i + c];
+    frond_status fs = fit_part(L, col, c == 2 ? &L->interp : &L->part[c]);
+    if (fs < 0) st = fs;
+    else if (fs > 0 && warn == FROND_OK) warn = fs;
   }
-  if (st > 0) {
-    warn = st;
-    frond__fail(&L->err, st, "fit: %s", frond_interp_last_message(L->interp));
-    st = FROND_OK;
-  }
+  free(col);
+  if (st != FROND_OK) goto done;
   R->c = frond_interp_c(L->interp);
   step_end(clk);
 
@@ -826,9 +1061,9 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   clk = step_begin(L, "score");
   R->triangulation_points = nnodes;
   R->triangles = ntri;
-  if ((st = frond__leaf_score(L, loo)) != FROND_OK) goto done;
+  if ((st = frond__leaf_score(L, loo, nres)) != FROND_OK) goto done;
   /* the band between the outline and the blade's edge, at the mean slope */
-  R->margin_gap = frond__leaf_margin_gap(g, L->uvw, nloop, loop);
+  R->margin_gap = frond__leaf_margin_gap(g, dom, nloop, loop);
   R->projected_area_margin = area + perim * R->margin_gap + M_PI * R->margin_gap * R->margin_gap;
   R->surface_area_margin = R->surface_area + (R->projected_area > 0
                                                   ? R->surface_area / R->projected_area
@@ -838,7 +1073,9 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
 
 done:
   frond__grid_destroy(&g);
+  frond__kdtree_destroy(&tree);
   free(pts), free(xy), free(target), free(loo), free(nodexy), free(keep), free(inside), free(uniq);
+  free(dom), free(nres);
   free(loop), free(nodes), free(tri);
   if (st != FROND_OK) {
     clear_results(L);

@@ -15,6 +15,7 @@
 enum { LEAF_BOUNDARY_CONCAVE, LEAF_BOUNDARY_CONVEX, LEAF_BOUNDARY_GIVEN };
 enum { LEAF_NODES_AUTO, LEAF_NODES_GMSH, LEAF_NODES_GREEDY };
 enum { LEAF_GUIDE_NONE, LEAF_GUIDE_U, LEAF_GUIDE_V };
+enum { LEAF_SURFACE_AUTO, LEAF_SURFACE_HEIGHT, LEAF_SURFACE_PARAMETRIC };
 
 typedef struct leaf_fit_option {
   char *key, *value;
@@ -32,7 +33,8 @@ struct frond_leaf {
   int raw_values;
   int smooth_k, noise_k, stencil_k;
   const frond_scheme *scheme;
-  double fold_max;
+  double fold_max, steep_max;
+  int surface; /* LEAF_SURFACE_*: the fit's kind */
   double outliers_max, petiole_max; /* caps on the shares removed */
   int threads; /* OpenMP threads of a run; 0: the caller's */
   leaf_fit_option *fit_opts;
@@ -53,6 +55,11 @@ struct frond_leaf {
   frond_index *source;      /* n: index in the scan given to run */
   double *uvw;              /* 3n */
   double *fit;              /* n */
+  double *param;            /* 2n: each point's parameters (s, t); (u, v) for a height field */
+  double *nearest;          /* 3n: each point's nearest surface point (NaN outside) */
+  double *dist;             /* n: signed distance to the surface along its normal */
+  double *error;            /* n: signed error, surface minus point (along the normal for
+                               a parametric fit, in w for a height field; NaN outside) */
   unsigned char *role;      /* n */
   frond_index nremoved;
   double *removed_xyz;      /* 3 nremoved */
@@ -61,7 +68,9 @@ struct frond_leaf {
   double *node_values;
   double *outline;          /* 2 noutline */
   frond_index noutline;
-  frond_interp *interp;
+  double *node_uvw;         /* 3 nodes: the node values of every coordinate */
+  frond_interp *interp;     /* w(s, t) */
+  frond_interp *part[2];    /* u(s, t), v(s, t) of a parametric fit; NULL for a height field */
   frond_index tails_dropped;
 };
 
@@ -89,6 +98,12 @@ double frond__leaf_spacing(const frond__grid *g, frond_index n, const double *uv
 double frond__leaf_fold_fraction(const frond__grid *g, frond_index n, const double *uvw,
                                  double spacing);
 
+/* The share of the points with keep[i] (keep NULL: all; tree t over xyz)
+ * whose local normal (of their 12 nearest neighbours) lies more than 60
+ * degrees from normal: where a height field over the plane is steep. */
+double frond__leaf_steep_fraction(const frond__kdtree *t, frond_index n, const double *xyz,
+                                  const unsigned char *keep, const double normal[3]);
+
 /* ---- clean.c --------------------------------------------------------------- */
 
 /* Flag isolated points (keep[i] = 0): the mean 3-D distance to their 8
@@ -111,8 +126,9 @@ frond_status frond__leaf_spikes(frond_index n, const double *xyz, double sigmas,
 frond_status frond__leaf_normal_residuals(const frond__kdtree *t, frond_index n, const double *xyz,
                                           int k, double *res, frond_error *err);
 
-/* Flag the petiole (keep[i] = 0): parts of the projected outline that a
- * morphological opening cuts off and that reach far from the blade. */
+/* Flag the petiole (keep[i] = 0): the part of the projected outline that
+ * a morphological opening cuts off, that reaches farthest from the blade
+ * (beyond 3.5 opening radii) and that keeps its width along its length. */
 frond_status frond__leaf_petiole(frond_index n, const double *uvw, double spacing,
                                  unsigned char *keep, frond_index *removed, frond_error *err);
 
@@ -233,16 +249,39 @@ frond_status frond__leaf_loo_residuals(const frond__grid *g, frond_index n, cons
 
 /* ---- distance.c ------------------------------------------------------------- */
 
-/* Each point's signed distance (+ above) to the fitted height field it (n
- * points uvw, plane frame) along the normal at its nearest surface point;
- * NaN where the surface is not defined. */
-frond_status frond__leaf_surface_distance(const frond_interp *it, frond_index n, const double *uvw,
-                                          double *dist, frond_error *err);
+/* The run's surface S at m parameter pairs st: points p (3m, plane frame,
+ * NaN outside the mesh) and, when not NULL, the partials ds = S_s and
+ * dt = S_t (3m each).  A height field is S = (s, t, w(s, t)).  Status of
+ * the evaluations (FROND_ERR_NOMEM too); sets no message. */
+frond_status frond__leaf_surface_eval(const frond_leaf *L, frond_index m, const double *st,
+                                      double *p, double *ds, double *dt);
+
+/* |S_s x S_t| from the partials, and the unit normal (may be NULL). */
+double frond__leaf_area_element(const double *ds, const double *dt, double *normal);
+
+/* Each of n points' (uvw, plane frame) signed distance to the run's
+ * surface along the normal S_s x S_t at its nearest surface point (NaN
+ * where none is found on the surface), searched from the parameters start
+ * (2n); nearest (3n, may be NULL) receives those surface points. */
+frond_status frond__leaf_nearest(const frond_leaf *L, frond_index n, const double *uvw,
+                                 const double *start, double *dist, double *nearest,
+                                 frond_error *err);
+
+/* ---- display.c -------------------------------------------------------------- */
+
+/* The run's surface refined for display (frond_leaf_display()), with each
+ * vertex's parameters (st_out, 2 nv, may be NULL). */
+frond_status frond__leaf_surface_display(const frond_leaf *L, int refine, frond_index *nv_out,
+                                         double **uvw_out, double **normals_out, double **st_out,
+                                         frond_index *nt_out, frond_index **tri_out,
+                                         frond_error *err);
 
 /* ---- score.c --------------------------------------------------------------- */
 
-/* Evaluate the fit at every point, set roles and the report's error figures,
- * areas and noise floor. */
-frond_status frond__leaf_score(frond_leaf *L, const double *loo_residuals);
+/* Evaluate the fit at every point, set roles, errors, nearest points and
+ * the report's error figures, areas and noise floors: loo_residuals give
+ * noise_rms, normal_residuals (frond__leaf_normal_residuals) noise_normal. */
+frond_status frond__leaf_score(frond_leaf *L, const double *loo_residuals,
+                               const double *normal_residuals);
 
 #endif

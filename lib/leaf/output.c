@@ -79,6 +79,12 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
   INT("triangles", R->triangles);
   NUM("surface_area", R->surface_area);
   NUM("projected_area", R->projected_area);
+  fprintf(f, "  \"surface\": \"%s\",\n", R->parametric ? "parametric" : "height");
+  NUM("domain_area", R->projected_area);
+  NUM("area_distortion", R->area_distortion);
+  NUM("area_distortion_p95", R->area_distortion_p95);
+  NUM("angle_distortion", R->angle_distortion);
+  NUM("angle_distortion_p95", R->angle_distortion_p95);
   NUM("margin_gap", R->margin_gap);
   NUM("surface_area_margin", R->surface_area_margin);
   NUM("projected_area_margin", R->projected_area_margin);
@@ -97,6 +103,8 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
   NUM("noise_floor", R->noise_floor);
   NUM("noise_rms", R->noise_rms);
   NUM("fold_fraction", R->fold_fraction);
+  NUM("steep_fraction", R->steep_fraction);
+  INT("flattening_refused", R->flattening_refused);
   NUM("edge", R->edge);
   NUM("c", R->c);
   INT("tail_nodes_dropped", L->tails_dropped);
@@ -104,6 +112,8 @@ static frond_status write_report(frond_leaf *L, const char *dir, int scanner)
     NUM("truth_rms", R->truth_rms);
     NUM("truth_sigma", R->truth_sigma);
     NUM("truth_rms_sigmas", R->truth_rms / R->truth_sigma);
+    NUM("truth_distance", R->truth_distance);
+    NUM("truth_distance_sigmas", R->truth_distance / R->truth_sigma);
   }
   fprintf(f, "  \"scheme\": \"%s\",\n", frond_scheme_name(L->scheme));
   fprintf(f, "  \"values\": \"%s\",\n", L->raw_values ? "raw" : "smooth");
@@ -143,16 +153,23 @@ static frond_status write_points(frond_leaf *L, const char *dir, int scanner)
   frond_status st = open_out(L, &o, dir, "points.txt");
   if (st != FROND_OK) return st;
   FILE *f = o.f;
+  const int par = L->report.parametric;
   if (scanner)
-    fputs("# x y z x_fit y_fit z_fit tested   (scanner frame; the fit is the surface point over "
-          "the scan point's plane position; removed points last, with nan)\n", f);
+    fprintf(f, "# x y z x_fit y_fit z_fit tested s t x_near y_near z_near distance   (scanner "
+            "frame; fit: %s; near: the nearest surface point, distance: signed, along its "
+            "normal; s t: the point's parameters; removed points last, with nan)\n",
+            par ? "the nearest surface point" : "the surface point over the scan point's plane position");
   else
-    fputs("# u v w_data w_fit tested   (plane frame; removed repeats, outliers and petiole last, "
-          "w_fit nan)\n", f);
+    fprintf(f, "# u v w_data w_fit tested s t u_near v_near w_near distance   (plane frame; "
+            "w_fit: %s; near: the nearest surface point, distance: signed, along its normal; "
+            "s t: the point's parameters; removed repeats, outliers and petiole last, with "
+            "nan)\n",
+            par ? "the nearest surface point's w" : "the surface over (u, v)");
   for (frond_index i = 0; i < L->n; i++) {
-    const double *p = L->uvw + 3 * i;
+    const double *p = L->uvw + 3 * i, *near = L->nearest + 3 * i;
+    double a[3], b[3], fitp[3] = {p[0], p[1], L->fit[i]};
+    if (par) memcpy(fitp, near, sizeof fitp);
     if (scanner) {
-      double a[3], b[3], fitp[3] = {p[0], p[1], L->fit[i]};
       out_point(L, 1, p, a);
       out_point(L, 1, fitp, b);
       for (int d = 0; d < 3; d++) put_num(f, a[d]), fputc(' ', f);
@@ -161,14 +178,20 @@ static frond_status write_points(frond_leaf *L, const char *dir, int scanner)
       for (int d = 0; d < 3; d++) put_num(f, p[d]), fputc(' ', f);
       put_num(f, L->fit[i]), fputc(' ', f);
     }
-    fputs(L->role[i] == FROND_LEAF_TESTED ? "1\n" : "0\n", f);
+    fputs(L->role[i] == FROND_LEAF_TESTED ? "1 " : "0 ", f);
+    put_num(f, L->param[2 * i]), fputc(' ', f);
+    put_num(f, L->param[2 * i + 1]), fputc(' ', f);
+    if (isfinite(near[0])) out_point(L, scanner, near, a);
+    else a[0] = a[1] = a[2] = NAN;
+    for (int d = 0; d < 3; d++) put_num(f, a[d]), fputc(' ', f);
+    put_num(f, L->dist[i]), fputc('\n', f);
   }
   for (frond_index i = 0; i < L->nremoved; i++) {
     double p[3];
     if (scanner) memcpy(p, L->removed_xyz + 3 * i, sizeof p);
     else frond_leaf_to_plane(&L->report, 1, L->removed_xyz + 3 * i, p);
     for (int d = 0; d < 3; d++) put_num(f, p[d]), fputc(' ', f);
-    fputs(scanner ? "nan nan nan 0\n" : "nan 0\n", f);
+    fputs(scanner ? "nan nan nan 0 nan nan nan nan nan nan\n" : "nan 0 nan nan nan nan nan nan\n", f);
   }
   return close_out(L, &o);
 }
@@ -180,16 +203,20 @@ static frond_status write_mesh_text(frond_leaf *L, const char *dir, int scanner)
   if (st != FROND_OK) return st;
   frond_index nn = frond_mesh_npoints(L->mesh);
   const double *xy = frond_mesh_xy(L->mesh);
-  fprintf(o.f, "# %s (node values: %s)\n", scanner ? "x y z" : "u v w",
+  const int par = L->report.parametric;
+  /* a parametric fit's nodes carry their parameters first */
+  fprintf(o.f, "# %s%s (node values: %s)\n", par ? "s t " : "", scanner ? "x y z" : "u v w",
           L->raw_values ? "raw" : "smooth");
   for (frond_index i = 0; i < nn; i++) {
-    double p[3] = {xy[2 * i], xy[2 * i + 1], L->node_values[i]}, q[3];
-    out_point(L, scanner, p, q);
+    double q[3];
+    out_point(L, scanner, L->node_uvw + 3 * i, q);
+    if (par) put_num(o.f, xy[2 * i]), fputc(' ', o.f), put_num(o.f, xy[2 * i + 1]), fputc(' ', o.f);
     for (int d = 0; d < 3; d++) put_num(o.f, q[d]), fputc(d < 2 ? ' ' : '\n', o.f);
   }
   if ((st = close_out(L, &o)) != FROND_OK) return st;
   if ((st = open_out(L, &o, dir, "triangles.txt")) != FROND_OK) return st;
-  fputs("# i j k: 0-based rows of nodes.txt, counter-clockwise in the plane frame\n", o.f);
+  fprintf(o.f, "# i j k: 0-based rows of nodes.txt, counter-clockwise in %s\n",
+          par ? "the parameters (s, t)" : "the plane frame");
   const frond_index *t = frond_mesh_triangles(L->mesh);
   for (frond_index k = 0; k < frond_mesh_ntriangles(L->mesh); k++)
     fprintf(o.f, "%lld %lld %lld\n", (long long)t[3 * k], (long long)t[3 * k + 1], (long long)t[3 * k + 2]);
@@ -214,9 +241,9 @@ static frond_status write_outline(frond_leaf *L, const char *dir)
   return close_out(L, &o);
 }
 
-/* The signed error of the nearest tested point, for colouring a display
- * vertex. */
-static frond_status nearest_errors(frond_leaf *L, frond_index nv, const double *uvw, double *err_out)
+/* The signed error of the tested point nearest in the parameters, for
+ * colouring a display vertex (parameters vst, 2nv). */
+static frond_status nearest_errors(frond_leaf *L, frond_index nv, const double *vst, double *err_out)
 {
   frond_index nt = 0;
   for (frond_index i = 0; i < L->n; i++) nt += L->role[i] == FROND_LEAF_TESTED;
@@ -231,14 +258,14 @@ static frond_status nearest_errors(frond_leaf *L, frond_index nv, const double *
     frond_index k = 0;
     for (frond_index i = 0; i < L->n; i++)
       if (L->role[i] == FROND_LEAF_TESTED) {
-        xy[2 * k] = L->uvw[3 * i], xy[2 * k + 1] = L->uvw[3 * i + 1];
-        e[k++] = L->fit[i] - L->uvw[3 * i + 2];
+        xy[2 * k] = L->param[2 * i], xy[2 * k + 1] = L->param[2 * i + 1];
+        e[k++] = L->error[i];
       }
     st = frond__grid_create(&g, nt, xy, 0, &L->err);
     if (st == FROND_OK)
       for (frond_index v = 0; v < nv; v++) {
         frond_index j;
-        frond__grid_knn(g, uvw[3 * v], uvw[3 * v + 1], 1, &j, NULL);
+        frond__grid_knn(g, vst[2 * v], vst[2 * v + 1], 1, &j, NULL);
         err_out[v] = e[j];
       }
   }
@@ -251,9 +278,12 @@ static frond_status nearest_errors(frond_leaf *L, frond_index nv, const double *
 static frond_status write_surface_and_picture(frond_leaf *L, const char *dir, int scanner)
 {
   frond_index nv = 0, nt = 0, *tri = NULL;
-  double *uvw = NULL, *nrm = NULL, *height = NULL, *errs = NULL, *xyz = NULL;
-  frond_status st = frond_surface_display(L->interp, DISPLAY_REFINE, &nv, &uvw, &nrm, &nt, &tri, &L->err);
+  double *uvw = NULL, *nrm = NULL, *vst = NULL, *height = NULL, *errs = NULL, *xyz = NULL;
+  double *dom = NULL;
+  frond_status st = frond__leaf_surface_display(L, DISPLAY_REFINE, &nv, &uvw, &nrm, &vst, &nt,
+                                                &tri, &L->err);
   if (st != FROND_OK) return st;
+  const int par = L->report.parametric;
   height = frond__malloc_array(nv, sizeof *height);
   errs = frond__malloc_array(nv, sizeof *errs);
   xyz = frond__malloc_array(3 * nv, sizeof *xyz);
@@ -262,44 +292,63 @@ static frond_status write_surface_and_picture(frond_leaf *L, const char *dir, in
     st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
     goto done;
   }
-  if ((st = nearest_errors(L, nv, uvw, errs)) != FROND_OK) goto done;
+  if ((st = nearest_errors(L, nv, vst, errs)) != FROND_OK) goto done;
   for (frond_index v = 0; v < nv; v++) {
     height[v] = uvw[3 * v + 2];
     out_point(L, scanner, uvw + 3 * v, xyz + 3 * v);
   }
-  const char *names[2] = {"height", "error"};
-  const double *fields[2] = {height, errs};
-  frond_surface_data s = {nv, xyz, nt, tri, 2, names, fields};
+  const char *names[4] = {"height", "error", "s", "t"};
+  double *sv = par ? frond__malloc_array(2 * nv, sizeof *sv) : NULL;
+  if (par && !sv) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
+  for (frond_index v = 0; par && v < nv; v++) sv[v] = vst[2 * v], sv[nv + v] = vst[2 * v + 1];
+  const double *fields[4] = {height, errs, sv, sv ? sv + nv : NULL};
+  frond_surface_data s = {nv, xyz, nt, tri, par ? 4 : 2, names, fields};
   char path[2 * PATH_ROOM];
   snprintf(path, sizeof path, "%s/surface.ply", dir);
-  if ((st = frond_surface_write_ply(path, &s, &L->err)) != FROND_OK) goto done;
+  st = frond_surface_write_ply(path, &s, &L->err);
   snprintf(path, sizeof path, "%s/surface.vtu", dir);
-  if ((st = frond_surface_write_vtu(path, &s, &L->err)) != FROND_OK) goto done;
+  if (st == FROND_OK) st = frond_surface_write_vtu(path, &s, &L->err);
+  free(sv);
+  if (st != FROND_OK) goto done;
   if (frond_picture_available()) {
     frond_index k = 0;
     for (frond_index i = 0; i < L->n; i++)
-      if (L->role[i] == FROND_LEAF_TESTED) {
-        tuv[2 * k] = L->uvw[3 * i], tuv[2 * k + 1] = L->uvw[3 * i + 1];
-        te[k++] = L->fit[i] - L->uvw[3 * i + 2];
+      if (L->role[i] == FROND_LEAF_TESTED && isfinite(L->error[i])) {
+        tuv[2 * k] = L->param[2 * i], tuv[2 * k + 1] = L->param[2 * i + 1];
+        te[k++] = L->error[i];
       }
     char title[256];
-    snprintf(title, sizeof title, "%s, %s values: scaled RMS %.4f (noise floor %.4f), %lld nodes, "
-             "%lld tested points",
-             frond_scheme_name(L->scheme), L->raw_values ? "raw" : "smooth", L->report.scaled_rms,
-             L->report.noise_floor, (long long)L->report.triangulation_points,
-             (long long)L->report.points_tested);
+    if (par)
+      snprintf(title, sizeof title, "%s, parametric, %s values: RMS distance %.3g (noise %.3g), "
+               "%lld nodes, %lld tested points",
+               frond_scheme_name(L->scheme), L->raw_values ? "raw" : "smooth",
+               L->report.distance_rms, L->report.noise_normal,
+               (long long)L->report.triangulation_points, (long long)L->report.points_tested);
+    else
+      snprintf(title, sizeof title, "%s, %s values: scaled RMS %.4f (noise floor %.4f), %lld nodes, "
+               "%lld tested points",
+               frond_scheme_name(L->scheme), L->raw_values ? "raw" : "smooth", L->report.scaled_rms,
+               L->report.noise_floor, (long long)L->report.triangulation_points,
+               (long long)L->report.points_tested);
     frond_leaf_picture pic = {0};
     pic.nvertices = nv, pic.uvw = uvw, pic.normals = nrm, pic.ntriangles = nt, pic.triangles = tri;
     pic.noutline = L->noutline, pic.outline_uv = L->outline;
     pic.ntested = k, pic.tested_uv = tuv, pic.tested_error = te;
     pic.title = title;
     pic.height_label = "height w";
-    pic.error_label = "fit - scan";
+    pic.error_label = par ? "surface - scan, along the normal" : "fit - scan";
+    pic.domain_label = par ? "flattened leaf (s, t)" : NULL;
+    pic.domain_uv = par ? vst : NULL;
+    pic.curl_view = par;
     snprintf(path, sizeof path, "%s/leaf.png", dir);
     st = frond_leaf_picture_write(path, &pic, PICTURE_W, PICTURE_H, &L->err);
   }
 done:
-  free(uvw), free(nrm), free(tri), free(height), free(errs), free(xyz), free(tuv), free(te);
+  free(uvw), free(nrm), free(vst), free(tri), free(height), free(errs), free(xyz), free(tuv), free(te);
+  free(dom);
   return st;
 }
 

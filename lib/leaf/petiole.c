@@ -256,6 +256,13 @@ frond_status frond__leaf_petiole(frond_index n, const double *uvw, double spacin
     free(reach);
     goto done;
   }
+  /* a leaf has one petiole: of the stalks, the one that reaches farthest
+   * (a blade part that also passes is not cut) */
+  frond_index best = -1;
+  for (frond_index k = 0; k < ncomp; k++)
+    if (reach[k] > PETIOLE_REACH * r && (best < 0 || reach[k] > reach[best])) best = k;
+  for (frond_index k = 0; k < ncomp; k++)
+    if (k != best) reach[k] = 0;
   frond_index cut_points = 0;
   for (frond_index i = 0; i < n; i++) {
     if (!keep[i]) continue;

@@ -58,6 +58,8 @@ enum { PIC_MIN_SIZE = 200, PIC_MAX_SIZE = 8000 };
 /* The oblique view of the surface panel (degrees, matplotlib's convention:
  * the viewer looks from azimuth -60, i.e. from +u and -v, and from above). */
 static const double VIEW_AZIMUTH = -60.0, VIEW_ELEVATION = 35.0;
+/* along the first axis, a little to its side: a curl about it shows */
+static const double CURL_AZIMUTH = -18.0, CURL_ELEVATION = 28.0;
 
 /* Lambert shading: a light from the viewer's upper left, in view coordinates
  * (right, up, towards the viewer), plus an ambient term so that no face goes
@@ -145,6 +147,8 @@ static frond_status validate(const char *path, const frond_leaf_picture *pic, in
   if (!pic->uvw || !pic->triangles)
     return frond__fail(err, FROND_ERR_INVALID, "leaf picture: no vertices or no triangles");
   if ((st = check_finite(pic->uvw, pic->nvertices, 3, "vertex", err))) return st;
+  if (pic->domain_uv && (st = check_finite(pic->domain_uv, pic->nvertices, 2, "domain vertex", err)))
+    return st;
   if (pic->normals && (st = check_finite(pic->normals, pic->nvertices, 3, "normal", err)))
     return st;
   for (frond_index t = 0; t < pic->ntriangles; t++)
@@ -652,7 +656,8 @@ typedef struct surface_view {
 
 static void surface_view_init(surface_view *sv, const frond_leaf_picture *pic)
 {
-  double az = VIEW_AZIMUTH * PIC_PI / 180, el = VIEW_ELEVATION * PIC_PI / 180;
+  double az = (pic->curl_view ? CURL_AZIMUTH : VIEW_AZIMUTH) * PIC_PI / 180;
+  double el = (pic->curl_view ? CURL_ELEVATION : VIEW_ELEVATION) * PIC_PI / 180;
   double e[3] = {cos(el) * cos(az), cos(el) * sin(az), sin(el)};
   double r[3] = {-sin(az), cos(az), 0};
   double u[3] = {-sin(el) * cos(az), -sin(el) * sin(az), cos(el)};
@@ -857,7 +862,10 @@ static frond_status draw_error_panel(cairo_t *cr, cairo_surface_t *surf, uint32_
       if ((p)[c_] > hi[c_]) hi[c_] = (p)[c_];                                                     \
     }                                                                                             \
   } while (0)
-  for (frond_index i = 0; i < 3 * nt; i++) GROW(pic->uvw + 3 * pic->triangles[i]);
+  /* the footprint: the vertices' domain coordinates, else their (u, v) */
+  const double *fp = pic->domain_uv ? pic->domain_uv : pic->uvw;
+  const int fstride = pic->domain_uv ? 2 : 3;
+  for (frond_index i = 0; i < 3 * nt; i++) GROW(fp + fstride * pic->triangles[i]);
   for (frond_index i = 0; i < pic->noutline; i++) GROW(pic->outline_uv + 2 * i);
   for (frond_index i = 0; i < pic->ntested; i++) GROW(pic->tested_uv + 2 * i);
   if (pic->npaths > 0)
@@ -888,8 +896,8 @@ static frond_status draw_error_panel(cairo_t *cr, cairo_surface_t *surf, uint32_
   plot_raster pr;
   plot_raster_begin(&pr, buffer, buffer_pixels, surf, pn->x0, pn->y0, pn->w, pn->h);
   for (frond_index i = 0; i < nv; i++) {
-    double x, y;
-    project(&proj, pic->uvw + 3 * i, &x, &y);
+    double x, y, q[3] = {fp[fstride * i], fp[fstride * i + 1], 0};
+    project(&proj, q, &x, &y);
     xy[2 * i] = pr.ss * (x - pn->x0);
     xy[2 * i + 1] = pr.ss * (y - pn->y0);
   }
@@ -1022,13 +1030,14 @@ static frond_status draw(cairo_t *cr, cairo_surface_t *surf, const frond_leaf_pi
 
   /* panel captions */
   char left_caption[128], right_caption[256];
-  snprintf(left_caption, sizeof left_caption, "surface: %lld triangles, oblique view",
-           (long long)pic->ntriangles);
+  snprintf(left_caption, sizeof left_caption, "surface: %lld triangles, %s",
+           (long long)pic->ntriangles, pic->curl_view ? "view along its axis" : "oblique view");
+  const int on = pic->domain_label && *pic->domain_label;
   if (nfinite > 0)
     snprintf(right_caption, sizeof right_caption,
-             "error at %lld tested points, colours clamped at \xc2\xb1%.3g "
+             "error at %lld tested points%s%s, colours clamped at \xc2\xb1%.3g "
              "(98th percentile of |error|)",
-             (long long)pic->ntested, scale);
+             (long long)pic->ntested, on ? " on the " : "", on ? pic->domain_label : "", scale);
   else if (pic->ntested > 0)
     snprintf(right_caption, sizeof right_caption, "%lld tested points, no finite error",
              (long long)pic->ntested);

@@ -24,20 +24,23 @@ static const double quad_w[7] = {0.225,
                                  0.132394152788506, 0.132394152788506, 0.132394152788506,
                                  0.125939180544827, 0.125939180544827, 0.125939180544827};
 
-/* The surface area: the integral of sqrt(1 + |grad w|^2) over the mesh,
- * each triangle split at its centroid into the Clough-Tocher micro
- * triangles, on each of which the surface is one cubic. */
-static frond_status surface_area(const frond_interp *it, const frond_mesh *m, double *area,
-                                 double *projected, frond_error *err)
+/* The surface area: the integral of |S_s x S_t| over the mesh in (s, t)
+ * (sqrt(1 + |grad w|^2) for a height field), each triangle split at its
+ * centroid into the Clough-Tocher micro triangles, on each of which every
+ * coordinate is one cubic. */
+static frond_status surface_area(const frond_leaf *L, double *area, double *projected,
+                                 frond_error *err)
 {
+  const frond_mesh *m = L->mesh;
   frond_index nt = frond_mesh_ntriangles(m);
   const frond_index *tri = frond_mesh_triangles(m);
   const double *xy = frond_mesh_xy(m);
   frond_index nq = nt * 3 * 7;
-  double *q = frond__malloc_array(2 * nq, sizeof *q), *grad = frond__malloc_array(2 * nq, sizeof *grad);
-  double *val = frond__malloc_array(nq, sizeof *val), *wa = frond__malloc_array(nq, sizeof *wa);
-  if (!q || !grad || !val || !wa) {
-    free(q), free(grad), free(val), free(wa);
+  double *q = frond__malloc_array(2 * nq, sizeof *q), *P = frond__malloc_array(3 * nq, sizeof *P);
+  double *ds = frond__malloc_array(3 * nq, sizeof *ds), *dt = frond__malloc_array(3 * nq, sizeof *dt);
+  double *wa = frond__malloc_array(nq, sizeof *wa);
+  if (!q || !P || !ds || !dt || !wa) {
+    free(q), free(P), free(ds), free(dt), free(wa);
     return frond__fail(err, FROND_ERR_NOMEM, "out of memory measuring the area");
   }
   double proj = 0;
@@ -57,14 +60,17 @@ static frond_status surface_area(const frond_interp *it, const frond_mesh *m, do
       }
     }
   }
-  frond_status st = frond_interp_eval(it, nq, q, val, grad);
+  frond_status st = frond__leaf_surface_eval(L, nq, q, P, ds, dt);
   double s = 0;
   if (st >= 0)
-    for (frond_index j = 0; j < nq; j++)
-      if (isfinite(grad[2 * j]))
-        s += wa[j] * sqrt(1 + grad[2 * j] * grad[2 * j] + grad[2 * j + 1] * grad[2 * j + 1]);
-  free(q), free(grad), free(val), free(wa);
-  if (st < 0) return frond__fail(err, st, "evaluating the area: %s", frond_interp_last_message(it));
+    for (frond_index j = 0; j < nq; j++) {
+      double e = frond__leaf_area_element(ds + 3 * j, dt + 3 * j, NULL);
+      if (isfinite(P[3 * j]) && isfinite(e)) s += wa[j] * e;
+    }
+  free(q), free(P), free(ds), free(dt), free(wa);
+  if (st < 0)
+    return frond__fail(err, st, "evaluating the area: %s",
+                       st == FROND_ERR_NOMEM ? "out of memory" : frond_interp_last_message(L->interp));
   *area = s;
   *projected = proj;
   return FROND_OK;
@@ -80,25 +86,13 @@ static double robust_rms(frond_index n, const double *v, const unsigned char *ro
   return m ? 1.4826 * frond__median(tmp, m) : NAN;
 }
 
-/* The figures across the surface: the tested points' distances to it, and
- * the noise floor they compare with, the leave-one-out residuals of local
- * quadratics in space along their own normal (noise.k neighbours). */
-static frond_status across(frond_leaf *L)
+/* The figures across the surface: the tested points' distances to it
+ * (dist), and the noise floor they compare with, the leave-one-out
+ * residuals of local quadratics in space along their own normal (res). */
+static void across(frond_leaf *L, const double *dist, const double *res, double *tmp)
 {
   frond_leaf_report *R = &L->report;
   frond_index n = L->n;
-  double *dist = frond__malloc_array(n, sizeof *dist), *res = frond__malloc_array(n, sizeof *res);
-  double *tmp = frond__malloc_array(n, sizeof *tmp);
-  frond__kdtree *t = NULL;
-  frond_status st = FROND_ERR_NOMEM;
-  if (!dist || !res || !tmp) {
-    frond__fail(&L->err, st, "out of memory measuring distances");
-    goto done;
-  }
-  if ((st = frond__leaf_surface_distance(L->interp, n, L->uvw, dist, &L->err)) != FROND_OK) goto done;
-  if ((st = frond__kdtree_create(&t, n, L->uvw, &L->err)) != FROND_OK) goto done;
-  if ((st = frond__leaf_normal_residuals(t, n, L->uvw, L->noise_k, res, &L->err)) != FROND_OK)
-    goto done;
   double ss = 0;
   frond_index m = 0;
   for (frond_index i = 0; i < n; i++)
@@ -110,39 +104,51 @@ static frond_status across(frond_leaf *L)
   for (frond_index i = 0; i < n; i++)
     far += L->role[i] == FROND_LEAF_TESTED && isfinite(dist[i]) && fabs(dist[i]) > 5 * R->noise_normal;
   R->far_share = m ? (double)far / (double)m : NAN;
-done:
-  frond__kdtree_destroy(&t);
-  free(dist), free(res), free(tmp);
-  return st;
 }
 
-frond_status frond__leaf_score(frond_leaf *L, const double *loo)
+frond_status frond__leaf_score(frond_leaf *L, const double *loo, const double *normal_res)
 {
   frond_leaf_report *R = &L->report;
   frond_index n = L->n;
   L->fit = frond__malloc_array(n, sizeof *L->fit);
+  L->error = frond__malloc_array(n, sizeof *L->error);
+  L->nearest = frond__malloc_array(3 * n, sizeof *L->nearest);
   L->role = malloc((size_t)n);
-  double *q = frond__malloc_array(2 * n, sizeof *q);
-  if (!L->fit || !L->role || !q) {
-    free(q);
-    return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory scoring the fit");
+  double *P = frond__malloc_array(3 * n, sizeof *P), *dist = frond__malloc_array(n, sizeof *dist);
+  frond_status st = FROND_OK;
+  if (!L->fit || !L->error || !L->nearest || !L->role || !P || !dist) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory scoring the fit");
+    goto done;
   }
-  for (frond_index i = 0; i < n; i++) q[2 * i] = L->uvw[3 * i], q[2 * i + 1] = L->uvw[3 * i + 1];
-  frond_status st = frond_interp_eval(L->interp, n, q, L->fit, NULL);
-  free(q);
-  if (st < 0) return frond__fail(&L->err, st, "evaluating the fit: %s", frond_interp_last_message(L->interp));
-  for (frond_index i = 0; i < n; i++) L->role[i] = isfinite(L->fit[i]) ? FROND_LEAF_TESTED : FROND_LEAF_OUTSIDE;
+  if ((st = frond__leaf_surface_eval(L, n, L->param, P, NULL, NULL)) < 0) {
+    frond__fail(&L->err, st, "evaluating the fit: %s",
+                st == FROND_ERR_NOMEM ? "out of memory" : frond_interp_last_message(L->interp));
+    goto done;
+  }
+  if ((st = frond__leaf_nearest(L, n, L->uvw, L->param, dist, L->nearest, &L->err)) != FROND_OK)
+    goto done;
+  for (frond_index i = 0; i < n; i++) {
+    L->role[i] = isfinite(P[3 * i]) ? FROND_LEAF_TESTED : FROND_LEAF_OUTSIDE;
+    /* the seed's error is the height difference over the point; across a
+     * surface that overhangs there is no "over", and the error is the
+     * distance along the normal (surface minus point) */
+    if (L->report.parametric) {
+      if (!isfinite(dist[i])) L->role[i] = FROND_LEAF_OUTSIDE; /* no normal there */
+      L->fit[i] = L->nearest[3 * i + 2];
+      L->error[i] = L->role[i] == FROND_LEAF_TESTED ? -dist[i] : NAN;
+    } else {
+      L->fit[i] = P[3 * i + 2];
+      L->error[i] = L->fit[i] - L->uvw[3 * i + 2];
+    }
+  }
   frond_index nn = frond_mesh_npoints(L->mesh);
-  for (frond_index i = 0; i < nn; i++) {
-    L->role[L->node_point[i]] = FROND_LEAF_NODE;
-    /* at a node the surface interpolates the node value */
-  }
+  for (frond_index i = 0; i < nn; i++) L->role[L->node_point[i]] = FROND_LEAF_NODE;
   double lo = INFINITY, hi = -INFINITY, ss = 0, mx = 0, noise = 0;
   frond_index tested = 0, outside = 0;
   for (frond_index i = 0; i < n; i++) {
     if (L->role[i] == FROND_LEAF_OUTSIDE) outside++;
     if (L->role[i] != FROND_LEAF_TESTED) continue;
-    double w = L->uvw[3 * i + 2], e = L->fit[i] - w;
+    double w = L->uvw[3 * i + 2], e = L->error[i];
     lo = fmin(lo, w), hi = fmax(hi, w);
     ss += e * e;
     mx = fmax(mx, fabs(e));
@@ -164,14 +170,21 @@ frond_status frond__leaf_score(frond_leaf *L, const double *loo)
   /* boundary points: the mesh's vertices on its boundary edges */
   const frond_index *tri = frond_mesh_triangles(L->mesh), *nb = frond_mesh_neighbors(L->mesh);
   unsigned char *onb = calloc((size_t)nn, 1);
-  if (!onb) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  if (!onb) {
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+    goto done;
+  }
   for (frond_index t = 0; t < frond_mesh_ntriangles(L->mesh); t++)
     for (int k = 0; k < 3; k++)
       if (nb[3 * t + k] < 0) onb[tri[3 * t + (k + 1) % 3]] = onb[tri[3 * t + (k + 2) % 3]] = 1;
   R->boundary_points = 0;
   for (frond_index i = 0; i < nn; i++) R->boundary_points += onb[i];
   free(onb);
-  frond_status st2 = surface_area(L->interp, L->mesh, &R->surface_area, &R->projected_area, &L->err);
-  if (st2 != FROND_OK) return st2;
-  return across(L);
+  if ((st = surface_area(L, &R->surface_area, &R->projected_area, &L->err)) != FROND_OK) goto done;
+  across(L, dist, normal_res, P); /* P: scratch now */
+  L->dist = dist;
+  dist = NULL;
+done:
+  free(P), free(dist);
+  return st;
 }
