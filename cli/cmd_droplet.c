@@ -28,11 +28,13 @@ static void help(FILE *f)
              "fitted (written in the plane frame): steepest descent under gravity, integrated\n"
              "with an adaptive Dormand-Prince Runge-Kutta method until the path leaves the\n"
              "leaf or stops in a hollow.  The surface is refitted from DIR's nodes.txt and\n"
-             "triangles.txt with the scheme in report.json.  Writes DIR/droplets.txt (rows\n"
+             "triangles.txt with the scheme in report.json (u, v and w over (s, t) for a\n"
+             "parametric fit).  Writes DIR/droplets.txt (rows\n"
              "\"path u v w\", a comment line per path with its stop reason) and redraws\n"
              "DIR/leaf.png with the paths; prints one line per path.\n"
              "\n"
-             "  --start FILE      start points, u v per line (plane frame)\n"
+             "  --start FILE      start points, u v per line (plane frame; s t on the\n"
+             "                    flattened leaf of a parametric fit)\n"
              "  --starts N        N start points spread over the leaf [12]\n"
              "  --gravity G       gravity in the scanner frame [0,0,-1]\n"
              "  -h, --help        print this help\n");
@@ -80,6 +82,43 @@ static char *slurp(const char *path)
   fclose(f);
   if (s) s[len] = 0;
   return s;
+}
+
+/* A fit like frond leaf's: the scheme and the fit options of its
+ * report.json, on the mesh with the given node values. */
+static int refit(const char *dir, const char *report, const char *scheme, const frond_mesh *mesh,
+                 const double *values, frond_interp **it)
+{
+  frond_error err;
+  frond_error_clear(&err);
+  if (frond_interp_create(it, frond_scheme_by_name(scheme), &err) != FROND_OK) {
+    cli_error(SUB, "%s/report.json: scheme %s: %s", dir, scheme, err.message);
+    return -1;
+  }
+  const char *fo = strstr(report, "\"fit_options\": [");
+  if (fo) {
+    fo += strlen("\"fit_options\": [");
+    while (*fo && *fo != ']') {
+      const char *q0 = strchr(fo, '"');
+      if (!q0) break;
+      const char *q1 = strchr(q0 + 1, '"');
+      const char *eq = q1 ? memchr(q0 + 1, '=', (size_t)(q1 - q0 - 1)) : NULL;
+      if (!q1 || !eq) break;
+      char key[128], val[128];
+      snprintf(key, sizeof key, "%.*s", (int)(eq - q0 - 1), q0 + 1);
+      snprintf(val, sizeof val, "%.*s", (int)(q1 - eq - 1), eq + 1);
+      if (frond_interp_set_option(*it, key, val) != FROND_OK) {
+        cli_error(SUB, "%s/report.json: fit option %s=%s: %s", dir, key, val, frond_interp_last_message(*it));
+        return -1;
+      }
+      fo = q1 + 1;
+    }
+  }
+  if (frond_interp_fit_mesh(*it, mesh, values) < 0) {
+    cli_error(SUB, "refitting the surface: %s", frond_interp_last_message(*it));
+    return -1;
+  }
+  return 0;
 }
 
 static const char *stop_name(frond_droplet_stop s)
@@ -132,9 +171,10 @@ int cli_cmd_droplet(int argc, char **argv)
   int rc = CLI_EXIT_FAIL;
   frond_points *nodes = NULL, *starts = NULL;
   frond_mesh *mesh = NULL;
-  frond_interp *it = NULL;
+  frond_interp *part[3] = {NULL, NULL, NULL};
+  double *rows = NULL;
   frond_index *tri = NULL, *pstart = NULL, nv = 0, nt = 0, *dtri = NULL;
-  double *puvw = NULL, *duvw = NULL, *dnrm = NULL, *tuv = NULL, *te = NULL, *s0 = NULL;
+  double *puvw = NULL, *duvw = NULL, *dnrm = NULL, *tuv = NULL, *te = NULL, *s0 = NULL, *dst = NULL;
   frond_error err;
   frond_error_clear(&err);
   double rot[9];
@@ -146,47 +186,50 @@ int cli_cmd_droplet(int argc, char **argv)
               path);
     goto done;
   }
+  /* a parametric fit's nodes.txt holds s t u v w; a height field's u v w */
+  const int par = strstr(report, "\"surface\": \"parametric\"") != NULL;
   snprintf(path, sizeof path, "%s/nodes.txt", dir);
-  if (cli_read_points(SUB, &nodes, path, FROND_READ_XYF, 0) != CLI_EXIT_OK) goto done;
+  frond_index nn = 0, ntri = 0;
+  if (par) {
+    if (!(rows = cli_read_rows(SUB, path, 5, &nn, NULL, NULL))) goto done;
+  } else {
+    if (cli_read_points(SUB, &nodes, path, FROND_READ_XYF, 0) != CLI_EXIT_OK) goto done;
+    nn = frond_points_count(nodes);
+  }
+  double *nst = malloc((size_t)(2 * nn + 2) * sizeof *nst), *col = malloc((size_t)(nn + 1) * sizeof *col);
+  if (!nst || !col) {
+    free(nst), free(col);
+    cli_error(SUB, "out of memory");
+    goto done;
+  }
+  for (frond_index i = 0; i < nn; i++) {
+    nst[2 * i] = par ? rows[5 * i] : frond_points_xy(nodes)[2 * i];
+    nst[2 * i + 1] = par ? rows[5 * i + 1] : frond_points_xy(nodes)[2 * i + 1];
+  }
   snprintf(path, sizeof path, "%s/triangles.txt", dir);
-  frond_index nn = frond_points_count(nodes), ntri = 0;
   if (frond_mesh_read_triangles(path, nn, &ntri, &tri, &err) != FROND_OK) {
     cli_error(SUB, "%s", cli_message(&err, err.code));
     frond_error_clear(&err);
+    free(nst), free(col);
     goto done;
   }
-  if (frond_mesh_from_triangles(&mesh, nn, frond_points_xy(nodes), ntri, tri, &err) != FROND_OK) {
+  frond_status mst = frond_mesh_from_triangles(&mesh, nn, nst, ntri, tri, &err);
+  free(nst);
+  if (mst != FROND_OK) {
+    free(col);
     cli_error(SUB, "%s: %s", path, err.message);
     frond_error_clear(&err); /* said once: not again at done */
     goto done;
   }
-  /* the same fit as frond leaf's */
-  if (frond_interp_create(&it, frond_scheme_by_name(scheme), &err) != FROND_OK) goto done;
-  /* the options of frond leaf's fit, from report.json's fit_options */
-  const char *fo = strstr(report, "\"fit_options\": [");
-  if (fo) {
-    fo += strlen("\"fit_options\": [");
-    while (*fo && *fo != ']') {
-      const char *q0 = strchr(fo, '"');
-      if (!q0) break;
-      const char *q1 = strchr(q0 + 1, '"');
-      const char *eq = q1 ? memchr(q0 + 1, '=', (size_t)(q1 - q0 - 1)) : NULL;
-      if (!q1 || !eq) break;
-      char key[128], val[128];
-      snprintf(key, sizeof key, "%.*s", (int)(eq - q0 - 1), q0 + 1);
-      snprintf(val, sizeof val, "%.*s", (int)(q1 - eq - 1), eq + 1);
-      if (frond_interp_set_option(it, key, val) != FROND_OK) {
-        cli_error(SUB, "%s/report.json: fit option %s=%s: %s", dir, key, val, frond_interp_last_message(it));
-        goto done;
-      }
-      fo = q1 + 1;
-    }
-  }
+  /* the same fits as frond leaf's: w, and u and v for a parametric surface */
   cli_blas_single_thread(1);
-  if (frond_interp_fit_mesh(it, mesh, frond_points_values(nodes)) < 0) {
-    cli_error(SUB, "refitting the surface: %s", frond_interp_last_message(it));
-    goto done;
+  int bad = 0;
+  for (int c = par ? 0 : 2; c < 3 && !bad; c++) {
+    for (frond_index i = 0; i < nn; i++) col[i] = par ? rows[5 * i + 2 + c] : frond_points_values(nodes)[i];
+    bad = refit(dir, report, scheme, mesh, col, &part[c]);
   }
+  free(col);
+  if (bad) goto done;
   /* gravity into the plane frame: g_plane = R g_scanner */
   frond_droplet_options o;
   frond_droplet_defaults(&o);
@@ -203,7 +246,7 @@ int cli_cmd_droplet(int argc, char **argv)
     ns = nstarts < ntri ? nstarts : ntri;
     s0 = malloc((size_t)(2 * ns) * sizeof *s0);
     if (!s0) goto done;
-    const double *xy = frond_points_xy(nodes);
+    const double *xy = frond_mesh_xy(mesh);
     for (frond_index k = 0; k < ns; k++) {
       frond_index t = (frond_index)((k + 0.5) * (double)ntri / (double)ns);
       s0[2 * k] = (xy[2 * tri[3 * t]] + xy[2 * tri[3 * t + 1]] + xy[2 * tri[3 * t + 2]]) / 3;
@@ -226,7 +269,8 @@ int cli_cmd_droplet(int argc, char **argv)
     frond_index np = 0;
     double *uvw = NULL;
     frond_droplet_stop stop = FROND_DROPLET_MAX_STEPS;
-    frond_status st = frond_droplet_path(it, s0 + 2 * k, &o, &np, &uvw, &stop, &err);
+    frond_status st = frond_droplet_path_surface((const frond_interp *const *)part, s0 + 2 * k, &o,
+                                                 &np, &uvw, &stop, &err);
     pstart[k + 1] = pstart[k];
     if (st < 0) {
       cli_warning(SUB, "start %lld (%g, %g): %s", (long long)k + 1, s0[2 * k], s0[2 * k + 1], err.message);
@@ -259,19 +303,23 @@ int cli_cmd_droplet(int argc, char **argv)
   if (cli_close_atomic(SUB, out, tmp, path) != CLI_EXIT_OK) goto done;
   /* redraw leaf.png with the paths */
   if (frond_picture_available()) {
-    if (frond_surface_display(it, 6, &nv, &duvw, &dnrm, &nt, &dtri, &err) != FROND_OK) goto done;
+    if (frond_surface_display_parts((const frond_interp *const *)part, 6, &nv, &duvw, &dnrm,
+                                    par ? &dst : NULL, &nt, &dtri, &err) != FROND_OK)
+      goto done;
     snprintf(path, sizeof path, "%s/points.txt", dir);
     frond_index ntest = 0, m = 0;
-    double *v = cli_read_rows(SUB, path, 5, &m, NULL, NULL); /* u v w_data w_fit tested */
+    /* u v w_data w_fit tested s t u_near v_near w_near distance */
+    double *v = cli_read_rows(SUB, path, 11, &m, NULL, NULL);
     if (v) {
       tuv = malloc((size_t)(2 * m + 1) * sizeof *tuv);
       te = malloc((size_t)(m + 1) * sizeof *te);
       if (tuv && te)
-        for (frond_index i = 0; i < m; i++)
-          if (v[5 * i + 4] == 1) {
-            tuv[2 * ntest] = v[5 * i], tuv[2 * ntest + 1] = v[5 * i + 1];
-            te[ntest++] = v[5 * i + 3] - v[5 * i + 2];
-          }
+        for (frond_index i = 0; i < m; i++) {
+          const double *r = v + 11 * i;
+          if (r[4] != 1) continue;
+          tuv[2 * ntest] = par ? r[5] : r[0], tuv[2 * ntest + 1] = par ? r[6] : r[1];
+          te[ntest++] = par ? -r[10] : r[3] - r[2];
+        }
       free(v);
     }
     frond_leaf_picture pic = {0};
@@ -280,7 +328,10 @@ int cli_cmd_droplet(int argc, char **argv)
     pic.npaths = ns, pic.path_start = pstart, pic.path_uvw = puvw;
     pic.title = "droplet paths (steepest descent under gravity)";
     pic.height_label = "height w";
-    pic.error_label = "fit - scan";
+    pic.error_label = par ? "surface - scan, along the normal" : "fit - scan";
+    pic.domain_uv = dst;
+    pic.domain_label = par ? "flattened leaf (s, t)" : NULL;
+    pic.curl_view = par;
     snprintf(path, sizeof path, "%s/leaf.png", dir);
     if (frond_leaf_picture_write(path, &pic, 1600, 800, &err) != FROND_OK) {
       cli_error(SUB, "%s", err.message);
@@ -289,12 +340,13 @@ int cli_cmd_droplet(int argc, char **argv)
   }
   rc = CLI_EXIT_OK;
 done:
-  if (rc != CLI_EXIT_OK && err.message[0] && !it) cli_error(SUB, "%s", err.message);
-  free(report), free(tri), free(puvw), free(pstart), free(duvw), free(dnrm), free(dtri);
+  if (rc != CLI_EXIT_OK && err.message[0] && !part[2]) cli_error(SUB, "%s", err.message);
+  free(report), free(tri), free(puvw), free(pstart), free(duvw), free(dnrm), free(dtri), free(dst);
+  free(rows);
   free(tuv), free(te), free(s0);
   frond_points_destroy(&nodes);
   frond_points_destroy(&starts);
-  frond_interp_destroy(&it);
+  for (int c = 0; c < 3; c++) frond_interp_destroy(&part[c]);
   frond_mesh_destroy(&mesh);
   return rc;
 }

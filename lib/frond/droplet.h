@@ -82,6 +82,33 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
                                 const frond_droplet_options *o, frond_index *npoints,
                                 double **uvw, frond_droplet_stop *stop, frond_error *err);
 
+/**
+ * @brief Integrate one droplet path on a parametric surface
+ *        X(s, t) = (x(s, t), y(s, t), z(s, t)) (what a parametric leaf fit
+ *        is: frond_leaf_surface_part()).
+ *
+ * As frond_droplet_path(), with the parameter velocity that moves X at unit
+ * speed along g_t = g - (g.n) n, n the unit normal X_s x X_t / |X_s x X_t|.
+ * The error is controlled in (s, t), the path ends at the mesh's edge in
+ * (s, t), and a point where X_s x X_t vanishes counts as a hollow.
+ *
+ * @param part the three coordinates' fitted interpolators on one mesh over
+ *        (s, t); part[0] and part[1] both NULL for a height field (x = s,
+ *        y = t, the same as frond_droplet_path() on part[2])
+ * @param start the start (s, t), inside the mesh
+ * @param o the options (NULL: the defaults)
+ * @param npoints receives the number of points
+ * @param uvw receives 3 * *npoints numbers, points X on the surface, the
+ *        caller's to frond_free()
+ * @param stop receives why the path ended
+ * @param err receives the message on failure (may be NULL)
+ * @return as frond_droplet_path(); #FROND_ERR_INVALID too for parts on
+ *         meshes of different sizes or only one of part[0], part[1]
+ */
+frond_status frond_droplet_path_surface(const frond_interp *const part[3], const double start[2],
+                                        const frond_droplet_options *o, frond_index *npoints,
+                                        double **uvw, frond_droplet_stop *stop, frond_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -526,6 +526,29 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
                                    frond_index **tri, frond_error *err);
 
 /**
+ * @brief frond_surface_display() for a parametric surface: three fitted
+ *        coordinate interpolators on one mesh over (s, t)
+ *        (frond_leaf_surface_part()).
+ * @param part x(s, t), y(s, t), z(s, t); part[0] and part[1] NULL for a
+ *        height field (x = s, y = t)
+ * @param refine 1..64
+ * @param nv receives the number of vertices (must not be NULL)
+ * @param uvw receives 3 * *nv numbers, the caller's to frond_free()
+ * @param normals receives 3 * *nv unit normals (X_s x X_t normalised), the
+ *        caller's to frond_free() (may be NULL: not computed)
+ * @param st receives 2 * *nv numbers, each vertex's (s, t), the caller's to
+ *        frond_free() (may be NULL: not kept)
+ * @param nt receives the number of triangles (must not be NULL)
+ * @param tri receives 3 * *nt vertex indices, the caller's to frond_free()
+ * @param err receives the message on failure (may be NULL)
+ * @return as frond_surface_display()
+ */
+frond_status frond_surface_display_parts(const frond_interp *const part[3], int refine,
+                                         frond_index *nv, double **uvw, double **normals,
+                                         double **st, frond_index *nt, frond_index **tri,
+                                         frond_error *err);
+
+/**
  * @brief Write the last run's files into a directory.
  *
  * report.json, points.txt, nodes.txt, triangles.txt, outline.txt,

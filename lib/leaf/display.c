@@ -187,8 +187,9 @@ fail:
   return st;
 }
 
-frond_status frond__leaf_surface_display(const frond_leaf *L, int refine, frond_index *nv_out,
-                                         double **uvw_out, double **normals_out, double **st_out,
+frond_status frond_surface_display_parts(const frond_interp *const part[3], int refine,
+                                         frond_index *nv_out, double **uvw_out,
+                                         double **normals_out, double **st_out,
                                          frond_index *nt_out, frond_index **tri_out,
                                          frond_error *err)
 {
@@ -197,8 +198,10 @@ frond_status frond__leaf_surface_display(const frond_leaf *L, int refine, frond_
   if (normals_out) *normals_out = NULL;
   if (st_out) *st_out = NULL;
   *tri_out = NULL;
+  const frond_mesh *m = part && part[2] ? frond_interp_mesh(part[2]) : NULL;
+  if (!m) return frond__fail(err, FROND_ERR_STATE, "display: no fitted triangulated surface");
   lattice lt;
-  frond_status st = make_lattice(L->mesh, refine, &lt, err);
+  frond_status st = make_lattice(m, refine, &lt, err);
   if (st != FROND_OK) return st;
   frond_index nv = lt.nv;
   double *uvw = frond__malloc_array(3 * nv, sizeof *uvw), *ds = frond__malloc_array(3 * nv, sizeof *ds);
@@ -208,12 +211,12 @@ frond_status frond__leaf_surface_display(const frond_leaf *L, int refine, frond_
     st = frond__fail(err, FROND_ERR_NOMEM, "out of memory");
     goto fail;
   }
-  if ((st = frond__leaf_surface_eval(L, nv, lt.q, uvw, ds, dt)) < 0) goto fail_eval;
+  if ((st = frond__surface_parts_eval(part, nv, lt.q, uvw, ds, dt)) < 0) goto fail_eval;
   for (frond_index g = 0; g < nv; g++) {
     if (isfinite(uvw[3 * g])) continue;
     double p[2];
     nudge(&lt, g, p);
-    if ((st = frond__leaf_surface_eval(L, 1, p, uvw + 3 * g, ds + 3 * g, dt + 3 * g)) < 0)
+    if ((st = frond__surface_parts_eval(part, 1, p, uvw + 3 * g, ds + 3 * g, dt + 3 * g)) < 0)
       goto fail_eval;
   }
   for (frond_index g = 0; g < nv; g++) {
@@ -235,11 +238,21 @@ frond_status frond__leaf_surface_display(const frond_leaf *L, int refine, frond_
   return FROND_OK;
 fail_eval:
   frond__fail(err, st, "display: %s",
-              st == FROND_ERR_NOMEM ? "out of memory" : frond_interp_last_message(L->interp));
+              st == FROND_ERR_NOMEM ? "out of memory" : frond_interp_last_message(part[2]));
 fail:
   free(uvw), free(ds), free(dt), free(nrm);
   lattice_free(&lt);
   return st;
+}
+
+frond_status frond__leaf_surface_display(const frond_leaf *L, int refine, frond_index *nv_out,
+                                         double **uvw_out, double **normals_out, double **st_out,
+                                         frond_index *nt_out, frond_index **tri_out,
+                                         frond_error *err)
+{
+  const frond_interp *part[3] = {L->part[0], L->part[1], L->interp};
+  return frond_surface_display_parts(part, refine, nv_out, uvw_out, normals_out, st_out, nt_out,
+                                     tri_out, err);
 }
 
 frond_status frond_leaf_display(const frond_leaf *L, int refine, frond_index *nv, double **uvw,

@@ -21,6 +21,13 @@ enum { NEWTON_STEPS = 8, HALVINGS = 4 };
 frond_status frond__leaf_surface_eval(const frond_leaf *L, frond_index m, const double *st,
                                       double *p, double *ds, double *dt)
 {
+  const frond_interp *part[3] = {L->part[0], L->part[1], L->interp};
+  return frond__surface_parts_eval(part, m, st, p, ds, dt);
+}
+
+frond_status frond__surface_parts_eval(const frond_interp *const part[3], frond_index m,
+                                       const double *st, double *p, double *ds, double *dt)
+{
   double *val = frond__malloc_array(m ? m : 1, sizeof *val);
   double *grad = frond__malloc_array(2 * (m ? m : 1), sizeof *grad);
   frond_status rc = FROND_OK;
@@ -29,7 +36,7 @@ frond_status frond__leaf_surface_eval(const frond_leaf *L, frond_index m, const 
     return FROND_ERR_NOMEM;
   }
   for (int c = 2; c >= 0 && rc >= 0; c--) {
-    const frond_interp *it = c == 2 ? L->interp : L->part[c];
+    const frond_interp *it = part[c];
     if (it) {
       rc = frond_interp_eval(it, m, st, val, ds || dt ? grad : NULL);
       if (rc < 0) break;

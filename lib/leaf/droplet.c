@@ -58,31 +58,51 @@ void frond_droplet_defaults(frond_droplet_options *o)
 }
 
 typedef struct field_ctx {
-  const frond_interp *it;
+  const frond_interp *part[3]; /* x(s, t), y(s, t), z(s, t); NULL: x = s, y = t */
   const frond_locator *loc;
   double g[3], gnorm;
 } field_ctx;
 
-/* The direction field at p: 1 inside (dir, w, and |g_t| / |g| set), 0 outside. */
-static int field(const field_ctx *c, const double p[2], double dir[2], double *w, double *ratio)
+/* The direction field at p: 1 inside (dir, the surface point X, and
+ * |g_t| / |g| set), 0 outside.  dir solves X_s dir[0] + X_t dir[1] =
+ * g_t / |g_t| (g_t lies in the tangent plane): the normal equations with
+ * the metric [X_s.X_s X_s.X_t; X_s.X_t X_t.X_t]. */
+static int field(const field_ctx *c, const double p[2], double dir[2], double X[3], double *ratio)
 {
   if (!isfinite(p[0]) || !isfinite(p[1])) return 0;
   if (frond_locate(c->loc, p[0], p[1], NULL) < 0) return 0;
-  double val, grad[2];
-  if (frond_interp_eval(c->it, 1, p, &val, grad) < 0) return 0;
-  if (!isfinite(val) || !isfinite(grad[0]) || !isfinite(grad[1])) return 0;
-  double wu = grad[0], wv = grad[1], s2 = 1 + wu * wu + wv * wv;
-  /* g_t = g - (g.n) n with n = m / |m|, m = (-w_u, -w_v, 1): (g.m / |m|^2) m */
-  double k = (c->g[2] - c->g[0] * wu - c->g[1] * wv) / s2;
-  double t[3] = {c->g[0] + k * wu, c->g[1] + k * wv, c->g[2] - k};
+  double Xs[3], Xt[3];
+  for (int k = 0; k < 3; k++) {
+    if (!c->part[k]) {
+      X[k] = p[k], Xs[k] = k == 0, Xt[k] = k == 1;
+      continue;
+    }
+    double val, grad[2];
+    if (frond_interp_eval(c->part[k], 1, p, &val, grad) < 0) return 0;
+    if (!isfinite(val) || !isfinite(grad[0]) || !isfinite(grad[1])) return 0;
+    X[k] = val, Xs[k] = grad[0], Xt[k] = grad[1];
+  }
+  /* g_t = g - (g.n) n with n = m / |m|, m = X_s x X_t */
+  double m[3] = {Xs[1] * Xt[2] - Xs[2] * Xt[1], Xs[2] * Xt[0] - Xs[0] * Xt[2],
+                 Xs[0] * Xt[1] - Xs[1] * Xt[0]};
+  double mm = m[0] * m[0] + m[1] * m[1] + m[2] * m[2];
+  dir[0] = dir[1] = 0;
+  if (!(mm > 0)) { /* the parameterisation folds here: no direction */
+    *ratio = 0;
+    return 1;
+  }
+  double k = (c->g[0] * m[0] + c->g[1] * m[1] + c->g[2] * m[2]) / mm;
+  double t[3] = {c->g[0] - k * m[0], c->g[1] - k * m[1], c->g[2] - k * m[2]};
   double tn = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-  *w = val;
   *ratio = tn / c->gnorm;
   if (tn > 0) {
-    dir[0] = t[0] / tn;
-    dir[1] = t[1] / tn;
-  } else {
-    dir[0] = dir[1] = 0;
+    double E = Xs[0] * Xs[0] + Xs[1] * Xs[1] + Xs[2] * Xs[2];
+    double F = Xs[0] * Xt[0] + Xs[1] * Xt[1] + Xs[2] * Xt[2];
+    double G = Xt[0] * Xt[0] + Xt[1] * Xt[1] + Xt[2] * Xt[2];
+    double a = (Xs[0] * t[0] + Xs[1] * t[1] + Xs[2] * t[2]) / tn;
+    double b = (Xt[0] * t[0] + Xt[1] * t[1] + Xt[2] * t[2]) / tn, det = E * G - F * F;
+    dir[0] = (G * a - F * b) / det;
+    dir[1] = (E * b - F * a) / det;
   }
   return 1;
 }
@@ -92,7 +112,7 @@ typedef struct path_buf {
   frond_index n, cap;
 } path_buf;
 
-static int push(path_buf *b, double u, double v, double w)
+static int push(path_buf *b, const double X[3])
 {
   if (b->n == b->cap) {
     frond_index cap = b->cap ? 2 * b->cap : 256;
@@ -103,9 +123,7 @@ static int push(path_buf *b, double u, double v, double w)
     b->p = q;
     b->cap = cap;
   }
-  b->p[3 * b->n] = u;
-  b->p[3 * b->n + 1] = v;
-  b->p[3 * b->n + 2] = w;
+  memcpy(b->p + 3 * b->n, X, 3 * sizeof *X);
   b->n++;
   return 0;
 }
@@ -124,9 +142,9 @@ static const double DP_A[7][6] = {
 static const double DP_E[7] = {71.0 / 57600,  0,           -71.0 / 16695, 71.0 / 1920,
                                -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
 
-static double potential(const double g[3], double u, double v, double w)
+static double potential(const double g[3], const double X[3])
 {
-  return g[0] * u + g[1] * v + g[2] * w;
+  return g[0] * X[0] + g[1] * X[1] + g[2] * X[2];
 }
 
 static frond_status check_options(const frond_droplet_options *o, frond_error *err)
@@ -151,13 +169,44 @@ static frond_status check_options(const frond_droplet_options *o, frond_error *e
   return FROND_OK;
 }
 
+/* A part's fitness for a path: triangulated, with gradients, fitted. */
+static frond_status check_part(const frond_interp *it, const double start[2], frond_error *err)
+{
+  const unsigned flags = frond_scheme_flags(frond_interp_scheme(it));
+  if (!(flags & FROND_SCHEME_TRIANGULATED) || !(flags & FROND_SCHEME_GRADIENTS))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "droplet: needs a triangulated scheme with gradients (the path ends at "
+                       "the mesh's edge), not %s",
+                       frond_scheme_name(frond_interp_scheme(it)));
+  double v0, g0[2];
+  frond_status st = frond_interp_eval(it, 1, start, &v0, g0);
+  if (st == FROND_ERR_STATE)
+    return frond__fail(err, FROND_ERR_STATE, "droplet: the interpolant is not fitted");
+  if (st < 0)
+    return frond__fail(err, FROND_ERR_INVALID, "droplet: the interpolant gives no gradients: %s",
+                       frond_interp_last_message(it));
+  if (!frond_interp_mesh(it))
+    return frond__fail(err, FROND_ERR_INVALID,
+                       "droplet: needs a triangulated scheme (the path ends at the mesh's edge)");
+  return FROND_OK;
+}
+
 frond_status frond_droplet_path(const frond_interp *it, const double start[2],
                                 const frond_droplet_options *o, frond_index *npoints,
                                 double **uvw, frond_droplet_stop *stop, frond_error *err)
 {
+  const frond_interp *part[3] = {NULL, NULL, it};
+  if (!it) return frond__fail(err, FROND_ERR_INVALID, "droplet: NULL argument");
+  return frond_droplet_path_surface(part, start, o, npoints, uvw, stop, err);
+}
+
+frond_status frond_droplet_path_surface(const frond_interp *const part[3], const double start[2],
+                                        const frond_droplet_options *o, frond_index *npoints,
+                                        double **uvw, frond_droplet_stop *stop, frond_error *err)
+{
   if (npoints) *npoints = 0;
   if (uvw) *uvw = NULL;
-  if (!it || !start || !npoints || !uvw || !stop)
+  if (!part || !part[2] || !start || !npoints || !uvw || !stop || (!part[0] != !part[1]))
     return frond__fail(err, FROND_ERR_INVALID, "droplet: NULL argument");
   frond_droplet_options def;
   if (!o) {
@@ -168,24 +217,13 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
   if (st) return st;
   if (!isfinite(start[0]) || !isfinite(start[1]))
     return frond__fail(err, FROND_ERR_INVALID, "droplet: the start point is not finite");
-
-  const unsigned flags = frond_scheme_flags(frond_interp_scheme(it));
-  if (!(flags & FROND_SCHEME_TRIANGULATED) || !(flags & FROND_SCHEME_GRADIENTS))
-    return frond__fail(err, FROND_ERR_INVALID,
-                       "droplet: needs a triangulated scheme with gradients (the path ends at "
-                       "the mesh's edge), not %s",
-                       frond_scheme_name(frond_interp_scheme(it)));
-  double v0, g0[2];
-  st = frond_interp_eval(it, 1, start, &v0, g0);
-  if (st == FROND_ERR_STATE)
-    return frond__fail(err, FROND_ERR_STATE, "droplet: the interpolant is not fitted");
-  if (st < 0)
-    return frond__fail(err, FROND_ERR_INVALID, "droplet: the interpolant gives no gradients: %s",
-                       frond_interp_last_message(it));
-  const frond_mesh *mesh = frond_interp_mesh(it);
-  if (!mesh)
-    return frond__fail(err, FROND_ERR_INVALID,
-                       "droplet: needs a triangulated scheme (the path ends at the mesh's edge)");
+  for (int k = 0; k < 3; k++)
+    if (part[k] && (st = check_part(part[k], start, err)) != FROND_OK) return st;
+  const frond_mesh *mesh = frond_interp_mesh(part[2]);
+  for (int k = 0; k < 2; k++)
+    if (part[k] && (frond_mesh_npoints(frond_interp_mesh(part[k])) != frond_mesh_npoints(mesh) ||
+                    frond_mesh_ntriangles(frond_interp_mesh(part[k])) != frond_mesh_ntriangles(mesh)))
+      return frond__fail(err, FROND_ERR_INVALID, "droplet: the surface's parts are on different meshes");
 
   double box[4];
   frond__bbox(frond_mesh_npoints(mesh), frond_mesh_xy(mesh), box);
@@ -197,14 +235,14 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
   if (st < 0) return st;
 
   field_ctx c;
-  c.it = it;
+  for (int k = 0; k < 3; k++) c.part[k] = part[k];
   c.loc = loc;
   for (int k = 0; k < 3; k++) c.g[k] = o->gravity[k];
   c.gnorm = sqrt(c.g[0] * c.g[0] + c.g[1] * c.g[1] + c.g[2] * c.g[2]);
 
   path_buf b = {NULL, 0, 0};
-  double y[2] = {start[0], start[1]}, k[7][2], w, ratio;
-  if (!field(&c, y, k[0], &w, &ratio)) {
+  double y[2] = {start[0], start[1]}, k[7][2], X[3], ratio;
+  if (!field(&c, y, k[0], X, &ratio)) {
     frond_locator_destroy(&loc);
     return frond__fail(err, FROND_ERR_INVALID,
                        "droplet: the start (%g, %g) is outside the mesh", start[0], start[1]);
@@ -217,7 +255,7 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
    * position error) */
   const double rise_tol = atol * c.gnorm;
   const frond_index max_attempts = 20 * o->max_steps + 1000;
-  double h = fmin(hmax, 1e-2 * D), s = 0, pot = potential(c.g, y[0], y[1], w);
+  double h = fmin(hmax, 1e-2 * D), s = 0, pot = potential(c.g, X);
   double win_pot[STALL_WINDOW], win_s[STALL_WINDOW];
   frond_index steps = 0, attempts = 0;
   int rejected = 0;
@@ -225,7 +263,7 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
 
   win_pot[0] = pot;
   win_s[0] = 0;
-  if (push(&b, y[0], y[1], w)) goto nomem;
+  if (push(&b, X)) goto nomem;
   for (;;) {
     if (ratio < o->hollow) {
       why = FROND_DROPLET_HOLLOW;
@@ -239,7 +277,7 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
     double hh = fmin(h, max_length - s);
 
     /* the stages; k[0] is the field at y (FSAL) */
-    double ys[2], wn = 0, rn = 0;
+    double ys[2], Xn[3] = {0, 0, 0}, rn = 0;
     int outside = 0;
     for (int i = 1; i < 7 && !outside; i++) {
       ys[0] = y[0];
@@ -248,11 +286,11 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
         ys[0] += hh * DP_A[i][j] * k[j][0];
         ys[1] += hh * DP_A[i][j] * k[j][1];
       }
-      double wi, ri;
-      if (!field(&c, ys, k[i], &wi, &ri))
+      double Xi[3], ri;
+      if (!field(&c, ys, k[i], Xi, &ri))
         outside = 1;
       else if (i == 6)
-        wn = wi, rn = ri;
+        memcpy(Xn, Xi, sizeof Xn), rn = ri;
     }
 
     if (outside) {
@@ -263,19 +301,19 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
       }
       /* At the edge: look one small step ahead along the path's direction. */
       double q[2] = {y[0] + 2 * h_edge * k[0][0], y[1] + 2 * h_edge * k[0][1]};
-      double dq[2], wq, rq;
-      if (field(&c, q, dq, &wq, &rq)) {
+      double dq[2], Xq[3], rq;
+      if (field(&c, q, dq, Xq, &rq)) {
         /* the path runs along the edge: an Euler step this small is within
          * the tolerance (its error is h^2 x curvature) */
-        double ch[2] = {q[0] - y[0], q[1] - y[1]};
-        if (push(&b, q[0], q[1], wq)) goto nomem;
-        s += sqrt(ch[0] * ch[0] + ch[1] * ch[1] + (wq - w) * (wq - w));
+        if (push(&b, Xq)) goto nomem;
+        s += sqrt((Xq[0] - X[0]) * (Xq[0] - X[0]) + (Xq[1] - X[1]) * (Xq[1] - X[1]) +
+                  (Xq[2] - X[2]) * (Xq[2] - X[2]));
         steps++;
         y[0] = q[0];
         y[1] = q[1];
-        w = wq;
+        memcpy(X, Xq, sizeof X);
         ratio = rq;
-        pot = potential(c.g, y[0], y[1], w);
+        pot = potential(c.g, X);
         win_pot[steps % STALL_WINDOW] = pot;
         win_s[steps % STALL_WINDOW] = s;
         k[0][0] = dq[0];
@@ -285,19 +323,20 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
         continue;
       }
       /* bisection between y (inside) and q (outside) */
-      double lo[2] = {y[0], y[1]}, hi[2] = {q[0], q[1]}, wl = w;
+      double lo[2] = {y[0], y[1]}, hi[2] = {q[0], q[1]}, Xl[3];
+      memcpy(Xl, X, sizeof Xl);
       while (hypot(hi[0] - lo[0], hi[1] - lo[1]) > exit_tol) {
-        double mid[2] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])}, dm[2], wm, rm;
-        if (field(&c, mid, dm, &wm, &rm)) {
+        double mid[2] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])}, dm[2], Xm[3], rm;
+        if (field(&c, mid, dm, Xm, &rm)) {
           lo[0] = mid[0];
           lo[1] = mid[1];
-          wl = wm;
+          memcpy(Xl, Xm, sizeof Xl);
         } else {
           hi[0] = mid[0];
           hi[1] = mid[1];
         }
       }
-      if ((lo[0] != y[0] || lo[1] != y[1]) && push(&b, lo[0], lo[1], wl)) goto nomem;
+      if ((lo[0] != y[0] || lo[1] != y[1]) && push(&b, Xl)) goto nomem;
       why = FROND_DROPLET_LEFT_LEAF;
       break;
     }
@@ -327,7 +366,7 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
       yn[0] += hh * DP_A[6][j] * k[j][0];
       yn[1] += hh * DP_A[6][j] * k[j][1];
     }
-    double potn = potential(c.g, yn[0], yn[1], wn);
+    double potn = potential(c.g, Xn);
     if (potn < pot - rise_tol) {
       /* Climbing back: the exact path never does, so the step overshot a
        * hollow or a sharp valley that the error estimate missed.  Smaller
@@ -341,12 +380,12 @@ frond_status frond_droplet_path(const frond_interp *it, const double start[2],
       }
       continue;
     }
-    if (push(&b, yn[0], yn[1], wn)) goto nomem;
+    if (push(&b, Xn)) goto nomem;
     s += hh;
     steps++;
     y[0] = yn[0];
     y[1] = yn[1];
-    w = wn;
+    memcpy(X, Xn, sizeof X);
     ratio = rn;
     pot = potn;
     /* Over the last STALL_WINDOW steps the exact path gains potential at a

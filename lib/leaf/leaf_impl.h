@@ -256,6 +256,11 @@ frond_status frond__leaf_loo_residuals(const frond__grid *g, frond_index n, cons
 frond_status frond__leaf_surface_eval(const frond_leaf *L, frond_index m, const double *st,
                                       double *p, double *ds, double *dt);
 
+/* The same for the surface of three coordinate interpolators on one mesh
+ * (part[0], part[1] NULL: s and t themselves). */
+frond_status frond__surface_parts_eval(const frond_interp *const part[3], frond_index m,
+                                       const double *st, double *p, double *ds, double *dt);
+
 /* |S_s x S_t| from the partials, and the unit normal (may be NULL). */
 double frond__leaf_area_element(const double *ds, const double *dt, double *normal);
 

@@ -984,7 +984,8 @@ static frond_status draw_error_panel(cairo_t *cr, cairo_surface_t *surf, uint32_
 
   cairo_restore(cr);
 
-  draw_paths(cr, pic, &proj, pn->x0, pn->y0, pn->w, pn->h, fs);
+  /* paths are points in space: on the flattened leaf only the surface panel has them */
+  if (!pic->domain_uv) draw_paths(cr, pic, &proj, pn->x0, pn->y0, pn->w, pn->h, fs);
   return FROND_OK;
 }
 
