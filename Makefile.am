@@ -5,7 +5,7 @@ AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_builddir)/lib -I$(top_builddir)
 AM_CFLAGS = $(FROND_CFLAGS) $(OPENMP_CFLAGS)
 AM_LDFLAGS = $(FROND_LDFLAGS)
 
-LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/petiole.c lib/leaf/geodesic.c lib/leaf/flatten.c lib/leaf/frame.c \
+LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/margin.c lib/leaf/petiole.c lib/leaf/geodesic.c lib/leaf/flatten.c lib/leaf/frame.c \
 	lib/leaf/outline.c lib/leaf/nodes.c lib/leaf/smooth.c lib/leaf/score.c lib/leaf/distance.c lib/leaf/display.c \
 	lib/leaf/output.c
 

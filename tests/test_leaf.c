@@ -143,18 +143,32 @@ static const char *const FAST[] = {"scheme", "ct-lsq", NULL};
 static int rel_close(double a, double b, double tol) { return fabs(a - b) <= tol * fmax(fabs(a), fabs(b)); }
 
 /* For each mesh vertex, the kept point it sits on (-1: none). */
+/* Each mesh vertex's kept point: frond_leaf_node_sources(), checked to be
+ * the point itself or, for a vertex moved out to the blade's edge, on the
+ * mesh's boundary within margin_gap of it (-1 otherwise). */
 static frond_index *node_points(const frond_leaf *L)
 {
   const frond_mesh *m = frond_leaf_mesh(L);
   frond_index nn = frond_mesh_npoints(m), np = frond_leaf_npoints(L);
   const double *xy = frond_mesh_xy(m), *uvw = frond_leaf_points_uvw(L);
+  const frond_index *src = frond_leaf_node_sources(L);
+  double gap = frond_leaf_report_of(L)->margin_gap;
   frond_index *at = malloc(sizeof *at * (size_t)nn);
   for (frond_index k = 0; k < nn; k++) {
+    frond_index i = src[k];
     at[k] = -1;
-    for (frond_index i = 0; i < np && at[k] < 0; i++)
-      if (uvw[3 * i] == xy[2 * k] && uvw[3 * i + 1] == xy[2 * k + 1]) at[k] = i;
+    if (i < 0 || i >= np) continue;
+    double d = hypot(uvw[3 * i] - xy[2 * k], uvw[3 * i + 1] - xy[2 * k + 1]);
+    if (d == 0 || d <= gap * (1 + 1e-9)) at[k] = i;
   }
   return at;
+}
+
+/* Whether mesh vertex k sits on its own point (not moved to the edge). */
+static int on_its_point(const frond_leaf *L, frond_index k, frond_index i)
+{
+  const double *xy = frond_mesh_xy(frond_leaf_mesh(L)), *uvw = frond_leaf_points_uvw(L);
+  return uvw[3 * i] == xy[2 * k] && uvw[3 * i + 1] == xy[2 * k + 1];
 }
 
 static double polygon_area(frond_index n, const double *uv)
@@ -205,11 +219,17 @@ START_TEST(quadratic_scan_is_reproduced)
    * well-conditioned 6x6 solve (heights ~10, rounding ~1e-14) */
   frond_index *at = node_points(L), nn = frond_mesh_npoints(frond_leaf_mesh(L));
   const double *uvw = frond_leaf_points_uvw(L), *nv = frond_leaf_node_values(L);
+  /* (the nodes moved out to the edge are local quadratics there, exact as
+   * well, but off the scan) */
+  frond_index own = 0;
   for (frond_index k = 0; k < nn; k++) {
     ck_assert_int_ge(at[k], 0);
+    if (!on_its_point(L, k, at[k])) continue;
+    own++;
     ck_assert_msg(fabs(nv[k] - uvw[3 * at[k] + 2]) < 1e-9 * r->height_range, "node %lld: %g vs %g",
                   (long long)k, nv[k], uvw[3 * at[k] + 2]);
   }
+  ck_assert_int_gt(own, nn / 2);
   free(at);
   /* the noise floor is rounding: leave-one-out quadratics of exact data */
   ck_assert_double_lt(r->noise_floor, 1e-10);
@@ -450,13 +470,17 @@ START_TEST(area_of_a_paraboloid_cap)
     const double *A = xy + 2 * tri[3 * t], *B = xy + 2 * tri[3 * t + 1], *C = xy + 2 * tri[3 * t + 2];
     proj += 0.5 * ((B[0] - A[0]) * (C[1] - A[1]) - (B[1] - A[1]) * (C[0] - A[0]));
   }
-  ck_assert_msg(rel_close(r->projected_area, proj, 1e-12), "projected %.15g vs %.15g", r->projected_area, proj);
+  /* the mesh reaches the edge: its area is the one with the margin */
+  ck_assert_msg(rel_close(r->projected_area_margin, proj, 1e-12), "projected %.15g vs %.15g",
+                r->projected_area_margin, proj);
+  ck_assert_double_lt(r->projected_area, r->projected_area_margin);
   /* the pipeline's frame is the cap's own (by symmetry its axis is the
    * plane normal), so the exact area over the mesh is the integral above;
    * what differs is the fitted surface's gradient error (5e-7 relative
    * measured, the default scheme not being exact on quadratics): 1e-4 */
   double exact = cap_area_over(m);
-  ck_assert_msg(rel_close(r->surface_area, exact, 1e-4), "area %.12g vs exact %.12g", r->surface_area, exact);
+  ck_assert_msg(rel_close(r->surface_area_margin, exact, 1e-4), "area %.12g vs exact %.12g",
+                r->surface_area_margin, exact);
   ck_assert_double_gt(r->surface_area, 1.05 * r->projected_area);
   frond_leaf_destroy(&L);
   free(p);
@@ -863,8 +887,16 @@ START_TEST(roles_agree_with_the_report)
   /* the fitted surface interpolates the node values at the nodes */
   frond_index *at = node_points(L);
   const double *nv = frond_leaf_node_values(L);
-  for (frond_index k = 0; k < r->triangulation_points; k++)
-    ck_assert_double_eq_tol(fit[at[k]], nv[k], 1e-9 * r->height_range);
+  const frond_mesh *mesh = frond_leaf_mesh(L);
+  double *vp = malloc(sizeof(double) * 3 * (size_t)r->triangulation_points);
+  ck_assert_int_eq(frond_leaf_evaluate(L, r->triangulation_points, frond_mesh_xy(mesh), vp, NULL),
+                   FROND_OK);
+  for (frond_index k = 0; k < r->triangulation_points; k++) {
+    ck_assert_int_ge(at[k], 0);
+    ck_assert_double_eq_tol(vp[3 * k + 2], nv[k], 1e-9 * r->height_range);
+    if (on_its_point(L, k, at[k])) ck_assert_double_eq_tol(fit[at[k]], nv[k], 1e-9 * r->height_range);
+  }
+  free(vp);
   free(at);
   ck_assert_str_eq(r->scheme, "ct-lsq");
   ck_assert(isnan(r->truth_rms));

@@ -8,8 +8,10 @@
  *                  stalk found by a morphological opening of the outline);
  *                  each removal capped
  *   2. frame       the least-squares plane (SVD) and the rigid rotation that
- *                  makes it the uv-plane; the leaf must be single-valued over
- *                  it (a fold test refuses curled scans and says how much folds)
+ *                  makes it the uv-plane; a leaf that folds over it or turns
+ *                  steep is flattened (as-rigid-as-possible) to parameters
+ *                  (s, t) and fitted as a parametric surface, u, v and w each
+ *                  a function of (s, t); else (s, t) = (u, v)
  *   3. outline     given boundary points, the convex hull or a concave outline
  *                  (alpha-shape style), snapped to scan points
  *   4. nodes       a Gmsh quality mesh of the outline at a target edge length
@@ -23,9 +25,10 @@
  *                  nodes inside the mesh; surface and projected area; the
  *                  scan's noise floor (leave-one-out local quadratic, k = 30)
  *
- * Everything but the frame is computed in the plane frame (u, v, w); results
- * do not depend on the scanner's position, orientation or units (lengths
- * scale, scaled errors do not change). */
+ * Everything but the frame is computed in the plane frame (u, v, w), the
+ * outline and mesh over (s, t); results do not depend on the scanner's
+ * position, orientation or units (lengths scale, scaled errors do not
+ * change). */
 /**
  * @file frond/leaf.h
  * @brief The leaf pipeline: from a raw scan to a measured C1 leaf surface
@@ -37,8 +40,11 @@
  *    surface); optionally the petiole trimmed (a stalk found by a
  *    morphological opening of the outline); each removal capped;
  * 2. frame: the least-squares plane (SVD) and the rigid rotation that makes
- *    it the uv-plane; the leaf must be single-valued over it (a fold test
- *    refuses curled scans and says how much folds);
+ *    it the uv-plane; a leaf that folds over it or turns steep (option
+ *    surface auto) is flattened by an as-rigid-as-possible map to parameters
+ *    (s, t) and fitted as a parametric surface, u, v and w each a C1
+ *    function of (s, t) on one mesh; else (s, t) = (u, v) and w(u, v) is a
+ *    height field;
  * 3. outline: given boundary points, the convex hull or a concave outline
  *    (alpha-shape style), snapped to scan points;
  * 4. nodes: a Gmsh quality mesh of the outline at a target edge length with
@@ -53,8 +59,8 @@
  *    inside the mesh; surface and projected area; the scan's noise floor
  *    (leave-one-out local quadratic, k = 30).
  *
- * Everything but the frame is computed in the plane frame (u, v, w);
- * results do not depend on the scanner's position, orientation or units
+ * Everything but the frame is computed in the plane frame (u, v, w), the
+ * outline and mesh over (s, t); results do not depend on the scanner's position, orientation or units
  * (lengths scale, scaled errors do not change).  A #frond_leaf is used by
  * one thread at a time; its result arrays stay valid until the next run or
  * frond_leaf_destroy().
@@ -133,7 +139,16 @@ void frond_leaf_destroy(frond_leaf **L);
  * - `scheme`: a triangulated scheme that makes its own gradients
  *   (ct-rbf-local, ct-rbf-global, ct-nielson, ct-lsq, linear)
  *   [ct-rbf-local];
- * - `fold.max`: largest share of folded points accepted, in [0, 1] [0.05];
+ * - `surface`: auto | height | parametric [auto]: a height field w(u, v),
+ *   or a parametric surface over the flattened leaf; auto takes the
+ *   parametric one when more than fold.max of the points fold or more than
+ *   steep.max lie steeper than 60 degrees over the plane, unless (not
+ *   folding) its flattening changes areas by over 8% (median);
+ * - `fold.max`: largest share of folded points a height field takes, in
+ *   [0, 1] [0.05]: past it auto fits a parametric surface and height
+ *   refuses the scan;
+ * - `steep.max`: largest share of points steeper than 60 degrees that auto
+ *   leaves to a height field, in [0, 1] [0.05];
  * - `noise.k`: neighbours of the noise-floor fit, an integer from 6 [30];
  * - `threads`: OpenMP threads of a run, set on the calling thread for its
  *   duration, 0..1024; 0: the caller's setting [0];
@@ -190,9 +205,10 @@ frond_status frond_leaf_set_progress(frond_leaf *L, frond_leaf_progress_fn fn, v
  * @return #FROND_OK or the fit's warning (the result is usable);
  *         #FROND_ERR_TOO_FEW (no points, under 50 points after cleaning,
  *         too few inside the outline for a mesh); #FROND_ERR_INVALID
- *         (non-finite points, all points coinciding, a curled scan: "the
- *         leaf folds over its least-squares plane: 21.5% of its points lie
- *         over or under another part of it ...", an outlier test or petiole
+ *         (non-finite points, all points coinciding, a curled scan under
+ *         option surface height: "the leaf folds over its least-squares
+ *         plane: 21.5% of its points lie over or under another part of it
+ *         ...", a flattening that fails, an outlier test or petiole
  *         trim past its cap: "the outlier test would remove 5.0% of the
  *         scan's points (200 of 4000), more than the 2% allowed (option
  *         outliers.max ...)", a given boundary that snaps to fewer than 3
@@ -214,7 +230,9 @@ const char *frond_leaf_last_message(const frond_leaf *L);
  * @brief The seed's Table 1 figures and the leaf's measurements.
  *
  * The tested points are the kept scan points inside the mesh that are not
- * nodes; the errors are fitted minus scanned heights at them.
+ * nodes; the errors are fitted minus scanned heights at them (for a
+ * parametric fit, the surface minus the point along the normal at its
+ * nearest surface point).
  */
 typedef struct frond_leaf_report {
   double scaled_rms;             /**< RMS error over the tested points / height_range */
@@ -231,9 +249,11 @@ typedef struct frond_leaf_report {
   frond_index outliers_removed;  /**< gross outliers removed (isolated_removed included) */
   frond_index petiole_removed;   /**< points removed with the petiole */
   frond_index duplicates_removed; /**< exact repeats of a scan point, dropped before cleaning */
-  double surface_area;           /**< area of the fitted surface over the mesh, plane units
-                                      squared (short of the blade's: see surface_area_margin) */
-  double projected_area;         /**< area of the mesh in the plane, plane units squared */
+  double surface_area;           /**< area of the fitted surface over the outline (the mesh
+                                      of the nodes' own places), plane units squared: short of
+                                      the blade's, see surface_area_margin */
+  double projected_area;         /**< area of that mesh in the plane, in (s, t) for a
+                                      parametric fit (the domain's), plane units squared */
   double noise_floor;            /**< noise_rms / height_range: the scaled RMS a fit that
                                       follows the surface but not the noise would reach */
   double noise_rms;              /**< RMS over the tested points of the leave-one-out
@@ -253,9 +273,11 @@ typedef struct frond_leaf_report {
                                       runs through the outermost points: half the spacing of
                                       the rows of points inward from it, plane units */
   double surface_area_margin;    /**< surface_area with the band between the outline and
-                                      the edge (outline area + perimeter x gap + pi gap^2,
-                                      less the mesh's, at the mean slope): the unbiased
-                                      area, plane units squared */
+                                      the edge: the area over the mesh whose boundary moved
+                                      out by margin_gap (smooth values), or the band's area
+                                      (outline area + perimeter x gap + pi gap^2, less the
+                                      mesh's) at the mean slope added (raw values): the
+                                      unbiased area, plane units squared */
   double projected_area_margin;  /**< projected_area with that band */
   double distance_rms;           /**< RMS over the tested points of their distance to the
                                       surface (along its normal at their nearest surface
@@ -273,7 +295,8 @@ typedef struct frond_leaf_report {
                                       where (s, t) = (u, v) */
   double area_distortion;        /**< parametric: the flattening's median |log(area in (s, t)
                                       / area in space)| over its triangles (0: area kept);
-                                      0 for a height field's (s, t) = (u, v) */
+                                      0 for a height field's (s, t) = (u, v), but for one
+                                      whose flattening was refused (flattening_refused) */
   double area_distortion_p95;    /**< its 95th percentile */
   double angle_distortion;       /**< parametric: the flattening's median ratio of singular
                                       values less 1 (0: angles kept); 0 for a height field */
@@ -410,6 +433,17 @@ const double *frond_leaf_removed_xyz(const frond_leaf *L);
  * @return the mesh, owned by @p L; NULL before a run
  */
 const frond_mesh *frond_leaf_mesh(const frond_leaf *L);
+/**
+ * @brief For each mesh vertex, the kept point its node was chosen at
+ *        (an index into the point arrays): the vertex is that point's
+ *        (s, t), but for boundary vertices of a run with smooth values,
+ *        which lie up to frond_leaf_report::margin_gap beyond it, out at
+ *        the blade's edge.
+ * @param L the pipeline
+ * @return frond_mesh_npoints(frond_leaf_mesh()) indices, owned by @p L;
+ *         NULL before a run
+ */
+const frond_index *frond_leaf_node_sources(const frond_leaf *L);
 /**
  * @brief The node values of w, one per mesh vertex.
  * @param L the pipeline

@@ -377,6 +377,10 @@ const double *frond_leaf_points_distance(const frond_leaf *L)
 {
   return L && L->have_result ? L->dist : NULL;
 }
+const frond_index *frond_leaf_node_sources(const frond_leaf *L)
+{
+  return L && L->have_result ? L->node_point : NULL;
+}
 const double *frond_leaf_node_points(const frond_leaf *L)
 {
   return L && L->have_result ? L->node_uvw : NULL;
@@ -577,36 +581,40 @@ static double domain_spacing(frond_leaf *L, const frond__grid *g, const double *
   return h;
 }
 
-/* The node values of coordinate c (0, 1, 2: u, v, w) into node_uvw: the
- * nodes' own (raw), the greedy insertion's smoothed heights (target, w
- * only), or a local quadratic of the coordinate over the domain. */
+/* The node values of coordinate c (0, 1, 2: u, v, w) into node_uvw at the
+ * nodes' positions xy (2 nn: a node's own parameters, or moved out to the
+ * margin): the nodes' own coordinates (raw), the greedy insertion's
+ * smoothed heights (target, w only, unmoved nodes), or a local quadratic of
+ * the coordinate over the domain at the position. */
 static frond_status node_values(frond_leaf *L, const frond__grid *g, const double *dom, int c,
-                                const double *target, frond_index nn)
+                                const double *target, frond_index nn, const double *xy)
 {
-  double *v = frond__malloc_array(nn, sizeof *v), *col = NULL;
-  if (!v) return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  double *v = frond__malloc_array(nn, sizeof *v);
+  double *aug = frond__malloc_array(3 * (L->n + nn), sizeof *aug);
+  frond_index *q = frond__malloc_array(nn, sizeof *q);
   frond_status st = FROND_OK;
+  if (!v || !aug || !q) {
+    free(v), free(aug), free(q);
+    return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  }
   if (L->raw_values) {
     for (frond_index i = 0; i < nn; i++) v[i] = L->uvw[3 * L->node_point[i] + c];
-  } else if (target && c == 2) {
-    for (frond_index i = 0; i < nn; i++) v[i] = target[L->node_point[i]];
   } else {
-    const double *d = dom;
-    if (c != 2) { /* (s, t, u) or (s, t, v) */
-      col = frond__malloc_array(3 * L->n, sizeof *col);
-      if (!col) {
-        free(v);
-        return frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
-      }
-      for (frond_index i = 0; i < L->n; i++)
-        col[3 * i] = dom[3 * i], col[3 * i + 1] = dom[3 * i + 1], col[3 * i + 2] = L->uvw[3 * i + c];
-      d = col;
+    /* the points as (s, t, coordinate), then the positions to query: the
+     * grid g holds the points only */
+    for (frond_index i = 0; i < L->n; i++)
+      aug[3 * i] = dom[3 * i], aug[3 * i + 1] = dom[3 * i + 1], aug[3 * i + 2] = L->uvw[3 * i + c];
+    for (frond_index i = 0; i < nn; i++)
+      aug[3 * (L->n + i)] = xy[2 * i], aug[3 * (L->n + i) + 1] = xy[2 * i + 1], q[i] = L->n + i;
+    st = frond__leaf_smooth(g, aug, L->smooth_k, nn, q, v, &L->err);
+    for (frond_index i = 0; target && c == 2 && i < nn; i++) {
+      const double *own = L->param + 2 * L->node_point[i];
+      if (xy[2 * i] == own[0] && xy[2 * i + 1] == own[1]) v[i] = target[L->node_point[i]];
     }
-    st = frond__leaf_smooth(g, d, L->smooth_k, nn, L->node_point, v, &L->err);
   }
   for (frond_index i = 0; i < nn && st == FROND_OK; i++)
     L->node_uvw[3 * i + c] = isfinite(v[i]) ? v[i] : L->uvw[3 * L->node_point[i] + c];
-  free(v), free(col);
+  free(v), free(aug), free(q);
   return st;
 }
 
@@ -883,6 +891,7 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   double *pts = NULL, *xy = NULL, *target = NULL, *loo = NULL, *nodexy = NULL, *uniq = NULL;
   double *dom = NULL, *nres = NULL;
   frond__kdtree *tree = NULL;
+  frond_mesh *inner = NULL; /* the mesh before its boundary moved out to the edge */
   unsigned char *keep = NULL, *inside = NULL;
   frond_index *loop = NULL, *nodes = NULL, *tri = NULL, nloop = 0, nnodes = 0, ntri = 0;
   frond__grid *g = NULL;
@@ -1022,24 +1031,41 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   if (st != FROND_OK) goto done;
   step_end(clk);
 
-  /* 6. node values, every coordinate the surface has as a function */
+  /* 6. the mesh out to the blade's edge (smoothed values: raw ones are
+   * the nodes' own), and the node values of every coordinate the surface
+   * has as a function */
   clk = step_begin(L, "values");
   L->node_point = nodes;
   nodes = NULL;
   L->node_values = frond__malloc_array(nnodes, sizeof *L->node_values);
   L->node_uvw = frond__malloc_array(3 * nnodes, sizeof *L->node_uvw);
   nodexy = frond__malloc_array(2 * nnodes, sizeof *nodexy);
-  if (!L->node_values || !L->node_uvw || !nodexy) NOMEM();
-  for (int c = R->parametric ? 0 : 2; c < 3; c++)
-    if ((st = node_values(L, g, dom, c, greedy ? target : NULL, nnodes)) != FROND_OK) goto done;
+  double *edgexy = frond__malloc_array(2 * nnodes, sizeof *edgexy);
+  if (!L->node_values || !L->node_uvw || !nodexy || !edgexy) {
+    free(edgexy);
+    NOMEM();
+  }
   for (frond_index i = 0; i < nnodes; i++) {
     const double *q = L->param + 2 * L->node_point[i];
-    L->node_values[i] = L->node_uvw[3 * i + 2];
-    if (!R->parametric) L->node_uvw[3 * i] = q[0], L->node_uvw[3 * i + 1] = q[1];
     nodexy[2 * i] = q[0], nodexy[2 * i + 1] = q[1];
   }
-  if ((st = frond_mesh_from_triangles(&L->mesh, nnodes, nodexy, ntri, tri, &L->err)) != FROND_OK)
-    goto done;
+  R->margin_gap = frond__leaf_margin_gap(g, dom, nloop, loop);
+  st = frond_mesh_from_triangles(&inner, nnodes, nodexy, ntri, tri, &L->err);
+  frond_index moved = 0;
+  /* a given boundary is the edge: the mesh stays inside it */
+  if (st == FROND_OK && !L->raw_values && L->boundary != LEAF_BOUNDARY_GIVEN &&
+      (moved = frond__leaf_extend_margin(inner, R->margin_gap, edgexy)) < 0)
+    st = frond__fail(&L->err, FROND_ERR_NOMEM, "out of memory");
+  if (st == FROND_OK && moved == 0) memcpy(edgexy, nodexy, (size_t)(2 * nnodes) * sizeof *edgexy);
+  for (int c = R->parametric ? 0 : 2; c < 3 && st == FROND_OK; c++)
+    st = node_values(L, g, dom, c, greedy ? target : NULL, nnodes, edgexy);
+  for (frond_index i = 0; i < nnodes && st == FROND_OK; i++) {
+    L->node_values[i] = L->node_uvw[3 * i + 2];
+    if (!R->parametric) L->node_uvw[3 * i] = edgexy[2 * i], L->node_uvw[3 * i + 1] = edgexy[2 * i + 1];
+  }
+  if (st == FROND_OK) st = frond_mesh_from_triangles(&L->mesh, nnodes, edgexy, ntri, tri, &L->err);
+  free(edgexy);
+  if (st != FROND_OK) goto done;
   step_end(clk);
 
   /* 7. fit: w(s, t), and u(s, t), v(s, t) for a parametric surface */
@@ -1062,18 +1088,27 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   R->triangulation_points = nnodes;
   R->triangles = ntri;
   if ((st = frond__leaf_score(L, loo, nres)) != FROND_OK) goto done;
-  /* the band between the outline and the blade's edge, at the mean slope */
-  R->margin_gap = frond__leaf_margin_gap(g, dom, nloop, loop);
-  R->projected_area_margin = area + perim * R->margin_gap + M_PI * R->margin_gap * R->margin_gap;
-  R->surface_area_margin = R->surface_area + (R->projected_area > 0
-                                                  ? R->surface_area / R->projected_area
-                                                  : 1) * (R->projected_area_margin - R->projected_area);
+  if (moved > 0) {
+    /* the surface reaches the edge: its area is the unbiased one, and the
+     * area without the band is over the mesh of the nodes' own places */
+    R->surface_area_margin = R->surface_area, R->projected_area_margin = R->projected_area;
+    if ((st = frond__leaf_area(L, inner, &R->surface_area, &R->projected_area, &L->err)) != FROND_OK)
+      goto done;
+  } else {
+    /* raw values (or no room to move): the band between the outline and
+     * the blade's edge added at the mean slope */
+    R->projected_area_margin = area + perim * R->margin_gap + M_PI * R->margin_gap * R->margin_gap;
+    R->surface_area_margin =
+        R->surface_area + (R->projected_area > 0 ? R->surface_area / R->projected_area : 1) *
+                              (R->projected_area_margin - R->projected_area);
+  }
   step_end(clk);
   L->have_result = 1;
 
 done:
   frond__grid_destroy(&g);
   frond__kdtree_destroy(&tree);
+  frond_mesh_destroy(&inner);
   free(pts), free(xy), free(target), free(loo), free(nodexy), free(keep), free(inside), free(uniq);
   free(dom), free(nres);
   free(loop), free(nodes), free(tri);

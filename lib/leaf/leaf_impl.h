@@ -272,6 +272,14 @@ frond_status frond__leaf_nearest(const frond_leaf *L, frond_index n, const doubl
                                  const double *start, double *dist, double *nearest,
                                  frond_error *err);
 
+/* ---- margin.c --------------------------------------------------------------- */
+
+/* The vertices of mesh m (counter-clockwise triangles) into xy (2 nn), the
+ * boundary ones moved out by gap along the outline's outward normal (less
+ * where a triangle would lose over 70% of its area); the number moved, -1
+ * out of memory (xy then unset). */
+frond_index frond__leaf_extend_margin(const frond_mesh *m, double gap, double *xy);
+
 /* ---- display.c -------------------------------------------------------------- */
 
 /* The run's surface refined for display (frond_leaf_display()), with each
@@ -288,5 +296,10 @@ frond_status frond__leaf_surface_display(const frond_leaf *L, int refine, frond_
  * noise_rms, normal_residuals (frond__leaf_normal_residuals) noise_normal. */
 frond_status frond__leaf_score(frond_leaf *L, const double *loo_residuals,
                                const double *normal_residuals);
+
+/* The run's surface area over mesh m (its triangles in (s, t), within the
+ * fitted mesh) and m's own area in (s, t). */
+frond_status frond__leaf_area(const frond_leaf *L, const frond_mesh *m, double *area,
+                              double *domain_area, frond_error *err);
 
 #endif

@@ -28,10 +28,9 @@ static const double quad_w[7] = {0.225,
  * (sqrt(1 + |grad w|^2) for a height field), each triangle split at its
  * centroid into the Clough-Tocher micro triangles, on each of which every
  * coordinate is one cubic. */
-static frond_status surface_area(const frond_leaf *L, double *area, double *projected,
-                                 frond_error *err)
+frond_status frond__leaf_area(const frond_leaf *L, const frond_mesh *m, double *area,
+                              double *projected, frond_error *err)
 {
-  const frond_mesh *m = L->mesh;
   frond_index nt = frond_mesh_ntriangles(m);
   const frond_index *tri = frond_mesh_triangles(m);
   const double *xy = frond_mesh_xy(m);
@@ -180,7 +179,8 @@ frond_status frond__leaf_score(frond_leaf *L, const double *loo, const double *n
   R->boundary_points = 0;
   for (frond_index i = 0; i < nn; i++) R->boundary_points += onb[i];
   free(onb);
-  if ((st = surface_area(L, &R->surface_area, &R->projected_area, &L->err)) != FROND_OK) goto done;
+  if ((st = frond__leaf_area(L, L->mesh, &R->surface_area, &R->projected_area, &L->err)) != FROND_OK)
+    goto done;
   across(L, dist, normal_res, P); /* P: scratch now */
   L->dist = dist;
   dist = NULL;

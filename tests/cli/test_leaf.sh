@@ -140,12 +140,26 @@ EXPECT_STATUS=2 expect_fail "droplet with zero gravity" "gravity" -- "$FROND" dr
 # a folded scan: a cylinder wrapped 300 degrees is not a height field over any plane
 awk 'BEGIN { for (i = 0; i < 3000; i++) { t = 5.2 * (i % 60) / 60; y = int(i / 60)
   printf "%.9g %.9g %.9g\n", 10 * cos(t) + 0.01 * (i % 7), y, 10 * sin(t) } }' >"$TMP/curl.xyz"
-expect_fail "a curled scan is refused, saying how much folds" "folds over its least-squares plane" -- \
-  "$FROND" leaf "$TMP/curl.xyz" --out "$TMP/g"
+expect_fail "a curled scan asked to be a height field is refused, saying how much folds" \
+  "folds over its least-squares plane" -- "$FROND" leaf "$TMP/curl.xyz" --surface height --out "$TMP/g"
+check "  and the message names the option that fits it" \
+  bash -c "'$FROND' leaf '$TMP/curl.xyz' --surface height --out '$TMP/g' 2>&1 | grep -q 'surface parametric'"
+expect_ok "a curled scan is fitted as a parametric surface by default" -- \
+  "$FROND" leaf "$TMP/curl.xyz" --out "$TMP/gc"
+check "  report.json says parametric" grep -q '"surface": "parametric"' "$TMP/gc/report.json"
+# the cylinder's area: radius 10, 5.2 rad (the points' 0..5.113 plus the margin), 49 mm tall
+check "  its area within 3% of the cylinder's" \
+  awk -v a="$(json "$TMP/gc/report.json" surface_area_margin)" 'BEGIN { c = 10 * 5.2 * 50; exit !(a > 0.97 * c && a < 1.03 * c) }'
+check "  nodes.txt has s t u v w" awk '!/^#/ { if (NF != 5) bad = 1 } END { exit bad }' "$TMP/gc/nodes.txt"
+expect_ok "droplets on the parametric surface" -- "$FROND" droplet "$TMP/gc" --starts 4
+check "  four paths written" test "$(grep -c '^# path [0-9]' "$TMP/gc/droplets.txt")" -eq 4
+EXPECT_STATUS=2 expect_fail "--surface takes auto, height or parametric" "surface" -- \
+  "$FROND" leaf "$TMP/curl.xyz" --surface sideways --out "$TMP/g"
 
 # a rolled synthetic leaf (--curl R): the unrolled scan (same --bend, same seed) rolled, its
 # outliers where they were, the same sigma, the blade's true area in the header; its margins
-# turn 133 degrees, so leaf refuses it; a roll that would fold the blade is refused
+# turn 133 degrees, so leaf fits it as a parametric surface (area within 2% of the true one);
+# a roll that would fold the blade is refused
 expect_ok "synth-leaf --curl 10 --bend 0.003" -- \
   "$FROND" synth-leaf --seed 11 --curl 10 --bend 0.003 --out "$TMP/roll.xyz" --truth "$TMP/rollt.xyz"
 expect_ok "synth-leaf --bend 0.003 (unrolled)" -- \
@@ -169,8 +183,14 @@ check "  scan and truth headers carry one true_area" \
 check "  true_area: positive, below the unrolled leaf's (the roll shortens the raised blade)" \
   awk -v r="$(header true_area "$TMP/roll.xyz")" -v f="$(header true_area "$TMP/flat.xyz")" \
   'BEGIN { exit !(r > 1000 && f > r) }'
-expect_fail "leaf refuses the rolled scan" "folds over its least-squares plane" -- \
-  "$FROND" leaf "$TMP/roll.xyz" --out "$TMP/g"
+expect_ok "leaf fits the rolled scan" -- "$FROND" leaf "$TMP/roll.xyz" --out "$TMP/gr" --truth "$TMP/rollt.xyz"
+check "  as a parametric surface" grep -q '"surface": "parametric"' "$TMP/gr/report.json"
+check "  its area within 2% of true_area" \
+  awk -v a="$(json "$TMP/gr/report.json" surface_area_margin)" -v t="$(header true_area "$TMP/roll.xyz")" \
+  'BEGIN { exit !(a > 0.98 * t && a < 1.02 * t) }'
+check "  within 0.4 sigma of the truth" \
+  awk -v d="$(json "$TMP/gr/report.json" truth_distance_sigmas)" 'BEGIN { exit !(d > 0 && d <= 0.4) }'
+check "  only the 3 outliers removed" test "$(json "$TMP/gr/report.json" outliers_removed)" -eq 3
 EXPECT_STATUS=2 expect_fail "synth-leaf refuses a roll so tight the margins would meet" \
   "curl 5 mm rolls too tight: the margin" -- "$FROND" synth-leaf --curl 5 --out "$TMP/tight.xyz"
 check "  and writes nothing" test ! -e "$TMP/tight.xyz"
@@ -290,8 +310,13 @@ if [ -e "$FROND_DATA/leaves/soybean-20190508T043118-pot1_15.xyz" ]; then
   done
   check "pot1_36: scaled RMS unchanged to 1e-3" \
     same_rel "$(json "$TMP/r36/report.json" scaled_rms)" "$(json "$TMP/m36/report.json" scaled_rms)" 1e-3
-  expect_fail "curled sugar beet refused" "folds" -- \
-    "$FROND" leaf "$FROND_DATA/leaves/sugarbeet-20170829T010129-pot1_1.xyz" --out "$TMP/s"
+  for s in sugarbeet-20170829T010129-pot1_1 sugarbeet-20170904T115033-pot1_7; do
+    expect_ok "curled sugar beet $s fitted" -- "$FROND" leaf "$FROND_DATA/leaves/$s.xyz" --out "$TMP/s"
+    check "  parametric, within 1.0 noise floors (robust), at most 3% beyond 5 floors" \
+      awk -v d="$(json "$TMP/s/report.json" distance_robust)" -v f="$(json "$TMP/s/report.json" noise_normal)" \
+      -v far="$(json "$TMP/s/report.json" far_share)" -v p="$(grep -c '"surface": "parametric"' "$TMP/s/report.json")" \
+      'BEGIN { exit !(p == 1 && d <= f && far <= 0.03) }'
+  done
 else
   echo "# skipped the real scans: $FROND_DATA/leaves not found"
 fi
