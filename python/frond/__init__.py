@@ -49,7 +49,7 @@ from ._leaf import LeafResult, SyntheticScan, leaf, synth_leaf, synth_leaf_area
 __version__ = _version()
 """The version of the libfrond the package binds ("MAJOR.MINOR.PATCH")."""
 
-#: Point roles in :func:`leaf`'s ``role`` array.
+#: Point roles in :func:`leaf`'s ``points_role`` array.
 leaf_roles = {"tested": 0, "node": 1, "outside": 2}
 
 __all__ = ["Interpolator", "RBF", "Mesh", "shape", "ShapeResult", "compare", "holdout_split",

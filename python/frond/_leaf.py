@@ -23,44 +23,73 @@ _REPORT_SCALARS = [name for name, _ in _lib.LeafReport._fields_
 _REPORT_INTS = {"boundary_points", "points_tested", "triangulation_points", "outside_points",
                 "triangles", "points", "outliers_removed", "petiole_removed",
                 "duplicates_removed", "isolated_removed"}
+_REPORT_BOOLS = {"parametric", "flattening_refused"}
 
 
 class LeafResult(collections.abc.Mapping):
     """The result of :func:`leaf`: the report and arrays as a read-only mapping.
 
+    A leaf is fitted either as a height field w(u, v) over its least-squares
+    plane, or (``parametric`` true: a leaf that curls, folds or turns steep,
+    option ``surface``) as a parametric surface: the cleaned points flattened
+    to parameters (s, t), and u(s, t), v(s, t), w(s, t) each fitted on one
+    mesh over (s, t).  For a height field (s, t) = (u, v).
+
     Keys
     ----
     Report (``frond_leaf_report``, the figures of report.json):
         ``scaled_rms``, ``scaled_max`` (errors at the tested scan points over
-        the range of their heights: the seed's Table 1), ``rms``,
+        the range of their heights: the seed's Table 1; for a parametric fit
+        distances along the surface's normal), ``rms``,
         ``max_error``, ``height_range``, ``noise_floor``, ``noise_rms``,
-        ``surface_area``, ``projected_area`` (over the mesh),
+        ``surface_area``, ``projected_area`` (over the mesh; for a parametric
+        fit the area of the mesh in (s, t)),
         ``surface_area_margin``, ``projected_area_margin`` (with the band
         between the outline and the blade's edge, ``margin_gap`` wide: the
         unbiased areas), ``distance_rms``, ``distance_robust``,
         ``noise_normal``, ``far_share`` (the tested points' distances to the
         surface, their robust RMS, the local-quadric noise floor they compare
-        with, the share beyond 5 floors), ``fold_fraction``, ``edge``,
-        ``c``, ``truth_rms``, ``truth_sigma`` (floats; NaN when not
-        measured); ``boundary_points``, ``points_tested``,
+        with, the share beyond 5 floors), ``fold_fraction``,
+        ``steep_fraction`` (the share of points whose local normal lies over
+        60 degrees from the plane's), ``edge``, ``c``, ``truth_rms``,
+        ``truth_sigma``, ``truth_distance`` (the RMS distance of the true
+        points to the surface), ``area_distortion``, ``area_distortion_p95``,
+        ``angle_distortion``, ``angle_distortion_p95`` (the flattening's
+        median and 95th percentile of |log(area ratio)| and of the singular
+        value ratio less 1 over its triangles; 0 for a height field) (floats;
+        NaN when not measured); ``boundary_points``, ``points_tested``,
         ``triangulation_points``, ``outside_points``, ``triangles``,
         ``points``, ``outliers_removed`` (``isolated_removed`` of them with
         no close neighbours), ``petiole_removed``, ``duplicates_removed``
         (ints); ``origin`` (3,), ``rotation`` (3, 3)
         (``uvw = rotation @ (xyz - origin)``); ``scheme`` (str);
-        ``raw_values`` (bool).
+        ``raw_values``, ``parametric`` (a parametric fit),
+        ``flattening_refused`` (``surface='auto'`` found the leaf steep but
+        its flattening distorted areas too much, and fitted a height field)
+        (bools).
     Arrays (copies; plane frame u, v, w unless said otherwise):
         ``points_uvw`` (p, 3) the scan points kept after cleaning,
-        ``points_fit`` (p,) the fitted height there (NaN outside the mesh),
+        ``points_fit`` (p,) the fitted height there (NaN outside the mesh;
+        for a parametric fit the w of the point's nearest surface point),
+        ``points_param`` (p, 2) each kept point's parameters (s, t) (its
+        place on the flattened leaf; its (u, v) for a height field),
+        ``points_nearest`` (p, 3) its nearest point on the surface (NaN where
+        none was found), ``points_distance`` (p,) its signed distance to the
+        surface along the normal there (+ on the normal's side: +w for a
+        height field; NaN where no nearest point was found),
         ``points_role`` (p,) uint8 (``frond.leaf_roles``: 0 tested, 1 node,
-        2 outside), ``points_source`` (p,) each kept point's index in the scan; ``tested`` (k, 3) the tested
-        points; ``nodes`` (t, 3) the surface's vertices (u, v and the node
-        value); ``mesh_triangles`` (s, 3) its triangles (vertex indices);
-        ``outline`` (o, 2) the outline polygon; ``removed`` (r, 3) the
-        removed points (outliers, petiole) in scanner coordinates.
+        2 outside), ``points_source`` (p,) each kept point's index in the
+        scan; ``tested`` (k, 3) the tested points; ``nodes`` (t, 3) the
+        surface's points at the mesh's vertices (for a height field u, v and
+        the node value); ``nodes_param`` (t, 2) the mesh's vertices, the
+        nodes' (s, t) (their (u, v) for a height field); ``mesh_triangles``
+        (s, 3) its triangles (vertex indices); ``outline`` (o, 2) the outline
+        polygon in (s, t) (the plane's (u, v) for a height field);
+        ``removed`` (r, 3) the removed points (outliers, petiole) in scanner
+        coordinates.
 
-    Methods :meth:`write`, :meth:`display` and :meth:`evaluate` use the fitted
-    pipeline, which the object keeps.
+    Methods :meth:`write`, :meth:`display`, :meth:`surface_points` and
+    :meth:`evaluate` use the fitted pipeline, which the object keeps.
     """
 
     def __init__(self, handle, finalizer):
@@ -70,7 +99,8 @@ class LeafResult(collections.abc.Mapping):
         d = {}
         for name in _REPORT_SCALARS:
             v = getattr(r, name)
-            d[name] = int(v) if name in _REPORT_INTS else float(v)
+            d[name] = (int(v) if name in _REPORT_INTS else bool(v) if name in _REPORT_BOOLS
+                       else float(v))
         d["origin"] = np.array(r.origin[:], dtype=np.float64)
         d["rotation"] = np.array(r.rotation[:], dtype=np.float64).reshape(3, 3)
         d["scheme"] = _lib.text(r.scheme)
@@ -78,6 +108,10 @@ class LeafResult(collections.abc.Mapping):
         p = L.frond_leaf_npoints(handle)
         d["points_uvw"] = _arrays.copy_doubles(L.frond_leaf_points_uvw(handle), 3 * p, (p, 3))
         d["points_fit"] = _arrays.copy_doubles(L.frond_leaf_points_fit(handle), p, (p,))
+        d["points_param"] = _arrays.copy_doubles(L.frond_leaf_points_param(handle), 2 * p, (p, 2))
+        d["points_nearest"] = _arrays.copy_doubles(L.frond_leaf_points_nearest(handle), 3 * p,
+                                                   (p, 3))
+        d["points_distance"] = _arrays.copy_doubles(L.frond_leaf_points_distance(handle), p, (p,))
         role = L.frond_leaf_points_role(handle)
         d["points_role"] = (np.ctypeslib.as_array(role, shape=(p,)).copy() if p and role
                      else np.empty(0, dtype=np.uint8))
@@ -87,10 +121,9 @@ class LeafResult(collections.abc.Mapping):
         if mesh:
             m = mesh_arrays(mesh)
             nv = m.vertices.shape[0]
-            nodes = np.empty((nv, 3), dtype=np.float64)
-            nodes[:, :2] = m.vertices
-            nodes[:, 2] = _arrays.copy_doubles(L.frond_leaf_node_values(handle), nv, (nv,))
-            d["nodes"] = nodes
+            # the surface's points at the mesh's vertices, whose (s, t) are nodes_param
+            d["nodes"] = _arrays.copy_doubles(L.frond_leaf_node_points(handle), 3 * nv, (nv, 3))
+            d["nodes_param"] = m.vertices
             d["mesh_triangles"] = m.triangles
         uv = _lib.c_double_p()
         no = L.frond_leaf_outline(handle, ctypes.byref(uv))
@@ -151,7 +184,9 @@ class LeafResult(collections.abc.Mapping):
         Returns
         -------
         vertices : ndarray, shape (v, 3)
-            Plane-frame points of the surface (u, v, height).
+            Plane-frame points of the surface (u, v, height; for a
+            parametric fit the surface's points over the refined mesh in
+            (s, t)).
         normals : ndarray, shape (v, 3)
             Unit normals there.
         triangles : ndarray, shape (t, 3)
@@ -174,15 +209,51 @@ class LeafResult(collections.abc.Mapping):
             for p in (uvw, nor, tri):
                 L.frond_free(ctypes.cast(p, ctypes.c_void_p))
 
+    def surface_points(self, st, normals=False):
+        """The fitted surface's points (and unit normals) at parameters (frond_leaf_evaluate).
+
+        Parameters
+        ----------
+        st : array_like, shape (..., 2)
+            Parameters (s, t) on the mesh (``points_param``, ``nodes_param``);
+            for a height field the plane-frame (u, v).
+        normals : bool, optional
+            Also return the unit normals (S_s x S_t normalised; +w for a
+            height field).
+
+        Returns
+        -------
+        points : ndarray
+            Shape st.shape[:-1] + (3,): surface points (u, v, w) in the plane
+            frame; NaN rows outside the mesh.
+        normals : ndarray
+            With ``normals=True``, the same shape; NaN rows outside.
+        """
+        q, shape = _arrays.queries((st,))
+        m = q.shape[0]
+        uvw = np.empty((m, 3), dtype=np.float64)
+        nrm = np.full((m, 3), np.nan) if normals else None
+        rc = L.frond_leaf_evaluate(self._h, m, _lib.dptr(q), _lib.dptr(uvw), _lib.dptr(nrm))
+        if rc != 0:
+            _errors.check(rc, "")
+        if normals:
+            return uvw.reshape(shape + (3,)), nrm.reshape(shape + (3,))
+        return uvw.reshape(shape + (3,))
+
     def evaluate(self, uv, gradient=False):
-        """The fitted surface's height (and gradient) at plane-frame points.
+        """The fitted w (and its gradient) over the mesh's plane.
+
+        For a height field the surface's height at plane-frame points (u, v);
+        for a parametric fit the coordinate w(s, t) at parameters (s, t) (the
+        whole surface point is :meth:`surface_points`).
 
         Parameters
         ----------
         uv : array_like, shape (..., 2)
-            Points in the plane frame.
+            Points of the mesh's plane: (u, v) for a height field, (s, t) for
+            a parametric fit.
         gradient : bool, optional
-            Also return (dw/du, dw/dv).
+            Also return (dw/du, dw/dv) (parametric: (dw/ds, dw/dt)).
 
         Returns
         -------
@@ -217,7 +288,10 @@ def leaf(scan, *, boundary=None, truth=None, sigma=None, **options):
     """Run the leaf pipeline on a scan: from raw points to a measured C1 surface.
 
     The steps of ``frond leaf``: clean (outliers, petiole), least-squares
-    plane and fold test, outline, nodes, node values, fit, score.
+    plane and fold test, outline, nodes, node values, fit, score.  A leaf
+    that folds over its plane or turns steep is flattened to parameters
+    (s, t) and fitted as a parametric surface (u, v and w each over (s, t);
+    ``result["parametric"]``), unless ``surface='height'`` is asked for.
 
     Parameters
     ----------
@@ -235,7 +309,13 @@ def leaf(scan, *, boundary=None, truth=None, sigma=None, **options):
     **options
         frond_leaf's options (``frond leaf --option``), e.g. ``scheme``,
         ``values`` (``'smooth'``/``'raw'``), ``nodes``, ``edge``,
-        ``node_fraction``, ``petiole`` (bool), ``outliers``, ``threads``, and
+        ``node_fraction``, ``petiole`` (bool), ``outliers``, ``threads``,
+        ``surface`` (``'auto'``, the default: parametric when more than
+        ``fold.max`` of the points fold or more than ``steep.max`` are
+        steep, unless the flattening would distort areas too much;
+        ``'height'``: always a height field w(u, v), refusing a leaf that
+        folds; ``'parametric'``: always flattened and fitted over (s, t)),
+        and keys with a dot as ``**{"fold.max": 0.1, "steep.max": 0.1}``,
         ``fit.KEY`` for the fit: ``**{"fit.local.neighbors": 20}``.
 
     Returns
@@ -246,8 +326,9 @@ def leaf(scan, *, boundary=None, truth=None, sigma=None, **options):
     Raises
     ------
     ValueError
-        An unknown option or bad value, too few points, a curled scan that
-        folds over its plane (frond's message says how much folds).
+        An unknown option or bad value, too few points, with
+        ``surface='height'`` a curled scan that folds over its plane
+        (frond's message says how much folds).
     RuntimeError
         A failed fit.
 
@@ -432,7 +513,9 @@ def synth_leaf_area(seed=1, *, points=None, length=None, width=None, fold=None, 
 
     The area of the folded, bent, undulating and rolled blade (the petiole
     excluded), in mm^2, to a relative accuracy better than 1e-9: the
-    reference for a fitted surface's area (``frond.leaf(...)["surface_area"]``).
+    reference for a fitted surface's area (``frond.leaf(...)["surface_area_margin"]``,
+    which adds the band between the outline and the blade's edge to
+    ``surface_area``).
     It is what ``frond synth-leaf`` writes as ``true_area=`` in its header.
 
     Parameters

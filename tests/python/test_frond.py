@@ -372,6 +372,150 @@ class OtherCommands(unittest.TestCase):
         self.assertLess(area, frond.synth_leaf_area(seed=5, bend=0.003))
 
 
+class LeafSurfaces(unittest.TestCase):
+    """A rolled leaf fitted as a parametric surface, a flat one as a height field."""
+
+    KW = dict(seed=4, points=2000, curl=10.0)
+
+    @classmethod
+    def setUpClass(cls):
+        scan, truth, sigma = frond.synth_leaf(**cls.KW)
+        cls.sigma = sigma
+        cls.rolled = frond.leaf(scan, truth=truth, sigma=sigma)  # the defaults: surface auto
+        flat_kw = dict(cls.KW, curl=0.0)
+        cls.flat_scan = frond.synth_leaf(**flat_kw).scan
+        cls.flat = frond.leaf(cls.flat_scan)
+        cls.flat_area = frond.synth_leaf_area(**flat_kw)
+
+    def test_report_fields(self):
+        r = self.rolled
+        self.assertIs(r["parametric"], True)
+        self.assertIs(r["flattening_refused"], False)
+        self.assertIs(self.flat["parametric"], False)
+        self.assertIs(self.flat["flattening_refused"], False)
+        # the rolled blade folds and turns steep over its plane; the flat one does neither
+        self.assertGreater(r["fold_fraction"], 0.05)
+        self.assertGreater(r["steep_fraction"], 0.05)
+        self.assertEqual(self.flat["steep_fraction"], 0.0)
+        # a flattening keeps areas and angles nearly, but not exactly
+        self.assertTrue(0 < r["area_distortion"] <= r["area_distortion_p95"] < 0.1,
+                        (r["area_distortion"], r["area_distortion_p95"]))
+        self.assertTrue(0 < r["angle_distortion"] <= r["angle_distortion_p95"] < 0.2,
+                        (r["angle_distortion"], r["angle_distortion_p95"]))
+        for key in ("area_distortion", "area_distortion_p95", "angle_distortion",
+                    "angle_distortion_p95"):
+            self.assertEqual(self.flat[key], 0.0, key)
+        self.assertTrue(0 < r["truth_distance"] < self.sigma, r["truth_distance"])
+        self.assertTrue(np.isnan(self.flat["truth_distance"]))  # no truth given
+        # every field where the C struct has it: report.json holds the same numbers
+        with TempDir() as d:
+            r.write(d)
+            with open(os.path.join(d, "report.json")) as f:
+                rep = json.load(f)
+        self.assertEqual(rep["surface"], "parametric")
+        for key in ("area_distortion", "area_distortion_p95", "angle_distortion",
+                    "angle_distortion_p95", "steep_fraction", "truth_distance", "far_share",
+                    "surface_area_margin", "truth_rms"):
+            self.assertEqual(r[key], rep[key], key)
+        self.assertEqual(int(r["flattening_refused"]), rep["flattening_refused"])
+
+    def test_rolled_area(self):
+        area = frond.synth_leaf_area(**self.KW)
+        self.assertLess(abs(self.rolled["surface_area_margin"] / area - 1), 0.02,
+                        (self.rolled["surface_area_margin"], area))
+        self.assertLess(abs(self.flat["surface_area_margin"] / self.flat_area - 1), 0.02)
+        # the rolled blade's fit is no flat leaf's over the same plane
+        self.assertLess(self.rolled["surface_area_margin"], 0.9 * self.flat_area)
+
+    def test_nearest_and_distance(self):
+        r = self.rolled
+        p = r["points_uvw"].shape[0]
+        self.assertEqual(r["points_param"].shape, (p, 2))
+        self.assertEqual(r["points_nearest"].shape, (p, 3))
+        self.assertEqual(r["points_distance"].shape, (p,))
+        tested = r["points_role"] == frond.leaf_roles["tested"]
+        near = r["points_nearest"][tested]
+        dist = r["points_distance"][tested]
+        self.assertTrue(np.isfinite(near).all())
+        self.assertTrue(np.isfinite(dist).all())
+        # a parametric fit's points_fit is the w of the nearest surface point
+        np.testing.assert_array_equal(r["points_fit"][tested], near[:, 2])
+        # the distance is along the unit normal at the nearest point: never longer than the
+        # offset, and equal to it where the nearest point is a foot point (all but a few,
+        # whose search stopped at the mesh's edge)
+        off = np.linalg.norm(r["points_uvw"][tested] - near, axis=1)
+        self.assertTrue(np.all(np.abs(dist) <= off * (1 + 1e-12) + 1e-15))
+        same = np.abs(off - np.abs(dist)) <= 1e-9 * self.sigma
+        self.assertGreater(same.mean(), 0.99, same.mean())
+        self.assertGreater(np.abs(dist).max(), self.sigma)  # distances, not zeros
+        # its sign: + on the side of the normal (that at the point's own parameters)
+        _, nrm = r.surface_points(r["points_param"][tested], normals=True)
+        side = np.einsum("ij,ij->i", r["points_uvw"][tested] - near, nrm)
+        self.assertGreater(np.mean(np.sign(side) == np.sign(dist)), 0.99)
+
+    def test_surface_points_at_nodes(self):
+        r = self.rolled
+        nv = r["triangulation_points"]
+        self.assertEqual(r["nodes"].shape, (nv, 3))
+        self.assertEqual(r["nodes_param"].shape, (nv, 2))
+        # the mesh lies in (s, t), not over the plane's (u, v)
+        self.assertGreater(np.abs(r["nodes"][:, :2] - r["nodes_param"]).max(), 1.0)
+        # the nodes are interpolated: the surface at their points' parameters gives them back
+        node = r["points_role"] == frond.leaf_roles["node"]
+        st = r["points_param"][node]
+        order = np.lexsort(st.T[::-1])
+        vorder = np.lexsort(r["nodes_param"].T[::-1])
+        np.testing.assert_array_equal(st[order], r["nodes_param"][vorder])
+        scale = np.abs(r["nodes"]).max()
+        np.testing.assert_allclose(r.surface_points(st[order]), r["nodes"][vorder], rtol=0,
+                                   atol=1e-9 * scale)
+        # any shape (..., 2) -> (..., 3); unit normals; NaN off the mesh
+        grid = r["nodes_param"][:6].reshape(2, 3, 2)
+        pts, nrm = r.surface_points(grid, normals=True)
+        self.assertEqual(pts.shape, (2, 3, 3))
+        np.testing.assert_allclose(pts.reshape(-1, 3), r["nodes"][:6], rtol=0, atol=1e-9 * scale)
+        np.testing.assert_allclose(np.linalg.norm(nrm, axis=-1), 1, rtol=1e-12)
+        far = r.surface_points([[1e6, 1e6]], normals=True)
+        self.assertTrue(np.isnan(far[0]).all() and np.isnan(far[1]).all())
+        # evaluate: w(s, t) alone on a parametric fit
+        np.testing.assert_array_equal(r.evaluate(r["nodes_param"]),
+                                      r.surface_points(r["nodes_param"])[:, 2])
+        v, _, t = r.display(1)
+        self.assertEqual(t.shape, (r["triangles"], 3))
+        self.assertTrue(np.isfinite(v).all())
+
+    def test_flat_leaf_is_a_height_field(self):
+        r = self.flat
+        np.testing.assert_array_equal(r["points_param"], r["points_uvw"][:, :2])
+        np.testing.assert_array_equal(r["nodes"][:, :2], r["nodes_param"])
+        # the node values are the heights over the mesh's (u, v)
+        np.testing.assert_allclose(r["nodes"][:, 2], r.evaluate(r["nodes_param"]), rtol=0,
+                                   atol=1e-9 * np.abs(r["nodes"]).max())
+        np.testing.assert_array_equal(r.surface_points(r["nodes_param"])[:, :2], r["nodes_param"])
+        _, nrm = r.surface_points(r["nodes_param"], normals=True)
+        self.assertTrue(np.all(nrm[:, 2] > 0))  # +w
+        tested = r["points_role"] == frond.leaf_roles["tested"]
+        self.assertTrue(np.isfinite(r["points_nearest"][tested]).all())
+        # the distance's sign is that of the height over the fit
+        up = np.sign(r["points_uvw"][tested, 2] - r["points_fit"][tested])
+        self.assertGreater(np.mean(up == np.sign(r["points_distance"][tested])), 0.99)
+
+    def test_surface_option(self):
+        curled = frond.synth_leaf(**self.KW).scan
+        with self.assertRaises(ValueError) as cm:
+            frond.leaf(curled, surface="height")
+        self.assertTrue(str(cm.exception).startswith("the leaf folds over its least-squares "
+                                                     "plane"), str(cm.exception))
+        with self.assertRaises(ValueError) as cm:
+            frond.leaf(curled, surface="bogus")
+        self.assertEqual(str(cm.exception), "option surface: 'bogus' is not auto, height or "
+                                            "parametric")
+        forced = frond.leaf(self.flat_scan, surface="parametric")
+        self.assertIs(forced["parametric"], True)
+        self.assertGreater(np.abs(forced["points_param"] - forced["points_uvw"][:, :2]).max(), 0)
+        self.assertLess(abs(forced["surface_area_margin"] / self.flat_area - 1), 0.02)
+
+
 class Errors(unittest.TestCase):
     """Bad input raises the exception of its status, with frond's message."""
 
