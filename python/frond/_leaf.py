@@ -82,7 +82,10 @@ class LeafResult(collections.abc.Mapping):
         scan; ``tested`` (k, 3) the tested points; ``nodes`` (t, 3) the
         surface's points at the mesh's vertices (for a height field u, v and
         the node value); ``nodes_param`` (t, 2) the mesh's vertices, the
-        nodes' (s, t) (their (u, v) for a height field); ``mesh_triangles``
+        nodes' (s, t) (their (u, v) for a height field), the boundary
+        ones moved out by ``margin_gap`` to the blade's edge (smooth values);
+        ``nodes_source`` (t,) the kept point each node was chosen at;
+        ``mesh_triangles``
         (s, 3) its triangles (vertex indices); ``outline`` (o, 2) the outline
         polygon in (s, t) (the plane's (u, v) for a height field);
         ``removed`` (r, 3) the removed points (outliers, petiole) in scanner
@@ -124,6 +127,7 @@ class LeafResult(collections.abc.Mapping):
             # the surface's points at the mesh's vertices, whose (s, t) are nodes_param
             d["nodes"] = _arrays.copy_doubles(L.frond_leaf_node_points(handle), 3 * nv, (nv, 3))
             d["nodes_param"] = m.vertices
+            d["nodes_source"] = _arrays.copy_indices(L.frond_leaf_node_sources(handle), nv, (nv,))
             d["mesh_triangles"] = m.triangles
         uv = _lib.c_double_p()
         no = L.frond_leaf_outline(handle, ctypes.byref(uv))

@@ -253,6 +253,7 @@ _PROTOTYPES = {
     "frond_leaf_evaluate": (c_status, [ctypes.c_void_p, c_index, c_double_p, c_double_p,
                                        c_double_p]),
     "frond_leaf_node_points": (c_double_p, [ctypes.c_void_p]),
+    "frond_leaf_node_sources": (c_index_p, [ctypes.c_void_p]),
     "frond_leaf_display": (c_status, [ctypes.c_void_p, ctypes.c_int, c_index_p,
                                       ctypes.POINTER(c_double_p), ctypes.POINTER(c_double_p),
                                       c_index_p, ctypes.POINTER(c_index_p)]),

@@ -460,14 +460,17 @@ class LeafSurfaces(unittest.TestCase):
         self.assertEqual(r["nodes_param"].shape, (nv, 2))
         # the mesh lies in (s, t), not over the plane's (u, v)
         self.assertGreater(np.abs(r["nodes"][:, :2] - r["nodes_param"]).max(), 1.0)
-        # the nodes are interpolated: the surface at their points' parameters gives them back
-        node = r["points_role"] == frond.leaf_roles["node"]
-        st = r["points_param"][node]
-        order = np.lexsort(st.T[::-1])
-        vorder = np.lexsort(r["nodes_param"].T[::-1])
-        np.testing.assert_array_equal(st[order], r["nodes_param"][vorder])
+        # each node at its point's parameters, or (on the boundary) moved out to the edge by
+        # at most margin_gap; the nodes are interpolated: the surface gives them back
+        src = r["nodes_source"]
+        self.assertTrue((r["points_role"][src] == frond.leaf_roles["node"]).all())
+        self.assertEqual(len(set(src.tolist())), nv)
+        off = np.linalg.norm(r["points_param"][src] - r["nodes_param"], axis=1)
+        self.assertTrue((off <= r["margin_gap"] * (1 + 1e-9)).all())
+        self.assertGreater((off == 0).sum(), nv // 2)
+        self.assertGreater((off > 0).sum(), 10)  # the boundary moved
         scale = np.abs(r["nodes"]).max()
-        np.testing.assert_allclose(r.surface_points(st[order]), r["nodes"][vorder], rtol=0,
+        np.testing.assert_allclose(r.surface_points(r["nodes_param"]), r["nodes"], rtol=0,
                                    atol=1e-9 * scale)
         # any shape (..., 2) -> (..., 3); unit normals; NaN off the mesh
         grid = r["nodes_param"][:6].reshape(2, 3, 2)
