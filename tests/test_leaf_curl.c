@@ -279,6 +279,48 @@ START_TEST(a_height_field_refuses_a_roll)
 }
 END_TEST
 
+/* The parametric route does not depend on units or point order: a rolled
+ * blade scaled by 1e-150 and 1e50, and its points reversed, give the same
+ * counts and the same scaled figures (to 1e-4: Rippa's c moves with rounding). */
+START_TEST(the_parametric_fit_ignores_units_and_order)
+{
+  shape S = {ROLLED, 10, 40, 0.02, 3000};
+  unsigned long long s = 9;
+  motion m = random_motion(&s, 1);
+  double *xyz, *truth;
+  frond_index n;
+  sample(&S, sqrt(true_area(&S) / (double)S.points), 0.8, &s, &m, &xyz, &truth, &n);
+  double *q = malloc(sizeof(double) * 3 * (size_t)n);
+  frond_leaf_report ref = {0};
+  for (int run = 0; run < 4; run++) {
+    const double scale = run == 1 ? 1e-150 : run == 2 ? 1e50 : 1;
+    for (frond_index i = 0; i < n; i++) {
+      frond_index j = run == 3 ? n - 1 - i : i;
+      for (int d = 0; d < 3; d++) q[3 * i + d] = scale * xyz[3 * j + d];
+    }
+    frond_leaf *L = NULL;
+    ck_assert_int_eq(frond_leaf_create(&L, NULL), FROND_OK);
+    ck_assert_msg(frond_leaf_run(L, n, q) >= 0, "run %d: %s", run, frond_leaf_last_message(L));
+    const frond_leaf_report *r = frond_leaf_report_of(L);
+    ck_assert_int_eq(r->parametric, 1);
+    if (run == 0) {
+      ref = *r;
+    } else {
+      ck_assert_int_eq(r->triangulation_points, ref.triangulation_points);
+      ck_assert_int_eq(r->points_tested, ref.points_tested);
+      ck_assert_int_eq(r->outliers_removed, ref.outliers_removed);
+      ck_assert_msg(fabs(r->scaled_rms / ref.scaled_rms - 1) < 1e-4, "run %d: scaled RMS %.17g vs %.17g",
+                    run, r->scaled_rms, ref.scaled_rms);
+      ck_assert_msg(fabs(r->surface_area_margin / (scale * scale) / ref.surface_area_margin - 1) < 1e-4,
+                    "run %d: area", run);
+      ck_assert_msg(fabs(r->area_distortion - ref.area_distortion) < 1e-6, "run %d: distortion", run);
+    }
+    frond_leaf_destroy(&L);
+  }
+  free(q), free(xyz), free(truth);
+}
+END_TEST
+
 int main(void)
 {
   Suite *s = suite_create("leaf_curl");
@@ -287,6 +329,7 @@ int main(void)
   tcase_add_loop_test(tc, rolled_blades_meet_the_targets, 0, 3);
   tcase_add_test(tc, cupped_and_flat_blades_meet_the_targets);
   tcase_add_test(tc, a_height_field_refuses_a_roll);
+  tcase_add_test(tc, the_parametric_fit_ignores_units_and_order);
   suite_add_tcase(s, tc);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);
