@@ -3,7 +3,8 @@
  * gradients (no jumps where patches begin or end), gradients against
  * finite differences, convergence, coverage of clustered data and of its
  * empty corners, sites on a line, NaN outside the box and continuous
- * extrapolation, its options, MQ with a Rippa c per patch. */
+ * extrapolation, its options, MQ with a Rippa c per patch, a row with one
+ * site barely off it. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -369,6 +370,49 @@ START_TEST(plane_on_a_row_and_one_far_site)
 }
 END_TEST
 
+START_TEST(row_with_a_site_barely_off_it)
+{
+  /* a fuzzed set: 36 dyadic sites on one line and a 37th 2^-36 off it (3e-12
+   * of a patch radius), the data along the line not on a line.  The
+   * collinear patches' slope across then comes to 1e10 per patch radius,
+   * and the term was added after the fit: it is zero at the sites only to
+   * rounding, so the values there missed the data by 2e-6 with no warning.
+   * At any scale the fit meets its sites to its 1e-9 promise, or warns. */
+  enum { N = 37 };
+  static const unsigned char t16[N] = {143, 60,  117, 244, 250, 181, 134, 227, 123, 102,
+                                       222, 241, 30,  132, 20,  213, 174, 220, 42,  255,
+                                       216, 253, 128, 149, 137, 63,  3,   100, 140, 120,
+                                       179, 242, 109, 247, 23,  142, 5};
+  double uv[2 * N], xy[2 * N], f[N], v[N];
+  for (int i = 0; i < N; i++) {
+    uv[2 * i] = t16[i] / 16.0 * (5.0 / 16);
+    uv[2 * i + 1] = t16[i] / 16.0 * (7.0 / 16);
+    f[i] = ldexp(i == 0 ? 0.1875 : -2, 99);
+  }
+  uv[2 * (N - 1)] += ldexp(1, -36);
+  const char *mq[] = {"kernel", "mq", "shape", "hardy", NULL}; /* the fuzzer's */
+  const double scales[] = {0x1p-212, 1e-150, 1, 1e50};
+  for (int c = 0; c < 2; c++)
+    for (int s = 0; s < 4; s++) {
+      for (int i = 0; i < 2 * N; i++) xy[i] = uv[i] * scales[s];
+      frond_points *p = NULL;
+      ck_assert_int_eq(frond_points_create(&p, N, 1, xy, f, NULL), FROND_OK);
+      frond_interp *it = pu(c ? mq : NULL);
+      frond_status st = frond_interp_fit(it, p);
+      ck_assert_msg(st >= 0, "%s", frond_interp_last_message(it));
+      ck_assert_int_eq(frond_interp_eval(it, N, xy, v, NULL), FROND_OK);
+      double miss = 0;
+      for (int i = 0; i < N; i++) miss = fmax(miss, fabs(v[i] - f[i]) / ldexp(2, 99));
+      ck_assert_msg(st > 0 || miss <= 1e-9, "%s at scale %g: status %d, the sites missed by %g",
+                    c ? "mq" : "phs3", scales[s], (int)st, miss);
+      /* MQ meets them to 3e-13: no cause to warn */
+      if (c) ck_assert_msg(st == FROND_OK, "%s", frond_interp_last_message(it));
+      frond_interp_destroy(&it);
+      frond_points_destroy(&p);
+    }
+}
+END_TEST
+
 START_TEST(fit_refusals)
 {
   /* what only the fit can refuse: a sparse solver, pu.sites above
@@ -416,6 +460,7 @@ static Suite *suite(void)
   tcase_add_test(t, coincident_sites_refused);
   tcase_add_test(t, fit_progress);
   tcase_add_test(t, plane_on_a_row_and_one_far_site);
+  tcase_add_test(t, row_with_a_site_barely_off_it);
   tcase_add_test(t, fit_refusals);
   suite_add_tcase(s, t);
   return s;

@@ -36,6 +36,9 @@
 #include "scheme_impl.h"
 
 enum { LEAF_DEFAULT = 8, SITES_MAX = FROND__PU_KNN_MAX };
+/* a collinear patch's slope across its line, beta (n . u - d), after its
+ * monomials' coefficients: beta, n_x, n_y, d (see across_line) */
+enum { ACROSS_TERMS = 4 };
 #define OVERLAP_DEFAULT 1.5
 #define RANK_TOL 1e-10 /* a monomial whose residual falls below this (times sqrt(k)) is dropped */
 #define SITE_ERR_WARN 1e-9 /* a patch whose values at its sites may be off by more than this
@@ -48,7 +51,8 @@ typedef struct patch {
   frond_index first; /* its sites in idx[first ..], its coefficients in coef[cfirst ..] */
   frond_index cfirst;
   int32_t count;
-  int32_t extra;     /* -1, or the site off the line of a collinear patch (see across_line) */
+  int32_t extra;     /* -1, or the site off the line of a collinear patch (see across_line);
+                        after the fit, -1 unless its slope across the line is in coef */
   uint32_t mono;     /* the monomials kept, as bits of frond__poly_eval's order */
 } patch;
 
@@ -272,15 +276,19 @@ static frond_status patch_c(const pu_state *p, const frond_rbf_settings *set, in
  * the data along L (t the position on it) and g the gradient of the fit's
  * linear monomials,
  *   s(x) <- s(x) + beta sigma(x),   beta = (f_e - l(t(x_e))) / sigma(x_e) - g . n,
- * which leaves the values at the sites as they were (sigma vanishes there)
- * and gives back any plane l(t) + b sigma exactly: the fit to it is l(t) +
+ * which gives back any plane l(t) + b sigma exactly: the fit to it is l(t) +
  * (g . n) sigma (its kernel terms vanish, and are even across L anyway).  l comes
  * from the data, not from the fit, whose cubic and kernel terms would be
  * evaluated at x_e, far outside the patch, and amplify rounding there.
- * The linear correction goes into the coefficients of 1, u and v (full:
- * every monomial's coefficient, in frond__poly_eval's order).  Returns 0,
- * changing nothing, when the sites are not collinear after all. */
-static int across_line(const pu_state *p, const patch *pt, int k, const work *w, double *full)
+ * sigma vanishes at the sites only to rounding (and to the tree's
+ * line_tol), and beta may be steep (data off a line along L, x_e barely
+ * off it: 1e10 per patch radius), so fit_patch fits the kernel and the
+ * monomials to the data less the term's values at the sites.  The term
+ * goes into term[]: beta, n and d with sigma(u) = n . u - d in patch
+ * coordinates.  Returns 0, setting nothing, when the sites are not
+ * collinear after all. */
+static int across_line(const pu_state *p, const patch *pt, int k, const work *w,
+                       const double *full, double term[ACROSS_TERMS])
 {
   int32_t la, lb;
   if (p->npoly < 3 || !frond__pu_tree_line_of(&p->tree, w->idx, k, &la, &lb) || la == lb)
@@ -312,16 +320,38 @@ static int across_line(const pu_state *p, const patch *pt, int k, const work *w,
   double beta = (p->f[e] / pt->fscale - (fbar + slope * (te - tbar))) / se -
                 (full[1] * nx + full[2] * ny);
   if (!isfinite(beta)) return 0;
-  /* beta sigma(u) = beta (nx u + ny v - (nx ax + ny ay)) */
-  full[0] -= beta * (nx * ax + ny * ay);
-  full[1] += beta * nx;
-  full[2] += beta * ny;
+  term[0] = beta;
+  term[1] = nx;
+  term[2] = ny;
+  term[3] = nx * ax + ny * ay;
   return 1;
 }
 
+/* The across term at patch coordinates (ux, uy), as evaluation forms it. */
+static double across_value(const double *term, double ux, double uy)
+{
+  return term[0] * (term[1] * ux + term[2] * uy - term[3]);
+}
+
+/* Solve the factored patch system for rhs (the data at the k sites, then
+ * zeros), in place, and map its polynomial part from the basis Q back to
+ * the m kept monomials: T^-1. */
+static void solve_patch(const pu_state *p, int k, int m, const work *w, double *rhs)
+{
+  frond__small_lu_solve(k + m, w->A, w->piv, rhs);
+  double *bq = rhs + k;
+  for (int r = m - 1; r >= 0; r--) {
+    double v = bq[r];
+    for (int c = r + 1; c < m; c++) v -= w->T[c * p->npoly + r] * bq[c];
+    bq[r] = v / w->T[r * p->npoly + r];
+  }
+}
+
 /* Fit patch pt on its sites: its coefficients into coef (count + kept
- * monomials).  *site_err: how far its values at its sites are from the
- * data, as a share of their largest, computed as evaluation forms them. */
+ * monomials, then for a collinear patch the ACROSS_TERMS of its slope
+ * across the line).  *site_err: how far its values at its sites are from
+ * the data, as a share of their largest, computed as evaluation forms them
+ * with every coefficient the patch keeps. */
 static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, patch *pt,
                               int32_t *idx, double *coef, work *w, double *site_err,
                               frond_error *err)
@@ -335,11 +365,14 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
     w->u[2 * i + 1] = (p->tree.xy[2 * s + 1] - pt->cy) / pt->R;
     fbig = fmax(fbig, fabs(p->f[s]));
   }
+  /* the site off a collinear patch's line is data of the patch too: its
+   * value sets the slope across (see across_line) */
+  if (pt->extra >= 0) fbig = fmax(fbig, fabs(p->f[pt->extra]));
   pt->fscale = fbig > 0 ? fbig : 1;
   for (int i = 0; i < k; i++) w->f[i] = p->f[w->idx[i]] / pt->fscale;
   pt->mono = p->degree >= 0 ? monomials(k, w->u, p->degree, w->P, w->T) : 0;
   const int m = popcount32(pt->mono);
-  int nn = k + m;
+  const int nn = k + m;
   frond_status st = patch_c(p, set, k, w->u, w->f, pt->R, p->degree, &pt->c, err);
   if (st < 0) return st;
   double *A = w->A;
@@ -363,16 +396,26 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
     return frond__fail(err, FROND_ERR_SINGULAR,
                        "pu-rbf: the system of the patch at (%g, %g) with %d sites is singular",
                        pt->cx, pt->cy, k);
-  frond__small_lu_solve(nn, A, w->piv, w->rhs);
-  /* the polynomial part from the basis Q back to the monomials: T^-1 */
-  double *bq = w->rhs + k;
-  for (int r = m - 1; r >= 0; r--) {
-    double v = bq[r];
-    for (int c = r + 1; c < m; c++) v -= w->T[c * p->npoly + r] * bq[c];
-    bq[r] = v / w->T[r * p->npoly + r];
+  solve_patch(p, k, m, w, w->rhs);
+  double term[ACROSS_TERMS] = {0};
+  if (pt->extra >= 0) {
+    double full[FROND__POLY_MAX] = {0};
+    for (int a = 0, col = k; a < p->npoly; a++)
+      if (pt->mono & (1u << a)) full[a] = w->rhs[col++];
+    if (across_line(p, pt, k, w, full, term)) {
+      /* the kernel and the monomials take the data less the term's values
+       * at the sites, where it is zero only to rounding: times a steep
+       * beta, that alone missed the data by 1e-6 (a site 3e-12 patch
+       * radii off the line, data along it off a line) */
+      for (int i = 0; i < nn; i++)
+        w->rhs[i] = i < k ? w->f[i] - across_value(term, w->u[2 * i], w->u[2 * i + 1]) : 0;
+      solve_patch(p, k, m, w, w->rhs);
+    } else {
+      pt->extra = -1;
+    }
   }
   /* the values at the sites as evaluation forms them (kernel terms, then
-   * monomials), against the data */
+   * monomials, then the term across the line), against the data */
   double worst = 0;
   for (int i = 0; i < k; i++) {
     double s = 0, mono[FROND__POLY_MAX];
@@ -382,22 +425,12 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
       for (int a = 0, col = k; a < p->npoly; a++)
         if (pt->mono & (1u << a)) s += mono[a] * w->rhs[col++];
     }
+    if (pt->extra >= 0) s += across_value(term, w->u[2 * i], w->u[2 * i + 1]);
     worst = fmax(worst, fabs(s - w->f[i]));
   }
   *site_err = isfinite(worst) ? worst : INFINITY;
-  if (pt->extra >= 0) {
-    double full[FROND__POLY_MAX] = {0};
-    for (int a = 0, col = k; a < p->npoly; a++)
-      if (pt->mono & (1u << a)) full[a] = w->rhs[col++];
-    if (across_line(p, pt, k, w, full)) {
-      pt->mono |= 7u;
-      int col = k;
-      for (int a = 0; a < p->npoly; a++)
-        if (pt->mono & (1u << a)) w->rhs[col++] = full[a];
-      nn = col;
-    }
-  }
   memcpy(coef, w->rhs, sizeof(double) * (size_t)nn);
+  if (pt->extra >= 0) memcpy(coef + nn, term, sizeof term);
   return FROND_OK;
 }
 
@@ -503,7 +536,7 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
     p->patches[j].first = total;
     p->patches[j].cfirst = ctotal;
     total += p->patches[j].count;
-    ctotal += p->patches[j].count + p->npoly;
+    ctotal += p->patches[j].count + p->npoly + (p->patches[j].extra >= 0 ? ACROSS_TERMS : 0);
   }
   p->idx = frond__malloc_array(total, sizeof(int32_t));
   p->coef = frond__malloc_array(ctotal, sizeof(double));
@@ -614,10 +647,11 @@ static void local_fit(const pu_state *p, const patch *pt, const double *q, doubl
       sy += g * dy;
     }
   }
+  int col = k;
   if (pt->mono) {
     double m[FROND__POLY_MAX], mu[FROND__POLY_MAX], mv[FROND__POLY_MAX];
     frond__poly_eval(p->degree, ux, uy, m, grad ? mu : NULL, grad ? mv : NULL, NULL);
-    for (int b = 0, col = k; b < p->npoly; b++)
+    for (int b = 0; b < p->npoly; b++)
       if (pt->mono & (1u << b)) {
         s += a[col] * m[b];
         if (grad) {
@@ -626,6 +660,14 @@ static void local_fit(const pu_state *p, const patch *pt, const double *q, doubl
         }
         col++;
       }
+  }
+  if (pt->extra >= 0) { /* the slope across a collinear patch's line */
+    const double *term = a + col;
+    s += across_value(term, ux, uy);
+    if (grad) {
+      sx += term[0] * term[1];
+      sy += term[0] * term[2];
+    }
   }
   *v = s * pt->fscale;
   *gx = sx * pt->fscale / pt->R;

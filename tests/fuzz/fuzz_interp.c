@@ -462,8 +462,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rbf_tol = 1e-12 + 64 * (double)p.n * DBL_EPSILON / (rc > 0 ? rc : DBL_MIN);
     frond_rbf_destroy(&r);
   }
-  /* pu-rbf: each patch holding a site interpolates it, to its pivots' say
-   * (a fit whose patches' pivots span more than 1e13 warns) */
+  /* pu-rbf: each patch holding a site meets it to 1e-9 of the patch's data,
+   * its values formed as evaluation forms them (a fit with a patch that
+   * does not warns), and the blend of such values does too */
   double site_tol = triangulated ? 1e-10 : p.scheme == SCHEME_PU ? 1e-6 : rbf_tol;
   int check_sites = triangulated || fit_st == 0;
   for (frond_index i = 0; i < p.n && check_sites; i++)
