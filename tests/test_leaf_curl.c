@@ -181,6 +181,16 @@ static double coverage(frond_leaf *L, frond_index m, const double *dense, double
   return (double)in / (double)m;
 }
 
+/* A scan of blade S with noise and 3 outliers, moved by a random motion
+ * from seed (scale 1), with its truth; *n points. */
+static void moved_scan(const shape *S, unsigned long long seed, double **xyz, double **truth,
+                       frond_index *n)
+{
+  unsigned long long s = seed;
+  motion m = random_motion(&s, 1);
+  sample(S, sqrt(true_area(S) / (double)S->points), 0.8, &s, &m, xyz, truth, n);
+}
+
 static score fit_and_score(const shape *S, unsigned long long seed, double scale,
                            const char *surface)
 {
@@ -262,11 +272,9 @@ END_TEST
 START_TEST(a_height_field_refuses_a_roll)
 {
   shape S = {ROLLED, 8, 40, 0.02, 3000};
-  unsigned long long s = 5;
-  motion m = random_motion(&s, 1);
   double *xyz, *truth;
   frond_index n;
-  sample(&S, sqrt(true_area(&S) / (double)S.points), 0.8, &s, &m, &xyz, &truth, &n);
+  moved_scan(&S, 5, &xyz, &truth, &n);
   frond_leaf *L = NULL;
   ck_assert_int_eq(frond_leaf_create(&L, NULL), FROND_OK);
   ck_assert_int_eq(frond_leaf_set_option(L, "surface", "height"), FROND_OK);
@@ -285,11 +293,9 @@ END_TEST
 START_TEST(the_parametric_fit_ignores_units_and_order)
 {
   shape S = {ROLLED, 10, 40, 0.02, 3000};
-  unsigned long long s = 9;
-  motion m = random_motion(&s, 1);
   double *xyz, *truth;
   frond_index n;
-  sample(&S, sqrt(true_area(&S) / (double)S.points), 0.8, &s, &m, &xyz, &truth, &n);
+  moved_scan(&S, 9, &xyz, &truth, &n);
   double *q = malloc(sizeof(double) * 3 * (size_t)n);
   frond_leaf_report ref = {0};
   for (int run = 0; run < 4; run++) {

@@ -134,57 +134,9 @@ frond_status frond_surface_display(const frond_interp *it, int refine, frond_ind
                                    double **uvw_out, double **normals_out, frond_index *nt_out,
                                    frond_index **tri_out, frond_error *err)
 {
-  *nv_out = *nt_out = 0;
-  *uvw_out = NULL;
-  if (normals_out) *normals_out = NULL;
-  *tri_out = NULL;
-  const frond_mesh *m = it ? frond_interp_mesh(it) : NULL;
-  if (!m) return frond__fail(err, FROND_ERR_STATE, "display: no fitted triangulated surface");
-  lattice lt;
-  frond_status st = make_lattice(m, refine, &lt, err);
-  if (st != FROND_OK) return st;
-  frond_index nv = lt.nv;
-  double *uvw = frond__malloc_array(3 * nv, sizeof *uvw), *grad = frond__malloc_array(2 * nv, sizeof *grad);
-  double *val = frond__malloc_array(nv, sizeof *val), *q = lt.q;
-  st = FROND_ERR_NOMEM;
-  if (!uvw || !grad || !val) goto fail;
-  st = frond_interp_eval(it, nv, q, val, grad);
-  if (st < 0) {
-    frond__fail(err, st, "display: %s", frond_interp_last_message(it));
-    goto fail;
-  }
-  /* a point on the mesh's boundary can round to just outside it: ask again
-   * a hair towards its triangle's centroid */
-  for (frond_index g = 0; g < nv; g++) {
-    if (isfinite(val[g])) continue;
-    double p[2];
-    nudge(&lt, g, p);
-    frond_interp_eval(it, 1, p, val + g, grad + 2 * g);
-  }
-  for (frond_index g = 0; g < nv; g++) {
-    uvw[3 * g] = q[2 * g], uvw[3 * g + 1] = q[2 * g + 1], uvw[3 * g + 2] = val[g];
-    if (!isfinite(val[g])) uvw[3 * g + 2] = 0, grad[2 * g] = grad[2 * g + 1] = 0;
-  }
-  if (normals_out) {
-    double *nrm = frond__malloc_array(3 * nv, sizeof *nrm);
-    if (!nrm) goto fail;
-    for (frond_index g = 0; g < nv; g++) {
-      double gx = grad[2 * g], gy = grad[2 * g + 1], s = 1 / sqrt(1 + gx * gx + gy * gy);
-      nrm[3 * g] = -gx * s, nrm[3 * g + 1] = -gy * s, nrm[3 * g + 2] = s;
-    }
-    *normals_out = nrm;
-  }
-  free(grad), free(val), free(lt.q), free(lt.inward);
-  *nv_out = nv;
-  *uvw_out = uvw;
-  *nt_out = lt.nt;
-  *tri_out = lt.tri;
-  return FROND_OK;
-fail:
-  if (st == FROND_ERR_NOMEM || st == FROND_OK) st = frond__fail(err, FROND_ERR_NOMEM, "out of memory");
-  free(uvw), free(grad), free(val);
-  lattice_free(&lt);
-  return st;
+  const frond_interp *part[3] = {NULL, NULL, it}; /* the height field (u, v, w(u, v)) */
+  return frond_surface_display_parts(part, refine, nv_out, uvw_out, normals_out, NULL, nt_out,
+                                     tri_out, err);
 }
 
 frond_status frond_surface_display_parts(const frond_interp *const part[3], int refine,
