@@ -20,6 +20,7 @@
 typedef struct blade {
   double a, b, width, petiole, stalk_width, roll, noise;
   frond_index outliers;
+  double stalk_gap; /* mm of the stalk's middle left unscanned */
 } blade;
 
 static double normal(unsigned long long *s)
@@ -56,7 +57,8 @@ static double *blade_scan(const blade *B, unsigned long long seed, frond_index *
         double x = -B->petiole + (i + 0.8 * (test_uniform(&seed) - 0.5)) * h;
         double y = -0.5 * W + (j + 0.8 * (test_uniform(&seed) - 0.5)) * h, t = x / L;
         int in_blade = t > 0 && t < 1 && fabs(y) < 0.5 * W * pow(t, B->a) * pow(1 - t, B->b) / env_max;
-        int in_stalk = x <= 0 && x >= -B->petiole && fabs(y) < 0.5 * B->stalk_width;
+        int in_stalk = x <= 0 && x >= -B->petiole && fabs(y) < 0.5 * B->stalk_width &&
+                       !(fabs(x + 0.5 * B->petiole) < 0.5 * B->stalk_gap);
         if (pass == 0 ? !in_blade : !in_stalk || in_blade) continue;
         double z = 0.002 * (x - L / 2) * (x - L / 2) + 0.01 * y * y + B->noise * normal(&seed);
         double *q = p + 3 * m++;
@@ -107,7 +109,7 @@ static double true_surface_area(const blade *B, double env_max)
   return s;
 }
 
-static const blade FLAT = {0.5, 1.8, 40, 0, 1.5, 0, 0.02, 0};
+static const blade FLAT = {0.5, 1.8, 40, 0, 1.5, 0, 0.02, 0, 0};
 
 static frond_leaf *leaf_with(const char *const *opts)
 {
@@ -248,6 +250,26 @@ START_TEST(a_stalk_is_trimmed)
 }
 END_TEST
 
+/* A stalk with a stretch the scanner missed falls into two pieces: both
+ * are cut, the far one as the stalk's continuation across the gap. */
+START_TEST(a_stalk_across_a_gap_is_trimmed)
+{
+  blade B = FLAT;
+  B.petiole = 30, B.stalk_gap = 4;
+  frond_index n, ns;
+  double *p = blade_scan(&B, 44, &n, &ns, NULL);
+  frond_leaf *L = leaf_with(NULL);
+  ck_assert_msg(frond_leaf_run(L, n, p) >= 0, "%s", frond_leaf_last_message(L));
+  const frond_leaf_report *r = frond_leaf_report_of(L);
+  ck_assert_msg(r->petiole_removed + r->outliers_removed >= 0.85 * ns &&
+                    r->petiole_removed <= 1.25 * ns,
+                "%lld trimmed and %lld outliers of a stalk of %lld", (long long)r->petiole_removed,
+                (long long)r->outliers_removed, (long long)ns);
+  frond_leaf_destroy(&L);
+  free(p);
+}
+END_TEST
+
 /* Past petiole.max the run stops and names the option. */
 START_TEST(petiole_trim_is_capped)
 {
@@ -324,6 +346,7 @@ static Suite *suite(void)
   tcase_add_test(t, outlier_removal_is_capped);
   tcase_add_loop_test(t, a_pointed_tip_is_no_petiole, 0, 8);
   tcase_add_loop_test(t, a_stalk_is_trimmed, 0, 4);
+  tcase_add_test(t, a_stalk_across_a_gap_is_trimmed);
   tcase_add_test(t, petiole_trim_is_capped);
   tcase_add_loop_test(t, resampled_outline_is_simple, 0, 8);
   suite_add_tcase(s, t);

@@ -261,8 +261,44 @@ frond_status frond__leaf_petiole(frond_index n, const double *uvw, double spacin
   frond_index best = -1;
   for (frond_index k = 0; k < ncomp; k++)
     if (reach[k] > PETIOLE_REACH * r && (best < 0 || reach[k] > reach[best])) best = k;
-  for (frond_index k = 0; k < ncomp; k++)
-    if (k != best) reach[k] = 0;
+  /* and the rest of the stalk across gaps in the scan (a sparse stalk
+   * falls apart on the raster): the cut pieces on its side of the blade
+   * (their centres within 25 degrees of its, seen from the blade's) that
+   * lie between the blade and it or beyond 80% of its reach */
+  double *from = frond__malloc_array(ncomp > 0 ? ncomp : 1, sizeof *from);
+  double *cen = frond__calloc_array(3 * (ncomp > 0 ? ncomp : 1), sizeof *cen);
+  if (!from || !cen) {
+    free(reach), free(from), free(cen);
+    goto done;
+  }
+  double bc[3] = {0, 0, 0}; /* the blade's cells: count, sums of i and j */
+  for (frond_index k = 0; k < ncomp; k++) from[k] = INFINITY;
+  for (frond_index c = 0; c < ncell; c++) {
+    double ci = (double)(c % G.nx), cj = (double)(c / G.nx);
+    if (label[c] >= 0) {
+      double *q = cen + 3 * label[c];
+      from[label[c]] = fmin(from[label[c]], sqrt(dist[c]));
+      q[0] += 1, q[1] += ci, q[2] += cj;
+    } else if (occ[c]) {
+      bc[0] += 1, bc[1] += ci, bc[2] += cj;
+    }
+  }
+  double dir[2] = {0, 0};
+  if (best >= 0 && bc[0] > 0) {
+    dir[0] = cen[3 * best + 1] / cen[3 * best] - bc[1] / bc[0];
+    dir[1] = cen[3 * best + 2] / cen[3 * best] - bc[2] / bc[0];
+  }
+  for (frond_index k = 0; k < ncomp; k++) {
+    if (k == best) continue;
+    int along = 0;
+    if (best >= 0 && bc[0] > 0 && (reach[k] <= from[best] || from[k] >= 0.8 * reach[best])) {
+      double d[2] = {cen[3 * k + 1] / cen[3 * k] - bc[1] / bc[0], cen[3 * k + 2] / cen[3 * k] - bc[2] / bc[0]};
+      double dn = hypot(d[0], d[1]) * hypot(dir[0], dir[1]);
+      along = dn > 0 && d[0] * dir[0] + d[1] * dir[1] >= cos(25 * M_PI / 180) * dn;
+    }
+    reach[k] = along ? reach[best] : 0;
+  }
+  free(from), free(cen);
   frond_index cut_points = 0;
   for (frond_index i = 0; i < n; i++) {
     if (!keep[i]) continue;
