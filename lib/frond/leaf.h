@@ -591,7 +591,8 @@ frond_status frond_surface_display_parts(const frond_interp *const part[3], int 
  * they are written into a staging directory inside @p dir and renamed into
  * place, under an exclusive lock on dir/.frond-leaf.lock; a run that finds
  * the lock held fails rather than wait.  An earlier run's droplets.txt
- * (from its surface) is removed.  outline.txt is always in the plane frame.
+ * (from its surface) is removed.  outline.txt is always in the plane frame
+ * (in (s, t), the flattened leaf, for a parametric fit).
  *
  * @param L the pipeline, after a successful run
  * @param dir an existing directory

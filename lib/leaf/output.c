@@ -225,13 +225,17 @@ static frond_status write_mesh_text(frond_leaf *L, const char *dir, int scanner)
 
 /* The outline polygon, the domain of a PDE on the leaf (frond pde --domain
  * polygon:FILE reads it): always in the plane frame, where it is a plane
- * polygon; in the scanner frame it would be a curve in space. */
+ * polygon (in the scanner frame it would be a curve in space); for a
+ * parametric fit in (s, t), the flattened leaf. */
 static frond_status write_outline(frond_leaf *L, const char *dir)
 {
   out_file o;
   frond_status st = open_out(L, &o, dir, "outline.txt");
   if (st != FROND_OK) return st;
-  fputs("# u v   (plane frame: the outline polygon, counter-clockwise, not closed)\n", o.f);
+  fputs(L->report.parametric
+            ? "# s t   (the flattened leaf: the outline polygon, counter-clockwise, not closed)\n"
+            : "# u v   (plane frame: the outline polygon, counter-clockwise, not closed)\n",
+        o.f);
   for (frond_index i = 0; i < L->noutline; i++) {
     put_num(o.f, L->outline[2 * i]);
     fputc(' ', o.f);
