@@ -324,8 +324,10 @@ EXTRA_DIST = README.md COPYING AUTHORS quickstart .ci/run frond.pc.in $(CLI_TEST
 	doc/leaves/soybean-20190508T043118-pot1_15.png \
 	doc/leaves/soybean-20190508T043118-pot1_17.png \
 	doc/leaves/soybean-20190508T043118-pot1_36.png \
+	doc/leaves/sugarbeet-20170829T010129-pot1_1.png \
 	doc/leaves/sugarbeet-20170830T140748-pot2_3.png \
 	doc/leaves/sugarbeet-20170904T033001-pot2_1.png \
+	doc/leaves/sugarbeet-20170904T115033-pot1_7.png \
 	bench/sparse_vs_scipy.py bench/solvers.py bench/benchlib.py bench/pde.py bench/pu_vs_scipy.py \
 	doc/pde.md doc/pde_convergence.png doc/pde_disk.png doc/pu_scaling.png doc/solvers.png
 EXTRA_DIST += tests/mpi/run.sh tests/mpi/common.sh tests/mpi/cli.sh tests/mpi/pde.sh examples/mpi_rbf.sh
