@@ -283,7 +283,6 @@ static frond_status write_surface_and_picture(frond_leaf *L, const char *dir, in
 {
   frond_index nv = 0, nt = 0, *tri = NULL;
   double *uvw = NULL, *nrm = NULL, *vst = NULL, *height = NULL, *errs = NULL, *xyz = NULL;
-  double *dom = NULL;
   frond_status st = frond__leaf_surface_display(L, DISPLAY_REFINE, &nv, &uvw, &nrm, &vst, &nt,
                                                 &tri, &L->err);
   if (st != FROND_OK) return st;
@@ -352,7 +351,6 @@ static frond_status write_surface_and_picture(frond_leaf *L, const char *dir, in
   }
 done:
   free(uvw), free(nrm), free(vst), free(tri), free(height), free(errs), free(xyz), free(tuv), free(te);
-  free(dom);
   return st;
 }
 
