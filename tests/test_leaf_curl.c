@@ -327,7 +327,7 @@ START_TEST(the_parametric_fit_ignores_units_and_order)
 }
 END_TEST
 
-int main(void)
+static Suite *suite(void)
 {
   Suite *s = suite_create("leaf_curl");
   TCase *tc = tcase_create("core");
@@ -337,9 +337,7 @@ int main(void)
   tcase_add_test(tc, a_height_field_refuses_a_roll);
   tcase_add_test(tc, the_parametric_fit_ignores_units_and_order);
   suite_add_tcase(s, tc);
-  SRunner *sr = srunner_create(s);
-  srunner_run_all(sr, CK_NORMAL);
-  int failed = srunner_ntests_failed(sr);
-  srunner_free(sr);
-  return failed ? 1 : 0;
+  return s;
 }
+
+int main(void) { return test_run_suite(suite()); }

@@ -61,19 +61,13 @@ frond_status frond__surface_parts_eval(const frond_interp *const part[3], frond_
   return rc < 0 ? rc : FROND_OK;
 }
 
-/* |S_s x S_t| and the unit normal (may be NULL) from the partials. */
-static double cross_unit(const double *a, const double *b, double *normal)
+double frond__leaf_area_element(const double *a, const double *b, double *normal)
 {
   double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
   double len = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
   if (normal)
     for (int k = 0; k < 3; k++) normal[k] = len > 0 ? c[k] / len : NAN;
   return len;
-}
-
-double frond__leaf_area_element(const double *ds, const double *dt, double *normal)
-{
-  return cross_unit(ds, dt, normal);
 }
 
 static double dist2(const double *a, const double *b)
@@ -137,7 +131,7 @@ frond_status frond__leaf_nearest(const frond_leaf *L, frond_index n, const doubl
   for (frond_index i = 0; i < n; i++) {
     double nrm[3];
     const double *s = S + 3 * i, *p = uvw + 3 * i;
-    if (!isfinite(s[0]) || !(cross_unit(Ss + 3 * i, St + 3 * i, nrm) > 0)) {
+    if (!isfinite(s[0]) || !(frond__leaf_area_element(Ss + 3 * i, St + 3 * i, nrm) > 0)) {
       dist[i] = NAN;
       if (nearest) nearest[3 * i] = nearest[3 * i + 1] = nearest[3 * i + 2] = NAN;
       continue;

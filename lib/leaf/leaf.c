@@ -892,7 +892,7 @@ static frond_status frond_leaf_run_body(frond_leaf *L, frond_index n, const doub
   double *dom = NULL, *nres = NULL;
   frond__kdtree *tree = NULL;
   frond_mesh *inner = NULL; /* the mesh before its boundary moved out to the edge */
-  unsigned char *keep = NULL, *inside = NULL;
+  unsigned char *inside = NULL;
   frond_index *loop = NULL, *nodes = NULL, *tri = NULL, nloop = 0, nnodes = 0, ntri = 0;
   frond__grid *g = NULL;
 
@@ -1109,7 +1109,7 @@ done:
   frond__grid_destroy(&g);
   frond__kdtree_destroy(&tree);
   frond_mesh_destroy(&inner);
-  free(pts), free(xy), free(target), free(loo), free(nodexy), free(keep), free(inside), free(uniq);
+  free(pts), free(xy), free(target), free(loo), free(nodexy), free(inside), free(uniq);
   free(dom), free(nres);
   free(loop), free(nodes), free(tri);
   if (st != FROND_OK) {
