@@ -4,7 +4,9 @@
  * finite differences, convergence, coverage of clustered data and of its
  * empty corners, sites on a line, NaN outside the box and continuous
  * extrapolation, its options, MQ with a Rippa c per patch, a row with one
- * site barely off it. */
+ * site barely off it and planes on it, planes on a row of sites scattered
+ * barely across it. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -370,6 +372,21 @@ START_TEST(plane_on_a_row_and_one_far_site)
 }
 END_TEST
 
+/* A fuzzed set: 36 dyadic sites on the line t (5, 7) / 16, t in [3, 255] / 16,
+ * and a 37th, t = 5 / 16, 2^-k off it in x (k = 0: on it). */
+enum { FUZZED_ROW_N = 37 };
+static void fuzzed_row(int k, double *uv)
+{
+  static const unsigned char t16[FUZZED_ROW_N] = {
+      143, 60, 117, 244, 250, 181, 134, 227, 123, 102, 222, 241, 30,  132, 20,  213, 174, 220, 42,
+      255, 216, 253, 128, 149, 137, 63, 3,   100, 140, 120, 179, 242, 109, 247, 23,  142, 5};
+  for (int i = 0; i < FUZZED_ROW_N; i++) {
+    uv[2 * i] = t16[i] / 16.0 * (5.0 / 16);
+    uv[2 * i + 1] = t16[i] / 16.0 * (7.0 / 16);
+  }
+  if (k > 0) uv[2 * (FUZZED_ROW_N - 1)] += ldexp(1, -k);
+}
+
 START_TEST(row_with_a_site_barely_off_it)
 {
   /* a fuzzed set: 36 dyadic sites on one line and a 37th 2^-36 off it (3e-12
@@ -378,18 +395,10 @@ START_TEST(row_with_a_site_barely_off_it)
    * and the term was added after the fit: it is zero at the sites only to
    * rounding, so the values there missed the data by 2e-6 with no warning.
    * At any scale the fit meets its sites to its 1e-9 promise, or warns. */
-  enum { N = 37 };
-  static const unsigned char t16[N] = {143, 60,  117, 244, 250, 181, 134, 227, 123, 102,
-                                       222, 241, 30,  132, 20,  213, 174, 220, 42,  255,
-                                       216, 253, 128, 149, 137, 63,  3,   100, 140, 120,
-                                       179, 242, 109, 247, 23,  142, 5};
+  enum { N = FUZZED_ROW_N };
   double uv[2 * N], xy[2 * N], f[N], v[N];
-  for (int i = 0; i < N; i++) {
-    uv[2 * i] = t16[i] / 16.0 * (5.0 / 16);
-    uv[2 * i + 1] = t16[i] / 16.0 * (7.0 / 16);
-    f[i] = ldexp(i == 0 ? 0.1875 : -2, 99);
-  }
-  uv[2 * (N - 1)] += ldexp(1, -36);
+  fuzzed_row(36, uv);
+  for (int i = 0; i < N; i++) f[i] = ldexp(i == 0 ? 0.1875 : -2, 99);
   const char *mq[] = {"kernel", "mq", "shape", "hardy", NULL}; /* the fuzzer's */
   const double scales[] = {0x1p-212, 1e-150, 1, 1e50};
   for (int c = 0; c < 2; c++)
@@ -410,6 +419,138 @@ START_TEST(row_with_a_site_barely_off_it)
       frond_interp_destroy(&it);
       frond_points_destroy(&p);
     }
+}
+END_TEST
+
+START_TEST(plane_beside_a_row_with_a_site_barely_off_it)
+{
+  /* planes on the fuzzed row.  The patches holding the site off the row
+   * are not collinear to the tree's tolerance, but their monomials drop v
+   * (2^-36 is 3e-12 of their radius), so they had no slope across the row
+   * at all: their kernel took the site for one on the row with other data,
+   * and 7u - 5v, zero on the row, was missed by 1.5 times its largest value
+   * at the sites between them and by half its range away from the row,
+   * with no warning.  Offsets from 2^-20 (v kept) to 2^-38 (3.5 times the
+   * tolerance), at four scales: the plane at the sites and the midpoints of
+   * every two, to 1e-9 of the data and rounding of the plane's range, and
+   * on a grid over the box, to rounding amplified by the row's length over
+   * the offset.  At 2^-50, under the tolerance, and at 0 the sites count as
+   * on one line: the plane is met along it, to the plane's change over a
+   * few times the tolerance, and off it nothing determines its slope. */
+  enum { N = FUZZED_ROW_N, G = 12, M = N * (N + 1) / 2 + (G + 1) * (G + 1) };
+  const int offsets[] = {20, 30, 36, 38, 50, 0};
+  const double scales[] = {0x1p-212, 1e-150, 1, 1e50};
+  const double planes[][3] = {{0, 1, 0}, {0, 0, 1}, {0, 1, 1}, {0, 7, -5}, {3, 7, -5}};
+  static double uv[2 * N], xy[2 * N], f[N], q[2 * M], v[M];
+  for (int o = 0; o < 6; o++)
+    for (int s = 0; s < 4; s++)
+      for (int pl = 0; pl < 5; pl++) {
+        const double sc = scales[s], *P = planes[pl];
+        const int collinear = offsets[o] == 0 || offsets[o] > 40;
+        fuzzed_row(offsets[o], uv);
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, vs = 0;
+        for (int i = 0; i < N; i++) {
+          xy[2 * i] = uv[2 * i] * sc, xy[2 * i + 1] = uv[2 * i + 1] * sc;
+          f[i] = P[0] + (P[1] * xy[2 * i] + P[2] * xy[2 * i + 1]) / sc;
+          vs = fmax(vs, fabs(f[i]));
+          for (int d = 0; d < 2; d++)
+            lo[d] = fmin(lo[d], xy[2 * i + d]), hi[d] = fmax(hi[d], xy[2 * i + d]);
+        }
+        /* the plane's change across the box */
+        const double range = hypot(P[1], P[2]) * hypot(hi[0] - lo[0], hi[1] - lo[1]) / sc;
+        int m = 0, near;
+        for (int i = 0; i < N; i++)
+          for (int j = i; j < N; j++, m++)
+            for (int d = 0; d < 2; d++) q[2 * m + d] = 0.5 * (xy[2 * i + d] + xy[2 * j + d]);
+        near = m;
+        for (int a = 0; a <= G && !collinear; a++)
+          for (int b = 0; b <= G; b++, m++) {
+            q[2 * m] = lo[0] + (hi[0] - lo[0]) * a / G;
+            q[2 * m + 1] = lo[1] + (hi[1] - lo[1]) * b / G;
+          }
+        frond_points *p = NULL;
+        ck_assert_int_eq(frond_points_create(&p, N, 1, xy, f, NULL), FROND_OK);
+        frond_interp *it = pu(NULL);
+        frond_status st = frond_interp_fit(it, p);
+        ck_assert_msg(st == FROND_OK, "offset 2^-%d (0: none), scale %g: %s", offsets[o], sc,
+                      frond_interp_last_message(it));
+        ck_assert_int_eq(frond_interp_eval(it, m, q, v, NULL), FROND_OK);
+        const double tol_near = 1e-9 * vs + (collinear ? 8e-13 : 64 * DBL_EPSILON) * range;
+        const double tol_box = 64 * DBL_EPSILON * range * hypot(hi[0] - lo[0], hi[1] - lo[1]) /
+                               (ldexp(1, -offsets[o]) * sc);
+        for (int i = 0; i < m; i++) {
+          double want = P[0] + (P[1] * q[2 * i] + P[2] * q[2 * i + 1]) / sc;
+          double tol = i < near ? tol_near : tol_box;
+          if (!(fabs(v[i] - want) <= tol))
+            ck_abort_msg("offset 2^-%d (0: none), scale %g, plane %g + %g u + %g v: at (%g, %g) "
+                         "%.17g, want %.17g (off by %.2g of the data, %.2g of the plane's range; "
+                         "tolerance %.2g)",
+                         offsets[o], sc, P[0], P[1], P[2], q[2 * i] / sc, q[2 * i + 1] / sc, v[i],
+                         want, fabs(v[i] - want) / vs, fabs(v[i] - want) / range, tol);
+        }
+        frond_interp_destroy(&it);
+        frond_points_destroy(&p);
+      }
+}
+END_TEST
+
+START_TEST(plane_on_a_scattered_row)
+{
+  /* 60 random sites along a line, each off it by up to 1e-10 .. 3e-13 (of
+   * a unit row; the tree's tolerance is 1.4e-13): the patches' monomials
+   * drop one of the linear ones, and without a term across the line their
+   * planes had no slope across it, missed by half the plane's range away
+   * from the row.  The plane at the sites and between them to rounding,
+   * and on a grid over the box to rounding amplified by the row's length
+   * over its width. */
+  enum { N = 60, G = 10 };
+  const double widths[] = {1e-10, 1e-11, 1e-12, 3e-13};
+  for (int w = 0; w < 4; w++) {
+    double *r = test_random_sites(N, 20 + w), xy[2 * N], f[N];
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, vs = 0;
+    for (int i = 0; i < N; i++) {
+      double t = r[2 * i], off = widths[w] * (2 * r[2 * i + 1] - 1);
+      xy[2 * i] = 0.6 * t - 0.8 * off, xy[2 * i + 1] = 0.8 * t + 0.6 * off;
+      for (int d = 0; d < 2; d++)
+        lo[d] = fmin(lo[d], xy[2 * i + d]), hi[d] = fmax(hi[d], xy[2 * i + d]);
+    }
+    free(r);
+    /* 0.5 + 3 sigma: constant along the row, slope 3 across it */
+    for (int i = 0; i < N; i++) {
+      f[i] = 0.5 - 2.4 * xy[2 * i] + 1.8 * xy[2 * i + 1];
+      vs = fmax(vs, fabs(f[i]));
+    }
+    frond_points *p = NULL;
+    ck_assert_int_eq(frond_points_create(&p, N, 1, xy, f, NULL), FROND_OK);
+    frond_interp *it = pu(NULL);
+    frond_status st = frond_interp_fit(it, p);
+    ck_assert_msg(st == FROND_OK, "width %g: %s", widths[w], frond_interp_last_message(it));
+    const double diag = hypot(hi[0] - lo[0], hi[1] - lo[1]), range = 3 * diag;
+    for (int i = 0; i < N + (G + 1) * (G + 1); i++) {
+      double q[2], v, tol;
+      if (i < N) { /* a site and the next one's midpoint */
+        int j = (i + 1) % N;
+        q[0] = 0.5 * (xy[2 * i] + xy[2 * j]), q[1] = 0.5 * (xy[2 * i + 1] + xy[2 * j + 1]);
+        tol = 64 * DBL_EPSILON * (vs + range);
+        double at = 0;
+        ck_assert_int_eq(frond_interp_eval(it, 1, xy + 2 * i, &at, NULL), FROND_OK);
+        ck_assert_msg(fabs(at - f[i]) <= 1e-9 * vs, "width %g: site %d missed by %g", widths[w],
+                      i, fabs(at - f[i]));
+      } else {
+        int a = (i - N) / (G + 1), b = (i - N) % (G + 1);
+        q[0] = lo[0] + (hi[0] - lo[0]) * a / G, q[1] = lo[1] + (hi[1] - lo[1]) * b / G;
+        tol = 64 * DBL_EPSILON * range * diag / widths[w];
+      }
+      ck_assert_int_eq(frond_interp_eval(it, 1, q, &v, NULL), FROND_OK);
+      double want = 0.5 - 2.4 * q[0] + 1.8 * q[1];
+      ck_assert_msg(fabs(v - want) <= tol,
+                    "width %g: at (%g, %g) %.17g, want %.17g (off by %.2g of the plane's range; "
+                    "tolerance %.2g)",
+                    widths[w], q[0], q[1], v, want, fabs(v - want) / range, tol / range);
+    }
+    frond_interp_destroy(&it);
+    frond_points_destroy(&p);
+  }
 }
 END_TEST
 
@@ -461,6 +602,8 @@ static Suite *suite(void)
   tcase_add_test(t, fit_progress);
   tcase_add_test(t, plane_on_a_row_and_one_far_site);
   tcase_add_test(t, row_with_a_site_barely_off_it);
+  tcase_add_test(t, plane_beside_a_row_with_a_site_barely_off_it);
+  tcase_add_test(t, plane_on_a_scattered_row);
   tcase_add_test(t, fit_refusals);
   suite_add_tcase(s, t);
   return s;

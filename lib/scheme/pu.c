@@ -17,7 +17,9 @@
  * Each local fit reproduces polynomials of its degree, so s does: linear
  * precision with every default.  A patch whose sites do not determine
  * every monomial (sites on a line) keeps the largest subset of monomials
- * they do, lowest degrees first, chosen by Gram-Schmidt.
+ * they do, lowest degrees first, chosen by Gram-Schmidt, and takes its
+ * slope across the line from the sites off it as a term of its own (see
+ * across_slope).
  *
  * Outside the box: NaN, or, extrapolating, the weights frozen at the
  * nearest point p of the box with the local fits evaluated at the point
@@ -36,8 +38,8 @@
 #include "scheme_impl.h"
 
 enum { LEAF_DEFAULT = 8, SITES_MAX = FROND__PU_KNN_MAX };
-/* a collinear patch's slope across its line, beta (n . u - d), after its
- * monomials' coefficients: beta, n_x, n_y, d (see across_line) */
+/* a patch's slope across a line, beta (n . u - d), after its monomials'
+ * coefficients: beta, n_x, n_y, d (see across_slope) */
 enum { ACROSS_TERMS = 4 };
 #define OVERLAP_DEFAULT 1.5
 #define RANK_TOL 1e-10 /* a monomial whose residual falls below this (times sqrt(k)) is dropped */
@@ -51,8 +53,8 @@ typedef struct patch {
   frond_index first; /* its sites in idx[first ..], its coefficients in coef[cfirst ..] */
   frond_index cfirst;
   int32_t count;
-  int32_t extra;     /* -1, or the site off the line of a collinear patch (see across_line);
-                        after the fit, -1 unless its slope across the line is in coef */
+  int32_t extra;     /* -1, or the site off the line of a collinear patch (see across_slope) */
+  int32_t across;    /* 1 when coef ends in a term across a line (see across_slope) */
   uint32_t mono;     /* the monomials kept, as bits of frond__poly_eval's order */
 } patch;
 
@@ -272,58 +274,94 @@ static frond_status patch_c(const pu_state *p, const frond_rbf_settings *set, in
 /* A patch whose k sites lie on one line L knows its data along L only; the
  * fit there keeps the monomials the line determines, and extends across L
  * as the kernel does.  The nearest site off L, x_e, sets the slope across:
- * with sigma the signed distance from L, l(t) the least-squares line of
- * the data along L (t the position on it) and g the gradient of the fit's
- * linear monomials,
- *   s(x) <- s(x) + beta sigma(x),   beta = (f_e - l(t(x_e))) / sigma(x_e) - g . n,
+ * with sigma the signed distance from L, b the slope across L of the
+ * least-squares plane l(t) + b sigma through the sites and x_e (t the
+ * position along L; x_e alone has sigma, so b = (f_e - l(t_e)) / sigma_e
+ * with l the least-squares line of the data along L) and g the gradient of
+ * the linear monomials of the fit to the data less b sigma,
+ *   s(x) <- s(x) + beta sigma(x),   beta = b - g . n,
  * which gives back any plane l(t) + b sigma exactly: the fit to it is l(t) +
- * (g . n) sigma (its kernel terms vanish, and are even across L anyway).  l comes
- * from the data, not from the fit, whose cubic and kernel terms would be
- * evaluated at x_e, far outside the patch, and amplify rounding there.
+ * (g . n) sigma (its kernel terms vanish, and are even across L anyway).  b
+ * comes from the data, not from the fit, whose cubic and kernel terms would
+ * be evaluated at x_e, far outside the patch, and amplify rounding there.
  * sigma vanishes at the sites only to rounding (and to the tree's
  * line_tol), and beta may be steep (data off a line along L, x_e barely
  * off it: 1e10 per patch radius), so fit_patch fits the kernel and the
- * monomials to the data less the term's values at the sites.  The term
- * goes into term[]: beta, n and d with sigma(u) = n . u - d in patch
- * coordinates.  Returns 0, setting nothing, when the sites are not
- * collinear after all. */
-static int across_line(const pu_state *p, const patch *pt, int k, const work *w,
-                       const double *full, double term[ACROSS_TERMS])
+ * monomials to the data less the term's values at the sites.
+ *
+ * A patch whose sites are off one line by more than line_tol, but by so
+ * little that its monomials lack u or v (RANK_TOL), has its slope across
+ * in its own sites, and without the term had none: its kernel, with
+ * monomials of the position along L alone, took a site 3e-12 radii off L
+ * for one on it with other data, a spike along L, and a plane through the
+ * row and that site was missed by 1.5 times its largest value at the
+ * sites between them, and by half its range across the box.  Such a patch
+ * takes the term too, L through its two sites farthest apart and b from
+ * the least-squares plane through all of its sites: those within line_tol
+ * of L may be off it by as much as the others (L through a site off a row
+ * has the row off it, and counting it on L tilted b by 2%). */
+typedef struct line_frame {
+  double ax, ay, nx, ny; /* L through a with the unit normal n, in patch coordinates */
+  double dx, dy;         /* along L */
+} line_frame;
+
+/* L through sites la and lb (la != lb). */
+static void line_through(const pu_state *p, const patch *pt, frond_index la, frond_index lb,
+                         line_frame *L)
 {
-  int32_t la, lb;
-  if (p->npoly < 3 || !frond__pu_tree_line_of(&p->tree, w->idx, k, &la, &lb) || la == lb)
-    return 0;
   const double *xy = p->tree.xy;
-  /* patch coordinates; the line through a along the unit d, normal nrm */
-  double ax = (xy[2 * la] - pt->cx) / pt->R, ay = (xy[2 * la + 1] - pt->cy) / pt->R;
+  L->ax = (xy[2 * la] - pt->cx) / pt->R, L->ay = (xy[2 * la + 1] - pt->cy) / pt->R;
   double dx = (xy[2 * lb] - xy[2 * la]) / pt->R, dy = (xy[2 * lb + 1] - xy[2 * la + 1]) / pt->R;
   double len = hypot(dx, dy);
-  dx /= len, dy /= len;
-  const double nx = -dy, ny = dx;
-  double st = 0, sf = 0;
-  for (int i = 0; i < k; i++) {
-    st += (w->u[2 * i] - ax) * dx + (w->u[2 * i + 1] - ay) * dy;
-    sf += w->f[i];
+  L->dx = dx / len, L->dy = dy / len;
+  L->nx = -L->dy, L->ny = L->dx;
+}
+
+static double line_sigma(const line_frame *L, double ux, double uy)
+{
+  return (ux - L->ax) * L->nx + (uy - L->ay) * L->ny;
+}
+
+/* b, the slope across L of the least-squares plane l(t) + b sigma through
+ * the patch's k sites and, when e >= 0, site e (outside the patch).
+ * Returns 0, setting nothing, when sigma there does not vary but with t
+ * (the points on one line, to rounding). */
+static int across_slope(const pu_state *p, const patch *pt, int k, const work *w,
+                        const line_frame *L, frond_index e, double *b)
+{
+  double t[SITES_MAX + 1], s[SITES_MAX + 1], f[SITES_MAX + 1];
+  int m = 0;
+  for (int i = 0; i < k; i++, m++) {
+    double ux = w->u[2 * i], uy = w->u[2 * i + 1];
+    t[m] = (ux - L->ax) * L->dx + (uy - L->ay) * L->dy;
+    s[m] = line_sigma(L, ux, uy);
+    f[m] = w->f[i];
   }
-  const double tbar = st / k, fbar = sf / k;
-  double stt = 0, stf = 0;
-  for (int i = 0; i < k; i++) {
-    double t = (w->u[2 * i] - ax) * dx + (w->u[2 * i + 1] - ay) * dy - tbar;
-    stt += t * t;
-    stf += t * (w->f[i] - fbar);
+  if (e >= 0) {
+    const double *xy = p->tree.xy;
+    double ux = (xy[2 * e] - pt->cx) / pt->R, uy = (xy[2 * e + 1] - pt->cy) / pt->R;
+    t[m] = (ux - L->ax) * L->dx + (uy - L->ay) * L->dy;
+    s[m] = line_sigma(L, ux, uy);
+    f[m++] = p->f[e] / pt->fscale;
   }
-  const double slope = stt > 0 ? stf / stt : 0;
-  const frond_index e = pt->extra;
-  double ex = (xy[2 * e] - pt->cx) / pt->R, ey = (xy[2 * e + 1] - pt->cy) / pt->R;
-  double te = (ex - ax) * dx + (ey - ay) * dy, se = (ex - ax) * nx + (ey - ay) * ny;
-  /* less the slope across L that the fit's linear monomials already have */
-  double beta = (p->f[e] / pt->fscale - (fbar + slope * (te - tbar))) / se -
-                (full[1] * nx + full[2] * ny);
-  if (!isfinite(beta)) return 0;
-  term[0] = beta;
-  term[1] = nx;
-  term[2] = ny;
-  term[3] = nx * ax + ny * ay;
+  /* centred, sigma in units of its largest; then sigma less its part along
+   * t (twice, for orthogonality in rounding): b = (s . f) / (s . s) */
+  double tm = 0, sm = 0, smax = 0;
+  for (int j = 0; j < m; j++) tm += t[j], sm += s[j];
+  tm /= m, sm /= m;
+  for (int j = 0; j < m; j++) t[j] -= tm, s[j] -= sm, smax = fmax(smax, fabs(s[j]));
+  if (!(smax > 0)) return 0;
+  double tt = 0;
+  for (int j = 0; j < m; j++) s[j] /= smax, tt += t[j] * t[j];
+  for (int pass = 0; pass < 2 && tt > 0; pass++) {
+    double ts = 0;
+    for (int j = 0; j < m; j++) ts += t[j] * s[j];
+    for (int j = 0; j < m; j++) s[j] -= ts / tt * t[j];
+  }
+  double ss = 0, sf = 0;
+  for (int j = 0; j < m; j++) ss += s[j] * s[j], sf += s[j] * f[j];
+  if (!(ss > 0) || !isfinite(sf / ss / smax)) return 0;
+  *b = sf / ss / smax;
   return 1;
 }
 
@@ -366,7 +404,7 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
     fbig = fmax(fbig, fabs(p->f[s]));
   }
   /* the site off a collinear patch's line is data of the patch too: its
-   * value sets the slope across (see across_line) */
+   * value sets the slope across (see across_slope) */
   if (pt->extra >= 0) fbig = fmax(fbig, fabs(p->f[pt->extra]));
   pt->fscale = fbig > 0 ? fbig : 1;
   for (int i = 0; i < k; i++) w->f[i] = p->f[w->idx[i]] / pt->fscale;
@@ -390,7 +428,36 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
   }
   for (int a = k; a < nn; a++)
     for (int b = k; b < nn; b++) A[a * nn + b] = 0;
-  for (int i = 0; i < nn; i++) w->rhs[i] = i < k ? w->f[i] : 0;
+  /* whether the patch takes a slope across a line (see across_slope): a
+   * collinear patch from the site off its line, a patch whose sites are
+   * off one line by so little that its monomials lack u or v from them */
+  frond_index e = -1;
+  int across = 0;
+  line_frame L = {0};
+  if (p->npoly >= 3 && k > 1 && (pt->extra >= 0 || (pt->mono & 6u) != 6u)) {
+    int32_t la, lb;
+    if (frond__pu_tree_line_of(&p->tree, w->idx, k, &la, &lb)) {
+      if (pt->extra >= 0 && la != lb) {
+        across = 1, e = pt->extra;
+        line_through(p, pt, la, lb, &L);
+      }
+    } else if ((pt->mono & 6u) != 6u) {
+      frond_index ia, ib;
+      frond__pu_tree_span(&p->tree, w->idx, k, &ia, &ib);
+      across = 1;
+      line_through(p, pt, ia, ib, &L);
+    }
+  }
+  double slope = 0;
+  if (across) across = across_slope(p, pt, k, w, &L, e, &slope);
+  const int shifted = across;
+  /* with a slope across, the fit to the data less slope sigma first, for
+   * the slope g its linear monomials take across L (the data themselves
+   * would add the kernel's response to the sites off L: a spike) */
+  for (int i = 0; i < nn; i++) {
+    double off = across ? slope * line_sigma(&L, w->u[2 * i], w->u[2 * i + 1]) : 0;
+    w->rhs[i] = i < k ? w->f[i] - off : 0;
+  }
   memcpy(w->A0, A, sizeof(double) * (size_t)nn * (size_t)nn);
   if (frond__small_lu(nn, A, w->piv) < 0)
     return frond__fail(err, FROND_ERR_SINGULAR,
@@ -398,22 +465,31 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
                        pt->cx, pt->cy, k);
   solve_patch(p, k, m, w, w->rhs);
   double term[ACROSS_TERMS] = {0};
-  if (pt->extra >= 0) {
+  if (across) {
     double full[FROND__POLY_MAX] = {0};
     for (int a = 0, col = k; a < p->npoly; a++)
       if (pt->mono & (1u << a)) full[a] = w->rhs[col++];
-    if (across_line(p, pt, k, w, full, term)) {
-      /* the kernel and the monomials take the data less the term's values
-       * at the sites, where it is zero only to rounding: times a steep
-       * beta, that alone missed the data by 1e-6 (a site 3e-12 patch
-       * radii off the line, data along it off a line) */
-      for (int i = 0; i < nn; i++)
-        w->rhs[i] = i < k ? w->f[i] - across_value(term, w->u[2 * i], w->u[2 * i + 1]) : 0;
-      solve_patch(p, k, m, w, w->rhs);
-    } else {
-      pt->extra = -1;
-    }
+    /* less the slope across L that the fit's linear monomials already have */
+    double beta = slope - (full[1] * L.nx + full[2] * L.ny);
+    across = isfinite(beta);
+    term[0] = beta;
+    term[1] = L.nx;
+    term[2] = L.ny;
+    term[3] = L.nx * L.ax + L.ny * L.ay;
   }
+  if (across) {
+    /* the kernel and the monomials take the data less the term's values
+     * at the sites, where for a collinear patch it is zero only to
+     * rounding: times a steep beta, that alone missed the data by 1e-6 (a
+     * site 3e-12 patch radii off the line, data along it off a line) */
+    for (int i = 0; i < nn; i++)
+      w->rhs[i] = i < k ? w->f[i] - across_value(term, w->u[2 * i], w->u[2 * i + 1]) : 0;
+    solve_patch(p, k, m, w, w->rhs);
+  } else if (shifted) { /* no term after all: the fit to the data */
+    for (int i = 0; i < nn; i++) w->rhs[i] = i < k ? w->f[i] : 0;
+    solve_patch(p, k, m, w, w->rhs);
+  }
+  pt->across = across;
   /* the values at the sites as evaluation forms them (kernel terms, then
    * monomials, then the term across the line), against the data */
   double worst = 0;
@@ -425,12 +501,12 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
       for (int a = 0, col = k; a < p->npoly; a++)
         if (pt->mono & (1u << a)) s += mono[a] * w->rhs[col++];
     }
-    if (pt->extra >= 0) s += across_value(term, w->u[2 * i], w->u[2 * i + 1]);
+    if (pt->across) s += across_value(term, w->u[2 * i], w->u[2 * i + 1]);
     worst = fmax(worst, fabs(s - w->f[i]));
   }
   *site_err = isfinite(worst) ? worst : INFINITY;
   memcpy(coef, w->rhs, sizeof(double) * (size_t)nn);
-  if (pt->extra >= 0) memcpy(coef + nn, term, sizeof term);
+  if (pt->across) memcpy(coef + nn, term, sizeof term);
   return FROND_OK;
 }
 
@@ -521,10 +597,11 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
       /* one distinct site: any radius covers the (point) box */
       pt->R = R > 0 ? R : 1;
       /* sites on one line determine no plane: the nearest site off it
-       * gives the patch its slope across the line (see across_line), so
+       * gives the patch its slope across the line (see across_slope), so
        * that planes, and linear precision, are kept beside a collinear row */
       int32_t la, lb;
       pt->extra = -1;
+      pt->across = 0;
       if (got > 1 && frond__pu_tree_line_of(&p->tree, kidx, got, &la, &lb) && la != lb)
         pt->extra = (int32_t)frond__pu_tree_off_line(&p->tree, pt->cx, pt->cy, la, lb);
       frond_index count = frond__pu_tree_radius(&p->tree, pt->cx, pt->cy, pt->R, 0, NULL, NULL);
@@ -536,7 +613,9 @@ static frond_status pu_fit(void *state, const frond__fit_input *in, double *c_ou
     p->patches[j].first = total;
     p->patches[j].cfirst = ctotal;
     total += p->patches[j].count;
-    ctotal += p->patches[j].count + p->npoly + (p->patches[j].extra >= 0 ? ACROSS_TERMS : 0);
+    /* room for a term across a line in every patch: whether a patch's
+     * sites off one line drop u or v is known only once it is fitted */
+    ctotal += p->patches[j].count + p->npoly + (p->npoly >= 3 ? ACROSS_TERMS : 0);
   }
   p->idx = frond__malloc_array(total, sizeof(int32_t));
   p->coef = frond__malloc_array(ctotal, sizeof(double));
@@ -661,7 +740,7 @@ static void local_fit(const pu_state *p, const patch *pt, const double *q, doubl
         col++;
       }
   }
-  if (pt->extra >= 0) { /* the slope across a collinear patch's line */
+  if (pt->across) { /* the slope across a line */
     const double *term = a + col;
     s += across_value(term, ux, uy);
     if (grad) {

@@ -199,11 +199,10 @@ int frond__pu_tree_on_line(const frond__pu_tree *t, frond_index a, frond_index b
   return fabs(ux * py - uy * px) <= t->line_tol * len;
 }
 
-int frond__pu_tree_line_of(const frond__pu_tree *t, const frond_index *s, int k, int32_t *la,
-                           int32_t *lb)
+void frond__pu_tree_span(const frond__pu_tree *t, const frond_index *s, int k, frond_index *la,
+                         frond_index *lb)
 {
   frond_index a = s[0], b = s[0];
-  if (k < 1) return 0;
   for (int pass = 0; pass < 2; pass++) {
     double far = -1;
     frond_index from = pass == 0 ? s[0] : b;
@@ -212,6 +211,15 @@ int frond__pu_tree_line_of(const frond__pu_tree *t, const frond_index *s, int k,
       if (d > far) far = d, (pass == 0 ? (b = s[i]) : (a = s[i]));
     }
   }
+  *la = a, *lb = b;
+}
+
+int frond__pu_tree_line_of(const frond__pu_tree *t, const frond_index *s, int k, int32_t *la,
+                           int32_t *lb)
+{
+  frond_index a, b;
+  if (k < 1) return 0;
+  frond__pu_tree_span(t, s, k, &a, &b);
   for (int i = 0; i < k; i++)
     if (!frond__pu_tree_on_line(t, a, b, s[i])) {
       *la = *lb = -1;

@@ -58,6 +58,12 @@ frond_index frond__pu_tree_radius(const frond__pu_tree *t, double x, double y, d
  * a = b: p coincides with it), to the tree's line_tol. */
 int frond__pu_tree_on_line(const frond__pu_tree *t, frond_index a, frond_index b, frond_index p);
 
+/* Two of the k >= 1 sites s[] (tree indices) about as far apart as any two
+ * (the farthest from the farthest from s[0]): the line through them is the
+ * one the sites lie on, when they lie on one. */
+void frond__pu_tree_span(const frond__pu_tree *t, const frond_index *s, int k, frond_index *la,
+                         frond_index *lb);
+
 /* When every one of the k sites s[] (tree indices) lies on one line, the
  * two farthest apart in *la, *lb (equal when they all coincide) and 1;
  * else -1 in both and 0. */
