@@ -6,7 +6,10 @@
  * [-1000, 990]; values from a plane a + b x + c y, from the input, constant
  * or quadratic, times 2^ev with ev in [-100, 100].  Kernels, degrees, how c
  * is chosen (a fixed c mostly, so that no Rippa search runs) and the solver
- * are picked by the input too.
+ * are picked by the input too; pu-rbf, which refuses any solver but its own
+ * unless a shape strategy chooses c per patch, is given one half the time
+ * (the bit that picks ct's reduced element), so that its default, phs3 with
+ * its own solver, is fuzzed.
  *
  * A refusal (negative status, with a message) is an allowed outcome.  A fit
  * that succeeds must keep its promises, or the target aborts:
@@ -26,9 +29,12 @@
  *     vertex's small system is near the rank-one threshold below which they
  *     leave the gradient across it at zero, ct-rbf-local with a polynomial
  *     of degree >= 1 where no stencil is near the threshold below which it
- *     drops the degree, and rbf with degree >= 1.  The tolerances are
- *     rounding amplified by what conditions each result: a triangle's shape,
- *     the estimators' systems, the RBF's condition estimate.
+ *     drops the degree, rbf with degree >= 1, and pu-rbf with degree >= 1
+ *     and a kernel without a length scale.  The tolerances are rounding
+ *     amplified by what conditions each result: a triangle's shape, the
+ *     estimators' systems, the RBF's condition estimate; for pu-rbf, whose
+ *     sites within 1e-13 of the box's diagonal of a line count as on it,
+ *     also the plane's change over a few times that.
  *
  * Input bytes: scheme and element, kernel and degree, shape and solver,
  * coordinate exponent, site count, layout and data kind, value exponent,
@@ -68,7 +74,7 @@ static void decode(fuzz_bytes *in, problem *p)
 {
   unsigned b = fuzz_byte(in);
   p->scheme = b % COUNT(schemes);
-  p->reduced = (b / COUNT(schemes)) % 2;
+  p->reduced = (b / COUNT(schemes)) % 2; /* and for pu-rbf: a solver is given */
   b = fuzz_byte(in);
   p->kernel = b % COUNT(kernels);
   p->degree = (int)((b / COUNT(kernels)) % 5) - 2; /* -2: the kernel's minimum */
@@ -150,7 +156,9 @@ static frond_status configure(frond_interp *it, const problem *p)
   if (st >= 0 && p->shape == 1) st = frond_interp_set_shape(it, frond_shape_franke);
   if (st >= 0 && p->shape == 2) st = frond_interp_set_shape(it, frond_shape_hardy);
   if (st >= 0 && p->shape >= 3 && k->uses_c) st = frond_interp_set_c(it, ldexp(1, p->e + (int)p->cexp));
-  if (st >= 0) st = frond_interp_set_solver(it, frond_solver_by_name(solvers[p->solver]));
+  /* pu-rbf takes its own solver unless told (with phs and tps, always) */
+  if (st >= 0 && (p->scheme != SCHEME_PU || p->reduced))
+    st = frond_interp_set_solver(it, frond_solver_by_name(solvers[p->solver]));
   return st;
 }
 
@@ -409,6 +417,21 @@ static int pu_claims_planes(const frond_interp *it, int degree)
          !frond_rbf_settings_kernel(s)->uses_c;
 }
 
+/* What pu-rbf's planes may miss by beyond rounding: its tree counts a site
+ * within 1e-13 of the box's diagonal of a line as on it, so that a slope
+ * across the line from such sites alone is lost; the fit along the line
+ * then interpolates the plane's change over that distance as data along
+ * it, overshooting it by up to 2.5 times (a row and a site 2^-40 off it,
+ * zero on the row).  Eight times the plane's change over the tolerance. */
+static double pu_line_tol(const problem *p)
+{
+  double lo[2] = {p->uv[0], p->uv[1]}, hi[2] = {p->uv[0], p->uv[1]};
+  for (frond_index i = 1; i < p->n; i++)
+    for (int d = 0; d < 2; d++)
+      lo[d] = fmin(lo[d], p->uv[2 * i + d]), hi[d] = fmax(hi[d], p->uv[2 * i + d]);
+  return 8 * 1e-13 * hypot(hi[0] - lo[0], hi[1] - lo[1]) * ldexp(hypot(p->b, p->c), p->ev);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
   fuzz_bytes in = {data, size};
@@ -496,6 +519,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                                   (p.scheme == 3 && degree >= 1 && mq.local > 1e-9) ||
                                   (p.scheme == SCHEME_RBF && degree >= 1) ||
                                   (p.scheme == SCHEME_PU && pu_claims_planes(it, degree))));
+    /* pu-rbf: and a slope across a line lost to its tolerance (an absolute
+     * amount: a plane zero on a row of sites has tiny values there) */
+    const double line_slack = p.scheme == SCHEME_PU ? pu_line_tol(&p) : 0;
     for (frond_index i = 0; claims && i < m; i++) {
       /* rounding, amplified: for linear by the query's own triangle; for
        * the CT schemes by the worst triangle (their vertex gradients come
@@ -512,7 +538,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
       default: tol = rbf_tol; break;
       }
       double want = plane_or_quadratic(&p, quv[2 * i], quv[2 * i + 1]);
-      FUZZ_REQUIRE(fabs(val[i] - want) <= tol * vscale,
+      FUZZ_REQUIRE(fabs(val[i] - want) <= tol * vscale + line_slack,
                    "%s (degree %d): plane data not reproduced at (%.17g, %.17g): %.17g, want "
                    "%.17g (|f| up to %g; mesh: height %g, nielson %g, lsq %g, local %g)",
                    name, degree, q[2 * i], q[2 * i + 1], val[i], want, vscale, mq.height,
