@@ -91,6 +91,26 @@ static frond_status factor_solve(const kansa_sys *s, const frond_solver *sv,
   return st2 < 0 ? st2 : st;
 }
 
+/* Rows of the N x N column-major M, and b, scaled to a largest entry of 1 before the final
+ * solve.  Interior rows (the Laplacian, about 1/c) and boundary rows (values, about c) differ
+ * by orders of magnitude, and TSVD truncates relative to the largest singular value: balanced,
+ * it keeps the boundary's part of the spectrum.  Measured with `frond pde poisson --method
+ * kansa --nodes 1612 --shape 0.355` (the square, MQ, TSVD): the max error fell from 8.9e-7 to
+ * 1.9e-7; at 803 nodes (c = 0.3794) it stayed 7.5e-7.  The coefficients solve the same
+ * system; without memory for the weights the rows stay as they are. */
+static void equilibrate(frond_index N, double *M, double *b)
+{
+  double *w = frond__calloc_array(N, sizeof *w);
+  if (!w) return;
+  for (frond_index j = 0; j < N; j++)
+    for (frond_index i = 0; i < N; i++) w[i] = fmax(w[i], fabs(M[i + j * N]));
+  for (frond_index i = 0; i < N; i++) w[i] = w[i] > 0 ? 1 / w[i] : 1;
+  for (frond_index j = 0; j < N; j++)
+    for (frond_index i = 0; i < N; i++) M[i + j * N] *= w[i];
+  for (frond_index i = 0; i < N; i++) b[i] *= w[i];
+  free(w);
+}
+
 typedef struct loo_work {
   const kansa_sys *s;
   const double *rhs; /* N numbers, zero past n */
@@ -263,6 +283,7 @@ frond_status frond__pde_kansa_solve(frond_pde *p, const double *normal,
                          "kernel %s at c = %g gives a non-finite collocation entry",
                          s.k->name, c * p->frame.scale);
     }
+  equilibrate(s.N, M, b);
   double t2 = frond__seconds();
   frond_factor *f = NULL;
   st = factor_solve(&s, p->rbf.solver, &p->rbf.solver_opts, M, b, &f, &p->err);
