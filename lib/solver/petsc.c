@@ -188,6 +188,37 @@ static PetscErrorCode has_option(const petsc_state *s, const char *name, PetscBo
   return 0;
 }
 
+/* name (with its leading '-') = value in the factorization's database, unless the options
+ * set it. */
+static PetscErrorCode default_option(petsc_state *s, const char *name, const char *value)
+{
+  PetscBool set;
+  PetscCall(has_option(s, name, &set));
+  if (set) return 0;
+  char full[160];
+  snprintf(full, sizeof full, "-%s%s", s->prefix, name + 1);
+  PetscCall(PetscOptionsSetValue(s->options, full, value));
+  return 0;
+}
+
+/* BoomerAMG (pc_type hypre) with the parallel coarsening hypre recommends for 2-D and 3-D
+ * problems, PMIS with extended+i interpolation truncated to 4 entries per row, in place of the
+ * classical Ruge-Stueben (Falgout coarsening, classical interpolation) that PETSc's interface
+ * selects.  RBF-FD's rows are dense (30 entries at p = 4), and the classical hierarchy's coarse
+ * operators fill in to 30-59 entries per row; PMIS and truncation keep them sparse.  Measured
+ * with bench/bench_fd_poisson (10^5 unknowns, 2 ranks, one run each on an otherwise idle
+ * machine): RBF-FD's solve took 4.3 us per unknown against 5.7 (15 iterations either way),
+ * the 5-point Laplacian 2.5 against 1.8 (9 iterations against 7).  A low-order companion
+ * (PHS r^3, quadratics, 12-node stencils) as the matrix the multigrid is built from gave 4.4
+ * with PMIS (26 iterations) and was not kept.  Any option given overrides these. */
+static PetscErrorCode boomeramg_defaults(petsc_state *s)
+{
+  PetscCall(default_option(s, "-pc_hypre_boomeramg_coarsen_type", "PMIS"));
+  PetscCall(default_option(s, "-pc_hypre_boomeramg_interp_type", "ext+i"));
+  PetscCall(default_option(s, "-pc_hypre_boomeramg_P_max", "4"));
+  return 0;
+}
+
 static PetscErrorCode create_mat(petsc_state *s, const petsc_local_rows *L)
 {
   if (s->dense) {
@@ -384,7 +415,8 @@ static frond_status analyze_body(petsc_state *s, const frond_matrix *A,
   if ((st = frond__petsc_split_rows(s, e)) < 0) return st;
 
   snprintf(s->prefix, sizeof s->prefix, "%s", o->prefix[0] ? o->prefix : PT_PREFIX);
-  if ((ierr = options_create(s, o))) return frond__petsc_fail(e, ierr, "reading the options");
+  if ((ierr = options_create(s, o)) || (ierr = boomeramg_defaults(s)))
+    return frond__petsc_fail(e, ierr, "reading the options");
 
   petsc_local_rows L;
   memset(&L, 0, sizeof L);
