@@ -7,9 +7,11 @@
  *
  *   bench/bench_fd_poisson [N [SOLVER]]      (N default 100000, SOLVER default petsc)
  *
- * Prints two key=value lines, method=fd5 and method=rbf-fd: unknowns, solve_seconds (the
+ * Prints key=value lines, method=fd5 and method=rbf-fd: unknowns, solve_seconds (the
  * solver's setup and solve; RBF-FD's stencils are not counted), per_unknown_us, iterations,
- * max_error at the unknowns. */
+ * max_error at the unknowns.  Under petsc frond's BoomerAMG set-up depends on the rows'
+ * density (PMIS coarsening for RBF-FD's, PETSc's classical one for the Laplacian's); a third
+ * line, method=fd5-pmis, solves the Laplacian with RBF-FD's set-up too. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,8 +29,8 @@ static double wall(void)
 
 /* The 5-point Laplacian on the m x m interior points of the unit square, as CSC (columns of
  * the symmetric stencil), the boundary values moved to the right-hand side. */
-static int fd5(const frond_solver *sv, const frond_solver_options *opts, frond_index m,
-               int rank)
+static int fd5(const frond_solver *sv, const frond_solver_options *opts, const char *name,
+               frond_index m, int rank)
 {
   const frond_pde_exact *e = frond_pde_exact_by_name("franke");
   frond_index n = m * m;
@@ -77,10 +79,10 @@ static int fd5(const frond_solver *sv, const frond_solver_options *opts, frond_i
   double worst = 0;
   for (frond_index i = 0; i < n; i++)
     worst = fmax(worst, fabs(b[i] - e->u(xy[2 * i], xy[2 * i + 1])));
-  if (rank == 0)
-    printf("method=fd5 unknowns=%lld solve_seconds=%.4g per_unknown_us=%.4g iterations=%d "
+  if (rank == 0 && name)
+    printf("method=%s unknowns=%lld solve_seconds=%.4g per_unknown_us=%.4g iterations=%d "
            "max_error=%.3g\n",
-           (long long)n, t, 1e6 * t / (double)n, in.iterations, worst);
+           name, (long long)n, t, 1e6 * t / (double)n, in.iterations, worst);
   free(cp), free(ri), free(v), free(b), free(xy);
   return 0;
 }
@@ -153,7 +155,20 @@ int main(int argc, char **argv)
     frond_solver_options_set(&opts, "petsc.rtol", "1e-10", &err);
   }
   frond_index m = (frond_index)llround(sqrt((double)n));
-  int rc = fd5(sv, &opts, m, rank);
+  /* one solve first, unprinted: the first of a size pays for loading and starting the
+   * solver's libraries and for first touching its memory (measured: the first of two equal
+   * solves of 10^5 unknowns took 1.5 to 2 times the second), no part of either method's cost */
+  int rc = fd5(sv, &opts, NULL, m, rank);
+  rc |= fd5(sv, &opts, "fd5", m, rank);
+  if (sv->flags & FROND_SOLVER_DISTRIBUTED) {
+    frond_solver_options pmis = opts;
+    frond_solver_options_set(&pmis, "petsc.options",
+                             "-frond_pc_hypre_boomeramg_coarsen_type PMIS "
+                             "-frond_pc_hypre_boomeramg_interp_type ext+i "
+                             "-frond_pc_hypre_boomeramg_P_max 4",
+                             &err);
+    rc |= fd5(sv, &pmis, "fd5-pmis", m, rank);
+  }
   rc |= rbffd(name, m * m, rank);
   return rc;
 }

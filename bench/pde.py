@@ -237,10 +237,13 @@ def scale_section(program, env, work, quick, build):
                 by = {x.get('method'): x for x in lines}
                 if 'fd5' in by and 'rbf-fd' in by:
                     a, b = by['rbf-fd'], by['fd5']
+                    c = by.get('fd5-pmis', b)
                     cost.append([f'{a["unknowns"]:.0f}', f'{a["per_unknown_us"]:.3g}',
                                  f'{a["iterations"]:.0f}', f'{b["per_unknown_us"]:.3g}',
                                  f'{b["iterations"]:.0f}',
-                                 f'{a["per_unknown_us"] / b["per_unknown_us"]:.2f}'])
+                                 f'{a["per_unknown_us"] / b["per_unknown_us"]:.2f}',
+                                 f'{c["per_unknown_us"]:.3g}', f'{c["iterations"]:.0f}',
+                                 f'{a["per_unknown_us"] / c["per_unknown_us"]:.2f}'])
             else:
                 benchlib.progress(f'  fd {n}: failed: {benchlib.last_error(frun.stderr)}')
     lines = ['Two MPI ranks (`mpiexec -n 2 frond pde poisson --solver petsc --nodes N`: the unit '
@@ -253,9 +256,14 @@ def scale_section(program, env, work, quick, build):
     lines += ['The solver\'s cost per unknown against the 5-point finite-difference Laplacian of '
               'the same size on the same two ranks, with the same solver and options '
               '(`mpiexec -n 2 bench/bench_fd_poisson N`: setup and solve, RBF-FD\'s stencils not '
-              'counted).', '']
+              'counted).  frond\'s BoomerAMG set-up depends on the rows\' density: PMIS '
+              'coarsening for RBF-FD\'s 30 entries per row, PETSc\'s classical one for the '
+              'Laplacian\'s 5, the faster for each.  fd5 pmis solves the Laplacian with '
+              'RBF-FD\'s set-up, and the last ratio is against it.', '']
     lines += benchlib.md_table(['unknowns', 'rbf-fd us per unknown', 'rbf-fd iterations',
-                                'fd5 us per unknown', 'fd5 iterations', 'ratio'], cost) + ['']
+                                'fd5 us per unknown', 'fd5 iterations', 'ratio',
+                                'fd5 pmis us per unknown', 'fd5 pmis iterations',
+                                'ratio to fd5 pmis'], cost) + ['']
     return lines
 
 

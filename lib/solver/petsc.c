@@ -201,16 +201,18 @@ static PetscErrorCode default_option(petsc_state *s, const char *name, const cha
   return 0;
 }
 
-/* BoomerAMG (pc_type hypre) with the parallel coarsening hypre recommends for 2-D and 3-D
+/* BoomerAMG (pc_type hypre) on a sparse matrix of more than PT_DENSE_ROWS entries per row,
+ * as RBF-FD's (30 at p = 4): the parallel coarsening hypre recommends for 2-D and 3-D
  * problems, PMIS with extended+i interpolation truncated to 4 entries per row, in place of the
  * classical Ruge-Stueben (Falgout coarsening, classical interpolation) that PETSc's interface
- * selects.  RBF-FD's rows are dense (30 entries at p = 4), and the classical hierarchy's coarse
- * operators fill in to 30-59 entries per row; PMIS and truncation keep them sparse.  Measured
- * with bench/bench_fd_poisson (10^5 unknowns, 2 ranks, one run each on an otherwise idle
- * machine): RBF-FD's solve took 4.3 us per unknown against 5.7 (15 iterations either way),
- * the 5-point Laplacian 2.5 against 1.8 (9 iterations against 7).  A low-order companion
- * (PHS r^3, quadratics, 12-node stencils) as the matrix the multigrid is built from gave 4.4
- * with PMIS (26 iterations) and was not kept.  Any option given overrides these. */
+ * selects, whose coarse operators fill in to 30-59 entries per row on such rows.  Measured
+ * with bench/bench_fd_poisson (10^5 unknowns, 2 ranks, otherwise idle): RBF-FD's solve took
+ * 4.1-4.7 us per unknown against 5.9-6.5 classical (15 iterations either way), while the
+ * 5-point Laplacian took 1.0 classical against 1.6 with these (7 iterations against 9):
+ * sparser matrices keep PETSc's choice.  A low-order companion as the matrix the multigrid is
+ * built from (PHS r^3 with quadratics on 12-node stencils, or the graph Laplacian of the 6
+ * nearest nodes) cut RBF-FD's solve by at most 15% and was not kept.  Any option given
+ * overrides these. */
 static PetscErrorCode boomeramg_defaults(petsc_state *s)
 {
   PetscCall(default_option(s, "-pc_hypre_boomeramg_coarsen_type", "PMIS"));
@@ -415,8 +417,7 @@ static frond_status analyze_body(petsc_state *s, const frond_matrix *A,
   if ((st = frond__petsc_split_rows(s, e)) < 0) return st;
 
   snprintf(s->prefix, sizeof s->prefix, "%s", o->prefix[0] ? o->prefix : PT_PREFIX);
-  if ((ierr = options_create(s, o)) || (ierr = boomeramg_defaults(s)))
-    return frond__petsc_fail(e, ierr, "reading the options");
+  if ((ierr = options_create(s, o))) return frond__petsc_fail(e, ierr, "reading the options");
 
   petsc_local_rows L;
   memset(&L, 0, sizeof L);
@@ -428,6 +429,10 @@ static frond_status analyze_body(petsc_state *s, const frond_matrix *A,
   long long lnnz = s->dense ? 0 : (long long)L.ptr[s->nloc], gnnz = 0;
   MPI_Allreduce(&lnnz, &gnnz, 1, MPI_LONG_LONG, MPI_SUM, s->comm);
   s->nnz = s->dense ? (frond_index)s->N * s->N : (frond_index)gnnz;
+  if (!s->dense && s->nnz > PT_DENSE_ROWS * (frond_index)s->N && (ierr = boomeramg_defaults(s))) {
+    frond__petsc_local_rows_free(&L);
+    return frond__petsc_fail(e, ierr, "reading the options");
+  }
   ierr = create_mat(s, &L);
   s->ptr = L.ptr; /* the pattern numeric() must match */
   L.ptr = NULL;

@@ -37,6 +37,7 @@
 #define PT_BLOCK 1000
 #define PT_RESIDUAL_SLACK 100 /* true residual above 100 rtol after convergence: warn */
 #define PT_PREFIX "frond_"
+#define PT_DENSE_ROWS 8 /* sparse rows denser than this on average get BoomerAMG's PMIS set-up */
 
 /* ---- the state ----------------------------------------------------------------------- */
 
