@@ -23,7 +23,7 @@
 #include "leaf/leaf_impl.h"
 #include "testutil.h"
 
-enum { FLAT, ROLLED, CUPPED };
+enum { FLAT, ROLLED, CUPPED, DROOPED, TWISTED };
 
 typedef struct shape {
   int kind;
@@ -50,6 +50,11 @@ static void place(const shape *S, double x, double y, double q[3])
   } else if (S->kind == CUPPED) {
     double dx = x - 0.4 * LEN, r = hypot(dx, y), f = r > 0 ? S->R * sin(r / S->R) / r : 1;
     q[0] = 0.4 * LEN + f * dx, q[1] = f * y, q[2] = S->R * (1 - cos(r / S->R));
+  } else if (S->kind == DROOPED) {
+    q[0] = S->R * sin(x / S->R), q[1] = y, q[2] = S->R * (1 - cos(x / S->R));
+  } else if (S->kind == TWISTED) {
+    double a = x / S->R; /* R: the length over which the blade turns one radian */
+    q[0] = x, q[1] = y * cos(a), q[2] = y * sin(a);
   } else {
     q[0] = x, q[1] = y, q[2] = 0;
   }
@@ -69,6 +74,7 @@ static double true_area(const shape *S)
         double r = hypot(x - 0.4 * LEN, y);
         J = r > 0 ? S->R * sin(r / S->R) / r : 1;
       }
+      if (S->kind == TWISTED) J = sqrt(1 + (y / S->R) * (y / S->R));
       a += J * (2 * hw / NY) * (LEN / NX);
     }
   }
@@ -267,6 +273,20 @@ START_TEST(cupped_and_flat_blades_meet_the_targets)
 }
 END_TEST
 
+/* Bent along the midrib (the tip drooping 100 and 160 degrees from the
+ * base) and twisted about it (the tip turned 70 degrees): kinds of curl
+ * the fit was not tuned on. */
+START_TEST(drooping_and_twisted_blades_meet_the_targets)
+{
+  const shape shapes[] = {{DROOPED, 40, 40, 0.02, 4000},
+                          {DROOPED, 25, 40, 0.02, 4000},
+                          {TWISTED, 57, 40, 0.02, 4000}};
+  const double scale[] = {1, 1e-2, 1e3};
+  score sc = fit_and_score(&shapes[_i], 31 + (unsigned long long)_i, scale[_i], NULL);
+  check_targets(sc);
+}
+END_TEST
+
 /* Asked for a height field, a rolled blade is refused with the share that
  * folds and the option that fits it. */
 START_TEST(a_height_field_refuses_a_roll)
@@ -334,6 +354,7 @@ static Suite *suite(void)
   tcase_set_timeout(tc, 600);
   tcase_add_loop_test(tc, rolled_blades_meet_the_targets, 0, 3);
   tcase_add_test(tc, cupped_and_flat_blades_meet_the_targets);
+  tcase_add_loop_test(tc, drooping_and_twisted_blades_meet_the_targets, 0, 3);
   tcase_add_test(tc, a_height_field_refuses_a_roll);
   tcase_add_test(tc, the_parametric_fit_ignores_units_and_order);
   suite_add_tcase(s, tc);
