@@ -728,6 +728,7 @@ static Suite *points_suite(void)
   suite_add_tcase(s, tc);
 
   tc = tcase_create("read-errors");
+  tcase_set_timeout(tc, 60); /* 200,000 round trips: past Check's 4 s under ASan on a busy machine */
   tcase_add_test(tc, test_err_missing_file);
   tcase_add_test(tc, test_err_read_directory);
   tcase_add_test(tc, test_err_no_data);
