@@ -322,6 +322,12 @@ static double line_sigma(const line_frame *L, double ux, double uy)
   return (ux - L->ax) * L->nx + (uy - L->ay) * L->ny;
 }
 
+/* the position along L */
+static double line_t(const line_frame *L, double ux, double uy)
+{
+  return (ux - L->ax) * L->dx + (uy - L->ay) * L->dy;
+}
+
 /* b, the slope across L of the least-squares plane l(t) + b sigma through
  * the patch's k sites and, when e >= 0, site e (outside the patch).
  * Returns 0, setting nothing, when sigma there does not vary but with t
@@ -333,14 +339,14 @@ static int across_slope(const pu_state *p, const patch *pt, int k, const work *w
   int m = 0;
   for (int i = 0; i < k; i++, m++) {
     double ux = w->u[2 * i], uy = w->u[2 * i + 1];
-    t[m] = (ux - L->ax) * L->dx + (uy - L->ay) * L->dy;
+    t[m] = line_t(L, ux, uy);
     s[m] = line_sigma(L, ux, uy);
     f[m] = w->f[i];
   }
   if (e >= 0) {
     const double *xy = p->tree.xy;
     double ux = (xy[2 * e] - pt->cx) / pt->R, uy = (xy[2 * e + 1] - pt->cy) / pt->R;
-    t[m] = (ux - L->ax) * L->dx + (uy - L->ay) * L->dy;
+    t[m] = line_t(L, ux, uy);
     s[m] = line_sigma(L, ux, uy);
     f[m++] = p->f[e] / pt->fscale;
   }
