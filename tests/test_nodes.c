@@ -659,7 +659,9 @@ static void expect_mapped(const char *what, const frond_nodes *a, const frond_no
     worst = fmax(worst, fabs((b->xy[2 * i] - sx) / scale - a->xy[2 * i]));
     worst = fmax(worst, fabs((b->xy[2 * i + 1] - sy) / scale - a->xy[2 * i + 1]));
   }
-  ck_assert_msg(worst <= 1e-9 * a->h, "%s: nodes differ by %g h", what, worst / a->h);
+  /* a shift such as 1234.5 rounds the domain's coordinates by about 1e-13 of it, 1e-11 h;
+   * the relaxation's 100 sweeps carry that on (measured up to 1.03e-9 h) */
+  ck_assert_msg(worst <= 1e-8 * a->h, "%s: nodes differ by %g h", what, worst / a->h);
   for (frond_index i = 0; i < a->nb; i++) {
     REQUIRE(a->part[i] == b->part[i]);
     /* the leaf's edges are 1e-3 of its size, so the rounding of its shifted vertices moves
@@ -887,10 +889,10 @@ START_TEST(test_mesh_ratio_generated)
     frond_error err;
     ck_assert_int_eq(frond_nodes_mesh_ratio(&s, d, &r, &err), FROND_OK);
     ck_assert_int_eq(frond_nodes_mesh_ratio(&f, d, &rf, &err), FROND_OK);
-    /* the front: holes hardly larger than h, spacing h; relaxed: clearly lower on every
-     * domain (0.85-0.95 measured at 5000 nodes) */
+    /* the front: holes hardly larger than h, spacing h; relaxed and polished: clearly lower
+     * on every domain (0.78-0.80 measured at 5000 nodes, the front alone 1.02-1.08) */
     ck_assert_msg(rf > 0.95 && rf < 1.3, "%s: front's mesh ratio %g", domain_name[k], rf);
-    ck_assert_msg(r < 0.97 && r < rf - 0.08, "%s: mesh ratio %g relaxed, %g front only",
+    ck_assert_msg(r < 0.93 && r < rf - 0.12, "%s: mesh ratio %g relaxed, %g front only",
                   domain_name[k], r, rf);
     frond_nodes_free(&s);
     frond_nodes_free(&f);
@@ -899,19 +901,19 @@ START_TEST(test_mesh_ratio_generated)
 }
 END_TEST
 
-/* The relaxed mesh ratio on the square and the disk across sizes.  The goal was 0.8; the
- * relaxation reaches 0.80-0.93 (bench/bench_nodes), so the bound checked is 0.95. */
+/* The mesh ratio on the square and the disk across sizes and seeds: at most 0.8, the goal
+ * (bench/bench_nodes measured 0.77-0.80 over 200 to 10^6 nodes and seeds 1 to 8). */
 START_TEST(test_mesh_ratio_relaxed_sizes)
 {
-  const frond_index sizes[3] = {500, 5000, 50000};
+  const frond_index sizes[4] = {300, 2000, 7000, 50000};
   for (int k = 0; k < 2; k++) {
     frond_domain *d = make_domain(k);
-    for (int t = 0; t < 3; t++) {
-      frond_nodes s = generate(d, sizes[t], 3);
+    for (int t = 0; t < 4; t++) {
+      frond_nodes s = generate(d, sizes[t], 3 + (uint64_t)t);
       double r;
       frond_error err;
       ck_assert_int_eq(frond_nodes_mesh_ratio(&s, d, &r, &err), FROND_OK);
-      ck_assert_msg(r <= 0.95, "%s, %lld nodes: mesh ratio %g", domain_name[k],
+      ck_assert_msg(r <= 0.8, "%s, %lld nodes: mesh ratio %g", domain_name[k],
                     (long long)s.n, r);
       frond_nodes_free(&s);
     }

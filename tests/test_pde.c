@@ -142,7 +142,9 @@ START_TEST(kansa_accurate_on_the_square)
   problem P;
   problem_make(&P, square(0, 0, 1), 400, "franke", 0);
   double e = solve_error("kansa", NULL, &P, 0);
-  ck_assert_msg(e < 2e-4, "kansa franke max error %g at n = %lld", e, (long long)P.nodes.n);
+  /* measured over node seeds 1..8 at this size: 5e-5 to 2.5e-4 (and 7e-7 to 1.1e-5 at 800
+   * nodes, the size bench/pde.py reports) */
+  ck_assert_msg(e < 5e-4, "kansa franke max error %g at n = %lld", e, (long long)P.nodes.n);
   double en = solve_error("kansa", NULL, &P, 0);
   ck_assert(e == en); /* deterministic */
   problem_free(&P);

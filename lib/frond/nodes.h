@@ -7,9 +7,9 @@
  * Kosec ("On generation of node distributions for meshless PDE discretizations", SIAM J. Sci.
  * Comput. 41(5), 2019): every node in turn, in the order they were made, proposes candidates
  * on a circle of radius h about itself, and a candidate is kept when it lies in the domain and
- * no node is nearer than h; then a few sweeps of relaxation push the interior nodes apart
- * towards a hexagonal pattern, which fills the holes the front leaves (its mesh ratio falls from
- * about 1.05 to about 0.9).  Work and memory are O(N).  Generation runs in a frame scaled by a
+ * no node is nearer than h; then sweeps of relaxation push the interior nodes apart towards a
+ * hexagonal pattern, which fills the holes the front leaves, and a polish repairs the worst
+ * spots left (the mesh ratio falls from about 1.05 to 0.79-0.81).  Work and memory are O(N).  Generation runs in a frame scaled by a
  * power of two, so that a domain scaled by any factor (1e-100, 1e50) and shifted gives the same
  * pattern, scaled and shifted, to rounding. */
 /**
@@ -21,9 +21,10 @@
  * fills it with boundary nodes at spacing about h along the boundary, then
  * interior nodes by an advancing front in the style of Slak and Kosec ("On
  * generation of node distributions for meshless PDE discretizations", SIAM
- * J. Sci. Comput. 41(5), 2019), then a few sweeps of relaxation that push
- * the interior nodes apart towards a hexagonal pattern (the mesh ratio falls
- * from about 1.05 to about 0.9).  Work and memory are O(N).  Generation runs
+ * J. Sci. Comput. 41(5), 2019), then sweeps of relaxation that push the
+ * interior nodes apart towards a hexagonal pattern, then a polish of the
+ * worst spots (the mesh ratio falls from about 1.05 to 0.79-0.81).  Work
+ * and memory are O(N).  Generation runs
  * in a frame scaled by a power of two, so that a domain scaled by any factor
  * (1e-100, 1e50) and shifted gives the same pattern, scaled and shifted, to
  * rounding.  Domains are immutable once made and may be shared between
@@ -217,20 +218,29 @@ void frond_nodes_free(frond_nodes *nodes);
  * interior node moves by 0.07 a times the sum of repulsive forces
  * (r/a) ((a/r)^4 - (a/rc)^4) from the nodes within rc = 1.4 a, where a is
  * the spacing of a hexagonal pattern of the interior's density (about
- * 1.15 h), and by at most 0.3 a per sweep; boundary nodes stay fixed; all
- * moves of a sweep are computed from the old positions, so that neither
- * node order nor thread count changes the result.  A move that would leave
- * the domain is refused, and a move is shortened so that the node stays at
- * least 0.8 h from every boundary node.  The relaxation keeps the count.
+ * 1.15 h), plus 0.9 times its previous move (momentum; none in the last
+ * fifth of the sweeps), and by at most 0.3 a per sweep; boundary nodes stay
+ * fixed; all moves of a sweep are computed from the old positions, so that
+ * neither node order nor thread count changes the result.  A move that
+ * would leave the domain is refused, and a move is shortened so that the
+ * node stays at least 0.8 h from every boundary node.  Then the polish: up
+ * to 6 passes over the Delaunay triangulation, each moving every interior
+ * node of a hole larger than 0.776 h (a circumcentre in the domain) or of
+ * an edge shorter than 0.98 h, in index order, by 0.01, 0.03 or 0.08 h in
+ * one of 16 directions when that lowers the larger of its hole over
+ * 0.776 h and 0.98 h over its nearest spacing.  Both keep the count.
  *
  * **Distances, guaranteed.** Interior nodes lie in the domain and at least
  * 0.8 h from every boundary node (to 1e-12 relative), so that (with
  * boundary spacing s <= 1.5 h) they keep at least h sqrt(0.64 - (s/2h)^2)
  * from straight stretches of the boundary, about 0.62 h where s is near h.
- * Measured, not guaranteed (squares, disks, L-shapes, leaf outlines of
- * 500..3e5 nodes, two seeds): interior nodes at least 0.93 h apart, at
- * least 0.94 h from boundary nodes, the fill distance 0.79..0.90 h and the
- * mesh ratio 0.80..0.96 (the front alone: 1.02..1.09).  With relax_sweeps =
+ * Measured, not guaranteed (bench/bench_nodes: squares, disks, L-shapes,
+ * leaf outlines of 500..3e5 nodes, seeds 1 and 2): interior nodes at least
+ * 0.98 h apart, at least 0.98 h from boundary nodes, the fill distance
+ * 0.77..0.80 h, and the mesh ratio 0.77..0.80 on the square, the disk and
+ * the L-shape, 0.79..0.90 on the serrated leaf outline (0.90 at 500 nodes,
+ * whose outline's teeth bring boundary nodes closer than h; the front
+ * alone: 1.02..1.09).  With relax_sweeps =
  * 0 (frond_nodes_generate_opts()) the front's own guarantees hold instead:
  * interior nodes at least h apart and at least h from every boundary node
  * (to 1e-12 relative), hence at least h sqrt(1 - (s/2h)^2) >= 0.66 h, and
@@ -265,7 +275,7 @@ frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, u
                                   frond_nodes *nodes, frond_error *err);
 
 /** @brief The default number of relaxation sweeps of frond_nodes_generate(). */
-#define FROND_NODES_RELAX_SWEEPS 60
+#define FROND_NODES_RELAX_SWEEPS 100
 /** @brief Options of frond_nodes_generate_opts(). */
 typedef struct frond_nodes_options {
   int relax_sweeps; /**< sweeps of relaxation after the front, 0..10000

@@ -88,10 +88,12 @@ static void settle_boundary_node(const frond_domain *d, const frond__node_list *
  * outlines of 1e3..1e5 nodes (bench/bench_nodes): a cutoff of 1.4 hexagonal spacings keeps the
  * forces to nearest neighbours, so that a node beside the boundary's single row is pushed as
  * much as one in the bulk and rows do not crowd against the boundary; the step is about the
- * largest for which the sweeps do not oscillate. */
+ * largest for which plain sweeps do not oscillate.  Momentum 0.9 with the last fifth plain:
+ * 0.5 and 0.8 left mesh ratios 0.03-0.05 higher after 100 sweeps at 10^4 nodes, 0.95 no
+ * lower, and no plain tail swung by 0.02-0.04 from one sweep count to the next. */
 static const frond__relax_params RELAX = {
     .sweeps = FROND_NODES_RELAX_SWEEPS, .cutoff = 1.4, .step = 0.07, .max_move = 0.3,
-    .boundary_gap = 0.8};
+    .boundary_gap = 0.8, .momentum = 0.9, .plain_fraction = 0.2};
 #define MAX_SWEEPS 10000
 
 /* Boundary nodes and the front at unit-frame spacing h in t, into L (empty on entry). */
@@ -114,6 +116,8 @@ static frond_status finish(const frond_domain *d, const frond_domain *t, frame f
   frond__relax_params P = RELAX;
   P.sweeps = sweeps;
   frond_status st = frond__relax(t, h, &P, L, err);
+  if (st == FROND_OK && sweeps > 0)
+    st = frond__polish(t, h, P.boundary_gap * h, L, err);
   if (st != FROND_OK) {
     frond__node_list_free(L);
     return st;

@@ -44,12 +44,19 @@ frond_status frond__front_fill(const frond_domain *t, double h, uint64_t seed,
 typedef struct frond__relax_params {
   int sweeps;
   double cutoff, step, max_move, boundary_gap;
+  double momentum, plain_fraction; /* the heavy ball's, and the share of plain last sweeps */
 } frond__relax_params;
 
 /* Move the interior nodes of L in t (boundary nodes fixed) by repulsion; see relax.c.  Every
  * node stays in t and at least P->boundary_gap h from every boundary node.  FROND_ERR_NOMEM. */
 frond_status frond__relax(const frond_domain *t, double h, const frond__relax_params *P,
                           frond__node_list *L, frond_error *err);
+
+/* Repair the worst holes and the nearest pairs the relaxation left, node by node; see
+ * polish.c.  Boundary nodes stay fixed; every interior node stays in t and at least gap from
+ * every boundary node.  FROND_ERR_NOMEM. */
+frond_status frond__polish(const frond_domain *t, double h, double gap, frond__node_list *L,
+                           frond_error *err);
 
 /* The cell of coordinate v in a row of g cells of size c from v0, clamped to 0..g-1 (the
  * front's and the relaxation's neighbour grids). */

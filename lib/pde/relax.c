@@ -3,7 +3,13 @@
  * node moves along the sum of repulsive forces from its neighbours within a cutoff, boundary
  * nodes staying fixed.  The front leaves holes of radius up to about 1.08 h beside nodes
  * exactly h apart; pushing nodes apart evens the pattern towards a hexagonal one, which lowers
- * the mesh ratio (bench/bench_nodes: from 1.02-1.08 to about 0.85-0.95).
+ * the mesh ratio (bench/bench_nodes: from 1.02-1.08 to about 0.82-0.86 at 10^5 nodes).
+ *
+ * The sweeps are gradient steps with momentum (the heavy ball: a move is the force step plus
+ * P->momentum times the node's previous move), then a last P->plain_fraction of them without,
+ * which damps what the momentum leaves swinging.  Plain steps creep: 400 of them reached the
+ * mesh ratio that 100 with momentum 0.9 reach (0.80 at 10^4 nodes, measured on squares and
+ * disks), and 60 plain ones stopped at 0.88.
  *
  * Each sweep computes every move from the old positions and then applies them all (Jacobi),
  * so that the result depends neither on the order of the nodes nor on the number of OpenMP
@@ -59,10 +65,11 @@ static void grid_free(packed_grid *G)
   free(G->cell_of);
 }
 
-/* The new position of interior node (x, y) after one sweep. */
+/* The new position of interior node (x, y) after one sweep, given its previous move vel
+ * (updated) and the momentum mu of this sweep. */
 static void move_node(const packed_grid *G, const frond_domain *t, const frond__relax_params *P,
                       double a, double rc2, double floor_w, double cap, double gap, double x,
-                      double y, double *out)
+                      double y, double mu, double *vel, double *out)
 {
   frond_index cx = frond__cell_1d(x, G->x0, G->c, G->gx), cy = frond__cell_1d(y, G->y0, G->c, G->gy);
   frond_index xlo = cx > 0 ? cx - 1 : 0, xhi = cx + 1 < G->gx ? cx + 1 : cx;
@@ -81,7 +88,8 @@ static void move_node(const packed_grid *G, const frond_domain *t, const frond__
       fy += f * dy;
     }
   }
-  double mx = P->step * a * fx, my = P->step * a * fy, m2 = mx * mx + my * my;
+  double mx = P->step * a * fx + mu * vel[0], my = P->step * a * fy + mu * vel[1];
+  double m2 = mx * mx + my * my;
   /* no closer than gap to a boundary node: the move is at most the distance to spare */
   double room = isfinite(near_b2) ? sqrt(near_b2) - gap : cap;
   if (room > cap) room = cap;
@@ -94,9 +102,12 @@ static void move_node(const packed_grid *G, const frond_domain *t, const frond__
   }
   out[0] = x + mx;
   out[1] = y + my;
-  if (!frond_domain_contains(t, out[0], out[1])) {
+  vel[0] = mx;
+  vel[1] = my;
+  if (!frond_domain_contains(t, out[0], out[1])) { /* refused: the node stops */
     out[0] = x;
     out[1] = y;
+    vel[0] = vel[1] = 0;
   }
 }
 
@@ -130,22 +141,27 @@ frond_status frond__relax(const frond_domain *t, double h, const frond__relax_pa
   G.pb = frond__malloc_array(n, sizeof *G.pb);
   G.cell_of = frond__malloc_array(n, sizeof *G.cell_of);
   double *moved = frond__malloc_array(2 * ni, sizeof *moved);
-  if (!G.start || !G.pxy || !G.pb || !G.cell_of || !moved) {
+  double *vel = frond__calloc_array(2 * ni, sizeof *vel);
+  if (!G.start || !G.pxy || !G.pb || !G.cell_of || !moved || !vel) {
     grid_free(&G);
     free(moved);
+    free(vel);
     return frond__fail(err, FROND_ERR_NOMEM, "nodes: out of memory for the relaxation");
   }
   double rc2 = rc * rc, floor_w = (a * a / rc2) * (a * a / rc2);
+  int plain_from = P->sweeps - (int)(P->plain_fraction * P->sweeps);
   for (int sweep = 0; sweep < P->sweeps; sweep++) {
     grid_fill(&G, n, nb, L->xy);
     const double *xy = L->xy;
+    double mu = sweep < plain_from ? P->momentum : 0;
 #pragma omp parallel for schedule(static) if (ni >= PARALLEL_MIN)
     for (frond_index i = nb; i < n; i++)
-      move_node(&G, t, P, a, rc2, floor_w, cap, gap, xy[2 * i], xy[2 * i + 1],
-                moved + 2 * (i - nb));
+      move_node(&G, t, P, a, rc2, floor_w, cap, gap, xy[2 * i], xy[2 * i + 1], mu,
+                vel + 2 * (i - nb), moved + 2 * (i - nb));
     for (frond_index k = 0; k < 2 * ni; k++) L->xy[2 * nb + k] = moved[k];
   }
   grid_free(&G);
   free(moved);
+  free(vel);
   return FROND_OK;
 }
