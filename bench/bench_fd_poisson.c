@@ -11,7 +11,11 @@
  * solver's setup and solve; RBF-FD's stencils are not counted), per_unknown_us, iterations,
  * max_error at the unknowns.  Under petsc frond's BoomerAMG set-up depends on the rows'
  * density (PMIS coarsening for RBF-FD's, PETSc's classical one for the Laplacian's); a third
- * line, method=fd5-pmis, solves the Laplacian with RBF-FD's set-up too. */
+ * line, method=fd5-pmis, solves the Laplacian with RBF-FD's set-up too.  A fourth,
+ * method=fv-nodes, solves the second-order finite-volume Laplacian on RBF-FD's own nodes (the
+ * cotangent weights of their Delaunay triangulation, about 7 entries per row, boundary rows
+ * the identity as RBF-FD's): what the scattered nodes alone cost the solver, apart from
+ * RBF-FD's 30-entry rows. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -87,16 +91,129 @@ static int fd5(const frond_solver *sv, const frond_solver_options *opts, const c
   return 0;
 }
 
-static int rbffd(const char *solver, frond_index n_target, int rank)
+/* CSR rows (rp, ci, cv) of order n as CSC (the solver layer's sparse format). */
+static void csr_to_csc(frond_index n, const frond_index *rp, const frond_index *ci,
+                       const double *cv, frond_index *cp, frond_index *ri, double *v)
 {
+  for (frond_index j = 0; j <= n; j++) cp[j] = 0;
+  for (frond_index q = 0; q < rp[n]; q++) cp[ci[q] + 1]++;
+  for (frond_index j = 0; j < n; j++) cp[j + 1] += cp[j];
+  for (frond_index i = 0; i < n; i++) /* rows ascending, so each column's rows ascend */
+    for (frond_index q = rp[i]; q < rp[i + 1]; q++) {
+      frond_index at = cp[ci[q]]++;
+      ri[at] = i;
+      v[at] = cv[q];
+    }
+  for (frond_index j = n; j > 0; j--) cp[j] = cp[j - 1];
+  cp[0] = 0;
+}
+
+/* The finite-volume Laplacian on nodes: -Lap u at an interior node i is
+ * (1 / A_i) sum_j w_ij (u_i - u_j), w_ij the half-sums of the cotangents of the angles facing
+ * edge ij in the Delaunay triangulation and A_i a third of the areas of i's triangles; a
+ * boundary row is the identity with the exact value as its right-hand side. */
+static int fv_nodes(const frond_solver *sv, const frond_solver_options *opts,
+                    const frond_nodes *nodes, int rank)
+{
+  const frond_pde_exact *e = frond_pde_exact_by_name("franke");
+  frond_index n = nodes->n;
+  const double *xy = nodes->xy;
   frond_error err = {0};
-  frond_domain *d = NULL;
-  frond_nodes nodes;
-  if (frond_domain_square(&d, 0, 0, 1, &err) != FROND_OK ||
-      frond_nodes_generate(d, n_target, 1, &nodes, &err) != FROND_OK) {
-    if (rank == 0) fprintf(stderr, "bench_fd_poisson: %s\n", err.message);
+  frond_mesh *m = NULL;
+  if (frond_mesh_delaunay(&m, n, xy, FROND_DELAUNAY_INCREMENTAL, &err) != FROND_OK) {
+    if (rank == 0) fprintf(stderr, "bench_fd_poisson: fv-nodes: %s\n", err.message);
     return 1;
   }
+  frond_index nt = frond_mesh_ntriangles(m);
+  const frond_index *tri = frond_mesh_triangles(m);
+  /* each node's edges, one entry per triangle side (an inner edge twice), then merged */
+  frond_index *deg = calloc((size_t)n + 1, sizeof *deg), *nb = malloc(6 * (size_t)nt * sizeof *nb);
+  double *w = malloc(6 * (size_t)nt * sizeof *w), *area = calloc((size_t)n, sizeof *area);
+  frond_index *rp = malloc(((size_t)n + 1) * sizeof *rp), *ci = malloc((6 * (size_t)nt + (size_t)n) * sizeof *ci);
+  double *cv = malloc((6 * (size_t)nt + (size_t)n) * sizeof *cv), *b = malloc((size_t)n * sizeof *b);
+  if (!deg || !nb || !w || !area || !rp || !ci || !cv || !b) return 1;
+  for (frond_index t = 0; t < nt; t++)
+    for (int k = 0; k < 3; k++) deg[tri[3 * t + k] + 1] += 2;
+  for (frond_index i = 0; i < n; i++) deg[i + 1] += deg[i];
+  for (frond_index t = 0; t < nt; t++) {
+    const frond_index *v = tri + 3 * t;
+    for (int k = 0; k < 3; k++) { /* the angle at v[k] faces edge v[k+1] v[k+2] */
+      frond_index a = v[(k + 1) % 3], c = v[(k + 2) % 3], o = v[k];
+      double ux = xy[2 * a] - xy[2 * o], uy = xy[2 * a + 1] - xy[2 * o + 1];
+      double vx = xy[2 * c] - xy[2 * o], vy = xy[2 * c + 1] - xy[2 * o + 1];
+      double cross = fabs(ux * vy - uy * vx), half_cot = 0.5 * (ux * vx + uy * vy) / cross;
+      area[o] += cross / 6;
+      nb[deg[a]] = c, w[deg[a]++] = half_cot;
+      nb[deg[c]] = a, w[deg[c]++] = half_cot;
+    }
+  }
+  for (frond_index i = n; i > 0; i--) deg[i] = deg[i - 1];
+  deg[0] = 0;
+  frond_pde_frame fr;
+  frond_pde_frame_of(nodes, &fr);
+  frond_index q = 0;
+  for (frond_index i = 0; i < n; i++) {
+    rp[i] = q;
+    if (i < nodes->nb) { /* boundary: the identity */
+      ci[q] = i, cv[q++] = 1;
+      continue;
+    }
+    /* merge i's neighbours (few: a quadratic pass is cheapest), the diagonal in order */
+    frond_index first = q;
+    ci[q] = i, cv[q++] = 0;
+    for (frond_index p = deg[i]; p < deg[i + 1]; p++) {
+      frond_index j = nb[p], at = first;
+      while (at < q && ci[at] != j) at++;
+      if (at == q) ci[q] = j, cv[q++] = 0;
+      cv[at] -= w[p] / area[i];
+      cv[first] += w[p] / area[i];
+    }
+    for (frond_index a = first + 1; a < q; a++) /* columns ascending */
+      for (frond_index c = a; c > first && ci[c - 1] > ci[c]; c--) {
+        frond_index tj = ci[c];
+        double tv = cv[c];
+        ci[c] = ci[c - 1], cv[c] = cv[c - 1];
+        ci[c - 1] = tj, cv[c - 1] = tv;
+      }
+  }
+  rp[n] = q;
+  frond_pde_manufacture(e, &fr, nodes, NULL, b);
+  frond_index *cp = malloc(((size_t)n + 1) * sizeof *cp), *ri = malloc((size_t)q * sizeof *ri);
+  double *v = malloc((size_t)q * sizeof *v);
+  if (!cp || !ri || !v) return 1;
+  csr_to_csc(n, rp, ci, cv, cp, ri, v);
+  frond_matrix A = {.format = FROND_MATRIX_CSC, .n = n, .colptr = cp, .rowind = ri, .values = v,
+                    .npositioned = n, .xy = xy};
+  frond_factor *f = NULL;
+  double t0 = wall();
+  frond_status st = frond_factor_create(&f, sv, &A, opts, &err);
+  if (st >= 0) st = frond_factor_solve(f, 1, b, n, &err);
+  double t = wall() - t0;
+  frond_factor_info in;
+  frond_factor_get_info(f, &in);
+  frond_factor_destroy(&f);
+  int rc = 0;
+  if (st < 0) {
+    if (rank == 0) fprintf(stderr, "bench_fd_poisson: fv-nodes: %s\n", err.message);
+    rc = 1;
+  } else if (rank == 0) {
+    double worst = 0;
+    for (frond_index i = 0; i < n; i++)
+      worst = fmax(worst, fabs(b[i] - frond_pde_exact_value(e, &fr, xy[2 * i], xy[2 * i + 1])));
+    printf("method=fv-nodes unknowns=%lld solve_seconds=%.4g per_unknown_us=%.4g iterations=%d "
+           "max_error=%.3g entries_per_row=%.2f\n",
+           (long long)n, t, 1e6 * t / (double)n, in.iterations, worst, (double)q / (double)n);
+  }
+  frond_mesh_destroy(&m);
+  free(deg), free(nb), free(w), free(area), free(rp), free(ci), free(cv), free(b);
+  free(cp), free(ri), free(v);
+  return rc;
+}
+
+static int rbffd(const char *solver, const frond_nodes *nodes_in, int rank)
+{
+  frond_error err = {0};
+  const frond_nodes nodes = *nodes_in;
   const frond_pde_exact *e = frond_pde_exact_by_name("franke");
   frond_pde_frame fr;
   frond_pde_frame_of(&nodes, &fr);
@@ -106,7 +223,7 @@ static int rbffd(const char *solver, frond_index n_target, int rank)
   frond_pde_create(&p, &err);
   frond_pde_set_option(p, "method", "rbf-fd");
   frond_pde_set_option(p, "solver", solver);
-  frond_pde_set_option(p, "petsc.rtol", "1e-10");
+  if (!strcmp(solver, "petsc")) frond_pde_set_option(p, "petsc.rtol", "1e-10");
   frond_status st = frond_pde_solve_poisson(p, &nodes, NULL, rhs);
   int rc = 0;
   if (st < 0) {
@@ -126,8 +243,6 @@ static int rbffd(const char *solver, frond_index n_target, int rank)
            in.iterations, worst, in.assembly_seconds);
   }
   frond_pde_destroy(&p);
-  frond_nodes_free(&nodes);
-  frond_domain_destroy(&d);
   free(rhs);
   return rc;
 }
@@ -169,6 +284,17 @@ int main(int argc, char **argv)
                              &err);
     rc |= fd5(sv, &pmis, "fd5-pmis", m, rank);
   }
-  rc |= rbffd(name, m * m, rank);
+  /* RBF-FD's nodes, for it and for the finite-volume Laplacian */
+  frond_domain *d = NULL;
+  frond_nodes nodes;
+  if (frond_domain_square(&d, 0, 0, 1, &err) != FROND_OK ||
+      frond_nodes_generate(d, m * m, 1, &nodes, &err) != FROND_OK) {
+    if (rank == 0) fprintf(stderr, "bench_fd_poisson: %s\n", err.message);
+    return 1;
+  }
+  rc |= fv_nodes(sv, &opts, &nodes, rank);
+  rc |= rbffd(name, &nodes, rank);
+  frond_nodes_free(&nodes);
+  frond_domain_destroy(&d);
   return rc;
 }

@@ -238,12 +238,16 @@ def scale_section(program, env, work, quick, build):
                 if 'fd5' in by and 'rbf-fd' in by:
                     a, b = by['rbf-fd'], by['fd5']
                     c = by.get('fd5-pmis', b)
+                    v = by.get('fv-nodes')
                     cost.append([f'{a["unknowns"]:.0f}', f'{a["per_unknown_us"]:.3g}',
                                  f'{a["iterations"]:.0f}', f'{b["per_unknown_us"]:.3g}',
                                  f'{b["iterations"]:.0f}',
                                  f'{a["per_unknown_us"] / b["per_unknown_us"]:.2f}',
                                  f'{c["per_unknown_us"]:.3g}', f'{c["iterations"]:.0f}',
-                                 f'{a["per_unknown_us"] / c["per_unknown_us"]:.2f}'])
+                                 f'{a["per_unknown_us"] / c["per_unknown_us"]:.2f}'] +
+                                ([f'{v["per_unknown_us"]:.3g}', f'{v["iterations"]:.0f}',
+                                  f'{v["per_unknown_us"] / b["per_unknown_us"]:.2f}']
+                                 if v else ['-', '-', '-']))
             else:
                 benchlib.progress(f'  fd {n}: failed: {benchlib.last_error(frun.stderr)}')
     lines = ['Two MPI ranks (`mpiexec -n 2 frond pde poisson --solver petsc --nodes N`: the unit '
@@ -259,11 +263,15 @@ def scale_section(program, env, work, quick, build):
               'counted).  frond\'s BoomerAMG set-up depends on the rows\' density: PMIS '
               'coarsening for RBF-FD\'s 30 entries per row, PETSc\'s classical one for the '
               'Laplacian\'s 5, the faster for each.  fd5 pmis solves the Laplacian with '
-              'RBF-FD\'s set-up, and the last ratio is against it.', '']
+              'RBF-FD\'s set-up, and that ratio is against it.  fv nodes is the second-order '
+              'finite-volume Laplacian on RBF-FD\'s own nodes (cotangent weights on their '
+              'Delaunay triangulation, about 7 entries per row, PETSc\'s classical set-up as '
+              'for fd5): what the scattered nodes alone cost the same solver, against fd5.', '']
     lines += benchlib.md_table(['unknowns', 'rbf-fd us per unknown', 'rbf-fd iterations',
                                 'fd5 us per unknown', 'fd5 iterations', 'ratio',
                                 'fd5 pmis us per unknown', 'fd5 pmis iterations',
-                                'ratio to fd5 pmis'], cost) + ['']
+                                'ratio to fd5 pmis', 'fv nodes us per unknown',
+                                'fv nodes iterations', 'fv nodes ratio to fd5'], cost) + ['']
     return lines
 
 
