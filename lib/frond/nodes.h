@@ -279,9 +279,10 @@ frond_status frond_nodes_generate(const frond_domain *d, frond_index n_target, u
 /** @brief Options of frond_nodes_generate_opts(). */
 typedef struct frond_nodes_options {
   int relax_sweeps; /**< sweeps of relaxation after the front, 0..10000
-                         (#FROND_NODES_RELAX_SWEEPS by default); 0 gives the front alone,
-                         with its guarantee that interior nodes are at least h apart and at
-                         least h from every boundary node */
+                         (#FROND_NODES_RELAX_SWEEPS by default), then the polish; 0 gives
+                         the front alone (no polish either), with its guarantee that
+                         interior nodes are at least h apart and at least h from every
+                         boundary node */
 } frond_nodes_options;
 
 /**

@@ -88,9 +88,10 @@ static void settle_boundary_node(const frond_domain *d, const frond__node_list *
  * outlines of 1e3..1e5 nodes (bench/bench_nodes): a cutoff of 1.4 hexagonal spacings keeps the
  * forces to nearest neighbours, so that a node beside the boundary's single row is pushed as
  * much as one in the bulk and rows do not crowd against the boundary; the step is about the
- * largest for which plain sweeps do not oscillate.  Momentum 0.9 with the last fifth plain:
- * 0.5 and 0.8 left mesh ratios 0.03-0.05 higher after 100 sweeps at 10^4 nodes, 0.95 no
- * lower, and no plain tail swung by 0.02-0.04 from one sweep count to the next. */
+ * largest for which plain sweeps do not oscillate.  Momentum 0.9 with the last fifth plain
+ * (measured before the polish): 0.8 left the mesh ratio 0.04 higher after 100 sweeps at 10^4
+ * nodes, 0.5 higher still, 0.95 no lower; without the plain tail the ratio at 10^5 nodes
+ * swung by 0.04 from 100 sweeps to 160. */
 static const frond__relax_params RELAX = {
     .sweeps = FROND_NODES_RELAX_SWEEPS, .cutoff = 1.4, .step = 0.07, .max_move = 0.3,
     .boundary_gap = 0.8, .momentum = 0.9, .plain_fraction = 0.2};

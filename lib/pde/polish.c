@@ -24,7 +24,7 @@
 #include "nodes_impl.h"
 
 /* the targets, in units of h: holes up to HOLE h beside spacings of SPACING h (a ratio of
- * HOLE / SPACING = 0.79 where both hold) */
+ * HOLE / SPACING = 0.788 where both hold; 0.792 left more sets just over 0.8) */
 #define SPACING 0.98
 #define HOLE (0.8 * 0.985 * SPACING)
 #define MAX_PASSES 8
@@ -70,6 +70,7 @@ static double score(const star *S, const frond_domain *t, const double *xy, fron
                     frond_index i, double x, double y, double h, double *dmin, double *dbound)
 {
   double worst_r2 = 0, d2 = INFINITY, b2 = INFINITY, p[2] = {x, y};
+  *dmin = *dbound = 0;
   for (frond_index q = S->vp[i]; q < S->vp[i + 1]; q++) {
     const frond_index *v = S->tri + 3 * S->vt[q];
     const double *w[3];
@@ -82,7 +83,8 @@ static double score(const star *S, const frond_domain *t, const double *xy, fron
     }
     double u[2], r2;
     circumcentre(w[0], w[1], w[2], u, &r2);
-    if (r2 > worst_r2 && isfinite(u[0]) && frond_domain_contains(t, u[0], u[1])) worst_r2 = r2;
+    if (!isfinite(r2)) return INFINITY; /* a flat triangle: never a place to move to */
+    if (r2 > worst_r2 && frond_domain_contains(t, u[0], u[1])) worst_r2 = r2;
   }
   *dmin = sqrt(d2);
   *dbound = sqrt(b2);

@@ -3,7 +3,8 @@
  * node moves along the sum of repulsive forces from its neighbours within a cutoff, boundary
  * nodes staying fixed.  The front leaves holes of radius up to about 1.08 h beside nodes
  * exactly h apart; pushing nodes apart evens the pattern towards a hexagonal one, which lowers
- * the mesh ratio (bench/bench_nodes: from 1.02-1.08 to about 0.82-0.86 at 10^5 nodes).
+ * the mesh ratio (bench/bench_nodes: from 1.02-1.08 to about 0.82-0.86 at 10^5 and 10^6
+ * nodes; the polish after it, polish.c, takes that to 0.79).
  *
  * The sweeps are gradient steps with momentum (the heavy ball: a move is the force step plus
  * P->momentum times the node's previous move), then a last P->plain_fraction of them without,

@@ -211,8 +211,11 @@ static PetscErrorCode default_option(petsc_state *s, const char *name, const cha
  * 5-point Laplacian took 1.0 classical against 1.6 with these (7 iterations against 9):
  * sparser matrices keep PETSc's choice.  A low-order companion as the matrix the multigrid is
  * built from (PHS r^3 with quadratics on 12-node stencils, or the graph Laplacian of the 6
- * nearest nodes) cut RBF-FD's solve by at most 15% and was not kept.  Any option given
- * overrides these. */
+ * nearest nodes) cut RBF-FD's solve by at most 15% and was not kept; so did BoomerAMG built
+ * from RBF-FD's own matrix with every entry under 0.1 of its row's diagonal added to the
+ * diagonal (6.5 entries per row left): its set-up and cycles cost half, but GMRES took 35
+ * iterations against 15, and the solve 0.35 s either way (10^5 unknowns, 2 ranks).  Any
+ * option given overrides these. */
 static PetscErrorCode boomeramg_defaults(petsc_state *s)
 {
   PetscCall(default_option(s, "-pc_hypre_boomeramg_coarsen_type", "PMIS"));
