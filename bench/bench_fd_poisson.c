@@ -31,6 +31,24 @@ static double wall(void)
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* Factor and solve A x = b (b overwritten by x) with sv: the seconds both took, the
+ * iterations. */
+static frond_status timed_solve(const frond_solver *sv, const frond_solver_options *opts,
+                                const frond_matrix *A, double *b, double *seconds,
+                                int *iterations, frond_error *err)
+{
+  frond_factor *f = NULL;
+  double t0 = wall();
+  frond_status st = frond_factor_create(&f, sv, A, opts, err);
+  if (st >= 0) st = frond_factor_solve(f, 1, b, A->n, err);
+  *seconds = wall() - t0;
+  frond_factor_info in;
+  frond_factor_get_info(f, &in);
+  *iterations = in.iterations;
+  frond_factor_destroy(&f);
+  return st;
+}
+
 /* The 5-point Laplacian on the m x m interior points of the unit square, as CSC (columns of
  * the symmetric stencil), the boundary values moved to the right-hand side. */
 static int fd5(const frond_solver *sv, const frond_solver_options *opts, const char *name,
@@ -68,15 +86,9 @@ static int fd5(const frond_solver *sv, const frond_solver_options *opts, const c
   frond_matrix A = {.format = FROND_MATRIX_CSC, .n = n, .colptr = cp, .rowind = ri, .values = v,
                     .npositioned = n, .xy = xy};
   frond_error err = {0};
-  frond_factor *f = NULL;
-  double t0 = wall();
-  frond_status st = frond_factor_create(&f, sv, &A, opts, &err);
-  if (st >= 0) st = frond_factor_solve(f, 1, b, n, &err);
-  double t = wall() - t0;
-  frond_factor_info in;
-  frond_factor_get_info(f, &in);
-  frond_factor_destroy(&f);
-  if (st < 0) {
+  double t;
+  int iterations;
+  if (timed_solve(sv, opts, &A, b, &t, &iterations, &err) < 0) {
     if (rank == 0) fprintf(stderr, "bench_fd_poisson: fd5: %s\n", err.message);
     return 1;
   }
@@ -86,7 +98,7 @@ static int fd5(const frond_solver *sv, const frond_solver_options *opts, const c
   if (rank == 0 && name)
     printf("method=%s unknowns=%lld solve_seconds=%.4g per_unknown_us=%.4g iterations=%d "
            "max_error=%.3g\n",
-           name, (long long)n, t, 1e6 * t / (double)n, in.iterations, worst);
+           name, (long long)n, t, 1e6 * t / (double)n, iterations, worst);
   free(cp), free(ri), free(v), free(b), free(xy);
   return 0;
 }
@@ -184,16 +196,9 @@ static int fv_nodes(const frond_solver *sv, const frond_solver_options *opts,
   csr_to_csc(n, rp, ci, cv, cp, ri, v);
   frond_matrix A = {.format = FROND_MATRIX_CSC, .n = n, .colptr = cp, .rowind = ri, .values = v,
                     .npositioned = n, .xy = xy};
-  frond_factor *f = NULL;
-  double t0 = wall();
-  frond_status st = frond_factor_create(&f, sv, &A, opts, &err);
-  if (st >= 0) st = frond_factor_solve(f, 1, b, n, &err);
-  double t = wall() - t0;
-  frond_factor_info in;
-  frond_factor_get_info(f, &in);
-  frond_factor_destroy(&f);
-  int rc = 0;
-  if (st < 0) {
+  double t;
+  int iterations, rc = 0;
+  if (timed_solve(sv, opts, &A, b, &t, &iterations, &err) < 0) {
     if (rank == 0) fprintf(stderr, "bench_fd_poisson: fv-nodes: %s\n", err.message);
     rc = 1;
   } else if (rank == 0) {
@@ -202,7 +207,7 @@ static int fv_nodes(const frond_solver *sv, const frond_solver_options *opts,
       worst = fmax(worst, fabs(b[i] - frond_pde_exact_value(e, &fr, xy[2 * i], xy[2 * i + 1])));
     printf("method=fv-nodes unknowns=%lld solve_seconds=%.4g per_unknown_us=%.4g iterations=%d "
            "max_error=%.3g entries_per_row=%.2f\n",
-           (long long)n, t, 1e6 * t / (double)n, in.iterations, worst, (double)q / (double)n);
+           (long long)n, t, 1e6 * t / (double)n, iterations, worst, (double)q / (double)n);
   }
   frond_mesh_destroy(&m);
   free(deg), free(nb), free(w), free(area), free(rp), free(ci), free(cv), free(b);
