@@ -554,6 +554,40 @@ START_TEST(plane_on_a_scattered_row)
 }
 END_TEST
 
+/* A fuzzed set: three sites, two of them 2^-k apart (8e-11 patch radii at k = 35) and
+ * symmetric about the third, data from a plane, phs5.  The near pair's rows of the patch
+ * system differ only by phs5 at their distance (1e-51): the fit gave them coefficients of
+ * +-1e33 and values between the sites 1e16 times the data, with no warning.  Every spacing
+ * from 2^-20 to 2^-40 now reproduces the plane, at any scale. */
+START_TEST(plane_on_three_sites_two_nearly_coincident)
+{
+  const char *phs5[] = {"kernel", "phs5", NULL};
+  const double scales[] = {0x1p-1000, 1, 0x1p500};
+  for (int k = 20; k <= 40; k++)
+    for (int s = 0; s < 3; s++) {
+      double d = ldexp(1, -k), sc = scales[s];
+      double uv[6] = {0.50390625, 0, 0, 0, 0, d}, xy[6], f[3];
+      for (int i = 0; i < 3; i++) {
+        xy[2 * i] = uv[2 * i] * sc;
+        xy[2 * i + 1] = uv[2 * i + 1] * sc;
+        f[i] = 0.0625 - 2.6875 * uv[2 * i] - 4 * uv[2 * i + 1];
+      }
+      frond_points *p = NULL;
+      ck_assert_int_eq(frond_points_create(&p, 3, 1, xy, f, NULL), FROND_OK);
+      frond_interp *it = pu(phs5);
+      frond_status st = frond_interp_fit(it, p);
+      ck_assert_msg(st >= 0, "%s", frond_interp_last_message(it));
+      double q[2] = {0.2 * sc, 0.3 * d * sc}, v;
+      ck_assert_int_eq(frond_interp_eval(it, 1, q, &v, NULL), FROND_OK);
+      double want = 0.0625 - 2.6875 * 0.2 - 4 * 0.3 * d;
+      ck_assert_msg(st > 0 || fabs(v - want) <= 1e-12, "2^-%d at scale %g: %.17g, want %.17g",
+                    k, sc, v, want);
+      frond_interp_destroy(&it);
+      frond_points_destroy(&p);
+    }
+}
+END_TEST
+
 START_TEST(fit_refusals)
 {
   /* what only the fit can refuse: a sparse solver, pu.sites above
@@ -604,6 +638,7 @@ static Suite *suite(void)
   tcase_add_test(t, row_with_a_site_barely_off_it);
   tcase_add_test(t, plane_beside_a_row_with_a_site_barely_off_it);
   tcase_add_test(t, plane_on_a_scattered_row);
+  tcase_add_test(t, plane_on_three_sites_two_nearly_coincident);
   tcase_add_test(t, fit_refusals);
   suite_add_tcase(s, t);
   return s;

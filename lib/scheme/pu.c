@@ -45,6 +45,9 @@ enum { ACROSS_TERMS = 4 };
 #define RANK_TOL 1e-10 /* a monomial whose residual falls below this (times sqrt(k)) is dropped */
 #define SITE_ERR_WARN 1e-9 /* a patch whose values at its sites may be off by more than this
                               share of its data counts as ill-conditioned */
+#define TIE 1e-4 /* sites nearer each other than this many patch radii may share one kernel
+                    term (tie_sites) ... */
+#define KERNEL_COEF_MAX 1e8 /* ... when a kernel coefficient of the patch's fit exceeds this */
 
 typedef struct patch {
   double cx, cy, R;  /* the centre and the support radius, in the frame */
@@ -150,6 +153,7 @@ typedef struct work {
   frond_index *idx;
   double *d2, *u, *f, *A, *A0, *P, *T, *rhs;
   int *piv;
+  unsigned char *tied; /* per site: 1 when its kernel coefficient is held at 0 (see tie_sites) */
 } work;
 
 static int work_alloc(work *w, int kmax, int npoly)
@@ -165,7 +169,9 @@ static int work_alloc(work *w, int kmax, int npoly)
   w->T = malloc(sizeof(double) * (size_t)(npoly > 0 ? npoly * npoly : 1));
   w->rhs = malloc(sizeof(double) * (size_t)nn);
   w->piv = malloc(sizeof(int) * (size_t)nn);
-  return w->idx && w->d2 && w->u && w->f && w->A && w->A0 && w->P && w->T && w->rhs && w->piv;
+  w->tied = malloc((size_t)kmax);
+  return w->idx && w->d2 && w->u && w->f && w->A && w->A0 && w->P && w->T && w->rhs && w->piv &&
+         w->tied;
 }
 
 static void work_free(work *w)
@@ -176,6 +182,7 @@ static void work_free(work *w)
   free(w->f);
   free(w->A);
   free(w->A0);
+  free(w->tied);
   free(w->P);
   free(w->T);
   free(w->rhs);
@@ -382,12 +389,40 @@ static double across_value(const double *term, double ux, double uy)
  * the m kept monomials: T^-1. */
 static void solve_patch(const pu_state *p, int k, int m, const work *w, double *rhs)
 {
+  for (int i = 0; i < k; i++)
+    if (w->tied[i]) rhs[i] = 0;
   frond__small_lu_solve(k + m, w->A, w->piv, rhs);
   double *bq = rhs + k;
   for (int r = m - 1; r >= 0; r--) {
     double v = bq[r];
     for (int c = r + 1; c < m; c++) v -= w->T[c * p->npoly + r] * bq[c];
     bq[r] = v / w->T[r * p->npoly + r];
+  }
+}
+
+/* Sites of a patch nearer each other than tol patch radii: the later of each pair keeps no
+ * kernel term of its own (its row and column of the patch system A, of order nn, become the
+ * identity's), so that its value is the nearer one's, to the tie's distance times the slope.
+ * tol 0 ties none and clears the flags.  fit_patch ties only when the
+ * fit without ties has a kernel coefficient over KERNEL_COEF_MAX (for data scaled to 1).
+ * Why: a near pair's rows of A differ by little more than the kernel at their distance, which
+ * for the polyharmonic kernels is that distance to the third or fifth power; three sites, two
+ * of them 8e-11 patch radii apart and symmetric about the third, with phs5 and data from a
+ * plane, got coefficients of +-1e33 and values between the sites 1e16 times the data, with
+ * no warning.  Not always: a pair 8e-8 radii apart carried the slope across the others'
+ * line, which tying lost.  The tied site's value is still checked against its data
+ * (site_err), which warns where the two sites' data do not agree. */
+static void tie_sites(int k, int nn, const double *u, double *A, unsigned char *tied, double tol)
+{
+  for (int j = 0; j < k; j++) {
+    tied[j] = 0;
+    for (int i = 0; i < j && !tied[j]; i++) {
+      double dx = u[2 * i] - u[2 * j], dy = u[2 * i + 1] - u[2 * j + 1];
+      tied[j] = !tied[i] && dx * dx + dy * dy < tol * tol;
+    }
+    if (!tied[j]) continue;
+    for (int c = 0; c < nn; c++) A[j * nn + c] = A[c * nn + j] = 0;
+    A[j * nn + j] = 1;
   }
 }
 
@@ -460,40 +495,51 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
   /* with a slope across, the fit to the data less slope sigma first, for
    * the slope g its linear monomials take across L (the data themselves
    * would add the kernel's response to the sites off L: a spike) */
-  for (int i = 0; i < nn; i++) {
-    double off = across ? slope * line_sigma(&L, w->u[2 * i], w->u[2 * i + 1]) : 0;
-    w->rhs[i] = i < k ? w->f[i] - off : 0;
-  }
   memcpy(w->A0, A, sizeof(double) * (size_t)nn * (size_t)nn);
-  if (frond__small_lu(nn, A, w->piv) < 0)
-    return frond__fail(err, FROND_ERR_SINGULAR,
-                       "pu-rbf: the system of the patch at (%g, %g) with %d sites is singular",
-                       pt->cx, pt->cy, k);
-  solve_patch(p, k, m, w, w->rhs);
   double term[ACROSS_TERMS] = {0};
-  if (across) {
-    double full[FROND__POLY_MAX] = {0};
-    for (int a = 0, col = k; a < p->npoly; a++)
-      if (pt->mono & (1u << a)) full[a] = w->rhs[col++];
-    /* less the slope across L that the fit's linear monomials already have */
-    double beta = slope - (full[1] * L.nx + full[2] * L.ny);
-    across = isfinite(beta);
-    term[0] = beta;
-    term[1] = L.nx;
-    term[2] = L.ny;
-    term[3] = L.nx * L.ax + L.ny * L.ay;
-  }
-  if (across) {
-    /* the kernel and the monomials take the data less the term's values
-     * at the sites, where for a collinear patch it is zero only to
-     * rounding: times a steep beta, that alone missed the data by 1e-6 (a
-     * site 3e-12 patch radii off the line, data along it off a line) */
-    for (int i = 0; i < nn; i++)
-      w->rhs[i] = i < k ? w->f[i] - across_value(term, w->u[2 * i], w->u[2 * i + 1]) : 0;
+  /* a second attempt, with near sites tied (tie_sites), when the first's kernel coefficients
+   * are so large that evaluation between the sites would cancel them away */
+  for (int attempt = 0;; attempt++) {
+    across = shifted;
+    if (attempt) memcpy(A, w->A0, sizeof(double) * (size_t)nn * (size_t)nn);
+    tie_sites(k, nn, w->u, A, w->tied, attempt ? TIE : 0);
+    for (int i = 0; i < nn; i++) {
+      double off = across ? slope * line_sigma(&L, w->u[2 * i], w->u[2 * i + 1]) : 0;
+      w->rhs[i] = i < k ? w->f[i] - off : 0;
+    }
+    if (frond__small_lu(nn, A, w->piv) < 0)
+      return frond__fail(err, FROND_ERR_SINGULAR,
+                         "pu-rbf: the system of the patch at (%g, %g) with %d sites is singular",
+                         pt->cx, pt->cy, k);
     solve_patch(p, k, m, w, w->rhs);
-  } else if (shifted) { /* no term after all: the fit to the data */
-    for (int i = 0; i < nn; i++) w->rhs[i] = i < k ? w->f[i] : 0;
-    solve_patch(p, k, m, w, w->rhs);
+    for (int a = 0; a < ACROSS_TERMS; a++) term[a] = 0;
+    if (across) {
+      double full[FROND__POLY_MAX] = {0};
+      for (int a = 0, col = k; a < p->npoly; a++)
+        if (pt->mono & (1u << a)) full[a] = w->rhs[col++];
+      /* less the slope across L that the fit's linear monomials already have */
+      double beta = slope - (full[1] * L.nx + full[2] * L.ny);
+      across = isfinite(beta);
+      term[0] = beta;
+      term[1] = L.nx;
+      term[2] = L.ny;
+      term[3] = L.nx * L.ax + L.ny * L.ay;
+    }
+    if (across) {
+      /* the kernel and the monomials take the data less the term's values
+       * at the sites, where for a collinear patch it is zero only to
+       * rounding: times a steep beta, that alone missed the data by 1e-6 (a
+       * site 3e-12 patch radii off the line, data along it off a line) */
+      for (int i = 0; i < nn; i++)
+        w->rhs[i] = i < k ? w->f[i] - across_value(term, w->u[2 * i], w->u[2 * i + 1]) : 0;
+      solve_patch(p, k, m, w, w->rhs);
+    } else if (shifted) { /* no term after all: the fit to the data */
+      for (int i = 0; i < nn; i++) w->rhs[i] = i < k ? w->f[i] : 0;
+      solve_patch(p, k, m, w, w->rhs);
+    }
+    double big = 0;
+    for (int i = 0; i < k; i++) big = fmax(big, fabs(w->rhs[i]));
+    if (attempt || !(big > KERNEL_COEF_MAX)) break;
   }
   pt->across = across;
   /* the values at the sites as evaluation forms them (kernel terms, then
