@@ -403,8 +403,8 @@ static void solve_patch(const pu_state *p, int k, int m, const work *w, double *
 /* Sites of a patch nearer each other than tol patch radii: the later of each pair keeps no
  * kernel term of its own (its row and column of the patch system A, of order nn, become the
  * identity's), so that its value is the nearer one's, to the tie's distance times the slope.
- * tol 0 ties none and clears the flags.  fit_patch ties only when the
- * fit without ties has a kernel coefficient over KERNEL_COEF_MAX (for data scaled to 1).
+ * tol 0 ties none and clears the flags.  fit_patch ties only when the fit without ties has a
+ * kernel coefficient over KERNEL_COEF_MAX (for data scaled to 1).
  * Why: a near pair's rows of A differ by little more than the kernel at their distance, which
  * for the polyharmonic kernels is that distance to the third or fifth power; three sites, two
  * of them 8e-11 patch radii apart and symmetric about the third, with phs5 and data from a
@@ -492,9 +492,6 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
   double slope = 0;
   if (across) across = across_slope(p, pt, k, w, &L, e, &slope);
   const int shifted = across;
-  /* with a slope across, the fit to the data less slope sigma first, for
-   * the slope g its linear monomials take across L (the data themselves
-   * would add the kernel's response to the sites off L: a spike) */
   memcpy(w->A0, A, sizeof(double) * (size_t)nn * (size_t)nn);
   double term[ACROSS_TERMS] = {0};
   /* a second attempt, with near sites tied (tie_sites), when the first's kernel coefficients
@@ -503,6 +500,9 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
     across = shifted;
     if (attempt) memcpy(A, w->A0, sizeof(double) * (size_t)nn * (size_t)nn);
     tie_sites(k, nn, w->u, A, w->tied, attempt ? TIE : 0);
+    /* with a slope across, the fit to the data less slope sigma first, for
+     * the slope g its linear monomials take across L (the data themselves
+     * would add the kernel's response to the sites off L: a spike) */
     for (int i = 0; i < nn; i++) {
       double off = across ? slope * line_sigma(&L, w->u[2 * i], w->u[2 * i + 1]) : 0;
       w->rhs[i] = i < k ? w->f[i] - off : 0;
