@@ -48,6 +48,7 @@ enum { ACROSS_TERMS = 4 };
 #define TIE 1e-4 /* sites nearer each other than this many patch radii may share one kernel
                     term (tie_sites) ... */
 #define KERNEL_COEF_MAX 1e8 /* ... when a kernel coefficient of the patch's fit exceeds this */
+#define TIE_DATA 1e-13 /* ... and their data (less any slope across) agree to this share */
 
 typedef struct patch {
   double cx, cy, R;  /* the centre and the support radius, in the frame */
@@ -409,16 +410,18 @@ static void solve_patch(const pu_state *p, int k, int m, const work *w, double *
  * for the polyharmonic kernels is that distance to the third or fifth power; three sites, two
  * of them 8e-11 patch radii apart and symmetric about the third, with phs5 and data from a
  * plane, got coefficients of +-1e33 and values between the sites 1e16 times the data, with
- * no warning.  Not always: a pair 8e-8 radii apart carried the slope across the others'
- * line, which tying lost.  The tied site's value is still checked against its data
- * (site_err), which warns where the two sites' data do not agree. */
-static void tie_sites(int k, int nn, const double *u, double *A, unsigned char *tied, double tol)
+ * no warning.  Only a pair whose data (less the slope across a line, when the patch has one)
+ * agree to rounding is tied: a pair 9e-10 radii apart on a fuzzed row carried the slope
+ * across the others' line, and tied, the plane it came from was missed by 2e-5. */
+static void tie_sites(int k, int nn, const double *u, const double *data, double *A,
+                      unsigned char *tied, double tol)
 {
   for (int j = 0; j < k; j++) {
     tied[j] = 0;
     for (int i = 0; i < j && !tied[j]; i++) {
       double dx = u[2 * i] - u[2 * j], dy = u[2 * i + 1] - u[2 * j + 1];
-      tied[j] = !tied[i] && dx * dx + dy * dy < tol * tol;
+      tied[j] = !tied[i] && dx * dx + dy * dy < tol * tol &&
+                fabs(data[i] - data[j]) <= TIE_DATA * fmax(fabs(data[i]), fabs(data[j]));
     }
     if (!tied[j]) continue;
     for (int c = 0; c < nn; c++) A[j * nn + c] = A[c * nn + j] = 0;
@@ -499,7 +502,6 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
   for (int attempt = 0;; attempt++) {
     across = shifted;
     if (attempt) memcpy(A, w->A0, sizeof(double) * (size_t)nn * (size_t)nn);
-    tie_sites(k, nn, w->u, A, w->tied, attempt ? TIE : 0);
     /* with a slope across, the fit to the data less slope sigma first, for
      * the slope g its linear monomials take across L (the data themselves
      * would add the kernel's response to the sites off L: a spike) */
@@ -507,6 +509,7 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
       double off = across ? slope * line_sigma(&L, w->u[2 * i], w->u[2 * i + 1]) : 0;
       w->rhs[i] = i < k ? w->f[i] - off : 0;
     }
+    tie_sites(k, nn, w->u, w->rhs, A, w->tied, attempt ? TIE : 0);
     if (frond__small_lu(nn, A, w->piv) < 0)
       return frond__fail(err, FROND_ERR_SINGULAR,
                          "pu-rbf: the system of the patch at (%g, %g) with %d sites is singular",
