@@ -224,11 +224,11 @@ void frond_nodes_free(frond_nodes *nodes);
  * neither node order nor thread count changes the result.  A move that
  * would leave the domain is refused, and a move is shortened so that the
  * node stays at least 0.8 h from every boundary node.  Then the polish: up
- * to 6 passes over the Delaunay triangulation, each moving every interior
- * node of a hole larger than 0.776 h (a circumcentre in the domain) or of
+ * to 8 passes over the Delaunay triangulation, each moving every interior
+ * node of a hole larger than 0.772 h (a circumcentre in the domain) or of
  * an edge shorter than 0.98 h, in index order, by 0.01, 0.03 or 0.08 h in
  * one of 16 directions when that lowers the larger of its hole over
- * 0.776 h and 0.98 h over its nearest spacing.  Both keep the count.
+ * 0.772 h and 0.98 h over its nearest spacing.  Both keep the count.
  *
  * **Distances, guaranteed.** Interior nodes lie in the domain and at least
  * 0.8 h from every boundary node (to 1e-12 relative), so that (with

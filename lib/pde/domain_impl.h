@@ -45,4 +45,19 @@ frond_status frond__domain_transformed(frond_domain **out, const frond_domain *d
  * brings the box's larger side into [0.5, 1). */
 void frond__domain_unit_frame(const frond_domain *d, double *tx, double *ty, double *s);
 
+/* The circumcentre of triangle abc as its offset (ux, uy) from a (so that coordinates far from
+ * 0 lose nothing); 0, setting nothing, when the triangle is flat.  The mesh ratio's holes and
+ * the polish's. */
+static inline int frond__circumcentre(const double *a, const double *b, const double *c,
+                                      double *ux, double *uy)
+{
+  double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
+  double D = 2 * (bx * cy - by * cx);
+  if (!(D != 0)) return 0;
+  double bb = bx * bx + by * by, cc = cx * cx + cy * cy;
+  *ux = (cy * bb - by * cc) / D;
+  *uy = (bx * cc - cx * bb) / D;
+  return 1;
+}
+
 #endif

@@ -116,11 +116,8 @@ static void triangles(const frond_mesh *m, const frond_domain *t, double *fill, 
     shortest = fmin(shortest, hypot(b[0] - a[0], b[1] - a[1]));
     shortest = fmin(shortest, hypot(c[0] - b[0], c[1] - b[1]));
     shortest = fmin(shortest, hypot(a[0] - c[0], a[1] - c[1]));
-    double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
-    double D = 2 * (bx * cy - by * cx);
-    if (!(D != 0)) continue;
-    double bb = bx * bx + by * by, cc = cx * cx + cy * cy;
-    double ux = (cy * bb - by * cc) / D, uy = (bx * cc - cx * bb) / D;
+    double ux, uy;
+    if (!frond__circumcentre(a, b, c, &ux, &uy)) continue;
     if (!frond_domain_contains(t, a[0] + ux, a[1] + uy)) continue;
     best = fmax(best, hypot(ux, uy));
   }

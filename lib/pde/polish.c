@@ -40,18 +40,17 @@ static const double TRIAL_DIR[TRIAL_DIRECTIONS][2] = {
     {-1, 0},  {-C1, -S1}, {-H2, -H2}, {-S1, -C1}, {0, -1},  {S1, -C1}, {H2, -H2}, {C1, -S1}};
 static const double TRIAL_RADII[3] = {0.01, 0.03, 0.08};
 
+/* The circumcentre u of triangle abc and its squared radius; u NaN and r2 infinite when the
+ * triangle is flat. */
 static void circumcentre(const double *a, const double *b, const double *c, double *u,
                          double *r2)
 {
-  /* relative to a, so that the unit frame's coordinates lose nothing */
-  double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
-  double d = 2 * (bx * cy - by * cx), b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
-  if (d == 0) {
+  double ux, uy;
+  if (!frond__circumcentre(a, b, c, &ux, &uy)) {
     u[0] = u[1] = NAN;
     *r2 = INFINITY;
     return;
   }
-  double ux = (cy * b2 - by * c2) / d, uy = (bx * c2 - cx * b2) / d;
   u[0] = a[0] + ux;
   u[1] = a[1] + uy;
   *r2 = ux * ux + uy * uy;
