@@ -588,6 +588,47 @@ START_TEST(plane_on_three_sites_two_nearly_coincident)
 }
 END_TEST
 
+/* A fuzzed set: four sites on a row, the last moved 2^-k off it in x beside another.  The
+ * patch keeps the monomials of x alone (1, x, x^2) and takes its slope across the row as a
+ * term of its own; the data less that term are a function of the position along the row,
+ * but not of x off it, so the kernel took the moved site's remainder (1e-9) as data: a dipole
+ * of +-2e6 on the near pair, and the plane the data came from missed by 5.7e-4 between the
+ * sites (1.2e-5 of the data) with status 0.  Every offset from 2^-20 to 2^-37, at any
+ * scale, now gives the plane along the row to rounding; nearer ones are refused. */
+START_TEST(plane_on_a_row_with_a_site_nudged_off_it)
+{
+  const double scales[] = {0x1p-1000, 1, 0x1p500};
+  const double t[4] = {15.0625, 5.4375, 15.9375, 15.9375};
+  for (int k = 20; k <= 40; k++)
+    for (int s = 0; s < 3; s++) {
+      double sc = scales[s], xy[8], f[4], vs = 0;
+      for (int i = 0; i < 4; i++) {
+        double x = 0.6875 * t[i] + (i == 3 ? ldexp(1, -k) : 0), y = 0.375 * t[i];
+        xy[2 * i] = x * sc, xy[2 * i + 1] = y * sc;
+        f[i] = -2.9375 - 3.96875 * x;
+        vs = fmax(vs, fabs(f[i]));
+      }
+      frond_points *p = NULL;
+      ck_assert_int_eq(frond_points_create(&p, 4, 1, xy, f, NULL), FROND_OK);
+      frond_interp *it = pu((const char *[]){"kernel", "phs3", NULL});
+      frond_status st = frond_interp_fit(it, p);
+      /* under 1e-12 of the row's length apart, refused */
+      ck_assert_msg(k >= 38 ? st == FROND_ERR_DUPLICATE : st == FROND_OK, "2^-%d: %s", k,
+                    frond_interp_last_message(it));
+      for (int j = 0; st == FROND_OK && j <= 32; j++) { /* along the row, 5.4375 to 15.9375 */
+        double tq = 5.4375 + (15.9375 - 5.4375) * j / 32, q[2] = {0.6875 * tq * sc, 0.375 * tq * sc};
+        double v, want = -2.9375 - 3.96875 * 0.6875 * tq;
+        ck_assert_int_eq(frond_interp_eval(it, 1, q, &v, NULL), FROND_OK);
+        ck_assert_msg(fabs(v - want) <= 64 * DBL_EPSILON * vs,
+                      "2^-%d at scale %g, t = %g: %.17g, want %.17g (off by %.2g of the data)", k,
+                      sc, tq, v, want, fabs(v - want) / vs);
+      }
+      frond_interp_destroy(&it);
+      frond_points_destroy(&p);
+    }
+}
+END_TEST
+
 START_TEST(fit_refusals)
 {
   /* what only the fit can refuse: a sparse solver, pu.sites above
@@ -639,6 +680,7 @@ static Suite *suite(void)
   tcase_add_test(t, plane_beside_a_row_with_a_site_barely_off_it);
   tcase_add_test(t, plane_on_a_scattered_row);
   tcase_add_test(t, plane_on_three_sites_two_nearly_coincident);
+  tcase_add_test(t, plane_on_a_row_with_a_site_nudged_off_it);
   tcase_add_test(t, fit_refusals);
   suite_add_tcase(s, t);
   return s;

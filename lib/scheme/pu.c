@@ -47,8 +47,7 @@ enum { ACROSS_TERMS = 4 };
                               share of its data counts as ill-conditioned */
 #define TIE 1e-4 /* sites nearer each other than this many patch radii may share one kernel
                     term (tie_sites) ... */
-#define KERNEL_COEF_MAX 1e8 /* ... when a kernel coefficient of the patch's fit exceeds this */
-#define TIE_DATA 1e-13 /* ... and their data (less any slope across) agree to this share */
+#define TIE_DATA 1e-13 /* ... when the fit so gives every datum to this share of the largest */
 
 typedef struct patch {
   double cx, cy, R;  /* the centre and the support radius, in the frame */
@@ -152,7 +151,8 @@ static frond_status pu_set_option(void *state, const char *key, const char *valu
 /* Per-thread room for one patch's system. */
 typedef struct work {
   frond_index *idx;
-  double *d2, *u, *f, *A, *A0, *P, *T, *rhs;
+  double *d2, *u, *f, *A, *A0, *P, *T, *rhs, *rhs0;
+  double *pu; /* where the monomials are evaluated: u, or u projected onto a line (mono_at) */
   int *piv;
   unsigned char *tied; /* per site: 1 when its kernel coefficient is held at 0 (see tie_sites) */
 } work;
@@ -163,15 +163,17 @@ static int work_alloc(work *w, int kmax, int npoly)
   w->idx = malloc(sizeof(frond_index) * (size_t)kmax);
   w->d2 = malloc(sizeof(double) * (size_t)kmax);
   w->u = malloc(sizeof(double) * 2 * (size_t)kmax);
+  w->pu = malloc(sizeof(double) * 2 * (size_t)kmax);
   w->f = malloc(sizeof(double) * (size_t)kmax);
   w->A = malloc(sizeof(double) * (size_t)nn * (size_t)nn);
   w->A0 = malloc(sizeof(double) * (size_t)nn * (size_t)nn);
   w->P = malloc(sizeof(double) * (size_t)kmax * (size_t)(npoly > 0 ? npoly : 1));
   w->T = malloc(sizeof(double) * (size_t)(npoly > 0 ? npoly * npoly : 1));
   w->rhs = malloc(sizeof(double) * (size_t)nn);
+  w->rhs0 = malloc(sizeof(double) * (size_t)nn);
   w->piv = malloc(sizeof(int) * (size_t)nn);
   w->tied = malloc((size_t)kmax);
-  return w->idx && w->d2 && w->u && w->f && w->A && w->A0 && w->P && w->T && w->rhs && w->piv &&
+  return w->idx && w->d2 && w->u && w->pu && w->f && w->A && w->A0 && w->P && w->T && w->rhs && w->rhs0 && w->piv &&
          w->tied;
 }
 
@@ -180,6 +182,7 @@ static void work_free(work *w)
   free(w->idx);
   free(w->d2);
   free(w->u);
+  free(w->pu);
   free(w->f);
   free(w->A);
   free(w->A0);
@@ -187,6 +190,7 @@ static void work_free(work *w)
   free(w->P);
   free(w->T);
   free(w->rhs);
+  free(w->rhs0);
   free(w->piv);
 }
 
@@ -385,6 +389,19 @@ static double across_value(const double *term, double ux, double uy)
   return term[0] * (term[1] * ux + term[2] * uy - term[3]);
 }
 
+/* Where patch pt evaluates its monomials: at (ux, uy), or, with a term across a line, at its
+ * projection onto the line, so that they are a function of the position along it alone (see
+ * across_slope). */
+static void mono_at(const patch *pt, const double *term, double ux, double uy, double *px,
+                    double *py)
+{
+  *px = ux, *py = uy;
+  if (!pt->across) return; /* term is not read: it may lie past the patch's coefficients */
+  double sg = term[1] * ux + term[2] * uy - term[3];
+  *px -= sg * term[1];
+  *py -= sg * term[2];
+}
+
 /* Solve the factored patch system for rhs (the data at the k sites, then
  * zeros), in place, and map its polynomial part from the basis Q back to
  * the m kept monomials: T^-1. */
@@ -401,32 +418,54 @@ static void solve_patch(const pu_state *p, int k, int m, const work *w, double *
   }
 }
 
-/* Sites of a patch nearer each other than tol patch radii: the later of each pair keeps no
+/* Sites of a patch nearer each other than TIE patch radii: the later of each pair keeps no
  * kernel term of its own (its row and column of the patch system A, of order nn, become the
  * identity's), so that its value is the nearer one's, to the tie's distance times the slope.
- * tol 0 ties none and clears the flags.  fit_patch ties only when the fit without ties has a
- * kernel coefficient over KERNEL_COEF_MAX (for data scaled to 1).
- * Why: a near pair's rows of A differ by little more than the kernel at their distance, which
- * for the polyharmonic kernels is that distance to the third or fifth power; three sites, two
- * of them 8e-11 patch radii apart and symmetric about the third, with phs5 and data from a
- * plane, got coefficients of +-1e33 and values between the sites 1e16 times the data, with
- * no warning.  Only a pair whose data (less the slope across a line, when the patch has one)
- * agree to rounding is tied: a pair 9e-10 radii apart on a fuzzed row carried the slope
- * across the others' line, and tied, the plane it came from was missed by 2e-5. */
-static void tie_sites(int k, int nn, const double *u, const double *data, double *A,
-                      unsigned char *tied, double tol)
+ * Returns how many are tied.  fit_patch keeps the tied fit only when it gives every datum,
+ * the tied ones too, to TIE_DATA (or as well as the fit without ties does).
+ * Why: a near pair's data must be honoured by a difference quotient across the pair, and
+ * their rounding (or any noise) divided by their distance spreads over the patch: three
+ * sites, two of them 8e-11 patch radii apart and symmetric about the third, with phs5 and
+ * data from a plane, got coefficients of +-1e33 and values between the sites 1e16 times the
+ * data; four sites on a row, one of them 2^-30 off it beside another, phs3 and a plane,
+ * kernel coefficients of +-4e3 and the plane missed by 4e-8 along the row; no warning in
+ * either.  A pair that carries information (a slope across the others' line, a curvature)
+ * is not given to rounding without its kernel term, and stays untied. */
+static int tie_sites(int k, int nn, const double *u, double *A, unsigned char *tied)
 {
+  int count = 0;
   for (int j = 0; j < k; j++) {
     tied[j] = 0;
     for (int i = 0; i < j && !tied[j]; i++) {
       double dx = u[2 * i] - u[2 * j], dy = u[2 * i + 1] - u[2 * j + 1];
-      tied[j] = !tied[i] && dx * dx + dy * dy < tol * tol &&
-                fabs(data[i] - data[j]) <= TIE_DATA * fmax(fabs(data[i]), fabs(data[j]));
+      tied[j] = !tied[i] && dx * dx + dy * dy < TIE * TIE;
     }
     if (!tied[j]) continue;
     for (int c = 0; c < nn; c++) A[j * nn + c] = A[c * nn + j] = 0;
     A[j * nn + j] = 1;
+    count++;
   }
+  return count;
+}
+
+/* How far the patch's values at its sites, as evaluation forms them (kernel terms, then
+ * monomials, then the term across a line) with coefficients c, are from its data. */
+static double site_error(const pu_state *p, const patch *pt, int k, int nn, const work *w,
+                         const double *c, const double *term)
+{
+  double worst = 0;
+  for (int i = 0; i < k; i++) {
+    double s = 0, mono[FROND__POLY_MAX];
+    for (int j = 0; j < k; j++) s += w->A0[i * nn + j] * c[j];
+    if (nn > k) {
+      frond__poly_eval(p->degree, w->pu[2 * i], w->pu[2 * i + 1], mono, NULL, NULL, NULL);
+      for (int a = 0, col = k; a < p->npoly; a++)
+        if (pt->mono & (1u << a)) s += mono[a] * c[col++];
+    }
+    if (pt->across) s += across_value(term, w->u[2 * i], w->u[2 * i + 1]);
+    worst = fmax(worst, fabs(s - w->f[i]));
+  }
+  return isfinite(worst) ? worst : INFINITY;
 }
 
 /* Fit patch pt on its sites: its coefficients into coef (count + kept
@@ -453,25 +492,6 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
   pt->fscale = fbig > 0 ? fbig : 1;
   for (int i = 0; i < k; i++) w->f[i] = p->f[w->idx[i]] / pt->fscale;
   pt->mono = p->degree >= 0 ? monomials(k, w->u, p->degree, w->P, w->T) : 0;
-  const int m = popcount32(pt->mono);
-  const int nn = k + m;
-  frond_status st = patch_c(p, set, k, w->u, w->f, pt->R, p->degree, &pt->c, err);
-  if (st < 0) return st;
-  double *A = w->A;
-  for (int i = 0; i < k; i++) {
-    for (int j = 0; j < k; j++) {
-      double dx = w->u[2 * i] - w->u[2 * j], dy = w->u[2 * i + 1] - w->u[2 * j + 1];
-      A[i * nn + j] = p->kernel->phi(sqrt(dx * dx + dy * dy), pt->c);
-    }
-    for (int a = 0, col = k; a < p->npoly; a++)
-      if (pt->mono & (1u << a)) {
-        A[i * nn + col] = w->P[a * k + i];
-        A[col * nn + i] = w->P[a * k + i];
-        col++;
-      }
-  }
-  for (int a = k; a < nn; a++)
-    for (int b = k; b < nn; b++) A[a * nn + b] = 0;
   /* whether the patch takes a slope across a line (see across_slope): a
    * collinear patch from the site off its line, a patch whose sites are
    * off one line by so little that its monomials lack u or v from them */
@@ -492,76 +512,67 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
       line_through(p, pt, ia, ib, &L);
     }
   }
-  double slope = 0;
+  double slope = 0, term[ACROSS_TERMS] = {0};
   if (across) across = across_slope(p, pt, k, w, &L, e, &slope);
-  const int shifted = across;
-  memcpy(w->A0, A, sizeof(double) * (size_t)nn * (size_t)nn);
-  double term[ACROSS_TERMS] = {0};
-  /* a second attempt, with near sites tied (tie_sites), when the first's kernel coefficients
-   * are so large that evaluation between the sites would cancel them away */
-  for (int attempt = 0;; attempt++) {
-    across = shifted;
-    if (attempt) memcpy(A, w->A0, sizeof(double) * (size_t)nn * (size_t)nn);
-    /* with a slope across, the fit to the data less slope sigma first, for
-     * the slope g its linear monomials take across L (the data themselves
-     * would add the kernel's response to the sites off L: a spike) */
-    for (int i = 0; i < nn; i++) {
-      double off = across ? slope * line_sigma(&L, w->u[2 * i], w->u[2 * i + 1]) : 0;
-      w->rhs[i] = i < k ? w->f[i] - off : 0;
-    }
-    tie_sites(k, nn, w->u, w->rhs, A, w->tied, attempt ? TIE : 0);
-    if (frond__small_lu(nn, A, w->piv) < 0)
-      return frond__fail(err, FROND_ERR_SINGULAR,
-                         "pu-rbf: the system of the patch at (%g, %g) with %d sites is singular",
-                         pt->cx, pt->cy, k);
-    solve_patch(p, k, m, w, w->rhs);
-    for (int a = 0; a < ACROSS_TERMS; a++) term[a] = 0;
-    if (across) {
-      double full[FROND__POLY_MAX] = {0};
-      for (int a = 0, col = k; a < p->npoly; a++)
-        if (pt->mono & (1u << a)) full[a] = w->rhs[col++];
-      /* less the slope across L that the fit's linear monomials already have */
-      double beta = slope - (full[1] * L.nx + full[2] * L.ny);
-      across = isfinite(beta);
-      term[0] = beta;
-      term[1] = L.nx;
-      term[2] = L.ny;
-      term[3] = L.nx * L.ax + L.ny * L.ay;
-    }
-    if (across) {
-      /* the kernel and the monomials take the data less the term's values
-       * at the sites, where for a collinear patch it is zero only to
-       * rounding: times a steep beta, that alone missed the data by 1e-6 (a
-       * site 3e-12 patch radii off the line, data along it off a line) */
-      for (int i = 0; i < nn; i++)
-        w->rhs[i] = i < k ? w->f[i] - across_value(term, w->u[2 * i], w->u[2 * i + 1]) : 0;
-      solve_patch(p, k, m, w, w->rhs);
-    } else if (shifted) { /* no term after all: the fit to the data */
-      for (int i = 0; i < nn; i++) w->rhs[i] = i < k ? w->f[i] : 0;
-      solve_patch(p, k, m, w, w->rhs);
-    }
-    double big = 0;
-    for (int i = 0; i < k; i++) big = fmax(big, fabs(w->rhs[i]));
-    if (attempt || !(big > KERNEL_COEF_MAX)) break;
-  }
   pt->across = across;
-  /* the values at the sites as evaluation forms them (kernel terms, then
-   * monomials, then the term across the line), against the data */
-  double worst = 0;
-  for (int i = 0; i < k; i++) {
-    double s = 0, mono[FROND__POLY_MAX];
-    for (int j = 0; j < k; j++) s += w->A0[i * nn + j] * w->rhs[j];
-    if (m > 0) {
-      frond__poly_eval(p->degree, w->u[2 * i], w->u[2 * i + 1], mono, NULL, NULL, NULL);
-      for (int a = 0, col = k; a < p->npoly; a++)
-        if (pt->mono & (1u << a)) s += mono[a] * w->rhs[col++];
-    }
-    if (pt->across) s += across_value(term, w->u[2 * i], w->u[2 * i + 1]);
-    worst = fmax(worst, fabs(s - w->f[i]));
+  if (across) {
+    term[0] = slope;
+    term[1] = L.nx;
+    term[2] = L.ny;
+    term[3] = L.nx * L.ax + L.ny * L.ay;
   }
-  *site_err = isfinite(worst) ? worst : INFINITY;
+  /* with a term across, the monomials are those of the sites projected onto L */
+  for (int i = 0; i < k; i++)
+    mono_at(pt, term, w->u[2 * i], w->u[2 * i + 1], &w->pu[2 * i], &w->pu[2 * i + 1]);
+  if (across) pt->mono = monomials(k, w->pu, p->degree, w->P, w->T);
+  const int m = popcount32(pt->mono);
+  const int nn = k + m;
+  frond_status st = patch_c(p, set, k, w->u, w->f, pt->R, p->degree, &pt->c, err);
+  if (st < 0) return st;
+  double *A = w->A;
+  for (int i = 0; i < k; i++) {
+    for (int j = 0; j < k; j++) {
+      double dx = w->u[2 * i] - w->u[2 * j], dy = w->u[2 * i + 1] - w->u[2 * j + 1];
+      A[i * nn + j] = p->kernel->phi(sqrt(dx * dx + dy * dy), pt->c);
+    }
+    for (int a = 0, col = k; a < p->npoly; a++)
+      if (pt->mono & (1u << a)) {
+        A[i * nn + col] = w->P[a * k + i];
+        A[col * nn + i] = w->P[a * k + i];
+        col++;
+      }
+  }
+  for (int a = k; a < nn; a++)
+    for (int b = k; b < nn; b++) A[a * nn + b] = 0;
+  memcpy(w->A0, A, sizeof(double) * (size_t)nn * (size_t)nn);
+  /* the kernel and the monomials take the data less the term across (whose values at the
+   * sites of a collinear patch are zero only to rounding: times a steep slope, that alone
+   * missed the data by 1e-6, a site 3e-12 patch radii off the line, data along it off a
+   * line) */
+  for (int i = 0; i < nn; i++)
+    w->rhs[i] =
+        i < k ? w->f[i] - (across ? across_value(term, w->u[2 * i], w->u[2 * i + 1]) : 0) : 0;
+  memcpy(w->rhs0, w->rhs, sizeof(double) * (size_t)nn);
+  memset(w->tied, 0, (size_t)k);
+  if (frond__small_lu(nn, A, w->piv) < 0)
+    return frond__fail(err, FROND_ERR_SINGULAR,
+                       "pu-rbf: the system of the patch at (%g, %g) with %d sites is singular",
+                       pt->cx, pt->cy, k);
+  solve_patch(p, k, m, w, w->rhs);
+  *site_err = site_error(p, pt, k, nn, w, w->rhs, term);
+  /* again with near sites tied (tie_sites), kept if it still gives the data */
+  memcpy(A, w->A0, sizeof(double) * (size_t)nn * (size_t)nn);
+  if (tie_sites(k, nn, w->u, A, w->tied) && frond__small_lu(nn, A, w->piv) >= 0) {
+    double *tied_fit = w->rhs0;
+    solve_patch(p, k, m, w, tied_fit);
+    double tied_err = site_error(p, pt, k, nn, w, tied_fit, term);
+    if (tied_err <= fmax(TIE_DATA, *site_err)) {
+      memcpy(w->rhs, tied_fit, sizeof(double) * (size_t)nn);
+      *site_err = tied_err;
+    }
+  }
   memcpy(coef, w->rhs, sizeof(double) * (size_t)nn);
-  if (pt->across) memcpy(coef + nn, term, sizeof term);
+  if (across) memcpy(coef + nn, term, sizeof term);
   return FROND_OK;
 }
 
@@ -781,22 +792,27 @@ static void local_fit(const pu_state *p, const patch *pt, const double *q, doubl
       sy += g * dy;
     }
   }
-  int col = k;
+  const double *term = a + k + popcount32(pt->mono); /* with a term across a line */
   if (pt->mono) {
-    double m[FROND__POLY_MAX], mu[FROND__POLY_MAX], mv[FROND__POLY_MAX];
-    frond__poly_eval(p->degree, ux, uy, m, grad ? mu : NULL, grad ? mv : NULL, NULL);
-    for (int b = 0; b < p->npoly; b++)
+    double m[FROND__POLY_MAX], mu[FROND__POLY_MAX], mv[FROND__POLY_MAX], px, py, gu = 0, gv = 0;
+    mono_at(pt, term, ux, uy, &px, &py);
+    frond__poly_eval(p->degree, px, py, m, grad ? mu : NULL, grad ? mv : NULL, NULL);
+    for (int b = 0, col = k; b < p->npoly; b++)
       if (pt->mono & (1u << b)) {
         s += a[col] * m[b];
         if (grad) {
-          sx += a[col] * mu[b];
-          sy += a[col] * mv[b];
+          gu += a[col] * mu[b];
+          gv += a[col] * mv[b];
         }
         col++;
       }
+    if (grad && pt->across) { /* the gradient along the line alone */
+      double gn = gu * term[1] + gv * term[2];
+      gu -= gn * term[1], gv -= gn * term[2];
+    }
+    sx += gu, sy += gv;
   }
-  if (pt->across) { /* the slope across a line */
-    const double *term = a + col;
+  if (pt->across) { /* the slope across the line */
     s += across_value(term, ux, uy);
     if (grad) {
       sx += term[0] * term[1];
