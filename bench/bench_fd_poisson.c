@@ -15,7 +15,8 @@
  * method=fv-nodes, solves the second-order finite-volume Laplacian on RBF-FD's own nodes (the
  * cotangent weights of their Delaunay triangulation, about 7 entries per row, boundary rows
  * the identity as RBF-FD's): what the scattered nodes alone cost the solver, apart from
- * RBF-FD's 30-entry rows. */
+ * RBF-FD's 30-entry rows.  A fifth, method=rbf-fd-p2, is RBF-FD with quadratics (12-node
+ * stencils), second order as the Laplacian is; method=rbf-fd has the default, p = 4. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -215,7 +216,10 @@ static int fv_nodes(const frond_solver *sv, const frond_solver_options *opts,
   return rc;
 }
 
-static int rbffd(const char *solver, const frond_nodes *nodes_in, int rank)
+/* RBF-FD's Poisson problem on the nodes, with polynomials of the given degree (its default
+ * stencil size), printed as method=NAME. */
+static int rbffd(const char *solver, const frond_nodes *nodes_in, int degree, const char *name,
+                 int rank)
 {
   frond_error err = {0};
   const frond_nodes nodes = *nodes_in;
@@ -228,11 +232,14 @@ static int rbffd(const char *solver, const frond_nodes *nodes_in, int rank)
   frond_pde_create(&p, &err);
   frond_pde_set_option(p, "method", "rbf-fd");
   frond_pde_set_option(p, "solver", solver);
+  char deg[16];
+  snprintf(deg, sizeof deg, "%d", degree);
+  frond_pde_set_option(p, "degree", deg);
   if (!strcmp(solver, "petsc")) frond_pde_set_option(p, "petsc.rtol", "1e-10");
   frond_status st = frond_pde_solve_poisson(p, &nodes, NULL, rhs);
   int rc = 0;
   if (st < 0) {
-    if (rank == 0) fprintf(stderr, "bench_fd_poisson: rbf-fd: %s\n", frond_pde_last_message(p));
+    if (rank == 0) fprintf(stderr, "bench_fd_poisson: %s: %s\n", name, frond_pde_last_message(p));
     rc = 1;
   } else if (rank == 0) {
     frond_pde_info in;
@@ -242,9 +249,9 @@ static int rbffd(const char *solver, const frond_nodes *nodes_in, int rank)
     for (frond_index i = 0; i < nodes.n; i++)
       worst = fmax(worst, fabs(u[i] - frond_pde_exact_value(e, &fr, nodes.xy[2 * i],
                                                              nodes.xy[2 * i + 1])));
-    printf("method=rbf-fd unknowns=%lld solve_seconds=%.4g per_unknown_us=%.4g iterations=%d "
+    printf("method=%s unknowns=%lld solve_seconds=%.4g per_unknown_us=%.4g iterations=%d "
            "max_error=%.3g assembly_seconds=%.4g\n",
-           (long long)nodes.n, in.solve_seconds, 1e6 * in.solve_seconds / (double)nodes.n,
+           name, (long long)nodes.n, in.solve_seconds, 1e6 * in.solve_seconds / (double)nodes.n,
            in.iterations, worst, in.assembly_seconds);
   }
   frond_pde_destroy(&p);
@@ -298,7 +305,8 @@ int main(int argc, char **argv)
     return 1;
   }
   rc |= fv_nodes(sv, &opts, &nodes, rank);
-  rc |= rbffd(name, &nodes, rank);
+  rc |= rbffd(name, &nodes, 4, "rbf-fd", rank);
+  rc |= rbffd(name, &nodes, 2, "rbf-fd-p2", rank);
   frond_nodes_free(&nodes);
   frond_domain_destroy(&d);
   return rc;

@@ -239,6 +239,7 @@ def scale_section(program, env, work, quick, build):
                     a, b = by['rbf-fd'], by['fd5']
                     c = by.get('fd5-pmis', b)
                     v = by.get('fv-nodes')
+                    q = by.get('rbf-fd-p2')
                     cost.append([f'{a["unknowns"]:.0f}', f'{a["per_unknown_us"]:.3g}',
                                  f'{a["iterations"]:.0f}', f'{b["per_unknown_us"]:.3g}',
                                  f'{b["iterations"]:.0f}',
@@ -247,7 +248,10 @@ def scale_section(program, env, work, quick, build):
                                  f'{a["per_unknown_us"] / c["per_unknown_us"]:.2f}'] +
                                 ([f'{v["per_unknown_us"]:.3g}', f'{v["iterations"]:.0f}',
                                   f'{v["per_unknown_us"] / b["per_unknown_us"]:.2f}']
-                                 if v else ['-', '-', '-']))
+                                 if v else ['-', '-', '-']) +
+                                ([f'{q["per_unknown_us"]:.3g}', f'{q["iterations"]:.0f}',
+                                  f'{q["per_unknown_us"] / b["per_unknown_us"]:.2f}']
+                                 if q else ['-', '-', '-']))
             else:
                 benchlib.progress(f'  fd {n}: failed: {benchlib.last_error(frun.stderr)}')
     lines = ['Two MPI ranks (`mpiexec -n 2 frond pde poisson --solver petsc --nodes N`: the unit '
@@ -266,12 +270,16 @@ def scale_section(program, env, work, quick, build):
               'RBF-FD\'s set-up, and that ratio is against it.  fv nodes is the second-order '
               'finite-volume Laplacian on RBF-FD\'s own nodes (cotangent weights on their '
               'Delaunay triangulation, about 7 entries per row, PETSc\'s classical set-up as '
-              'for fd5): what the scattered nodes alone cost the same solver, against fd5.', '']
+              'for fd5): what the scattered nodes alone cost the same solver, against fd5.  '
+              'rbf-fd p2 is RBF-FD with quadratics on its default 12-node stencils, second order '
+              'as fd5 is (RBF-FD\'s set-up), against fd5.', '']
     lines += benchlib.md_table(['unknowns', 'rbf-fd us per unknown', 'rbf-fd iterations',
                                 'fd5 us per unknown', 'fd5 iterations', 'ratio',
                                 'fd5 pmis us per unknown', 'fd5 pmis iterations',
                                 'ratio to fd5 pmis', 'fv nodes us per unknown',
-                                'fv nodes iterations', 'fv nodes ratio to fd5'], cost) + ['']
+                                'fv nodes iterations', 'fv nodes ratio to fd5',
+                                'rbf-fd p2 us per unknown', 'rbf-fd p2 iterations',
+                                'rbf-fd p2 ratio to fd5'], cost) + ['']
     return lines
 
 

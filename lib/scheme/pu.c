@@ -38,8 +38,8 @@
 #include "scheme_impl.h"
 
 enum { LEAF_DEFAULT = 8, SITES_MAX = FROND__PU_KNN_MAX };
-/* a patch's slope across a line, beta (n . u - d), after its monomials'
- * coefficients: beta, n_x, n_y, d (see across_slope) */
+/* a patch's slope across a line, b (n . u - d), after its monomials'
+ * coefficients: b, n_x, n_y, d (see across_slope) */
 enum { ACROSS_TERMS = 4 };
 #define OVERLAP_DEFAULT 1.5
 #define RANK_TOL 1e-10 /* a monomial whose residual falls below this (times sqrt(k)) is dropped */
@@ -289,17 +289,18 @@ static frond_status patch_c(const pu_state *p, const frond_rbf_settings *set, in
  * with sigma the signed distance from L, b the slope across L of the
  * least-squares plane l(t) + b sigma through the sites and x_e (t the
  * position along L; x_e alone has sigma, so b = (f_e - l(t_e)) / sigma_e
- * with l the least-squares line of the data along L) and g the gradient of
- * the linear monomials of the fit to the data less b sigma,
- *   s(x) <- s(x) + beta sigma(x),   beta = b - g . n,
- * which gives back any plane l(t) + b sigma exactly: the fit to it is l(t) +
- * (g . n) sigma (its kernel terms vanish, and are even across L anyway).  b
- * comes from the data, not from the fit, whose cubic and kernel terms would
- * be evaluated at x_e, far outside the patch, and amplify rounding there.
- * sigma vanishes at the sites only to rounding (and to the tree's
- * line_tol), and beta may be steep (data off a line along L, x_e barely
- * off it: 1e10 per patch radius), so fit_patch fits the kernel and the
- * monomials to the data less the term's values at the sites.
+ * with l the least-squares line of the data along L), the fit is
+ *   s(x) = kernel terms(x) + p(P x) + b sigma(x),
+ * p the kept monomials evaluated at P x, the projection of x onto L (mono_at), so that
+ * they vary along L alone, and it gives back any plane l(t) + b sigma exactly: the data
+ * less b sigma are l(t), which p takes whole (its kernel terms vanish).  With the monomials
+ * at x itself, x a site barely off L, the data less b sigma were no polynomial there, and
+ * the kernel took the remainder: a dipole on a near pair, and a plane missed by 1.2e-5 of
+ * its values along the row.  b comes from the data, not from a fit, whose cubic and kernel
+ * terms would be evaluated at x_e, far outside the patch, and amplify rounding there.
+ * sigma vanishes at the sites only to rounding (and to the tree's line_tol), and b may be
+ * steep (data off a line along L, x_e barely off it: 1e10 per patch radius), so fit_patch
+ * fits the kernel and the monomials to the data less the term's values at the sites.
  *
  * A patch whose sites are off one line by more than line_tol, but by so
  * little that its monomials lack u or v (RANK_TOL), has its slope across
