@@ -142,8 +142,9 @@ static int fv_nodes(const frond_solver *sv, const frond_solver_options *opts,
   /* each node's edges, one entry per triangle side (an inner edge twice), then merged */
   frond_index *deg = calloc((size_t)n + 1, sizeof *deg), *nb = malloc(6 * (size_t)nt * sizeof *nb);
   double *w = malloc(6 * (size_t)nt * sizeof *w), *area = calloc((size_t)n, sizeof *area);
-  frond_index *rp = malloc(((size_t)n + 1) * sizeof *rp), *ci = malloc((6 * (size_t)nt + (size_t)n) * sizeof *ci);
-  double *cv = malloc((6 * (size_t)nt + (size_t)n) * sizeof *cv), *b = malloc((size_t)n * sizeof *b);
+  const size_t cap = 6 * (size_t)nt + (size_t)n; /* entries: the edges, the diagonal */
+  frond_index *rp = malloc(((size_t)n + 1) * sizeof *rp), *ci = malloc(cap * sizeof *ci);
+  double *cv = malloc(cap * sizeof *cv), *b = malloc((size_t)n * sizeof *b);
   if (!deg || !nb || !w || !area || !rp || !ci || !cv || !b) return 1;
   for (frond_index t = 0; t < nt; t++)
     for (int k = 0; k < 3; k++) deg[tri[3 * t + k] + 1] += 2;

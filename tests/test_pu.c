@@ -616,7 +616,8 @@ START_TEST(plane_on_a_row_with_a_site_nudged_off_it)
       ck_assert_msg(k >= 38 ? st == FROND_ERR_DUPLICATE : st == FROND_OK, "2^-%d: %s", k,
                     frond_interp_last_message(it));
       for (int j = 0; st == FROND_OK && j <= 32; j++) { /* along the row, 5.4375 to 15.9375 */
-        double tq = 5.4375 + (15.9375 - 5.4375) * j / 32, q[2] = {0.6875 * tq * sc, 0.375 * tq * sc};
+        double tq = 5.4375 + (15.9375 - 5.4375) * j / 32;
+        double q[2] = {0.6875 * tq * sc, 0.375 * tq * sc};
         double v, want = -2.9375 - 3.96875 * 0.6875 * tq;
         ck_assert_int_eq(frond_interp_eval(it, 1, q, &v, NULL), FROND_OK);
         ck_assert_msg(fabs(v - want) <= 64 * DBL_EPSILON * vs,

@@ -151,7 +151,8 @@ static frond_status pu_set_option(void *state, const char *key, const char *valu
 /* Per-thread room for one patch's system. */
 typedef struct work {
   frond_index *idx;
-  double *d2, *u, *f, *A, *A0, *P, *T, *rhs, *rhs0;
+  double *d2, *u, *f, *A, *A0, *P, *T, *rhs;
+  double *rhs0; /* the right-hand side again, for the fit with near sites tied (tie_sites) */
   double *pu; /* where the monomials are evaluated: u, or u projected onto a line (mono_at) */
   int *piv;
   unsigned char *tied; /* per site: 1 when its kernel coefficient is held at 0 (see tie_sites) */
@@ -173,8 +174,8 @@ static int work_alloc(work *w, int kmax, int npoly)
   w->rhs0 = malloc(sizeof(double) * (size_t)nn);
   w->piv = malloc(sizeof(int) * (size_t)nn);
   w->tied = malloc((size_t)kmax);
-  return w->idx && w->d2 && w->u && w->pu && w->f && w->A && w->A0 && w->P && w->T && w->rhs && w->rhs0 && w->piv &&
-         w->tied;
+  return w->idx && w->d2 && w->u && w->pu && w->f && w->A && w->A0 && w->P && w->T && w->rhs &&
+         w->rhs0 && w->piv && w->tied;
 }
 
 static void work_free(work *w)
@@ -572,6 +573,7 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
       *site_err = tied_err;
     }
   }
+  memset(w->tied, 0, (size_t)k);
   memcpy(coef, w->rhs, sizeof(double) * (size_t)nn);
   if (across) memcpy(coef + nn, term, sizeof term);
   return FROND_OK;
