@@ -593,8 +593,10 @@ END_TEST
  * term of its own; the data less that term are a function of the position along the row,
  * but not of x off it, so the kernel took the moved site's remainder (1e-9) as data: a dipole
  * of +-2e6 on the near pair, and the plane the data came from missed by 5.7e-4 between the
- * sites (1.2e-5 of the data) with status 0.  Every offset from 2^-20 to 2^-37, at any
- * scale, now gives the plane along the row to rounding; nearer ones are refused. */
+ * sites (1.2e-5 of the data) with status 0.  With the monomials on the row, the near pair
+ * still carried the data's rounding over its distance (up to 6e-6 of the data off) until it
+ * was tied.  Every offset from 2^-20 to 2^-37, at any scale, now gives the plane along the
+ * row to rounding; nearer ones are refused. */
 START_TEST(plane_on_a_row_with_a_site_nudged_off_it)
 {
   const double scales[] = {0x1p-1000, 1, 0x1p500};
