@@ -423,7 +423,8 @@ static void solve_patch(const pu_state *p, int k, int m, const work *w, double *
 /* Sites of a patch nearer each other than TIE patch radii: the later of each pair keeps no
  * kernel term of its own (its row and column of the patch system A, of order nn, become the
  * identity's), so that its value is the nearer one's, to the tie's distance times the slope.
- * Returns how many are tied.  fit_patch keeps the tied fit only when it gives every datum,
+ * Returns how many are tied; when any are, A becomes A0 (the untied system) with their rows
+ * and columns so replaced, and is left alone otherwise.  fit_patch keeps the tied fit only when it gives every datum,
  * the tied ones too, to TIE_DATA (or as well as the fit without ties does).
  * Why: a near pair's data must be honoured by a difference quotient across the pair, and
  * their rounding (or any noise) divided by their distance spreads over the patch: three
@@ -433,7 +434,8 @@ static void solve_patch(const pu_state *p, int k, int m, const work *w, double *
  * kernel coefficients of +-4e3 and the plane missed by 4e-8 along the row; no warning in
  * either.  A pair that carries information (a slope across the others' line, a curvature)
  * is not given to rounding without its kernel term, and stays untied. */
-static int tie_sites(int k, int nn, const double *u, double *A, unsigned char *tied)
+static int tie_sites(int k, int nn, const double *u, const double *A0, double *A,
+                     unsigned char *tied)
 {
   int count = 0;
   for (int j = 0; j < k; j++) {
@@ -442,11 +444,15 @@ static int tie_sites(int k, int nn, const double *u, double *A, unsigned char *t
       double dx = u[2 * i] - u[2 * j], dy = u[2 * i + 1] - u[2 * j + 1];
       tied[j] = !tied[i] && dx * dx + dy * dy < TIE * TIE;
     }
-    if (!tied[j]) continue;
-    for (int c = 0; c < nn; c++) A[j * nn + c] = A[c * nn + j] = 0;
-    A[j * nn + j] = 1;
-    count++;
+    count += tied[j];
   }
+  if (!count) return 0;
+  memcpy(A, A0, sizeof(double) * (size_t)nn * (size_t)nn);
+  for (int j = 0; j < k; j++)
+    if (tied[j]) {
+      for (int c = 0; c < nn; c++) A[j * nn + c] = A[c * nn + j] = 0;
+      A[j * nn + j] = 1;
+    }
   return count;
 }
 
@@ -563,8 +569,7 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
   solve_patch(p, k, m, w, w->rhs);
   *site_err = site_error(p, pt, k, nn, w, w->rhs, term);
   /* again with near sites tied (tie_sites), kept if it still gives the data */
-  memcpy(A, w->A0, sizeof(double) * (size_t)nn * (size_t)nn);
-  if (tie_sites(k, nn, w->u, A, w->tied) && frond__small_lu(nn, A, w->piv) >= 0) {
+  if (tie_sites(k, nn, w->u, w->A0, A, w->tied) && frond__small_lu(nn, A, w->piv) >= 0) {
     double *tied_fit = w->rhs0;
     solve_patch(p, k, m, w, tied_fit);
     double tied_err = site_error(p, pt, k, nn, w, tied_fit, term);
@@ -573,7 +578,6 @@ static frond_status fit_patch(const pu_state *p, const frond_rbf_settings *set, 
       *site_err = tied_err;
     }
   }
-  memset(w->tied, 0, (size_t)k);
   memcpy(coef, w->rhs, sizeof(double) * (size_t)nn);
   if (across) memcpy(coef + nn, term, sizeof term);
   return FROND_OK;
