@@ -191,7 +191,11 @@ static int fv_nodes(const frond_solver *sv, const frond_solver_options *opts,
       }
   }
   rp[n] = q;
-  frond_pde_manufacture(e, &fr, nodes, NULL, b);
+  double *g = malloc((size_t)nodes->nb * sizeof *g);
+  if (!g) return 1;
+  frond_pde_manufacture(e, &fr, nodes, NULL, b, g); /* the source, then the boundary values */
+  memcpy(b, g, (size_t)nodes->nb * sizeof *b);
+  free(g);
   frond_index *cp = malloc(((size_t)n + 1) * sizeof *cp), *ri = malloc((size_t)q * sizeof *ri);
   double *v = malloc((size_t)q * sizeof *v);
   if (!cp || !ri || !v) return 1;
@@ -227,8 +231,8 @@ static int rbffd(const char *solver, const frond_nodes *nodes_in, int degree, co
   const frond_pde_exact *e = frond_pde_exact_by_name("franke");
   frond_pde_frame fr;
   frond_pde_frame_of(&nodes, &fr);
-  double *rhs = malloc((size_t)nodes.n * sizeof *rhs);
-  frond_pde_manufacture(e, &fr, &nodes, NULL, rhs);
+  double *src = malloc((size_t)(nodes.n + nodes.nb) * sizeof *src), *g = src + nodes.n;
+  frond_pde_manufacture(e, &fr, &nodes, NULL, src, g);
   frond_pde *p = NULL;
   frond_pde_create(&p, &err);
   frond_pde_set_option(p, "method", "rbf-fd");
@@ -237,7 +241,7 @@ static int rbffd(const char *solver, const frond_nodes *nodes_in, int degree, co
   snprintf(deg, sizeof deg, "%d", degree);
   frond_pde_set_option(p, "degree", deg);
   if (!strcmp(solver, "petsc")) frond_pde_set_option(p, "petsc.rtol", "1e-10");
-  frond_status st = frond_pde_solve_poisson(p, &nodes, NULL, rhs);
+  frond_status st = frond_pde_solve_poisson(p, &nodes, NULL, src, g);
   int rc = 0;
   if (st < 0) {
     if (rank == 0) fprintf(stderr, "bench_fd_poisson: %s: %s\n", name, frond_pde_last_message(p));
@@ -256,7 +260,7 @@ static int rbffd(const char *solver, const frond_nodes *nodes_in, int degree, co
            in.iterations, worst, in.assembly_seconds);
   }
   frond_pde_destroy(&p);
-  free(rhs);
+  free(src);
   return rc;
 }
 

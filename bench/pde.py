@@ -7,12 +7,15 @@ NumPy/SciPy on the same nodes.  Writes doc/pde.md and its pictures.
                                            need ~3 GB)
   /usr/bin/python3 bench/pde.py --quick    small sizes, to check the script (writes to
                                            OUT, default /tmp/frond-pde-quick.md)
+  --scale-only, --neumann-only             rerun one section of the page in place
 
 Series (Franke's function as the manufactured solution; errors at check points that are
 not nodes, printed by frond pde poisson itself):
   kansa      the unit square, Dirichlet, MQ with the leave-one-out c, TSVD
   rbf-fd     the disk, Dirichlet, PHS r^3 with p = 2, 4, 6 at the default stencils
              (12, 30, 56); the square with Neumann on the left side, p = 4
+  neumann    Neumann on the left side against Dirichlet on the same nodes, square and
+             disk, 500 to 3,000 nodes, node seeds 1 to 40
   peer       the same disk nodes (frond's nodes.txt) solved by a plain RBF-FD written
              here with NumPy (batched dense solves for the weights, the same PHS r^3,
              p = 4, 30-node stencils from scipy's cKDTree) and SciPy's spsolve
@@ -42,6 +45,7 @@ ROOT = benchlib.ROOT
 # One thread for both sides (OMP_NUM_THREADS, OPENBLAS_NUM_THREADS): the machines these run on
 # are shared, and a fair ratio needs the same cores on each side.
 THREADS = 1
+NEUMANN_TITLE = '## A Neumann side against Dirichlet, over node seeds'
 
 
 # ---------------------------------------------------------------- the peer
@@ -283,6 +287,50 @@ def scale_section(program, env, work, quick, build):
     return lines
 
 
+def neumann_section(program, env, work, quick):
+    """RBF-FD with Neumann data on the left side against the Dirichlet problem on the same
+    nodes, over many node seeds: the worst seed is what a user meets, not the typical."""
+    seeds = range(1, 6 if quick else 41)
+    sizes = [500, 1000] if quick else [500, 1000, 1500, 3000]
+    rows = []
+    for domain in ('square', 'disk'):
+        for n in sizes:
+            ratios, worst_n, worst_d = [], 0.0, 0.0
+            for seed in seeds:
+                err = {}
+                for bc in ('neumann-left', 'dirichlet'):
+                    out = os.path.join(work, f'neu-{domain}{n}-{seed}-{bc}.out')
+                    run = benchlib.run_child(
+                        [program, 'pde', 'poisson', '--method', 'rbf-fd', '--domain', domain,
+                         '--nodes', str(n), '--seed', str(seed), '--bc', bc],
+                        stdout_path=out, env=env, timeout=600)
+                    if not run.ok:
+                        benchlib.progress(f'  {domain} {n} seed {seed} {bc}: failed: '
+                                          f'{benchlib.last_error(run.stderr)}')
+                        break
+                    with open(out) as fh:
+                        err[bc] = parse_kv(fh.read())['max_error']
+                if len(err) < 2:
+                    continue
+                worst_n, worst_d = max(worst_n, err['neumann-left']), max(worst_d, err['dirichlet'])
+                ratios.append((err['neumann-left'] / err['dirichlet'], seed))
+            if not ratios:
+                continue
+            ratios.sort()
+            rows.append([domain, str(n), str(len(ratios)), f'{worst_n:.3g}', f'{worst_d:.3g}',
+                         f'{ratios[len(ratios) // 2][0]:.2f}',
+                         f'{ratios[-1][0]:.2f} (seed {ratios[-1][1]})'])
+            benchlib.progress(f'  {domain} {n}: worst Neumann {worst_n:.3g}, Dirichlet '
+                              f'{worst_d:.3g}, worst ratio {ratios[-1][0]:.2f}')
+    return ['RBF-FD, PHS r^3, p = 4, Franke\'s function: `frond pde poisson --method rbf-fd '
+            '--domain D --nodes N --seed S --bc neumann-left` and the same with `--bc '
+            'dirichlet`, for every seed S.  The ratio is the Neumann problem\'s max error over '
+            'the Dirichlet problem\'s on the same nodes; the worst Neumann and Dirichlet errors '
+            'are over all seeds.', ''] + benchlib.md_table(
+        ['domain', 'nodes', 'seeds', 'worst Neumann error', 'worst Dirichlet error',
+         'median ratio', 'worst ratio'], rows)
+
+
 def plot(series, path):
     import matplotlib
     matplotlib.use('Agg')
@@ -311,6 +359,8 @@ def main():
     ap.add_argument('--frond', default=benchlib.default_frond())
     ap.add_argument('--scale-only', action='store_true',
                     help='rerun only the two-rank scale section of the page')
+    ap.add_argument('--neumann-only', action='store_true',
+                    help='rerun only the section of Neumann against Dirichlet over node seeds')
     args = ap.parse_args()
     out = args.out or ('/tmp/frond-pde-quick.md' if args.quick else
                        os.path.join(ROOT, 'doc', 'pde.md'))
@@ -325,6 +375,13 @@ def main():
         benchlib.replace_section(out, 'pde-scale', '\n'.join(
             ['## 10^6 nodes on two ranks', ''] + scale_section(program, env, work, q, build)))
         benchlib.progress(f'wrote the scale section of {out}')
+        shutil.rmtree(work, ignore_errors=True)
+        return
+    if args.neumann_only:
+        benchlib.progress('Neumann against Dirichlet over node seeds')
+        benchlib.replace_section(out, 'pde-neumann', '\n'.join(
+            [NEUMANN_TITLE, ''] + neumann_section(program, env, work, q)))
+        benchlib.progress(f'wrote the Neumann section of {out}')
         shutil.rmtree(work, ignore_errors=True)
         return
     kansa_n = [100, 200, 400] if q else [100, 200, 400, 800, 1600]
@@ -402,6 +459,9 @@ def main():
              f'![convergence]({os.path.basename(conv)})', '']
     for name, rows in series.items():
         lines += [f'## {name}', ''] + series_table(rows) + ['']
+    benchlib.progress('Neumann against Dirichlet over node seeds')
+    lines += ['<!-- pde-neumann begin -->', NEUMANN_TITLE, ''] + \
+        neumann_section(program, env, work, q) + ['<!-- pde-neumann end -->', '']
     lines += ['## Against a NumPy/SciPy RBF-FD on the same nodes', '',
               'The same disk nodes and check points (frond\'s nodes.txt and check.txt), PHS '
               'r^3, p = 4, 30-node stencils, Dirichlet; the peer computes its weights by '

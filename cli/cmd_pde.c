@@ -53,9 +53,10 @@ static void help(FILE *f)
           "and print one line:\n"
           "  nodes= h= max_error= rms_error= seconds= assembly_seconds= solve_seconds=\n"
           "  iterations= method= kernel= degree= stencil= c= rcond= backward_error=\n"
-          "  refinement_steps=\n"
+          "  refinement_steps= unknowns= ghosts=\n"
           "h = sqrt(area / nodes); the errors are measured at check points that are not nodes;\n"
-          "seconds is the wall time of the solve (choosing c, assembly, solve).\n"
+          "seconds is the wall time of the solve (choosing c, assembly, solve); unknowns\n"
+          "counts the nodes and the ghost nodes rbf-fd puts outside the Neumann boundary.\n"
           "\n"
           "options:\n"
           "  --method kansa|rbf-fd   global collocation (dense) or RBF-FD (sparse) [rbf-fd]\n"
@@ -283,7 +284,7 @@ static int run(const pde_args *a)
   frond_nodes nd = {0};
   frond_pde *p = NULL;
   unsigned char *neumann = NULL;
-  double *rhs = NULL, *cxy = NULL, *cu = NULL;
+  double *src = NULL, *cxy = NULL, *cu = NULL;
   frond_error err = {0};
   int rc = CLI_EXIT_FAIL;
   const frond_pde_exact *e = frond_pde_exact_by_name(a->exact ? a->exact : "franke");
@@ -318,8 +319,8 @@ static int run(const pde_args *a)
              (long long)nd.nb, nd.h);
   int use_neumann = a->bc && !strcmp(a->bc, "neumann-left");
   neumann = calloc((size_t)nd.nb, 1);
-  rhs = malloc((size_t)nd.n * sizeof *rhs);
-  if (!neumann || !rhs) {
+  src = malloc((size_t)(nd.n + nd.nb) * sizeof *src); /* the source, then the boundary data */
+  if (!neumann || !src) {
     cli_error(SUB, "out of memory for %lld nodes", (long long)nd.n);
     goto done;
   }
@@ -327,10 +328,10 @@ static int run(const pde_args *a)
     for (frond_index i = 0; i < nd.nb; i++) neumann[i] = nd.normal[2 * i] < -0.5;
   frond_pde_frame fr;
   frond_pde_frame_of(&nd, &fr);
-  frond_pde_manufacture(e, &fr, &nd, use_neumann ? neumann : NULL, rhs);
+  frond_pde_manufacture(e, &fr, &nd, use_neumann ? neumann : NULL, src, src + nd.n);
   if (a->verbose) cli_note(SUB, "solving (%lld unknowns)", (long long)nd.n);
   double t0 = wall();
-  st = frond_pde_solve_poisson(p, &nd, use_neumann ? neumann : NULL, rhs);
+  st = frond_pde_solve_poisson(p, &nd, use_neumann ? neumann : NULL, src, src + nd.n);
   double seconds = wall() - t0;
   progress("solve", seconds, a->verbose);
   if (st < 0) {
@@ -365,10 +366,11 @@ static int run(const pde_args *a)
   if (cli_rank() == 0)
     printf("nodes=%lld h=%.6g max_error=%.6g rms_error=%.6g seconds=%.6g assembly_seconds=%.6g "
          "solve_seconds=%.6g iterations=%d method=%s kernel=%s degree=%d stencil=%lld c=%.6g "
-         "rcond=%.3g backward_error=%.3g refinement_steps=%d\n",
+         "rcond=%.3g backward_error=%.3g refinement_steps=%d unknowns=%lld ghosts=%lld\n",
          (long long)nd.n, sqrt(frond_domain_area(d) / (double)nd.n), emax, sqrt(ess / m), seconds,
          in.assembly_seconds, in.solve_seconds, in.iterations, in.method, in.kernel, in.degree,
-         (long long)in.stencil, in.c, in.rcond, in.backward_error, in.refinement_steps);
+         (long long)in.stencil, in.c, in.rcond, in.backward_error, in.refinement_steps,
+         (long long)in.unknowns, (long long)in.ghosts);
   if (a->out && cli_rank() == 0) {
     st = frond_pde_write(p, a->out, d, e, &fr, m, cxy);
     if (st != FROND_OK) {
@@ -381,7 +383,7 @@ static int run(const pde_args *a)
 done:
   free(cxy);
   free(cu);
-  free(rhs);
+  free(src);
   free(neumann);
   frond_nodes_free(&nd);
   frond_domain_destroy(&d);

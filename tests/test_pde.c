@@ -15,27 +15,37 @@ typedef struct problem {
   frond_domain *d;
   frond_nodes nodes;
   unsigned char *neumann;
-  double *rhs;
+  double *src; /* the source at every node */
+  double *g;   /* the boundary data */
   frond_pde_frame frame;
   const frond_pde_exact *e;
 } problem;
 
-static void problem_make(problem *P, frond_domain *d, frond_index n, const char *exact,
-                         int neumann_left)
+static void problem_make_seeded(problem *P, frond_domain *d, frond_index n, const char *exact,
+                                int neumann_left, unsigned long long seed)
 {
   memset(P, 0, sizeof *P);
   frond_error err;
   P->d = d;
-  ck_assert_msg(frond_nodes_generate(d, n, 7, &P->nodes, &err) == FROND_OK, "%s", err.message);
+  ck_assert_msg(frond_nodes_generate(d, n, seed, &P->nodes, &err) == FROND_OK, "%s",
+                err.message);
   P->e = frond_pde_exact_by_name(exact);
   ck_assert_ptr_nonnull(P->e);
   P->neumann = calloc((size_t)P->nodes.nb, 1);
-  P->rhs = malloc((size_t)P->nodes.n * sizeof *P->rhs);
-  ck_assert(P->neumann && P->rhs);
+  P->src = malloc((size_t)P->nodes.n * sizeof *P->src);
+  P->g = malloc((size_t)P->nodes.nb * sizeof *P->g);
+  ck_assert(P->neumann && P->src && P->g);
   if (neumann_left)
     for (frond_index i = 0; i < P->nodes.nb; i++) P->neumann[i] = P->nodes.normal[2 * i] < -0.5;
   frond_pde_frame_of(&P->nodes, &P->frame);
-  frond_pde_manufacture(P->e, &P->frame, &P->nodes, neumann_left ? P->neumann : NULL, P->rhs);
+  frond_pde_manufacture(P->e, &P->frame, &P->nodes, neumann_left ? P->neumann : NULL, P->src,
+                        P->g);
+}
+
+static void problem_make(problem *P, frond_domain *d, frond_index n, const char *exact,
+                         int neumann_left)
+{
+  problem_make_seeded(P, d, n, exact, neumann_left, 7);
 }
 
 static void problem_free(problem *P)
@@ -43,7 +53,8 @@ static void problem_free(problem *P)
   frond_nodes_free(&P->nodes);
   frond_domain_destroy(&P->d);
   free(P->neumann);
-  free(P->rhs);
+  free(P->src);
+  free(P->g);
 }
 
 static frond_domain *square(double x0, double y0, double side)
@@ -110,7 +121,7 @@ static frond_pde *solver(const char *method, const char *const *kv)
 static double solve_error(const char *method, const char *const *kv, problem *P, int neumann)
 {
   frond_pde *p = solver(method, kv);
-  frond_status st = frond_pde_solve_poisson(p, &P->nodes, neumann ? P->neumann : NULL, P->rhs);
+  frond_status st = frond_pde_solve_poisson(p, &P->nodes, neumann ? P->neumann : NULL, P->src, P->g);
   ck_assert_msg(st >= 0, "%s: %s", method, frond_pde_last_message(p));
   double e = max_error(p, P, 1000);
   frond_pde_destroy(&p);
@@ -236,7 +247,7 @@ START_TEST(rbffd_with_mq)
   ck_assert_msg(e < 1e-2, "mq rbf-fd, hardy c: max error %g", e);
   const char *fixed[] = {"kernel", "mq", "shape", "0.05", NULL};
   frond_pde *p = solver("rbf-fd", fixed);
-  ck_assert(frond_pde_solve_poisson(p, &P.nodes, NULL, P.rhs) >= 0);
+  ck_assert(frond_pde_solve_poisson(p, &P.nodes, NULL, P.src, P.g) >= 0);
   frond_pde_info in;
   frond_pde_get_info(p, &in);
   ck_assert_msg(fabs(in.c - 0.05) < 1e-12, "c reported %g", in.c);
@@ -251,7 +262,7 @@ START_TEST(rbffd_solution_independent_of_node_order)
   problem P;
   problem_make(&P, square(0, 0, 1), 500, "trig", 1);
   frond_pde *a = solver("rbf-fd", NULL);
-  ck_assert(frond_pde_solve_poisson(a, &P.nodes, P.neumann, P.rhs) >= 0);
+  ck_assert(frond_pde_solve_poisson(a, &P.nodes, P.neumann, P.src, P.g) >= 0);
   /* reverse the interior nodes and their data */
   frond_index nb = P.nodes.nb, n = P.nodes.n;
   for (frond_index i = nb, j = n - 1; i < j; i++, j--) {
@@ -260,12 +271,12 @@ START_TEST(rbffd_solution_independent_of_node_order)
       P.nodes.xy[2 * i + c] = P.nodes.xy[2 * j + c];
       P.nodes.xy[2 * j + c] = t;
     }
-    double t = P.rhs[i];
-    P.rhs[i] = P.rhs[j];
-    P.rhs[j] = t;
+    double t = P.src[i];
+    P.src[i] = P.src[j];
+    P.src[j] = t;
   }
   frond_pde *b = solver("rbf-fd", NULL);
-  ck_assert(frond_pde_solve_poisson(b, &P.nodes, P.neumann, P.rhs) >= 0);
+  ck_assert(frond_pde_solve_poisson(b, &P.nodes, P.neumann, P.src, P.g) >= 0);
   const double *ua = frond_pde_solution(a), *ub = frond_pde_solution(b);
   for (frond_index i = 0; i < n; i++) {
     frond_index j = i < nb ? i : n - 1 - (i - nb);
@@ -277,6 +288,36 @@ START_TEST(rbffd_solution_independent_of_node_order)
 }
 END_TEST
 
+/* A Neumann side costs no accuracy: on node sets of 500 and 1000 square nodes the error with
+ * Neumann data on the left side stays within 1.5 times the Dirichlet problem's on the same
+ * nodes (at most 1.2 over 40 seeds).  With one-sided du/dn rows alone, seeds 3 and 7 to 10 at
+ * 500 nodes and 1 and 11 at 1000 came out 3 to 50 times worse, with status 0. */
+START_TEST(rbffd_neumann_as_accurate_as_dirichlet)
+{
+  for (int size = 0; size < 2; size++)
+    for (unsigned seed = 1; seed <= 12; seed++) {
+      problem P;
+      problem_make_seeded(&P, square(0, 0, 1), size ? 1000 : 500, "franke", 1, seed);
+      frond_index nn = 0;
+      for (frond_index i = 0; i < P.nodes.nb; i++) nn += P.neumann[i];
+      frond_pde *p = solver("rbf-fd", NULL);
+      ck_assert(frond_pde_solve_poisson(p, &P.nodes, P.neumann, P.src, P.g) >= 0);
+      frond_pde_info in;
+      frond_pde_get_info(p, &in);
+      ck_assert_int_eq(in.ghosts, nn); /* a convex side: every Neumann node has room */
+      ck_assert_int_eq(in.unknowns, P.nodes.n);
+      double en = max_error(p, &P, 1000);
+      frond_pde_destroy(&p);
+      frond_pde_manufacture(P.e, &P.frame, &P.nodes, NULL, P.src, P.g); /* Dirichlet data */
+      double ed = solve_error("rbf-fd", NULL, &P, 0);
+      if (!(en <= 1.5 * ed))
+        ck_abort_msg("%lld nodes, seed %u: Neumann error %.3g, Dirichlet %.3g",
+                     (long long)P.nodes.n, seed, en, ed);
+      problem_free(&P);
+    }
+}
+END_TEST
+
 static void expect_refusal(const char *method, const char *const *kv, problem *P, int neumann,
                            frond_status want, const char *words)
 {
@@ -284,7 +325,7 @@ static void expect_refusal(const char *method, const char *const *kv, problem *P
   ck_assert(frond_pde_create(&p, NULL) == FROND_OK);
   ck_assert(frond_pde_set_option(p, "method", method) == FROND_OK);
   for (int i = 0; kv && kv[i]; i += 2) ck_assert(frond_pde_set_option(p, kv[i], kv[i + 1]) == FROND_OK);
-  frond_status st = frond_pde_solve_poisson(p, &P->nodes, neumann ? P->neumann : NULL, P->rhs);
+  frond_status st = frond_pde_solve_poisson(p, &P->nodes, neumann ? P->neumann : NULL, P->src, P->g);
   ck_assert_msg(st == want, "%s: status %d, message '%s'", method, st, frond_pde_last_message(p));
   ck_assert_msg(strstr(frond_pde_last_message(p), words), "message '%s' lacks '%s'",
                 frond_pde_last_message(p), words);
@@ -313,9 +354,12 @@ START_TEST(refusals)
   memset(P.neumann, 1, (size_t)P.nodes.nb);
   expect_refusal("rbf-fd", NULL, &P, 1, FROND_ERR_INVALID, "every boundary node is Neumann");
   /* non-finite data, a duplicate node */
-  P.rhs[P.nodes.n - 1] = NAN;
-  expect_refusal("kansa", NULL, &P, 0, FROND_ERR_INVALID, "not finite");
-  frond_pde_manufacture(P.e, &P.frame, &P.nodes, NULL, P.rhs);
+  P.src[P.nodes.n - 1] = NAN;
+  expect_refusal("kansa", NULL, &P, 0, FROND_ERR_INVALID, "source at node");
+  frond_pde_manufacture(P.e, &P.frame, &P.nodes, NULL, P.src, P.g);
+  P.g[0] = INFINITY;
+  expect_refusal("rbf-fd", NULL, &P, 0, FROND_ERR_INVALID, "boundary data at node 0");
+  frond_pde_manufacture(P.e, &P.frame, &P.nodes, NULL, P.src, P.g);
   P.nodes.xy[2 * (P.nodes.n - 1)] = P.nodes.xy[2 * (P.nodes.n - 2)];
   P.nodes.xy[2 * (P.nodes.n - 1) + 1] = P.nodes.xy[2 * (P.nodes.n - 2) + 1];
   expect_refusal("rbf-fd", NULL, &P, 0, FROND_ERR_DUPLICATE, "");
@@ -341,7 +385,7 @@ START_TEST(writes_its_files)
   problem P;
   problem_make(&P, disk(0.5, 0.5, 0.5), 300, "franke", 1);
   frond_pde *p = solver("rbf-fd", NULL);
-  ck_assert(frond_pde_solve_poisson(p, &P.nodes, P.neumann, P.rhs) >= 0);
+  ck_assert(frond_pde_solve_poisson(p, &P.nodes, P.neumann, P.src, P.g) >= 0);
   char dir[] = "/tmp/frond-test-pde-XXXXXX";
   ck_assert_ptr_nonnull(mkdtemp(dir));
   double check[6] = {0.5, 0.5, 0.3, 0.6, 0.7, 0.2};
@@ -407,6 +451,7 @@ static Suite *suite(void)
   tcase_add_test(t, rbffd_converges_on_the_disk);
   tcase_add_test(t, rbffd_with_mq);
   tcase_add_test(t, rbffd_solution_independent_of_node_order);
+  tcase_add_test(t, rbffd_neumann_as_accurate_as_dirichlet);
   tcase_add_test(t, refusals);
   tcase_add_test(t, writes_its_files);
   suite_add_tcase(s, t);

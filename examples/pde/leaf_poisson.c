@@ -82,14 +82,15 @@ int main(int argc, char **argv)
   const frond_pde_exact *e = frond_pde_exact_by_name("franke");
   frond_pde_frame fr;
   frond_pde_frame_of(&nodes, &fr);
-  double *rhs = malloc((size_t)nodes.n * sizeof *rhs);
-  frond_pde_manufacture(e, &fr, &nodes, NULL, rhs);
+  /* src: the source at every node; g: the boundary values, after it */
+  double *src = malloc((size_t)(nodes.n + nodes.nb) * sizeof *src), *g = src + nodes.n;
+  frond_pde_manufacture(e, &fr, &nodes, NULL, src, g);
 
   frond_pde *p = NULL;
   frond_pde_create(&p, &err);
   frond_pde_set_option(p, "method", "rbf-fd"); /* PHS r^3, degree 4, 30-node stencils */
   int rc = 1;
-  frond_status st = frond_pde_solve_poisson(p, &nodes, NULL, rhs);
+  frond_status st = frond_pde_solve_poisson(p, &nodes, NULL, src, g);
   if (st < 0) {
     fprintf(stderr, "leaf_poisson: %s\n", frond_pde_last_message(p));
     goto done;
@@ -119,6 +120,6 @@ done:
   frond_pde_destroy(&p);
   frond_nodes_free(&nodes);
   frond_domain_destroy(&d);
-  free(rhs);
+  free(src);
   return rc;
 }

@@ -42,12 +42,13 @@ static double run(const char *method, const frond_domain *d, frond_index n, fron
   const frond_pde_exact *e = frond_pde_exact_by_name("franke");
   frond_pde_frame fr;
   frond_pde_frame_of(&nodes, &fr);
-  double *rhs = malloc((size_t)nodes.n * sizeof *rhs);
-  frond_pde_manufacture(e, &fr, &nodes, NULL, rhs); /* Dirichlet everywhere */
+  /* src: the source at every node; g: the boundary values, after it */
+  double *src = malloc((size_t)(nodes.n + nodes.nb) * sizeof *src), *g = src + nodes.n;
+  frond_pde_manufacture(e, &fr, &nodes, NULL, src, g); /* Dirichlet everywhere */
   frond_pde *p = NULL;
   frond_pde_create(&p, &err);
   frond_pde_set_option(p, "method", method); /* the defaults: MQ with loo c, or PHS r^3, p = 4 */
-  frond_status st = frond_pde_solve_poisson(p, &nodes, NULL, rhs);
+  frond_status st = frond_pde_solve_poisson(p, &nodes, NULL, src, g);
   double worst = NAN;
   if (st < 0) {
     fprintf(stderr, "poisson: %s\n", frond_pde_last_message(p));
@@ -61,7 +62,7 @@ static double run(const char *method, const frond_domain *d, frond_index n, fron
   *nn = nodes.n;
   frond_pde_destroy(&p);
   frond_nodes_free(&nodes);
-  free(rhs);
+  free(src);
   return worst;
 }
 

@@ -12,7 +12,8 @@
  *           its k nearest nodes, from a polyharmonic spline (PHS r^3 by default) augmented
  *           with polynomials of degree p (default 4), assembled into a sparse matrix with
  *           64-bit indices and solved by UMFPACK (default) or PETSc.  Accuracy of order about
- *           p - 1 in h; scales to millions of nodes.
+ *           p - 1 in h; scales to millions of nodes.  A Neumann node collocates the PDE as
+ *           well as du/dn = g, through a ghost node outside the boundary.
  * Both work in the nodes' own frame (centre of the bounding box, scale a power of two), so a
  * problem moved or scaled by any factor gives the same solution, scaled, to rounding.
  *
@@ -149,17 +150,19 @@ double frond_pde_exact_lap(const frond_pde_exact *e, const frond_pde_frame *f, d
 /**
  * @brief The data of the Poisson problem whose solution is U.
  *
- * rhs[i] = -Laplacian U at interior nodes, U at Dirichlet boundary nodes,
+ * src[i] = -Laplacian U at every node; g[i] = U at Dirichlet boundary nodes,
  * dU/dn at Neumann ones.
  *
  * @param e the solution
  * @param f its frame
  * @param nodes the node set (with normals when @p neumann is given)
  * @param neumann nb flags (1: Neumann), or NULL for Dirichlet everywhere
- * @param rhs receives nodes->n numbers
+ * @param src receives nodes->n numbers, the source f of -Laplacian u = f
+ * @param g receives nodes->nb numbers, the boundary data
  */
 void frond_pde_manufacture(const frond_pde_exact *e, const frond_pde_frame *f,
-                           const frond_nodes *nodes, const unsigned char *neumann, double *rhs);
+                           const frond_nodes *nodes, const unsigned char *neumann, double *src,
+                           double *g);
 
 /* ---- the solver ---------------------------------------------------------------------- */
 
@@ -175,6 +178,8 @@ typedef struct frond_pde_info {
   int degree;             /**< polynomial degree */
   frond_index stencil;    /**< rbf-fd: nodes per stencil (0 for kansa) */
   frond_index unknowns;   /**< order of the linear system */
+  frond_index ghosts;     /**< rbf-fd: Neumann nodes collocated through a ghost node
+                               (the others keep a plain du/dn row); 0 for kansa */
   frond_index nnz;        /**< its stored entries */
   double rcond;           /**< reciprocal condition estimate of the system (NaN: none) */
   frond_index rank;       /**< numerical rank used (tsvd may truncate) */
@@ -242,11 +247,24 @@ frond_status frond_pde_set_option(frond_pde *p, const char *key, const char *val
  * The first nb nodes are the boundary nodes, with their normals; at least
  * one must be Dirichlet.  The nodes are copied.
  *
+ * rbf-fd puts a ghost node outside each Neumann node, on its normal at the
+ * distance of the node's nearest neighbour, and collocates both
+ * -Laplacian u = f and du/dn = g at the node on a stencil that holds the
+ * ghost; the ghost's value is eliminated in that stencil at once, so the
+ * system keeps one unknown per node (one-sided normal-derivative rows alone
+ * leave some node sets with an error many times the Dirichlet problem's and
+ * no sign of it in the system).  A Neumann node whose ghost would fall
+ * within half that distance of another node (a concave corner) keeps the
+ * plain normal-derivative row.
+ *
  * @param p the solver
  * @param nodes the node set
  * @param neumann nb flags (1: Neumann, 0: Dirichlet), or NULL for Dirichlet
  *        everywhere
- * @param rhs nodes->n numbers: f at interior nodes, g at boundary nodes
+ * @param src nodes->n numbers: the source f at every node (used at the
+ *        interior and Neumann nodes; the entries of Dirichlet nodes are not
+ *        read)
+ * @param g nodes->nb numbers: the boundary data
  * @return #FROND_OK; #FROND_WARN_ILL_CONDITIONED (solved; the system's
  *         rcond is below 1e-13: the message says so);
  *         #FROND_WARN_NOT_CONVERGED (an iterative solver stopped at its
@@ -258,7 +276,8 @@ frond_status frond_pde_set_option(frond_pde *p, const char *key, const char *val
  *         built), #FROND_ERR_NOMEM, solver errors
  */
 frond_status frond_pde_solve_poisson(frond_pde *p, const frond_nodes *nodes,
-                                     const unsigned char *neumann, const double *rhs);
+                                     const unsigned char *neumann, const double *src,
+                                     const double *g);
 
 /**
  * @brief The solution at the nodes.

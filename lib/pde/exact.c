@@ -135,18 +135,19 @@ double frond_pde_exact_lap(const frond_pde_exact *e, const frond_pde_frame *f, d
 }
 
 void frond_pde_manufacture(const frond_pde_exact *e, const frond_pde_frame *f,
-                           const frond_nodes *nodes, const unsigned char *neumann, double *rhs)
+                           const frond_nodes *nodes, const unsigned char *neumann, double *src,
+                           double *g)
 {
   for (frond_index i = 0; i < nodes->n; i++) {
     double x = nodes->xy[2 * i], y = nodes->xy[2 * i + 1];
-    if (i >= nodes->nb) {
-      rhs[i] = -frond_pde_exact_lap(e, f, x, y);
-    } else if (neumann && neumann[i]) {
+    src[i] = -frond_pde_exact_lap(e, f, x, y);
+    if (i >= nodes->nb) continue;
+    if (neumann && neumann[i]) {
       double ux, uy;
       frond_pde_exact_grad(e, f, x, y, &ux, &uy);
-      rhs[i] = ux * nodes->normal[2 * i] + uy * nodes->normal[2 * i + 1];
+      g[i] = ux * nodes->normal[2 * i] + uy * nodes->normal[2 * i + 1];
     } else {
-      rhs[i] = frond_pde_exact_value(e, f, x, y);
+      g[i] = frond_pde_exact_value(e, f, x, y);
     }
   }
 }

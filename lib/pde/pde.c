@@ -221,10 +221,11 @@ static frond_status resolve(frond_pde *p)
 }
 
 static frond_status check_problem(frond_pde *p, const frond_nodes *nodes,
-                                  const unsigned char *neumann, const double *rhs)
+                                  const unsigned char *neumann, const double *src, const double *g)
 {
-  if (!nodes || !rhs || !nodes->xy)
-    return frond__fail(&p->err, FROND_ERR_INVALID, "frond_pde_solve_poisson: nodes or rhs is NULL");
+  if (!nodes || !src || !g || !nodes->xy)
+    return frond__fail(&p->err, FROND_ERR_INVALID,
+                       "frond_pde_solve_poisson: nodes, src or g is NULL");
   if (nodes->n < 3 || nodes->nb < 1 || nodes->nb > nodes->n)
     return frond__fail(&p->err, FROND_ERR_INVALID,
                        "a Poisson problem needs at least 3 nodes, 1 of them on the boundary "
@@ -238,10 +239,12 @@ static frond_status check_problem(frond_pde *p, const frond_nodes *nodes,
     if (!isfinite(q[0]) || !isfinite(q[1]) || fabs(q[0]) > 1e300 || fabs(q[1]) > 1e300)
       return frond__fail(&p->err, FROND_ERR_INVALID, "node %lld has a non-finite coordinate",
                          (long long)i);
-    if (!isfinite(rhs[i]))
-      return frond__fail(&p->err, FROND_ERR_INVALID, "the data at node %lld is not finite",
+    int is_neumann = i < nodes->nb && neumann && neumann[i];
+    if ((i < nodes->nb && !isfinite(g[i])) || ((i >= nodes->nb || is_neumann) && !isfinite(src[i])))
+      return frond__fail(&p->err, FROND_ERR_INVALID, "the %s at node %lld is not finite",
+                         i < nodes->nb && !isfinite(g[i]) ? "boundary data" : "source",
                          (long long)i);
-    if (i < nodes->nb && neumann && neumann[i]) {
+    if (is_neumann) {
       const double *nv = nodes->normal + 2 * i;
       double len = hypot(nv[0], nv[1]);
       if (!(fabs(len - 1) < 1e-6))
@@ -259,11 +262,12 @@ static frond_status check_problem(frond_pde *p, const frond_nodes *nodes,
 }
 
 frond_status frond_pde_solve_poisson(frond_pde *p, const frond_nodes *nodes,
-                                     const unsigned char *neumann, const double *rhs)
+                                     const unsigned char *neumann, const double *src,
+                                     const double *g)
 {
   PDE_CHECK(p);
   clear_result(p);
-  frond_status st = check_problem(p, nodes, neumann, rhs);
+  frond_status st = check_problem(p, nodes, neumann, src, g);
   if (st == FROND_OK) st = resolve(p);
   if (st != FROND_OK) return st;
 
@@ -274,8 +278,10 @@ frond_status frond_pde_solve_poisson(frond_pde *p, const frond_nodes *nodes,
   p->normal = frond__calloc_array(2 * n, sizeof *p->normal);
   p->kind = frond__calloc_array(n, sizeof *p->kind);
   double *b = frond__malloc_array(n, sizeof *b);
-  if (!p->xi || !p->u || !p->xy || !p->normal || !p->kind || !b) {
+  double *fb = frond__calloc_array(nodes->nb, sizeof *fb); /* the source at Neumann nodes */
+  if (!p->xi || !p->u || !p->xy || !p->normal || !p->kind || !b || !fb) {
     free(b);
+    free(fb);
     clear_result(p);
     return frond__fail(&p->err, FROND_ERR_NOMEM, "out of memory for %lld nodes", (long long)n);
   }
@@ -293,11 +299,14 @@ frond_status frond_pde_solve_poisson(frond_pde *p, const frond_nodes *nodes,
     p->xi[2 * i] = (nodes->xy[2 * i] - p->frame.cx) / s;
     p->xi[2 * i + 1] = (nodes->xy[2 * i + 1] - p->frame.cy) / s;
     /* -Lap_x u = f is -Lap_xi u = s^2 f; du/dn in x is (du/dn in xi) / s. */
-    if (i >= nodes->nb) b[i] = rhs[i] * s * s;
-    else if (neumann && neumann[i]) b[i] = rhs[i] * s;
-    else b[i] = rhs[i];
-    if (!isfinite(b[i])) {
+    int is_neumann = i < nodes->nb && neumann && neumann[i];
+    if (i >= nodes->nb) b[i] = src[i] * s * s;
+    else if (is_neumann) b[i] = g[i] * s;
+    else b[i] = g[i];
+    if (is_neumann) fb[i] = src[i] * s * s;
+    if (!isfinite(b[i]) || (is_neumann && !isfinite(fb[i]))) {
       free(b);
+      free(fb);
       clear_result(p);
       return frond__fail(&p->err, FROND_ERR_INVALID,
                          "the data at node %lld overflows in the nodes' unit frame (f times the "
@@ -308,6 +317,7 @@ frond_status frond_pde_solve_poisson(frond_pde *p, const frond_nodes *nodes,
   st = frond__check_distinct(n, p->xi, &p->err);
   if (st != FROND_OK) {
     free(b);
+    free(fb);
     clear_result(p);
     return st;
   }
@@ -317,9 +327,10 @@ frond_status frond_pde_solve_poisson(frond_pde *p, const frond_nodes *nodes,
 
   frond__threads th = frond__threads_enter(p->threads);
   if (p->method == PDE_KANSA) st = frond__pde_kansa_solve(p, nodes->normal, neumann, b);
-  else st = frond__pde_rbffd_solve(p, nodes->normal, neumann, b);
+  else st = frond__pde_rbffd_solve(p, nodes->normal, neumann, b, fb);
   frond__threads_leave(th);
   free(b);
+  free(fb);
   if (st < 0) {
     frond_error keep = p->err;
     clear_result(p);

@@ -59,15 +59,20 @@ void frond__pde_frame_of(frond_index n, const double *xy, pde_frame *f);
 frond_status frond__pde_fixed_c(frond_pde *p, double *c_xi);
 
 /* The methods.  xi and the flags are the frame's; rhs already scaled into the frame (interior
- * f * scale^2, Neumann g * scale, Dirichlet g).  Each fills p->u, p->info's method fields and
- * its own state; p->kernel, p->degree are resolved. */
+ * f * scale^2, Neumann g * scale, Dirichlet g); rbf-fd also takes neumann_src, f * scale^2
+ * at the Neumann nodes (nb entries, 0 elsewhere), and may rewrite rhs (its ghosted Neumann
+ * rows).  Each fills p->u, p->info's method fields and its own state; p->kernel, p->degree
+ * are resolved. */
 frond_status frond__pde_kansa_solve(frond_pde *p, const double *normal, const unsigned char *neumann,
                                     const double *rhs);
 frond_status frond__pde_kansa_eval(const frond_pde *p, frond_index m, const double *xi,
                                    double *u);
 frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal, const unsigned char *neumann,
-                                    const double *rhs);
+                                    double *rhs, const double *neumann_src);
 frond_status frond__pde_rbffd_eval(const frond_pde *p, frond_index m, const double *xi,
                                    double *u);
+
+/* Sort m entries of a sparse row by column, ascending (rbffd.c). */
+void frond__pde_sort_row(frond_index m, frond_index *cols, double *vals);
 
 #endif

@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: BSD-3-Clause  Copyright (c) The frond developers */
-/* RBF-FD for the Poisson problem: at every node the weights of its row's operator (-Lap at
- * interior nodes, the normal derivative at Neumann nodes; a Dirichlet row is the identity)
- * on the stencil of its k nearest nodes, assembled straight into compressed sparse rows and
- * turned into the compressed sparse columns (64-bit indices) the sparse back ends take.
- * Stencils are computed in parallel, each thread with its own weight workspace. */
+/* RBF-FD for the Poisson problem: at every node the weights of its row's operator on the
+ * stencil of its k nearest nodes (-Lap at interior nodes; at a Neumann node -Lap and the
+ * normal derivative combined through a ghost node, ghosts.c, or the normal derivative alone
+ * where a ghost has no room; a Dirichlet row is the identity), assembled straight into
+ * compressed sparse rows and turned into the compressed sparse columns (64-bit indices) the
+ * sparse back ends take.  Stencils are computed in parallel, each thread with its own weight
+ * workspace. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,7 +15,7 @@
 #include "../core/internal.h"
 #include "../solver/solver_impl.h"
 #include "frond/rbffd.h"
-#include "pde_impl.h"
+#include "ghosts.h"
 
 /* The rows of the matrix as the solver layer's callbacks (frond_matrix_rows): the serial
  * path asks for every row and turns them into columns; a distributed back end (PETSc) asks
@@ -22,6 +24,7 @@ typedef struct rbffd_rows {
   frond_pde *p;
   const double *normal;
   const unsigned char *neumann;
+  const frond__ghost_rows *ghosts;
   frond_index k;
   frond_status st;   /* the first failure of a callback, with its message */
   frond_index bad;   /* its row */
@@ -30,21 +33,52 @@ typedef struct rbffd_rows {
                           when it asks for rows) */
 } rbffd_rows;
 
-static int is_dirichlet(const rbffd_rows *R, frond_index i)
+typedef enum { ROW_IDENTITY, ROW_LAP, ROW_DN, ROW_GHOSTED } row_op;
+
+static row_op row_kind(const rbffd_rows *R, frond_index i)
 {
-  return i < R->p->nb && !(R->neumann && R->neumann[i]);
+  if (i >= R->p->nb) return ROW_LAP;
+  if (!(R->neumann && R->neumann[i])) return ROW_IDENTITY;
+  return R->ghosts->slot && R->ghosts->slot[i] >= 0 ? ROW_GHOSTED : ROW_DN;
 }
 
-/* Weights of row i into cols/vals (columns ascending): one entry for a Dirichlet row, k for
- * the others (as rows_count says). */
+static frond_index row_count(const rbffd_rows *R, frond_index i)
+{
+  row_op op = row_kind(R, i);
+  return op == ROW_IDENTITY ? 1 : op == ROW_GHOSTED ? R->ghosts->width : R->k;
+}
+
+void frond__pde_sort_row(frond_index m, frond_index *cols, double *vals)
+{
+  for (frond_index a = 1; a < m; a++) { /* an insertion sort of k entries */
+    frond_index ca = cols[a];
+    double va = vals[a];
+    frond_index b = a - 1;
+    for (; b >= 0 && cols[b] > ca; b--) {
+      cols[b + 1] = cols[b];
+      vals[b + 1] = vals[b];
+    }
+    cols[b + 1] = ca;
+    vals[b + 1] = va;
+  }
+}
+
+/* Weights of row i into cols/vals (columns ascending), as many as row_count says. */
 static frond_status row_weights(rbffd_rows *R, frond_rbffd_work *work, frond_index i,
                                 frond_index *cols, double *vals, double *stencil_xy,
                                 frond_error *err)
 {
   const frond_pde *p = R->p;
-  if (is_dirichlet(R, i)) {
+  row_op op = row_kind(R, i);
+  if (op == ROW_IDENTITY) {
     cols[0] = i;
     vals[0] = 1;
+    return FROND_OK;
+  }
+  if (op == ROW_GHOSTED) {
+    const frond__ghost_rows *g = R->ghosts;
+    memcpy(cols, g->cols + g->slot[i] * g->width, (size_t)g->width * sizeof *cols);
+    memcpy(vals, g->vals + g->slot[i] * g->width, (size_t)g->width * sizeof *vals);
     return FROND_OK;
   }
   double x = p->xi[2 * i], y = p->xi[2 * i + 1];
@@ -53,24 +87,13 @@ static frond_status row_weights(rbffd_rows *R, frond_rbffd_work *work, frond_ind
     stencil_xy[2 * j] = p->xi[2 * cols[j]];
     stencil_xy[2 * j + 1] = p->xi[2 * cols[j] + 1];
   }
-  unsigned op = i >= p->nb ? FROND_OP_LAP : FROND_OP_DN;
   frond_status st = frond_rbffd_weights(work, p->kernel, p->c_xi, p->degree, m, stencil_xy, x, y,
-                                        op == FROND_OP_DN ? R->normal + 2 * i : NULL, op, vals,
-                                        NULL, err);
+                                        op == ROW_DN ? R->normal + 2 * i : NULL,
+                                        op == ROW_DN ? FROND_OP_DN : FROND_OP_LAP, vals, NULL, err);
   if (st < 0) return st;
-  if (op == FROND_OP_LAP)
+  if (op == ROW_LAP)
     for (int j = 0; j < m; j++) vals[j] = -vals[j];
-  for (int a = 1; a < m; a++) { /* columns ascending: an insertion sort of k entries */
-    frond_index ca = cols[a];
-    double va = vals[a];
-    int b = a - 1;
-    for (; b >= 0 && cols[b] > ca; b--) {
-      cols[b + 1] = cols[b];
-      vals[b + 1] = vals[b];
-    }
-    cols[b + 1] = ca;
-    vals[b + 1] = va;
-  }
+  frond__pde_sort_row(m, cols, vals);
   return FROND_OK;
 }
 
@@ -78,7 +101,7 @@ static frond_status rows_count(void *ctx, frond_index nrows, const frond_index *
                                frond_index *count)
 {
   const rbffd_rows *R = ctx;
-  for (frond_index r = 0; r < nrows; r++) count[r] = is_dirichlet(R, rows[r]) ? 1 : R->k;
+  for (frond_index r = 0; r < nrows; r++) count[r] = row_count(R, rows[r]);
   return FROND_OK;
 }
 
@@ -249,7 +272,8 @@ static frond_index stencil_size(const frond_pde *p)
 }
 
 frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
-                                    const unsigned char *neumann, const double *rhs)
+                                    const unsigned char *neumann, double *rhs,
+                                    const double *neumann_src)
 {
   frond_index n = p->n, k = stencil_size(p);
   int npoly = frond_poly_count(p->degree);
@@ -264,7 +288,10 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
   double t0 = frond__seconds();
   st = frond__grid_create(&p->grid, n, p->xi, 0, &p->err);
   if (st < 0) return st;
-  rbffd_rows R = {p, normal, neumann, k, FROND_OK, -1, {0}, 0};
+  frond__ghost_rows ghosts;
+  st = frond__pde_ghost_rows(p, normal, neumann, k, neumann_src, rhs, &ghosts, &p->err);
+  if (st < 0) return st;
+  rbffd_rows R = {p, normal, neumann, &ghosts, k, FROND_OK, -1, {0}, 0};
   frond_matrix_rows cb = {.ctx = &R, .sparse_count = rows_count, .sparse_fill = rows_fill,
                           .npositioned = n, .xy = p->xi};
   frond_matrix A = {.n = n, .symmetric = 0, .npositioned = n, .xy = p->xi};
@@ -279,6 +306,7 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
     st = assemble_csc(&R, &colptr, &rowind, &values, &p->err);
     if (st < 0) {
       if (R.st < 0) stencil_error(p, &R);
+      frond__pde_ghost_rows_free(&ghosts);
       return st;
     }
     A.format = FROND_MATRIX_CSC;
@@ -308,6 +336,7 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
   frond_factor_destroy(&f);
   p->info.stencil = k;
   p->info.unknowns = n;
+  p->info.ghosts = ghosts.count;
   p->info.nnz = by_rows ? fi.nnz : colptr[n];
   p->info.rcond = fi.rcond;
   p->info.rank = fi.rank;
@@ -319,6 +348,7 @@ frond_status frond__pde_rbffd_solve(frond_pde *p, const double *normal,
   free(colptr);
   free(rowind);
   free(values);
+  frond__pde_ghost_rows_free(&ghosts);
   if (st < 0) return st;
   for (frond_index i = 0; i < n; i++)
     if (!isfinite(p->u[i]))

@@ -14,6 +14,8 @@ if expect_ok "serial umfpack" -- "$FROND" pde poisson --domain disk --bc neumann
     --bc neumann-left --nodes 3000 --solver petsc --option petsc.rtol=1e-12 --out "$TMP/out"; then
     check "one line, from rank 0" eval 'test "$(count_lines "$OUT")" -eq 1'
     check "the same nodes ($(kv nodes "$OUT"))" eval 'test "$(kv nodes "$OUT")" = "$(kv nodes "$TMP/serial")"'
+    check "ghost nodes on the Neumann side ($(kv ghosts "$OUT"))" \
+      eval 'test "$(kv ghosts "$OUT")" -gt 0 && test "$(kv ghosts "$OUT")" = "$(kv ghosts "$TMP/serial")"'
     check "the same error ($(kv max_error "$OUT") against $(kv max_error "$TMP/serial"))" \
       close "$(kv max_error "$OUT")" "$(kv max_error "$TMP/serial")" 1e-6
     check "Krylov iterations reported ($(kv iterations "$OUT"))" eval 'test "$(kv iterations "$OUT")" -gt 0'
