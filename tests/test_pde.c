@@ -186,11 +186,11 @@ END_TEST
  * carried along in its frame) is solved as well. */
 START_TEST(invariant_to_motion_and_scale)
 {
-  const double scales[] = {1, 1e-100, 1e50};
+  const double scales[] = {1, 1e-100, 1e-150, 1e50};
   const char *methods[] = {"kansa", "rbf-fd"};
   for (int m = 0; m < 2; m++) {
     double e1 = 0;
-    for (int s = 0; s < 3; s++) {
+    for (int s = 0; s < 4; s++) {
       problem P;
       problem_make(&P, square(3 * scales[s], -7 * scales[s], scales[s]), 400, "franke", 1);
       double e = solve_error(methods[m], NULL, &P, 1);
@@ -290,8 +290,9 @@ END_TEST
 
 /* A Neumann side costs no accuracy: on node sets of 500 and 1000 square nodes the error with
  * Neumann data on the left side stays within 1.5 times the Dirichlet problem's on the same
- * nodes (at most 1.2 over 40 seeds).  With one-sided du/dn rows alone, seeds 3 and 7 to 10 at
- * 500 nodes and 1 and 11 at 1000 came out 3 to 50 times worse, with status 0. */
+ * nodes (at most 1.22 over 40 seeds: bench/pde.py --neumann-only).  With one-sided du/dn rows
+ * alone, seeds 3 and 7 to 10 at 500 nodes and 1 and 11 at 1000 had errors of 0.03 to 0.2,
+ * where no seed's Dirichlet error reaches 0.011, with status 0. */
 START_TEST(rbffd_neumann_as_accurate_as_dirichlet)
 {
   for (int size = 0; size < 2; size++)
