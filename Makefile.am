@@ -12,7 +12,8 @@ LEAF_SOURCES = lib/leaf/leaf_impl.h lib/leaf/leaf.c lib/leaf/clean.c lib/leaf/ma
 # PDEs on scattered nodes: domains and node sets, RBF-FD weights, the Poisson solver
 PDE_SOURCES = lib/pde/domain_impl.h lib/pde/domain.c lib/pde/polygon_simple.h \
 	lib/pde/polygon_simple.c lib/pde/nodes_impl.h lib/pde/boundary.c lib/pde/front.c \
-	lib/pde/relax.c lib/pde/polish.c lib/pde/nodes.c lib/pde/mesh_ratio.c lib/pde/weights.c \
+	lib/pde/relax.c lib/pde/polish.c lib/pde/holes.c lib/pde/nodes.c lib/pde/mesh_ratio.c \
+	lib/pde/weights.c \
 	lib/pde/pde_impl.h lib/pde/exact.c lib/pde/pde.c lib/pde/kansa.c lib/pde/rbffd.c \
 	lib/pde/ghosts.h lib/pde/ghosts.c lib/pde/output.c
 

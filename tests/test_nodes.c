@@ -902,7 +902,7 @@ START_TEST(test_mesh_ratio_generated)
 END_TEST
 
 /* The mesh ratio on the square and the disk across sizes and seeds: at most 0.8, the goal
- * (bench/bench_nodes measured 0.77-0.80 over 200 to 10^6 nodes and seeds 1 to 8). */
+ * (bench/bench_nodes measured 0.77-0.80 over 200 to 10^6 nodes and seeds 1 to 8 up to 10^4). */
 START_TEST(test_mesh_ratio_relaxed_sizes)
 {
   const frond_index sizes[4] = {300, 2000, 7000, 50000};
@@ -919,6 +919,29 @@ START_TEST(test_mesh_ratio_relaxed_sizes)
     }
     frond_domain_destroy(&d);
   }
+}
+END_TEST
+
+/* Held-out seeds at 10^5 nodes and more: before holes.c, one hole of about 0.8 h beside the
+ * boundary survived the polish on 9 of 48 square and disk sets (seeds 1 to 12, 10^5 and
+ * 2 x 10^5 nodes, bench/bench_nodes -S S): square seed 12 at 10^5 nodes measured 0.824, seed 5
+ * at 2 x 10^5 0.824.  (The larger set is skipped with FROND_TEST_LARGE=0.) */
+START_TEST(test_mesh_ratio_held_out_seeds)
+{
+  const char *large = getenv("FROND_TEST_LARGE");
+  const frond_index sizes[2] = {100000, 200000};
+  const uint64_t seeds[2] = {12, 5};
+  frond_domain *d = make_square();
+  for (int t = 0; t < (large && !strcmp(large, "0") ? 1 : 2); t++) {
+    frond_nodes s = generate(d, sizes[t], seeds[t]);
+    double r;
+    frond_error err;
+    ck_assert_int_eq(frond_nodes_mesh_ratio(&s, d, &r, &err), FROND_OK);
+    ck_assert_msg(r <= 0.8, "square, %lld nodes, seed %llu: mesh ratio %g", (long long)s.n,
+                  (unsigned long long)seeds[t], r);
+    frond_nodes_free(&s);
+  }
+  frond_domain_destroy(&d);
 }
 END_TEST
 
@@ -976,6 +999,7 @@ static Suite *nodes_suite(void)
   tcase_add_test(tc, test_mesh_ratio_brute_force);
   tcase_add_test(tc, test_mesh_ratio_generated);
   tcase_add_test(tc, test_mesh_ratio_relaxed_sizes);
+  tcase_add_test(tc, test_mesh_ratio_held_out_seeds);
   tcase_add_test(tc, test_mesh_ratio_errors);
   suite_add_tcase(s, tc);
   return s;

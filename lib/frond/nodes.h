@@ -240,9 +240,12 @@ void frond_nodes_free(frond_nodes *nodes);
  * 0.77..0.80 h, and the mesh ratio 0.77..0.80 on the square, the disk and
  * the L-shape, 0.79..0.90 on the serrated leaf outline (0.90 at 500 nodes,
  * whose outline's teeth bring boundary nodes closer than h; the front
- * alone: 1.02..1.09).  Other seeds at 10^5 and 2 x 10^5 nodes reach 0.824
- * on the square and the disk (9 of 48 sets over 0.8, seeds 1 to 12): one
- * hole of about 0.8 h beside the boundary that the polish leaves.  With relax_sweeps =
+ * alone: 1.02..1.09).  A hole still above 0.776 h after the polish (one
+ * beside the boundary, on some seeds at 10^5 nodes and more) is repaired:
+ * the nodes within 6 h of it relax again with their surroundings fixed,
+ * and the polish runs again (seeds 1 to 12 at 10^5 and 2 x 10^5 nodes:
+ * 0.787..0.788 on the square and the disk, where 9 of the 48 sets were
+ * over 0.8 without it, up to 0.824).  With relax_sweeps =
  * 0 (frond_nodes_generate_opts()) the front's own guarantees hold instead:
  * interior nodes at least h apart and at least h from every boundary node
  * (to 1e-12 relative), hence at least h sqrt(1 - (s/2h)^2) >= 0.66 h, and

@@ -119,6 +119,7 @@ static frond_status finish(const frond_domain *d, const frond_domain *t, frame f
   frond_status st = frond__relax(t, h, &P, L, err);
   if (st == FROND_OK && sweeps > 0)
     st = frond__polish(t, h, P.boundary_gap * h, L, err);
+  if (st == FROND_OK && sweeps > 0) st = frond__repair_holes(t, h, &P, L, err);
   if (st != FROND_OK) {
     frond__node_list_free(L);
     return st;

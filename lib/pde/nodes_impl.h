@@ -45,6 +45,9 @@ typedef struct frond__relax_params {
   int sweeps;
   double cutoff, step, max_move, boundary_gap;
   double momentum, plain_fraction; /* the heavy ball's, and the share of plain last sweeps */
+  const unsigned char *movable; /* n flags: only these interior nodes move (NULL: all) */
+  double force_a;     /* the force's length scale a (0: from the domain's area and the count) */
+  const double *box;  /* the neighbour grid's extent, xmin xmax ymin ymax (NULL: t's box) */
 } frond__relax_params;
 
 /* Move the interior nodes of L in t (boundary nodes fixed) by repulsion; see relax.c.  Every
@@ -57,6 +60,11 @@ frond_status frond__relax(const frond_domain *t, double h, const frond__relax_pa
  * every boundary node.  FROND_ERR_NOMEM. */
 frond_status frond__polish(const frond_domain *t, double h, double gap, frond__node_list *L,
                            frond_error *err);
+
+/* The holes the polish leaves, repaired by relaxing the nodes about each and polishing again
+ * (holes.c); P is the relaxation's parameters.  FROND_ERR_NOMEM. */
+frond_status frond__repair_holes(const frond_domain *t, double h, const frond__relax_params *P,
+                                 frond__node_list *L, frond_error *err);
 
 /* The cell of coordinate v in a row of g cells of size c from v0, clamped to 0..g-1 (the
  * front's and the relaxation's neighbour grids). */

@@ -4,8 +4,8 @@
  * the band along the boundary leave a few dozen holes per 10^5 nodes larger than 0.8 of the
  * smallest spacing, or pairs nearer than the rest: and the mesh ratio is decided by the worst
  * of each (bench/bench_nodes: 0.82-0.86 after the relaxation at 10^5 nodes, 0.80 and below
- * after this).  No relaxation sweep fixes them in reasonable time, since the forces there
- * nearly balance.
+ * after this on most seeds; holes.c repairs the holes a single-node move cannot close).  No
+ * relaxation sweep fixes them in reasonable time, since the forces there nearly balance.
  *
  * A pass triangulates the nodes (the exact Delaunay triangulation of lib/mesh), marks every
  * interior node of a triangle whose circumcentre lies in the domain with a circumradius over

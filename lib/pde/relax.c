@@ -120,13 +120,14 @@ frond_status frond__relax(const frond_domain *t, double h, const frond__relax_pa
   /* the force's length scale: the spacing of a hexagonal pattern of the interior's density
    * (boundary nodes taken as half in the domain), which the relaxed nodes approach; so the
    * pattern's shape does not depend on how dense the front made it */
-  double a = sqrt(2 * t->area / (1.7320508075688772 * ((double)ni + 0.5 * (double)nb)));
+  double a = P->force_a > 0 ? P->force_a
+                            : sqrt(2 * t->area / (1.7320508075688772 * ((double)ni + 0.5 * (double)nb)));
   if (!(a > 0) || !isfinite(a)) return FROND_OK;
   double rc = P->cutoff * a, gap = P->boundary_gap * h;
   /* a node farther than the cutoff from every boundary node cannot reach the gap in one move */
   double cap = fmin(P->max_move * a, rc - gap);
   if (!(cap > 0)) return FROND_OK;
-  const double *box = t->box;
+  const double *box = P->box ? P->box : t->box;
   double w = box[1] - box[0], hh = box[3] - box[2];
   /* cells of side just over the cutoff, so that neighbours lie in the 3 x 3 cells about a
    * node; larger (still correct, slower) when a thin domain's box would need far more cells
@@ -156,9 +157,15 @@ frond_status frond__relax(const frond_domain *t, double h, const frond__relax_pa
     const double *xy = L->xy;
     double mu = sweep < plain_from ? P->momentum : 0;
 #pragma omp parallel for schedule(static) if (ni >= PARALLEL_MIN)
-    for (frond_index i = nb; i < n; i++)
+    for (frond_index i = nb; i < n; i++) {
+      if (P->movable && !P->movable[i]) {
+        moved[2 * (i - nb)] = xy[2 * i];
+        moved[2 * (i - nb) + 1] = xy[2 * i + 1];
+        continue;
+      }
       move_node(&G, t, P, a, rc2, floor_w, cap, gap, xy[2 * i], xy[2 * i + 1], mu,
                 vel + 2 * (i - nb), moved + 2 * (i - nb));
+    }
     for (frond_index k = 0; k < 2 * ni; k++) L->xy[2 * nb + k] = moved[k];
   }
   grid_free(&G);
