@@ -121,7 +121,8 @@ static frond_pde *solver(const char *method, const char *const *kv)
 static double solve_error(const char *method, const char *const *kv, problem *P, int neumann)
 {
   frond_pde *p = solver(method, kv);
-  frond_status st = frond_pde_solve_poisson(p, &P->nodes, neumann ? P->neumann : NULL, P->src, P->g);
+  frond_status st =
+      frond_pde_solve_poisson(p, &P->nodes, neumann ? P->neumann : NULL, P->src, P->g);
   ck_assert_msg(st >= 0, "%s: %s", method, frond_pde_last_message(p));
   double e = max_error(p, P, 1000);
   frond_pde_destroy(&p);
@@ -326,7 +327,8 @@ static void expect_refusal(const char *method, const char *const *kv, problem *P
   ck_assert(frond_pde_create(&p, NULL) == FROND_OK);
   ck_assert(frond_pde_set_option(p, "method", method) == FROND_OK);
   for (int i = 0; kv && kv[i]; i += 2) ck_assert(frond_pde_set_option(p, kv[i], kv[i + 1]) == FROND_OK);
-  frond_status st = frond_pde_solve_poisson(p, &P->nodes, neumann ? P->neumann : NULL, P->src, P->g);
+  frond_status st =
+      frond_pde_solve_poisson(p, &P->nodes, neumann ? P->neumann : NULL, P->src, P->g);
   ck_assert_msg(st == want, "%s: status %d, message '%s'", method, st, frond_pde_last_message(p));
   ck_assert_msg(strstr(frond_pde_last_message(p), words), "message '%s' lacks '%s'",
                 frond_pde_last_message(p), words);

@@ -9,8 +9,8 @@
  * node's row is L - (L_G / D_G) D with right-hand side f - (L_G / D_G) g, L and D the -Lap
  * and du/dn weights of the stencil.  The matrix keeps one row and one unknown per node.
  * (Ghosts as unknowns of their own, in every nearby stencil, were as accurate but took
- * BoomerAMG 423 iterations on 20,000 disk nodes where this takes 20.)  bench/pde.py --neumann-only compares a Neumann
- * side with the Dirichlet problem over node seeds. */
+ * BoomerAMG 423 iterations on 20,000 disk nodes where this takes 20.)  bench/pde.py
+ * --neumann-only compares a Neumann side with the Dirichlet problem over node seeds. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -120,8 +120,8 @@ frond_status frond__relax(const frond_domain *t, double h, const frond__relax_pa
   /* the force's length scale: the spacing of a hexagonal pattern of the interior's density
    * (boundary nodes taken as half in the domain), which the relaxed nodes approach; so the
    * pattern's shape does not depend on how dense the front made it */
-  double a = P->force_a > 0 ? P->force_a
-                            : sqrt(2 * t->area / (1.7320508075688772 * ((double)ni + 0.5 * (double)nb)));
+  double a = P->force_a;
+  if (!(a > 0)) a = sqrt(2 * t->area / (1.7320508075688772 * ((double)ni + 0.5 * (double)nb)));
   if (!(a > 0) || !isfinite(a)) return FROND_OK;
   double rc = P->cutoff * a, gap = P->boundary_gap * h;
   /* a node farther than the cutoff from every boundary node cannot reach the gap in one move */
