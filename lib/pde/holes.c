@@ -13,7 +13,6 @@
  * the search, and for a set with holes the polish's passes once more. */
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "../core/internal.h"
 #include "frond/mesh.h"
@@ -26,7 +25,7 @@
 #define HOLE_SWEEPS 100
 #define HOLE_ROUNDS 3
 
-/* The circumcentres in t of the Delaunay triangles of L whose circumradius exceeds limit h,
+/* The circumcentres in t of the Delaunay triangles of L whose circumradius exceeds HOLE_LIMIT h,
  * into *centres (2 *count numbers, malloc'd; NULL when none).  FROND_ERR_NOMEM. */
 static frond_status find_holes(const frond_domain *t, double h, const frond__node_list *L,
                                double **centres, frond_index *count, frond_error *err)
