@@ -84,8 +84,8 @@ static frond_status relax_about(const frond_domain *t, double h, const frond__re
                                 frond__node_list *L, const double *c, frond_index nh,
                                 frond_error *err)
 {
-  frond_index n = L->n, nb = L->nb, ni = n - nb;
-  double a = sqrt(2 * t->area / (1.7320508075688772 * ((double)ni + 0.5 * (double)nb)));
+  frond_index n = L->n, nb = L->nb;
+  double a = frond__relax_scale(t, n, nb); /* the whole set's, not the sub-list's */
   double reach = HOLE_REACH * h, outer = reach + 2 * P->cutoff * a;
   frond_index *idx = frond__malloc_array(n, sizeof *idx);
   if (!idx) return frond__fail(err, FROND_ERR_NOMEM, "nodes: out of memory for the holes");

@@ -50,6 +50,10 @@ typedef struct frond__relax_params {
   const double *box;  /* the neighbour grid's extent, xmin xmax ymin ymax (NULL: t's box) */
 } frond__relax_params;
 
+/* The relaxation's force scale for n nodes, nb of them on the boundary, in t: the spacing of a
+ * hexagonal pattern of the interior's density (boundary nodes taken as half in the domain). */
+double frond__relax_scale(const frond_domain *t, frond_index n, frond_index nb);
+
 /* Move the interior nodes of L in t (boundary nodes fixed) by repulsion; see relax.c.  Every
  * node stays in t and at least P->boundary_gap h from every boundary node.  FROND_ERR_NOMEM. */
 frond_status frond__relax(const frond_domain *t, double h, const frond__relax_params *P,

@@ -112,6 +112,11 @@ static void move_node(const packed_grid *G, const frond_domain *t, const frond__
   }
 }
 
+double frond__relax_scale(const frond_domain *t, frond_index n, frond_index nb)
+{
+  return sqrt(2 * t->area / (1.7320508075688772 * ((double)(n - nb) + 0.5 * (double)nb)));
+}
+
 frond_status frond__relax(const frond_domain *t, double h, const frond__relax_params *P,
                           frond__node_list *L, frond_error *err)
 {
@@ -120,8 +125,7 @@ frond_status frond__relax(const frond_domain *t, double h, const frond__relax_pa
   /* the force's length scale: the spacing of a hexagonal pattern of the interior's density
    * (boundary nodes taken as half in the domain), which the relaxed nodes approach; so the
    * pattern's shape does not depend on how dense the front made it */
-  double a = P->force_a;
-  if (!(a > 0)) a = sqrt(2 * t->area / (1.7320508075688772 * ((double)ni + 0.5 * (double)nb)));
+  double a = P->force_a > 0 ? P->force_a : frond__relax_scale(t, n, nb);
   if (!(a > 0) || !isfinite(a)) return FROND_OK;
   double rc = P->cutoff * a, gap = P->boundary_gap * h;
   /* a node farther than the cutoff from every boundary node cannot reach the gap in one move */
